@@ -1,0 +1,49 @@
+# ConeScope: cascaded voxel cone tracing GI workbench (see README.md).
+# Every dependency comes from a Debian 12 package; .ci/install-deps installs them.
+cmake_minimum_required(VERSION 3.25)
+# C as well as C++: VTK's package config (later, views/) fails on MPI without it.
+project(ConeScope VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+# Project code is warning-free at -Wall -Wextra; CONESCOPE_WERROR turns that into a gate (CI).
+option(CONESCOPE_WERROR "Treat warnings in project code as errors" OFF)
+# -Wno-missing-field-initializers: Vulkan's `VkFooInfo info{VK_STRUCTURE_TYPE_FOO_INFO};` idiom
+# value-initialises every other member on purpose; -Wextra would flag each one.
+set(CS_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
+if(CONESCOPE_WERROR)
+  list(APPEND CS_WARNINGS -Werror)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)  # before glslang: its config needs Threads::Threads
+find_package(Vulkan REQUIRED)
+find_package(glslang CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(tinyobjloader CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+# find_package(OpenImageIO) is broken on stock Debian 12; pkg-config is not.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+include(cmake/Shaders.cmake)
+
+add_subdirectory(shaders)
+add_subdirectory(core)
+add_subdirectory(views)
+add_subdirectory(captures)
+add_subdirectory(workbench)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

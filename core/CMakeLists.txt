@@ -1,0 +1,29 @@
+# core/: no window, no ImGui, no VTK. The scene model, Vulkan device and resources, shader
+# compiling, the pass graph, the GI passes, CPU snapshots and output writers.
+add_subdirectory(scene)
+
+add_library(cs_core STATIC
+  params.cpp
+  vk/context.cpp
+  vk/resources.cpp
+  vk/shader_compiler.cpp
+  vk/pipeline.cpp
+  graph/pass_graph.cpp
+  graph/timing.cpp
+  passes/gbuffer_pass.cpp
+  passes/preview_direct_pass.cpp
+  passes/tonemap_pass.cpp
+  frame/renderer.cpp
+  frame/scene_gpu.cpp
+  output/image_writer.cpp
+  snapshot.cpp
+  output/timings_report.cpp
+)
+target_include_directories(cs_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+target_compile_options(cs_core PRIVATE ${CS_WARNINGS})
+target_compile_definitions(cs_core PUBLIC
+  CONESCOPE_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
+  CONESCOPE_SPIRV_DIR="${CONESCOPE_SPIRV_DIR}")
+target_link_libraries(cs_core PUBLIC cs_scene Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
+  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits PkgConfig::OIIO Threads::Threads)
+add_dependencies(cs_core cs_shaders)

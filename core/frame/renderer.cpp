@@ -1,0 +1,84 @@
+#include "core/frame/renderer.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+
+#include "core/passes/gbuffer_pass.h"
+#include "core/passes/preview_direct_pass.h"
+#include "core/passes/tonemap_pass.h"
+
+namespace cs {
+
+void Renderer::declare_params(ParamRegistry& params) { TonemapPass::declare_params(params); }
+
+namespace {
+
+Image make_target(Context& ctx, const std::string& name, VkFormat format, uint32_t w, uint32_t h,
+                  VkImageUsageFlags usage) {
+    ImageDesc desc;
+    desc.format = format;
+    desc.width = w;
+    desc.height = h;
+    desc.usage = usage | VK_IMAGE_USAGE_SAMPLED_BIT;
+    return Image(ctx, name, desc);
+}
+
+}  // namespace
+
+Renderer::Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params, uint32_t width, uint32_t height)
+    : ctx_(ctx), scene_(scene), params_(params), width_(width), height_(height), camera_(scene.camera),
+      scene_gpu_(ctx, scene) {
+    for (uint32_t i = 0; i < kFramesInFlight; ++i)
+        constants_.slots[i] = Buffer(ctx, "frame-constants", sizeof(gpu::FrameConstants),
+                                     VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryKind::Upload);
+    const auto color = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    gbuffer_.depth = make_target(ctx, "gbuffer-depth", VK_FORMAT_D32_SFLOAT, width, height,
+                                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
+    gbuffer_.normal = make_target(ctx, "gbuffer-normal", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
+    gbuffer_.albedo = make_target(ctx, "gbuffer-albedo", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
+    gbuffer_.emission = make_target(ctx, "gbuffer-emission", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
+    radiance_ = make_target(ctx, "final-radiance", VK_FORMAT_R16G16B16A16_SFLOAT, width, height,
+                            VK_IMAGE_USAGE_STORAGE_BIT);
+    ldr_ = make_target(ctx, "final-ldr", VK_FORMAT_R8G8B8A8_UNORM, width, height, VK_IMAGE_USAGE_STORAGE_BIT);
+
+    graph_ = std::make_unique<PassGraph>(ctx);
+    gbuffer_pass_ = std::make_unique<GBufferPass>(ctx, scene_gpu_, gbuffer_, constants_);
+    preview_pass_ = std::make_unique<PreviewDirectPass>(ctx, scene_gpu_, gbuffer_, constants_, radiance_);
+    tonemap_pass_ = std::make_unique<TonemapPass>(ctx, constants_, radiance_, ldr_);
+    gbuffer_pass_->add_to(*graph_);
+    preview_pass_->add_to(*graph_);
+    tonemap_pass_->add_to(*graph_);
+}
+
+Renderer::~Renderer() { graph_->wait_idle(); }
+
+gpu::FrameConstants Renderer::frame_constants(double t_seconds, uint64_t frame) const {
+    gpu::FrameConstants c{};
+    c.view = glm::lookAt(camera_.eye, camera_.target, camera_.up);
+    c.proj = glm::perspectiveRH_ZO(glm::radians(camera_.fov_y_deg), float(width_) / float(height_), camera_.near_m,
+                                   camera_.far_m);
+    c.proj[1][1] *= -1.0f;  // Vulkan clip space has +y down
+    c.view_proj = c.proj * c.view;
+    c.inv_view_proj = glm::inverse(c.view_proj);
+    c.camera_position = glm::vec4(camera_.eye, float(t_seconds));
+    const glm::vec3 sun_dir = glm::length(scene_.sun.direction) > 0 ? glm::normalize(scene_.sun.direction)
+                                                                    : glm::vec3(0, 1, 0);
+    c.sun_direction = glm::vec4(sun_dir, std::cos(glm::radians(scene_.sun.angular_diameter_deg * 0.5f)));
+    c.sun_irradiance = glm::vec4(scene_.sun.irradiance, 0.0f);
+    c.sky_radiance = glm::vec4(scene_.sky.radiance, 0.0f);
+    c.frame_info = glm::uvec4(width_, height_, scene_gpu_.light_count(), uint32_t(frame));
+    c.tonemap = glm::vec4(float(params_.get_float("tonemap.exposure")), float(TonemapPass::operator_id(params_)), 0, 0);
+    return c;
+}
+
+void Renderer::render_frame(double t_seconds) {
+    const uint32_t slot = graph_->begin_frame();
+    constants_.write(slot, frame_constants(t_seconds, graph_->frames_submitted()));
+    gbuffer_pass_->set_time(t_seconds);
+    graph_->execute();
+}
+
+void Renderer::finish() { graph_->wait_idle(); }
+
+}  // namespace cs

@@ -1,0 +1,65 @@
+// The frame: the scene on the GPU, the pass graph and every pass, in pipeline order.
+// Today: gbuffer -> preview-direct -> tonemap. Phase A (cascade-update) passes go before the
+// G-buffer and the Phase B passes (screen-trace, specular, upscale-combine) after it, each
+// added to the same graph so timings, barriers and labels come for free.
+#pragma once
+
+#include <memory>
+
+#include "core/frame/frame_resources.h"
+#include "core/frame/scene_gpu.h"
+#include "core/graph/pass_graph.h"
+#include "core/params.h"
+#include "core/scene/scene.h"
+
+namespace cs {
+
+class GBufferPass;
+class PreviewDirectPass;
+class TonemapPass;
+
+class Renderer {
+public:
+    // Declares every pipeline parameter of every pass.
+    static void declare_params(ParamRegistry& params);
+
+    // `params` must outlive the renderer; changes to it take effect on the next frame.
+    Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params, uint32_t width, uint32_t height);
+    ~Renderer();
+
+    // Records and submits one frame of the scene at time `t_seconds`. Returns at once unless
+    // the frame slot is still busy (kFramesInFlight frames may be on the GPU).
+    void render_frame(double t_seconds);
+    // Waits for the GPU and collects every outstanding timing.
+    void finish();
+
+    Camera& camera() { return camera_; }
+    PassGraph& graph() { return *graph_; }
+    GBuffer& gbuffer() { return gbuffer_; }
+    Image& radiance() { return radiance_; }  // final linear radiance, RGBA16F
+    Image& ldr() { return ldr_; }            // tonemapped sRGB, RGBA8
+    uint32_t width() const { return width_; }
+    uint32_t height() const { return height_; }
+    const Scene& scene() const { return scene_; }
+
+    // The constants a frame at time t with the current camera and parameters gets.
+    gpu::FrameConstants frame_constants(double t_seconds, uint64_t frame) const;
+
+private:
+    Context& ctx_;
+    const Scene& scene_;
+    const ParamRegistry& params_;
+    uint32_t width_, height_;
+    Camera camera_;
+    SceneGpu scene_gpu_;
+    FrameConstantsRing constants_;
+    GBuffer gbuffer_;
+    Image radiance_;
+    Image ldr_;
+    std::unique_ptr<PassGraph> graph_;
+    std::unique_ptr<GBufferPass> gbuffer_pass_;
+    std::unique_ptr<PreviewDirectPass> preview_pass_;
+    std::unique_ptr<TonemapPass> tonemap_pass_;
+};
+
+}  // namespace cs

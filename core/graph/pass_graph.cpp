@@ -1,0 +1,313 @@
+#include "core/graph/pass_graph.h"
+
+#include <regex>
+
+#include "core/check.h"
+
+namespace cs {
+
+bool is_kebab_case(const std::string& name) {
+    static const std::regex re("^[a-z0-9]+(-[a-z0-9]+)*$");
+    return std::regex_match(name, re);
+}
+
+namespace {
+
+struct AccessInfo {
+    VkImageLayout layout;
+    VkPipelineStageFlags2 stages;
+    VkAccessFlags2 access;
+    bool writes;
+};
+
+VkPipelineStageFlags2 shader_stages(PassKind kind) {
+    switch (kind) {
+        case PassKind::Compute: return VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+        case PassKind::Graphics: return VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+        case PassKind::Transfer: return VK_PIPELINE_STAGE_2_COPY_BIT;
+    }
+    return VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+}
+
+AccessInfo image_access_info(ImageAccess a, PassKind kind) {
+    const VkPipelineStageFlags2 sh = shader_stages(kind);
+    switch (a) {
+        case ImageAccess::Sampled:
+            return {VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sh, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, false};
+        case ImageAccess::StorageRead:
+            return {VK_IMAGE_LAYOUT_GENERAL, sh, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, false};
+        case ImageAccess::StorageWrite:
+            return {VK_IMAGE_LAYOUT_GENERAL, sh, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, true};
+        case ImageAccess::StorageReadWrite:
+            return {VK_IMAGE_LAYOUT_GENERAL, sh,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, true};
+        case ImageAccess::ColorAttachment:
+            return {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, true};
+        case ImageAccess::DepthAttachment:
+            return {VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                    VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                    true};
+        case ImageAccess::TransferSrc:
+            return {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT, false};
+        case ImageAccess::TransferDst:
+            return {VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT, true};
+    }
+    return {};
+}
+
+struct BufferAccessInfo {
+    VkPipelineStageFlags2 stages;
+    VkAccessFlags2 access;
+    bool writes;
+};
+
+BufferAccessInfo buffer_access_info(BufferAccess a, PassKind kind) {
+    const VkPipelineStageFlags2 sh = shader_stages(kind);
+    switch (a) {
+        case BufferAccess::Uniform: return {sh, VK_ACCESS_2_UNIFORM_READ_BIT, false};
+        case BufferAccess::StorageRead: return {sh, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, false};
+        case BufferAccess::StorageWrite: return {sh, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, true};
+        case BufferAccess::StorageReadWrite:
+            return {sh, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, true};
+        case BufferAccess::IndirectArgs:
+            return {VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT, false};
+        case BufferAccess::Vertex:
+            return {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT, VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT, false};
+        case BufferAccess::Index: return {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT, false};
+        case BufferAccess::TransferSrc: return {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, false};
+        case BufferAccess::TransferDst:
+            return {VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, true};
+    }
+    return {};
+}
+
+}  // namespace
+
+PassGraph::PassGraph(Context& ctx, uint32_t max_passes) : ctx_(ctx), max_passes_(max_passes) {
+    cpu_epoch_ = std::chrono::steady_clock::now();
+    VkQueueFamilyProperties family{};
+    {
+        uint32_t count = 0;
+        vkGetPhysicalDeviceQueueFamilyProperties(ctx.physical_device(), &count, nullptr);
+        std::vector<VkQueueFamilyProperties> families(count);
+        vkGetPhysicalDeviceQueueFamilyProperties(ctx.physical_device(), &count, families.data());
+        family = families[ctx.queue_family()];
+    }
+    if (family.timestampValidBits < 64) timestamp_mask_ = (1ull << family.timestampValidBits) - 1;
+
+    for (auto& slot : slots_) {
+        VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pool_info.queueFamilyIndex = ctx.queue_family();
+        VkCommandPool pool;
+        VK_CHECK(vkCreateCommandPool(ctx.device(), &pool_info, nullptr, &pool));
+        slot.pool = UniqueHandle<VkCommandPool>(ctx.device(), pool, vkDestroyCommandPool);
+        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        alloc.commandPool = pool;
+        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        alloc.commandBufferCount = 1;
+        VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &alloc, &slot.cmd));
+        VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        fence_info.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+        VkFence fence;
+        VK_CHECK(vkCreateFence(ctx.device(), &fence_info, nullptr, &fence));
+        slot.fence = UniqueHandle<VkFence>(ctx.device(), fence, vkDestroyFence);
+        VkQueryPoolCreateInfo query_info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+        query_info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+        query_info.queryCount = 2 * max_passes_;
+        VkQueryPool queries;
+        VK_CHECK(vkCreateQueryPool(ctx.device(), &query_info, nullptr, &queries));
+        slot.queries = UniqueHandle<VkQueryPool>(ctx.device(), queries, vkDestroyQueryPool);
+    }
+}
+
+PassGraph::~PassGraph() { vkDeviceWaitIdle(ctx_.device()); }
+
+void PassGraph::add_pass(PassDesc desc) {
+    CS_CHECK(is_kebab_case(desc.name), ("pass name is not kebab-case: " + desc.name).c_str());
+    CS_CHECK(find_pass(desc.name) == nullptr, ("duplicate pass name: " + desc.name).c_str());
+    CS_CHECK(passes_.size() < max_passes_, "too many passes for the timestamp pool");
+    CS_CHECK(bool(desc.record), ("pass without a record function: " + desc.name).c_str());
+    for (const auto& use : desc.images) CS_CHECK(use.image && *use.image, ("null image in " + desc.name).c_str());
+    for (const auto& use : desc.buffers) CS_CHECK(use.buffer && *use.buffer, ("null buffer in " + desc.name).c_str());
+    passes_.push_back(std::move(desc));
+    gpu_ms_.emplace_back();
+    cpu_ms_.emplace_back();
+}
+
+const PassDesc* PassGraph::find_pass(const std::string& name) const {
+    for (const auto& p : passes_)
+        if (p.name == name) return &p;
+    return nullptr;
+}
+
+double PassGraph::cpu_now_ns() const {
+    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - cpu_epoch_).count();
+}
+
+uint32_t PassGraph::begin_frame() {
+    CS_CHECK(!slot_acquired_, "begin_frame called twice without execute");
+    current_slot_ = uint32_t(frame_ % kFramesInFlight);
+    Slot& slot = slots_[current_slot_];
+    VkFence fence = slot.fence;
+    VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence, VK_TRUE, UINT64_MAX));
+    collect(slot);
+    slot_acquired_ = true;
+    return current_slot_;
+}
+
+void PassGraph::collect(Slot& slot) {
+    if (!slot.pending) return;
+    slot.pending = false;
+    const uint32_t n = uint32_t(slot.record.events.size());
+    if (n == 0) return;
+    std::vector<uint64_t> ticks(2 * n);
+    VK_CHECK(vkGetQueryPoolResults(ctx_.device(), slot.queries, 0, 2 * n, ticks.size() * sizeof(uint64_t),
+                                   ticks.data(), sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    const double period = ctx_.timestamp_period_ns();
+    if (!gpu_epoch_set_) {
+        gpu_epoch_ticks_ = ticks[0] & timestamp_mask_;
+        gpu_epoch_set_ = true;
+    }
+    for (uint32_t i = 0; i < n; ++i) {
+        PassEvent& e = slot.record.events[i];
+        const uint64_t begin = ticks[2 * i] & timestamp_mask_;
+        const uint64_t end = ticks[2 * i + 1] & timestamp_mask_;
+        e.gpu_begin_ns = double(int64_t(begin - gpu_epoch_ticks_)) * period;
+        e.gpu_end_ns = double(int64_t(end - gpu_epoch_ticks_)) * period;
+        gpu_ms_[e.pass].add(std::max(0.0, (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6));
+        cpu_ms_[e.pass].add((e.cpu_end_ns - e.cpu_begin_ns) * 1e-6);
+    }
+    records_.push_back(slot.record);
+    if (records_.size() > 1024) records_.erase(records_.begin());
+}
+
+void PassGraph::insert_barriers(VkCommandBuffer cmd, const PassDesc& pass) {
+    std::vector<VkImageMemoryBarrier2> image_barriers;
+    for (const auto& use : pass.images) {
+        Image& image = *use.image;
+        const AccessInfo want = image_access_info(use.access, pass.kind);
+        ImageState& s = image.state;
+        const bool need = s.layout != want.layout || s.written || want.writes;
+        if (!need) {
+            // Read after read in the same layout: no barrier, but a later writer must wait
+            // for this reader too.
+            s.stages |= want.stages;
+            s.access |= want.access;
+            continue;
+        }
+        VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+        b.srcStageMask = s.stages == VK_PIPELINE_STAGE_2_NONE ? VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT : s.stages;
+        b.srcAccessMask = s.written ? s.access : VK_ACCESS_2_NONE;
+        b.dstStageMask = want.stages;
+        b.dstAccessMask = want.access;
+        // A pass that rewrites the whole image with storage writes does not need its old
+        // contents: transition from UNDEFINED so the driver may discard them.
+        b.oldLayout = use.access == ImageAccess::StorageWrite ? VK_IMAGE_LAYOUT_UNDEFINED : s.layout;
+        b.newLayout = want.layout;
+        b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        b.image = image.handle();
+        b.subresourceRange = {image.aspect(), 0, 1, 0, 1};
+        image_barriers.push_back(b);
+        s.layout = want.layout;
+        s.stages = want.stages;
+        s.access = want.access;
+        s.written = want.writes;
+    }
+    std::vector<VkBufferMemoryBarrier2> buffer_barriers;
+    for (const auto& use : pass.buffers) {
+        const BufferAccessInfo want = buffer_access_info(use.access, pass.kind);
+        BufferState& s = buffer_states_[use.buffer->handle()];
+        if (!s.written && !want.writes) {
+            s.stages |= want.stages;
+            s.access |= want.access;
+            continue;
+        }
+        if (s.stages != VK_PIPELINE_STAGE_2_NONE) {
+            VkBufferMemoryBarrier2 b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+            b.srcStageMask = s.stages;
+            b.srcAccessMask = s.written ? s.access : VK_ACCESS_2_NONE;
+            b.dstStageMask = want.stages;
+            b.dstAccessMask = want.access;
+            b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            b.buffer = use.buffer->handle();
+            b.offset = 0;
+            b.size = VK_WHOLE_SIZE;
+            buffer_barriers.push_back(b);
+        }
+        s.stages = want.stages;
+        s.access = want.access;
+        s.written = want.writes;
+    }
+    if (image_barriers.empty() && buffer_barriers.empty()) return;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = uint32_t(image_barriers.size());
+    dep.pImageMemoryBarriers = image_barriers.data();
+    dep.bufferMemoryBarrierCount = uint32_t(buffer_barriers.size());
+    dep.pBufferMemoryBarriers = buffer_barriers.data();
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+void PassGraph::execute() {
+    CS_CHECK(slot_acquired_, "execute without begin_frame");
+    slot_acquired_ = false;
+    Slot& slot = slots_[current_slot_];
+    VkFence fence = slot.fence;
+    VK_CHECK(vkResetFences(ctx_.device(), 1, &fence));
+    VK_CHECK(vkResetCommandBuffer(slot.cmd, 0));
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
+    vkCmdResetQueryPool(slot.cmd, slot.queries, 0, 2 * max_passes_);
+
+    slot.record = FrameRecord{};
+    slot.record.frame = frame_;
+    PassContext pc{ctx_, slot.cmd, current_slot_, frame_};
+    uint32_t query = 0;
+    for (uint32_t i = 0; i < passes_.size(); ++i) {
+        const PassDesc& pass = passes_[i];
+        if (pass.enabled && !pass.enabled()) continue;
+        PassEvent event;
+        event.pass = i;
+        event.cpu_begin_ns = cpu_now_ns();
+        ctx_.begin_label(slot.cmd, pass.name);
+        insert_barriers(slot.cmd, pass);
+        vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, query++);
+        pass.record(pc);
+        vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, query++);
+        ctx_.end_label(slot.cmd);
+        event.cpu_end_ns = cpu_now_ns();
+        slot.record.events.push_back(event);
+    }
+    VK_CHECK(vkEndCommandBuffer(slot.cmd));
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &slot.cmd;
+    slot.record.cpu_submit_ns = cpu_now_ns();
+    VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &submit, fence));
+    slot.pending = true;
+    ++frame_;
+}
+
+void PassGraph::wait_idle() {
+    CS_CHECK(!slot_acquired_, "wait_idle between begin_frame and execute");
+    // Collect in submission order so frame records stay sorted.
+    for (uint64_t k = 0; k < kFramesInFlight; ++k) {
+        Slot& slot = slots_[(frame_ + k) % kFramesInFlight];
+        VkFence fence = slot.fence;
+        VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence, VK_TRUE, UINT64_MAX));
+        collect(slot);
+    }
+}
+
+void PassGraph::clear_timings() {
+    for (auto& h : gpu_ms_) h.clear();
+    for (auto& h : cpu_ms_) h.clear();
+    records_.clear();
+}
+
+}  // namespace cs

@@ -1,0 +1,152 @@
+// The pass graph: every GPU pass of a frame, in order, each with a stable kebab-case name, a
+// budget group, the resources it reads and writes, and a record function that only records.
+//
+// The graph, not the passes, derives and inserts the barriers from the declared uses, wraps
+// each pass in a debug label, writes GPU timestamps around it and measures its CPU recording
+// time. Frames are pipelined: each of kFramesInFlight slots has its own command buffer, fence
+// and timestamp query pool; a slot's timestamps are read when the slot comes round again
+// (its fence has signalled), so reading timings never stalls the frame being recorded.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/graph/timing.h"
+#include "core/vk/context.h"
+#include "core/vk/resources.h"
+
+namespace cs {
+
+inline constexpr uint32_t kFramesInFlight = 2;
+
+enum class PassKind { Compute, Graphics, Transfer };
+
+enum class ImageAccess {
+    Sampled,           // texture() in a shader
+    StorageRead,       // imageLoad
+    StorageWrite,      // imageStore, whole image rewritten by the pass
+    StorageReadWrite,  // imageLoad + imageStore
+    ColorAttachment,
+    DepthAttachment,
+    TransferSrc,
+    TransferDst,
+};
+
+enum class BufferAccess { Uniform, StorageRead, StorageWrite, StorageReadWrite, IndirectArgs, Vertex, Index, TransferSrc, TransferDst };
+
+struct ImageUse {
+    Image* image = nullptr;
+    ImageAccess access = ImageAccess::Sampled;
+};
+
+struct BufferUse {
+    Buffer* buffer = nullptr;
+    BufferAccess access = BufferAccess::StorageRead;
+};
+
+struct PassContext {
+    Context& ctx;
+    VkCommandBuffer cmd;
+    uint32_t slot;   // frame-in-flight slot: index of per-slot resources (constant buffers)
+    uint64_t frame;  // frame number since the graph was made
+};
+
+struct PassDesc {
+    std::string name;      // stable kebab-case id: timings, captures, UI and tests key on it
+    BudgetGroup group = BudgetGroup::Other;
+    std::string stages;    // pipeline.md stage ids it implements, e.g. "P17"; "" when none
+    PassKind kind = PassKind::Compute;
+    std::vector<ImageUse> images;    // every image the pass touches, with how
+    std::vector<BufferUse> buffers;  // every buffer the pass touches, except per-frame constants
+    std::function<void(PassContext&)> record;
+    std::function<bool()> enabled;   // optional; a disabled pass is skipped (no barriers, no timing)
+};
+
+// One pass's measurements in one frame. Times are nanoseconds; GPU times on the device's
+// timestamp clock relative to the graph's first GPU timestamp, CPU times on steady_clock
+// relative to the graph's creation.
+struct PassEvent {
+    uint32_t pass = 0;  // index into passes()
+    double gpu_begin_ns = 0, gpu_end_ns = 0;
+    double cpu_begin_ns = 0, cpu_end_ns = 0;
+};
+
+struct FrameRecord {
+    uint64_t frame = 0;
+    double cpu_submit_ns = 0;  // when the frame was submitted
+    std::vector<PassEvent> events;
+};
+
+class PassGraph {
+public:
+    explicit PassGraph(Context& ctx, uint32_t max_passes = 64);
+    ~PassGraph();
+    PassGraph(const PassGraph&) = delete;
+    PassGraph& operator=(const PassGraph&) = delete;
+
+    // Adds a pass at the end of the frame. Names must be unique and kebab-case (aborts otherwise:
+    // a pass name is a programming decision, not user input).
+    void add_pass(PassDesc desc);
+
+    // Waits until the next slot's previous frame has finished, folds its timestamps into the
+    // history, and returns the slot the coming frame will use (for per-slot constant buffers).
+    uint32_t begin_frame();
+    // Records every enabled pass into the slot's command buffer and submits it.
+    void execute();
+    // Waits for all submitted frames and folds in their timings.
+    void wait_idle();
+
+    const std::vector<PassDesc>& passes() const { return passes_; }
+    const PassDesc* find_pass(const std::string& name) const;
+    const TimingHistory& gpu_ms(uint32_t pass) const { return gpu_ms_[pass]; }
+    const TimingHistory& cpu_ms(uint32_t pass) const { return cpu_ms_[pass]; }
+    // Frames whose GPU timings have arrived, oldest first (bounded to the last 1024).
+    const std::vector<FrameRecord>& frame_records() const { return records_; }
+    uint64_t frames_submitted() const { return frame_; }
+    void clear_timings();
+
+private:
+    struct Slot {
+        UniqueHandle<VkCommandPool> pool;
+        VkCommandBuffer cmd = VK_NULL_HANDLE;
+        UniqueHandle<VkFence> fence;
+        UniqueHandle<VkQueryPool> queries;
+        bool pending = false;
+        FrameRecord record;  // CPU side filled at record time, GPU side when collected
+    };
+    struct BufferState {
+        VkPipelineStageFlags2 stages = VK_PIPELINE_STAGE_2_NONE;
+        VkAccessFlags2 access = VK_ACCESS_2_NONE;
+        bool written = false;
+    };
+
+    void collect(Slot& slot);
+    void insert_barriers(VkCommandBuffer cmd, const PassDesc& pass);
+    double cpu_now_ns() const;
+
+    Context& ctx_;
+    uint32_t max_passes_;
+    std::vector<PassDesc> passes_;
+    std::vector<TimingHistory> gpu_ms_, cpu_ms_;
+    std::vector<FrameRecord> records_;
+    Slot slots_[kFramesInFlight];
+    uint32_t current_slot_ = 0;
+    bool slot_acquired_ = false;
+    uint64_t frame_ = 0;
+    std::map<VkBuffer, BufferState> buffer_states_;
+    std::chrono::steady_clock::time_point cpu_epoch_;
+    uint64_t gpu_epoch_ticks_ = 0;
+    bool gpu_epoch_set_ = false;
+    uint64_t timestamp_mask_ = ~0ull;
+};
+
+// True when `name` is kebab-case: lower-case letters and digits in words joined by single '-'.
+bool is_kebab_case(const std::string& name);
+
+}  // namespace cs

@@ -1,0 +1,40 @@
+// What a run reports about its timings: timings.json (schema in README.md, "timings.json"),
+// trace.json (Chrome trace event format: Perfetto, chrome://tracing) and the terminal table.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <string>
+
+#include "core/graph/pass_graph.h"
+#include "core/vk/context.h"
+
+namespace cs {
+
+struct RunInfo {
+    DeviceInfo device;
+    std::string scene;
+    uint32_t width = 0, height = 0;
+    uint64_t frames = 0;
+    bool validation = false;
+    uint32_t validation_errors = 0;
+    std::map<std::string, std::string> params;  // every parameter's value in this run
+};
+
+struct GroupTiming {
+    BudgetGroup group;
+    double budget_ms = 0.0;
+    double measured_median_ms = 0.0;  // median over frames of the group's summed pass GPU time
+    double share_of_gi = 0.0;         // measured share of the GI frame (groups other than `other`)
+    int pass_count = 0;
+};
+
+// Per-group totals computed from the graph's frame records.
+std::vector<GroupTiming> group_timings(const PassGraph& graph);
+
+nlohmann::ordered_json timings_json(const RunInfo& run, const PassGraph& graph, const MemoryLedger& memory);
+nlohmann::ordered_json trace_json(const PassGraph& graph);
+std::string timings_table(const RunInfo& run, const PassGraph& graph, const MemoryLedger& memory);
+
+}  // namespace cs

@@ -1,0 +1,29 @@
+// Pass `gbuffer` (group `other`): rasterizes every mesh instance at the frame's time into the
+// G-buffer (depth, world normal, albedo, emission) through a graphics pipeline.
+#pragma once
+
+#include "core/frame/frame_resources.h"
+#include "core/frame/scene_gpu.h"
+#include "core/vk/pipeline.h"
+
+namespace cs {
+
+class GBufferPass {
+public:
+    GBufferPass(Context& ctx, SceneGpu& scene, GBuffer& gbuffer, FrameConstantsRing& constants);
+    void add_to(PassGraph& graph);
+    // Scene time (seconds) the next recorded frame draws; set before each frame.
+    void set_time(double t_seconds) { time_s_ = t_seconds; }
+
+private:
+    void record(PassContext& pc);
+    Context& ctx_;
+    SceneGpu& scene_;
+    GBuffer& gbuffer_;
+    FrameConstantsRing& constants_;
+    PipelineLayout layout_;
+    UniqueHandle<VkPipeline> pipeline_;
+    double time_s_ = 0.0;
+};
+
+}  // namespace cs

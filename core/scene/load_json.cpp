@@ -1,0 +1,377 @@
+// JSON scene files: a mesh file plus camera, lights and parameter overrides.
+//
+//   {
+//     "mesh": "town.glb",                      // required; .obj, .gltf or .glb, relative to this file
+//     "default_albedo": [0.7, 0.7, 0.7],       // albedo of the mesh's default material (faces
+//                                              // without a material); ignored if it has none
+//     "camera": {"eye": [x,y,z], "target": [x,y,z], "fov_y_deg": 50},
+//     "sun": {"direction": [x,y,z],            // towards the sun; normalised on load
+//             "irradiance": [r,g,b], "angular_diameter_deg": 0.53},
+//     "sky": {"radiance": [r,g,b]},
+//     "point_lights": [{"position": [x,y,z], "intensity": [r,g,b], "radius": 0.05}],
+//     "params": {"name": 1.5, "other": true, "mode": "fast"}
+//   }
+//
+// Every key but "mesh" is optional; so is every key inside "camera", "sun" and "sky", which
+// override the mesh file's defaults (set_mesh_file_defaults: camera framing the bounds, dim sky,
+// a sun) one by one. To turn the default sun or sky off, give it a zero irradiance / radiance.
+// In a point light "position" and "intensity" are required and "radius" defaults to 0.05 m;
+// "point_lights" replaces the (empty) list of the mesh file. "params" values (numbers, booleans,
+// strings) are kept as text in file order: strings as written, booleans as true/false, numbers
+// as nlohmann's dump() prints them (the shortest text that reads back to the same double).
+//
+// Unknown and duplicate keys are errors (typos must not pass silently), as are wrong types and
+// out-of-range values; every error names the file and the key path, and parse errors give
+// "<file>:<line>:<column>: <what>".
+#include "core/scene/scene.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+
+namespace cs {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+std::string describe(const Json& j) {
+    switch (j.type()) {
+        case Json::value_t::null: return "null";
+        case Json::value_t::boolean: return "a boolean";
+        case Json::value_t::number_integer:
+        case Json::value_t::number_unsigned:
+        case Json::value_t::number_float: return "a number";
+        case Json::value_t::string: return "a string";
+        case Json::value_t::array: return "an array of " + std::to_string(j.size());
+        case Json::value_t::object: return "an object";
+        default: return "an unsupported value";
+    }
+}
+
+std::string vec_text(const glm::vec3& v) {
+    std::ostringstream os;
+    os << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+    return os.str();
+}
+
+// Thrown inside the parser of one file, caught in load_json_scene.
+struct JsonError {
+    std::string message;
+};
+
+class Reader {
+public:
+    explicit Reader(std::string file) : file_(std::move(file)) {}
+
+    [[noreturn]] void fail(const std::string& what) const { throw JsonError{file_ + ": " + what}; }
+
+    void check_keys(const Json& obj, const std::string& prefix, std::initializer_list<const char*> known) const {
+        for (auto it = obj.begin(); it != obj.end(); ++it) {
+            bool ok = false;
+            for (const char* k : known) ok = ok || it.key() == k;
+            if (!ok) {
+                std::string list;
+                for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
+                fail("unknown key '" + prefix + it.key() + "' (known: " + list + ")");
+            }
+        }
+    }
+
+    const Json& object(const Json& j, const std::string& key) const {
+        if (!j.is_object()) fail("'" + key + "' must be an object, got " + describe(j));
+        return j;
+    }
+
+    float number(const Json& j, const std::string& key) const {
+        if (!j.is_number()) fail("'" + key + "' must be a number, got " + describe(j));
+        const double v = j.get<double>();
+        if (!std::isfinite(v)) fail("'" + key + "' must be a finite number");
+        return static_cast<float>(v);
+    }
+
+    glm::vec3 vec3(const Json& j, const std::string& key) const {
+        bool ok = j.is_array() && j.size() == 3;
+        if (ok) {
+            for (const Json& e : j) ok = ok && e.is_number();
+        }
+        if (!ok) fail("'" + key + "' must be an array of 3 numbers, got " + describe(j));
+        glm::vec3 v;
+        for (int i = 0; i < 3; ++i) {
+            const double d = j[static_cast<size_t>(i)].get<double>();
+            if (!std::isfinite(d)) fail("'" + key + "' must hold finite numbers");
+            v[i] = static_cast<float>(d);
+        }
+        return v;
+    }
+
+    glm::vec3 non_negative(const Json& j, const std::string& key) const {
+        const glm::vec3 v = vec3(j, key);
+        if (v.x < 0.0f || v.y < 0.0f || v.z < 0.0f) fail("'" + key + "' must not be negative, got " + vec_text(v));
+        return v;
+    }
+
+    glm::vec3 unit_range(const Json& j, const std::string& key) const {
+        const glm::vec3 v = vec3(j, key);
+        for (int i = 0; i < 3; ++i) {
+            if (v[i] < 0.0f || v[i] > 1.0f) fail("'" + key + "' must be in [0, 1] per channel, got " + vec_text(v));
+        }
+        return v;
+    }
+
+private:
+    std::string file_;
+};
+
+// Everything the JSON asks for, read and checked before the mesh is loaded.
+struct Overrides {
+    std::string mesh;
+    std::optional<glm::vec3> default_albedo;
+    std::optional<glm::vec3> eye, target;
+    std::optional<float> fov;
+    std::optional<glm::vec3> sun_direction, sun_irradiance;
+    std::optional<float> sun_diameter;
+    std::optional<glm::vec3> sky_radiance;
+    std::optional<std::vector<PointLight>> point_lights;
+    std::vector<std::pair<std::string, ParamText>> params;
+};
+
+Overrides read_overrides(const Reader& r, const Json& root) {
+    Overrides o;
+    if (!root.is_object()) r.fail("the top level must be an object, got " + describe(root));
+    r.check_keys(root, "", {"mesh", "default_albedo", "camera", "sun", "sky", "point_lights", "params"});
+
+    if (!root.contains("mesh")) r.fail("missing required key 'mesh' (the .obj, .gltf or .glb file to load)");
+    if (!root["mesh"].is_string()) r.fail("'mesh' must be a string, got " + describe(root["mesh"]));
+    o.mesh = root["mesh"].get<std::string>();
+    if (o.mesh.empty()) r.fail("'mesh' must not be empty");
+
+    if (root.contains("default_albedo")) o.default_albedo = r.unit_range(root["default_albedo"], "default_albedo");
+
+    if (root.contains("camera")) {
+        const Json& cam = r.object(root["camera"], "camera");
+        r.check_keys(cam, "camera.", {"eye", "target", "fov_y_deg"});
+        if (cam.contains("eye")) o.eye = r.vec3(cam["eye"], "camera.eye");
+        if (cam.contains("target")) o.target = r.vec3(cam["target"], "camera.target");
+        if (cam.contains("fov_y_deg")) {
+            const float fov = r.number(cam["fov_y_deg"], "camera.fov_y_deg");
+            if (!(fov > 0.0f && fov < 180.0f)) {
+                r.fail("'camera.fov_y_deg' must be in (0, 180) degrees, got " + cam["fov_y_deg"].dump());
+            }
+            o.fov = fov;
+        }
+    }
+
+    if (root.contains("sun")) {
+        const Json& sun = r.object(root["sun"], "sun");
+        r.check_keys(sun, "sun.", {"direction", "irradiance", "angular_diameter_deg"});
+        if (sun.contains("direction")) {
+            const glm::vec3 d = r.vec3(sun["direction"], "sun.direction");
+            const float len = glm::length(d);
+            if (!(len > 1e-12f) || !std::isfinite(len)) {
+                r.fail("'sun.direction' must not be zero-length (it points towards the sun), got " + vec_text(d));
+            }
+            o.sun_direction = d / len;
+        }
+        if (sun.contains("irradiance")) o.sun_irradiance = r.non_negative(sun["irradiance"], "sun.irradiance");
+        if (sun.contains("angular_diameter_deg")) {
+            const float a = r.number(sun["angular_diameter_deg"], "sun.angular_diameter_deg");
+            if (a < 0.0f || a >= 180.0f) {
+                r.fail("'sun.angular_diameter_deg' must be in [0, 180) degrees, got " +
+                       sun["angular_diameter_deg"].dump());
+            }
+            o.sun_diameter = a;
+        }
+    }
+
+    if (root.contains("sky")) {
+        const Json& sky = r.object(root["sky"], "sky");
+        r.check_keys(sky, "sky.", {"radiance"});
+        if (sky.contains("radiance")) o.sky_radiance = r.non_negative(sky["radiance"], "sky.radiance");
+    }
+
+    if (root.contains("point_lights")) {
+        const Json& lights = root["point_lights"];
+        if (!lights.is_array()) r.fail("'point_lights' must be an array, got " + describe(lights));
+        std::vector<PointLight> list;
+        for (size_t i = 0; i < lights.size(); ++i) {
+            const std::string key = "point_lights[" + std::to_string(i) + "]";
+            const Json& l = r.object(lights[i], key);
+            r.check_keys(l, key + ".", {"position", "intensity", "radius"});
+            if (!l.contains("position")) r.fail("'" + key + "' needs a 'position'");
+            if (!l.contains("intensity")) r.fail("'" + key + "' needs an 'intensity'");
+            PointLight light;
+            light.position = r.vec3(l["position"], key + ".position");
+            light.intensity = r.non_negative(l["intensity"], key + ".intensity");
+            light.radius = 0.05f;
+            if (l.contains("radius")) {
+                light.radius = r.number(l["radius"], key + ".radius");
+                if (light.radius < 0.0f) r.fail("'" + key + ".radius' must not be negative, got " + l["radius"].dump());
+            }
+            list.push_back(light);
+        }
+        o.point_lights = std::move(list);
+    }
+
+    if (root.contains("params")) {
+        const Json& params = r.object(root["params"], "params");
+        for (auto it = params.begin(); it != params.end(); ++it) {
+            const Json& v = it.value();
+            std::string text;
+            if (v.is_string()) {
+                text = v.get<std::string>();
+            } else if (v.is_boolean()) {
+                text = v.get<bool>() ? "true" : "false";
+            } else if (v.is_number()) {
+                if (v.is_number_float() && !std::isfinite(v.get<double>())) {
+                    r.fail("'params." + it.key() + "' must be a finite number");
+                }
+                text = v.dump();
+            } else {
+                r.fail("'params." + it.key() + "' must be a number, a boolean or a string, got " + describe(v));
+            }
+            o.params.emplace_back(it.key(), std::move(text));
+        }
+    }
+    return o;
+}
+
+// "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error ..." -> the
+// part after the position.
+std::string parse_error_what(const std::string& what) {
+    const size_t at = what.find("column ");
+    if (at != std::string::npos) {
+        const size_t colon = what.find(": ", at);
+        if (colon != std::string::npos) return what.substr(colon + 2);
+    }
+    const size_t bracket = what.find("] ");
+    return bracket != std::string::npos ? what.substr(bracket + 2) : what;
+}
+
+Result<Scene> load_json_impl(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return make_error(path + ": no such file");
+    std::string text;
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) return make_error(path + ": cannot open file");
+        std::ostringstream ss;
+        ss << in.rdbuf();
+        text = ss.str();
+    }
+
+    // Track keys per object to catch duplicates (nlohmann keeps the last one silently).
+    std::vector<std::set<std::string>> open_objects;
+    std::string duplicate;
+    const Json::parser_callback_t track = [&](int, Json::parse_event_t event, Json& parsed) {
+        using E = Json::parse_event_t;
+        if (event == E::object_start) {
+            open_objects.emplace_back();
+        } else if (event == E::object_end) {
+            if (!open_objects.empty()) open_objects.pop_back();
+        } else if (event == E::key && !open_objects.empty() && parsed.is_string()) {
+            const std::string key = parsed.get<std::string>();
+            if (!open_objects.back().insert(key).second && duplicate.empty()) duplicate = key;
+        }
+        return true;
+    };
+
+    Json root;
+    try {
+        root = Json::parse(text, track);
+    } catch (const nlohmann::json::parse_error& e) {
+        // e.byte is the 1-based offset of the character where parsing failed (one past the end
+        // for a truncated file).
+        const size_t offset = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
+        size_t line = 1, column = 1;
+        for (size_t i = 0; i < offset; ++i) {
+            if (text[i] == '\n') {
+                ++line;
+                column = 1;
+            } else {
+                ++column;
+            }
+        }
+        return make_error(path + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+                          parse_error_what(e.what()));
+    }
+    if (!duplicate.empty()) return make_error(path + ": duplicate key '" + duplicate + "'");
+
+    const Reader reader(path);
+    Overrides o;
+    try {
+        o = read_overrides(reader, root);
+    } catch (const JsonError& e) {
+        return make_error(e.message);
+    }
+
+    std::filesystem::path mesh_path(o.mesh);
+    if (mesh_path.is_relative()) mesh_path = std::filesystem::path(path).parent_path() / mesh_path;
+    std::string ext = mesh_path.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    Result<Scene> loaded = make_error("");
+    if (ext == ".obj") {
+        loaded = load_obj_scene(mesh_path.string());
+    } else if (ext == ".gltf" || ext == ".glb") {
+        loaded = load_gltf_scene(mesh_path.string());
+    } else {
+        return make_error(path + ": 'mesh' must name a .obj, .gltf or .glb file, got '" + o.mesh + "'");
+    }
+    if (!loaded) return make_error(path + ": 'mesh': " + loaded.error().message);
+    Scene scene = std::move(loaded.value());
+    scene.name = path;
+
+    if (o.default_albedo) {
+        for (Material& m : scene.materials) {
+            if (m.name == kDefaultMaterialName) m.albedo = *o.default_albedo;
+        }
+    }
+    if (o.eye) scene.camera.eye = *o.eye;
+    if (o.target) scene.camera.target = *o.target;
+    if (o.fov) scene.camera.fov_y_deg = *o.fov;
+    if (o.eye || o.target) {
+        if (scene.camera.eye == scene.camera.target) {
+            return make_error(path + ": 'camera.eye' and 'camera.target' are the same point " +
+                              vec_text(scene.camera.eye));
+        }
+        // Keep near/far sensible for the new viewpoint.
+        const Aabb b = scene.bounds();
+        const float reach = glm::length(scene.camera.eye - 0.5f * (b.min + b.max)) + glm::length(b.extent());
+        scene.camera.far_m = std::max(scene.camera.far_m, 2.0f * reach);
+        const glm::vec3 view = glm::normalize(scene.camera.target - scene.camera.eye);
+        if (glm::length(glm::cross(view, scene.camera.up)) < 1e-6f) {
+            return make_error(path + ": the camera looks straight up or down ('camera.eye' to 'camera.target' is "
+                              "parallel to +Y, the up vector)");
+        }
+    }
+    if (o.sun_direction) scene.sun.direction = *o.sun_direction;
+    if (o.sun_irradiance) scene.sun.irradiance = *o.sun_irradiance;
+    if (o.sun_diameter) scene.sun.angular_diameter_deg = *o.sun_diameter;
+    if (o.sky_radiance) scene.sky.radiance = *o.sky_radiance;
+    if (o.point_lights) scene.point_lights = *o.point_lights;
+    scene.params = std::move(o.params);
+
+    if (auto st = validate_scene(scene, path); !st) return st.error();
+    return scene;
+}
+
+}  // namespace
+
+Result<Scene> load_json_scene(const std::string& path) {
+    try {
+        return load_json_impl(path);
+    } catch (const std::exception& e) {
+        return make_error(path + ": " + e.what());
+    } catch (...) {
+        return make_error(path + ": unknown error while reading the JSON scene");
+    }
+}
+
+}  // namespace cs

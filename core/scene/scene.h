@@ -1,0 +1,174 @@
+// The scene model every pass reads: triangle meshes with per-material albedo and emission,
+// point lights, a sun, a sky, capsules (the pipeline's stand-ins for characters, P20) and a
+// camera.
+//
+// Units and spaces: world space is right-handed, metres, +Y up. Colours are linear RGB.
+//   - Material emission and sky radiance are radiance (W / (sr m^2) per channel).
+//   - Sun irradiance is irradiance at normal incidence (W / m^2); `direction` points towards the sun.
+//   - Point-light intensity is radiant intensity (W / sr); irradiance at distance d is I / d^2.
+// Animated things (dynamic meshes, capsules) follow a Path: a transform that is a function of
+// time in seconds, so a frame's scene state is fully determined by (scene, time).
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+
+namespace cs {
+
+struct Material {
+    std::string name;
+    glm::vec3 albedo{0.8f};    // diffuse reflectance, [0,1] per channel
+    glm::vec3 emission{0.0f};  // emitted radiance
+};
+
+struct Vertex {
+    glm::vec3 position{0.0f};  // object space, metres
+    glm::vec3 normal{0.0f, 1.0f, 0.0f};  // object space, unit length
+    uint32_t material = 0;     // index into Scene::materials
+};
+
+// A closed or open polyline of waypoints walked at constant speed. The object faces its
+// direction of travel (yaw about +Y) when `face_travel` is set. An empty path is the identity.
+// transform_at(t) = translate(position(t) + bob(t)) * rotate_y(yaw(t)): the object's own +Z axis
+// points along the horizontal direction of travel; position(0) is the first waypoint.
+struct Path {
+    std::vector<glm::vec3> waypoints;  // world-space offsets added to the object's rest position
+    float speed_mps = 1.0f;            // metres per second along the polyline
+    bool loop = true;                  // closed loop; otherwise ping-pong
+    bool face_travel = false;
+    float bob_height = 0.0f;           // vertical sine bob amplitude, metres (for floating objects)
+    float bob_period_s = 0.0f;
+
+    bool empty() const { return waypoints.empty(); }
+    // Object-to-world transform at time t (seconds).
+    glm::mat4 transform_at(double t_seconds) const;
+};
+
+struct Mesh {
+    std::string name;
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;  // triangle list, 3 per triangle, each < vertices.size()
+    // Static meshes never move (voxelized once per level, P7). Dynamic meshes follow `path`
+    // and are re-voxelized in the levels they touch.
+    bool dynamic = false;
+    Path path;
+
+    size_t triangle_count() const { return indices.size() / 3; }
+};
+
+// A character stand-in: a capsule from `base` to `base + (0, height, 0)` of `radius` in its own
+// space, moved by `path`. Characters are rendered but not voxelized (P20).
+struct Capsule {
+    std::string name;
+    glm::vec3 base{0.0f};  // world position of the bottom sphere's centre at rest
+    float height = 1.0f;   // distance between the two sphere centres, metres
+    float radius = 0.3f;
+    glm::vec3 albedo{0.7f};
+    Path path;
+
+    // World-space centres of the two end spheres at time t: a = base + the path's translation
+    // at t, b = a + (0, height, 0) (the path's yaw turns the capsule about its own axis).
+    void endpoints_at(double t_seconds, glm::vec3& a, glm::vec3& b) const;
+};
+
+struct PointLight {
+    glm::vec3 position{0.0f};
+    glm::vec3 intensity{0.0f};  // W / sr
+    float radius = 0.0f;        // emitter radius, metres (also the near clamp of 1/d^2)
+};
+
+struct Sun {
+    glm::vec3 direction{0.0f, 1.0f, 0.0f};  // unit vector towards the sun
+    glm::vec3 irradiance{0.0f};             // W / m^2 at normal incidence
+    float angular_diameter_deg = 0.53f;
+};
+
+struct Sky {
+    glm::vec3 radiance{0.0f};  // uniform sky radiance
+};
+
+struct Camera {
+    glm::vec3 eye{0.0f, 1.0f, 5.0f};
+    glm::vec3 target{0.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    float fov_y_deg = 60.0f;
+    float near_m = 0.1f;
+    float far_m = 1000.0f;
+};
+
+// A parameter value as written in a scene file's "params" or on the command line; the
+// parameter registry (core/params.h) checks it against the parameter's declared type.
+using ParamText = std::string;
+
+struct Aabb {
+    glm::vec3 min{1e30f};
+    glm::vec3 max{-1e30f};
+    void extend(const glm::vec3& p) { min = glm::min(min, p); max = glm::max(max, p); }
+    bool empty() const { return min.x > max.x; }
+    glm::vec3 extent() const { return empty() ? glm::vec3(0.0f) : max - min; }
+};
+
+struct Scene {
+    std::string name;  // "demo", "cornell", or the file's path
+    std::vector<Material> materials;
+    std::vector<Mesh> meshes;
+    std::vector<Capsule> capsules;
+    std::vector<PointLight> point_lights;
+    Sun sun;
+    Sky sky;
+    Camera camera;
+    // Parameter overrides the scene asks for, as name -> value text, in file order.
+    std::vector<std::pair<std::string, ParamText>> params;
+
+    // World-space bounds of all meshes at rest (t = 0) and capsules at rest.
+    Aabb bounds() const;
+    size_t triangle_count() const;
+};
+
+// Built-in scenes. Both are deterministic: the same call gives the same scene bit for bit.
+//   demo:    a small town on hills (> 100 m across): heightfield landscape, buildings, arches and
+//            walls in coloured albedo, point lights, sun and sky, three walking capsule
+//            characters and two moving objects.
+//   cornell: the Cornell box from Cornell's published measurements (millimetres converted to
+//            metres), lit only by its emissive ceiling light.
+Scene make_demo_scene();
+Scene make_cornell_scene();
+
+// Loads a scene by name or path: "demo", "cornell", or a file ending in .obj, .gltf, .glb or
+// .json. Errors name the file and, where known, the line or byte offset and what was wrong.
+Result<Scene> load_scene(const std::string& name_or_path);
+
+Result<Scene> load_obj_scene(const std::string& path);
+Result<Scene> load_gltf_scene(const std::string& path);
+Result<Scene> load_json_scene(const std::string& path);
+
+// Checks invariants every pass relies on (indices in range, materials in range, finite
+// numbers, unit-ish normals); loaders call it, so a Scene that came from load_scene is valid.
+Status validate_scene(const Scene& scene, const std::string& source);
+
+// --- Helpers the loaders share (usable by tools too) ---
+
+// The material that mesh loaders give faces without one (OBJ faces before any `usemtl`, glTF
+// primitives without a material). A JSON scene's "default_albedo" replaces its albedo. File
+// materials with this name are renamed, so the name identifies it.
+inline constexpr const char* kDefaultMaterialName = "(default)";
+
+// A camera that frames `bounds` from in front (+z side), looking along -z, with the bounding
+// sphere filling the vertical field of view; near/far scale with the bounds.
+Camera camera_framing(const Aabb& bounds, float fov_y_deg);
+
+// Defaults for scenes that come from a bare mesh file (OBJ, glTF), which carry no lights or
+// camera of their own, so that they render as loaded:
+//   camera: camera_framing(bounds, 50 deg), looking along -z from in front;
+//   sky:    dim uniform radiance (0.3, 0.3, 0.3);
+//   sun:    direction normalize(0.4, 0.8, 0.3), irradiance (2.5, 2.5, 2.5), 0.53 deg.
+// A JSON scene overrides any of these.
+void set_mesh_file_defaults(Scene& scene);
+
+}  // namespace cs

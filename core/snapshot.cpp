@@ -1,0 +1,53 @@
+#include "core/snapshot.h"
+
+#include <cstring>
+
+#include "core/check.h"
+#include "core/vk/resources.h"
+
+namespace cs {
+
+ImageSnapshot snapshot_image(Image& image) {
+    const ImageDesc& d = image.desc();
+    CS_CHECK(d.type == VK_IMAGE_TYPE_2D, "snapshot_image takes 2D images");
+    std::vector<std::byte> raw = image.read_back();
+    ImageSnapshot s;
+    s.name = image.name();
+    s.width = d.width;
+    s.height = d.height;
+    const size_t n = size_t(d.width) * d.height;
+    switch (d.format) {
+        case VK_FORMAT_R16G16B16A16_SFLOAT: {
+            s.channels = 4;
+            s.pixels.resize(n * 4);
+            const auto* h = reinterpret_cast<const uint16_t*>(raw.data());
+            for (size_t i = 0; i < n * 4; ++i) s.pixels[i] = half_to_float(h[i]);
+            break;
+        }
+        case VK_FORMAT_R8G8B8A8_UNORM: {
+            s.channels = 4;
+            s.srgb_encoded = true;  // ConeScope's RGBA8 targets hold sRGB-encoded display values
+            s.pixels.resize(n * 4);
+            const auto* b = reinterpret_cast<const uint8_t*>(raw.data());
+            for (size_t i = 0; i < n * 4; ++i) s.pixels[i] = float(b[i]) / 255.0f;
+            break;
+        }
+        case VK_FORMAT_D32_SFLOAT:
+        case VK_FORMAT_R32_SFLOAT: {
+            s.channels = 1;
+            s.pixels.resize(n);
+            std::memcpy(s.pixels.data(), raw.data(), n * sizeof(float));
+            break;
+        }
+        case VK_FORMAT_R32G32B32A32_SFLOAT: {
+            s.channels = 4;
+            s.pixels.resize(n * 4);
+            std::memcpy(s.pixels.data(), raw.data(), n * 4 * sizeof(float));
+            break;
+        }
+        default: fail_check("snapshot_image", "format not supported", __FILE__, __LINE__);
+    }
+    return s;
+}
+
+}  // namespace cs

@@ -1,0 +1,27 @@
+// CPU snapshots of GPU data: what views, captures, tests and image files read, so none of
+// them touches a Vulkan handle.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cs {
+
+class Image;
+
+// A 2D image as floats, row-major from the top-left pixel, `channels` per pixel.
+// RGBA16F and RGBA8 images give 4 channels (RGBA8 as 0..1), D32 depth gives 1.
+struct ImageSnapshot {
+    std::string name;
+    uint32_t width = 0, height = 0, channels = 0;
+    bool srgb_encoded = false;  // the values are sRGB-encoded display values, not linear
+    std::vector<float> pixels;
+
+    float at(uint32_t x, uint32_t y, uint32_t c) const { return pixels[(size_t(y) * width + x) * channels + c]; }
+};
+
+// Reads a 2D image back (waits for the device).
+ImageSnapshot snapshot_image(Image& image);
+
+}  // namespace cs

@@ -1,0 +1,60 @@
+// Pipelines whose resources are bound with push descriptors: a pass lists its bindings once
+// (set 0), then pushes the concrete buffers and images each time it records.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <string>
+#include <vector>
+
+#include "core/vk/context.h"
+#include "core/vk/resources.h"
+#include "core/vk/shader_compiler.h"
+
+namespace cs {
+
+class Buffer;
+class Image;
+
+struct PipelineLayout {
+    UniqueHandle<VkDescriptorSetLayout> set_layout;
+    UniqueHandle<VkPipelineLayout> layout;
+};
+
+// bindings[i] is the descriptor type of binding i of set 0.
+PipelineLayout create_push_descriptor_layout(Context& ctx, const std::vector<VkDescriptorType>& bindings,
+                                             VkShaderStageFlags stages, uint32_t push_constant_bytes);
+
+UniqueHandle<VkShaderModule> create_shader_module(Context& ctx, const Spirv& code);
+
+struct ComputePipeline {
+    PipelineLayout layout;
+    UniqueHandle<VkPipeline> pipeline;
+    std::vector<VkDescriptorType> bindings;
+};
+
+ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, const Spirv& code,
+                                        const std::vector<VkDescriptorType>& bindings,
+                                        uint32_t push_constant_bytes = 0);
+
+// Collects the descriptors of one dispatch or draw and pushes them (binding = call order).
+class DescriptorPush {
+public:
+    DescriptorPush& uniform(const Buffer& buffer);
+    DescriptorPush& storage(const Buffer& buffer);
+    DescriptorPush& storage_image(const Image& image);  // image in GENERAL layout
+    DescriptorPush& sampled_image(const Image& image, VkSampler sampler);  // SHADER_READ_ONLY layout
+    void push(const Context& ctx, VkCommandBuffer cmd, VkPipelineBindPoint bind_point, VkPipelineLayout layout);
+
+private:
+    struct Entry {
+        VkDescriptorType type;
+        VkDescriptorBufferInfo buffer{};
+        VkDescriptorImageInfo image{};
+    };
+    std::vector<Entry> entries_;
+};
+
+inline uint32_t group_count(uint32_t size, uint32_t group) { return (size + group - 1) / group; }
+
+}  // namespace cs

@@ -1,0 +1,135 @@
+#include "core/vk/shader_compiler.h"
+
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+#include <glslang/SPIRV/GlslangToSpv.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <regex>
+#include <sstream>
+
+namespace cs {
+
+namespace fs = std::filesystem;
+
+std::string shader_source_dir() {
+    if (const char* env = std::getenv("CONESCOPE_SHADER_DIR")) return env;
+    return CONESCOPE_SHADER_DIR;
+}
+
+std::string spirv_dir() {
+    if (const char* env = std::getenv("CONESCOPE_SPIRV_DIR")) return env;
+    return CONESCOPE_SPIRV_DIR;
+}
+
+namespace {
+
+Result<std::string> read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return make_error(path + ": cannot open shader file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// Resolves #include "x" relative to the including file, then to the shader root.
+class Includer : public glslang::TShader::Includer {
+public:
+    IncludeResult* includeLocal(const char* header, const char* includer, size_t depth) override {
+        fs::path local = fs::path(includer).parent_path() / header;
+        if (auto* r = try_open(local)) return r;
+        return includeSystem(header, includer, depth);
+    }
+    IncludeResult* includeSystem(const char* header, const char*, size_t) override {
+        return try_open(fs::path(shader_source_dir()) / header);
+    }
+    void releaseInclude(IncludeResult* result) override {
+        if (!result) return;
+        delete static_cast<std::string*>(result->userData);
+        delete result;
+    }
+
+private:
+    IncludeResult* try_open(const fs::path& path) {
+        auto text = read_text(path.string());
+        if (!text) return nullptr;
+        auto* content = new std::string(std::move(*text));
+        return new IncludeResult(path.string(), content->data(), content->size(), content);
+    }
+};
+
+// glslang reports "ERROR: <file>:<line>: <message>"; restate as "<file>:<line>: error: ...".
+std::string format_log(const std::string& log) {
+    static const std::regex line_re(R"(^(ERROR|WARNING): (.+?):(\d+): (.*)$)");
+    std::istringstream in(log);
+    std::string line, out;
+    while (std::getline(in, line)) {
+        std::smatch m;
+        if (std::regex_match(line, m, line_re)) {
+            out += m[2].str() + ":" + m[3].str() + ": " + (m[1] == "ERROR" ? "error: " : "warning: ") + m[4].str() + "\n";
+        } else if (!line.empty() && line.find("compilation errors") == std::string::npos) {
+            out += line + "\n";
+        }
+    }
+    while (!out.empty() && out.back() == '\n') out.pop_back();
+    return out;
+}
+
+}  // namespace
+
+Result<Spirv> load_spirv(const std::string& shader_file) {
+    const std::string path = spirv_dir() + "/" + shader_file + ".spv";
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) return make_error(path + ": compiled shader not found (was the project built? run `make build`)");
+    const auto size = size_t(in.tellg());
+    if (size == 0 || size % 4 != 0) return make_error(path + ": not a SPIR-V file (size " + std::to_string(size) + ")");
+    Spirv code(size / 4);
+    in.seekg(0);
+    in.read(reinterpret_cast<char*>(code.data()), std::streamsize(size));
+    if (code[0] != 0x07230203u) return make_error(path + ": not a SPIR-V file (bad magic number)");
+    return code;
+}
+
+Result<Spirv> compile_glsl_source(const std::string& source, const std::string& virtual_path) {
+    static std::once_flag init_once;
+    std::call_once(init_once, [] { glslang::InitializeProcess(); });
+
+    const std::string ext = fs::path(virtual_path).extension().string();
+    EShLanguage stage;
+    if (ext == ".vert") stage = EShLangVertex;
+    else if (ext == ".frag") stage = EShLangFragment;
+    else if (ext == ".comp") stage = EShLangCompute;
+    else return make_error(virtual_path + ": unknown shader stage '" + ext + "' (expected .vert, .frag or .comp)");
+
+    glslang::TShader shader(stage);
+    const char* text = source.c_str();
+    const char* name = virtual_path.c_str();
+    shader.setStringsWithLengthsAndNames(&text, nullptr, &name, 1);
+    shader.setEnvInput(glslang::EShSourceGlsl, stage, glslang::EShClientVulkan, 100);
+    shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_3);
+    shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_6);
+    Includer includer;
+    const auto messages = EShMessages(EShMsgSpvRules | EShMsgVulkanRules);
+    if (!shader.parse(GetDefaultResources(), 460, false, messages, includer))
+        return make_error(format_log(shader.getInfoLog()));
+    glslang::TProgram program;
+    program.addShader(&shader);
+    if (!program.link(messages)) return make_error(virtual_path + ": link error: " + format_log(program.getInfoLog()));
+    Spirv spirv;
+    glslang::SpvOptions options;
+    glslang::GlslangToSpv(*program.getIntermediate(stage), spirv, &options);
+    return spirv;
+}
+
+Result<Spirv> compile_glsl_file(const std::string& path) {
+    fs::path full = path;
+    if (!full.is_absolute() && !fs::exists(full)) full = fs::path(shader_source_dir()) / path;
+    auto text = read_text(full.string());
+    if (!text) return text.error();
+    return compile_glsl_source(*text, full.string());
+}
+
+}  // namespace cs

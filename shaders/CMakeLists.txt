@@ -1,0 +1,9 @@
+# Every GLSL program of the project, compiled to SPIR-V at build time (cmake/Shaders.cmake).
+set(CONESCOPE_SPIRV_DIR "${CMAKE_BINARY_DIR}/spirv" CACHE INTERNAL "")
+cs_compile_shaders(TARGET cs_shaders OUTPUT_DIR "${CONESCOPE_SPIRV_DIR}" SOURCES
+  gbuffer.vert
+  gbuffer.frag
+  preview_direct.comp
+  tonemap.comp
+  layout_probe.comp
+)

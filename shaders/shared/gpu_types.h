@@ -1,0 +1,55 @@
+// Every struct a shader sees, defined once for GLSL and C++ (see prelude.h).
+// Spaces: world space is right-handed, metres, +Y up. Colours are linear RGB radiance unless
+// named otherwise. Layouts are pinned below and by tests/gpu/struct_layout_test.
+#ifndef CONESCOPE_SHADERS_SHARED_GPU_TYPES_H
+#define CONESCOPE_SHADERS_SHARED_GPU_TYPES_H
+
+#include "prelude.h"  // same directory, for GLSL and C++ alike
+
+CS_GPU_BEGIN
+
+// Per-frame constants, one uniform buffer per frame in flight (binding 0 of most passes).
+struct FrameConstants {
+    mat4 view;            // world -> view
+    mat4 proj;            // view -> clip (Vulkan clip space, depth 0..1, y down)
+    mat4 view_proj;       // world -> clip
+    mat4 inv_view_proj;   // clip -> world
+    vec4 camera_position; // xyz: eye in world metres; w: scene time in seconds
+    vec4 sun_direction;   // xyz: unit vector towards the sun; w: cos(angular radius)
+    vec4 sun_irradiance;  // rgb: W/m^2 at normal incidence; w: unused
+    vec4 sky_radiance;    // rgb: uniform sky radiance; w: unused
+    uvec4 frame_info;     // x: width, y: height, z: point light count, w: frame index
+    vec4 tonemap;         // x: exposure (linear multiplier), y: operator id (TONEMAP_*), zw: unused
+};
+
+struct GpuMaterial {
+    vec4 albedo;    // rgb: diffuse reflectance; a: unused
+    vec4 emission;  // rgb: emitted radiance; a: unused
+};
+
+struct GpuPointLight {
+    vec4 position_radius;  // xyz: world position; w: emitter radius (clamps 1/d^2 near the light)
+    vec4 intensity;        // rgb: radiant intensity W/sr; a: unused
+};
+
+// Push constants of the G-buffer draw: one per mesh instance.
+struct DrawConstants {
+    mat4 model;  // object -> world; rigid (rotation + translation), so it also maps normals
+};
+
+CS_GPU_END
+
+#define TONEMAP_ACES 0u
+#define TONEMAP_REINHARD 1u
+#define TONEMAP_CLAMP 2u
+
+CS_GPU_ASSERT_SIZE(FrameConstants, 352);
+CS_GPU_ASSERT_OFFSET(FrameConstants, inv_view_proj, 192);
+CS_GPU_ASSERT_OFFSET(FrameConstants, camera_position, 256);
+CS_GPU_ASSERT_OFFSET(FrameConstants, frame_info, 320);
+CS_GPU_ASSERT_OFFSET(FrameConstants, tonemap, 336);
+CS_GPU_ASSERT_SIZE(GpuMaterial, 32);
+CS_GPU_ASSERT_SIZE(GpuPointLight, 32);
+CS_GPU_ASSERT_SIZE(DrawConstants, 64);
+
+#endif

@@ -1,0 +1,34 @@
+include(GoogleTest)
+
+add_subdirectory(scene)
+
+# GPU tests: run on whatever device Context picks (lavapipe here) with validation on; any
+# validation error fails the test (tests/gpu/gpu_test.h).
+add_executable(gpu_tests
+  gpu/struct_layout_test.cpp
+  gpu/pass_graph_test.cpp
+  gpu/gbuffer_test.cpp
+  gpu/shader_compiler_test.cpp
+)
+target_compile_options(gpu_tests PRIVATE ${CS_WARNINGS})
+target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gpu_tests PRIVATE cs_core GTest::gtest_main)
+gtest_discover_tests(gpu_tests PROPERTIES LABELS gpu TIMEOUT 300)
+
+add_executable(unit_tests
+  unit/params_test.cpp
+  unit/timing_test.cpp
+  unit/cli_values_test.cpp
+)
+target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
+target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
+
+# CLI tests drive the real executable.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME cli_tests
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v cli_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_tests PROPERTIES
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LABELS cli TIMEOUT 600)

@@ -1,0 +1,178 @@
+"""CLI tests: drive the real `conescope` executable (path in $CONESCOPE) and check what it writes
+and how it refuses bad input. Small sizes and few frames keep this quick on lavapipe."""
+import json
+import os
+import subprocess
+import tempfile
+import unittest
+
+EXE = os.environ["CONESCOPE"]
+DATA = os.environ["CONESCOPE_TEST_DATA"]
+SMALL = ["--size", "160x90", "--frames", "3"]
+
+
+def conescope(*args, timeout=300):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=timeout)
+
+
+class RunWritesEverything(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.out = os.path.join(cls.tmp.name, "run")
+        cls.result = conescope("run", "--scene", "demo", *SMALL, "--out", cls.out, "--validate", "--dump-passes")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_exit_code_and_device_line(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        self.assertIn("device 0:", self.result.stdout)
+        self.assertIn("validation on", self.result.stdout)
+        self.assertNotIn("validation error", self.result.stderr)
+
+    def test_prints_the_pass_table_with_budget_groups(self):
+        for word in ("gbuffer", "preview-direct", "tonemap", "cascade-update", "screen-trace", "specular",
+                     "upscale-combine", "budget ms"):
+            self.assertIn(word, self.result.stdout)
+
+    def test_every_file_is_written(self):
+        for name in ("final.exr", "final.png", "timings.json", "trace.json",
+                     "passes/gbuffer/gbuffer-albedo.exr", "passes/gbuffer/gbuffer-normal.exr",
+                     "passes/gbuffer/gbuffer-depth.exr", "passes/gbuffer/gbuffer-emission.exr",
+                     "passes/preview-direct/final-radiance.exr", "passes/tonemap/final-ldr.png"):
+            path = os.path.join(self.out, name)
+            self.assertTrue(os.path.isfile(path), name)
+            self.assertGreater(os.path.getsize(path), 100, name)
+        with open(os.path.join(self.out, "final.png"), "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        with open(os.path.join(self.out, "final.exr"), "rb") as f:
+            self.assertEqual(f.read(4), b"\x76\x2f\x31\x01")  # OpenEXR magic
+        leftovers = [n for n in os.listdir(self.out) if ".tmp-" in n]
+        self.assertEqual(leftovers, [], "temporary files left behind")
+
+    def test_timings_json_schema(self):
+        with open(os.path.join(self.out, "timings.json")) as f:
+            t = json.load(f)
+        self.assertEqual(t["schema"], "conescope-timings/1")
+        self.assertIn("llvmpipe", t["device"]["name"].lower() + t["device"]["driver"].lower())
+        self.assertEqual(t["size"], {"width": 160, "height": 90})
+        self.assertEqual(t["frames"], 3)
+        self.assertEqual(t["validation"], {"enabled": True, "errors": 0})
+        names = [p["name"] for p in t["passes"]]
+        self.assertEqual(names, ["gbuffer", "preview-direct", "tonemap"])
+        for p in t["passes"]:
+            self.assertEqual(p["samples"], 3, p["name"])
+            for key in ("gpu_ms", "cpu_ms"):
+                s = p[key]
+                self.assertLessEqual(s["min"], s["median"])
+                self.assertLessEqual(s["median"], s["max"])
+            self.assertGreater(p["gpu_ms"]["min"], 0.0, p["name"])
+        groups = {g["name"]: g for g in t["groups"]}
+        self.assertEqual([groups[n]["budget_ms"] for n in ("cascade-update", "screen-trace", "specular", "upscale-combine")],
+                         [3.0, 3.0, 3.5, 2.5])
+        self.assertGreater(groups["other"]["measured_median_ms"], 0.0)
+        resources = {r["name"]: r["bytes"] for r in t["memory"]["resources"]}
+        self.assertGreaterEqual(resources["gbuffer-albedo"], 160 * 90 * 8)
+        self.assertEqual(t["memory"]["total_bytes"], sum(resources.values()))
+        self.assertEqual(t["params"]["tonemap.operator"], "aces")
+
+    def test_trace_json_has_gpu_and_cpu_tracks(self):
+        with open(os.path.join(self.out, "trace.json")) as f:
+            trace = json.load(f)
+        events = [e for e in trace["traceEvents"] if e["ph"] == "X"]
+        gpu = [e for e in events if e["cat"] == "gpu"]
+        cpu = [e for e in events if e["cat"] == "cpu"]
+        self.assertEqual(len(gpu), 3 * 3)
+        self.assertEqual(len(cpu), 3 * 3)
+        self.assertEqual({e["tid"] for e in gpu} & {e["tid"] for e in cpu}, set())
+        self.assertTrue(all(e["dur"] > 0 for e in gpu))
+        thread_names = {e["args"]["name"] for e in trace["traceEvents"] if e["ph"] == "M" and e["name"] == "thread_name"}
+        self.assertEqual(thread_names, {"GPU passes", "CPU recording"})
+
+
+class RunsOtherScenes(unittest.TestCase):
+    def test_cornell_and_overrides(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = conescope("run", "--scene", "cornell", *SMALL, "--out", tmp, "--eye", "0.278,0.273,-0.7",
+                          "--target", "0.278,0.273,0.3", "--fov", "45", "--set", "tonemap.exposure=2",
+                          "--set", "tonemap.operator=clamp")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "timings.json")) as f:
+                t = json.load(f)
+            self.assertEqual(t["scene"], "cornell")
+            self.assertEqual(t["params"]["tonemap.exposure"], "2")
+
+    def test_rerun_into_own_output_directory(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "o")
+            self.assertEqual(conescope("run", *SMALL, "--out", out).returncode, 0)
+            self.assertEqual(conescope("run", *SMALL, "--out", out).returncode, 0)
+
+
+class Help(unittest.TestCase):
+    def test_help_everywhere(self):
+        for args in (["--help"], ["run", "--help"], ["devices", "--help"], ["params", "--help"]):
+            r = conescope(*args)
+            self.assertEqual(r.returncode, 0, args)
+            self.assertIn("Usage", r.stdout, args)
+
+    def test_devices_and_params(self):
+        r = conescope("devices")
+        self.assertEqual(r.returncode, 0)
+        self.assertIn("0:", r.stdout)
+        r = conescope("params")
+        self.assertEqual(r.returncode, 0)
+        self.assertIn("tonemap.exposure", r.stdout)
+
+
+class BadInputExits2(unittest.TestCase):
+    def expect_refused(self, args, fragment):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "out")
+            r = conescope(*args, *([] if "--out" in args else ["--out", out]))
+            self.assertEqual(r.returncode, 2, f"{args}: {r.stdout} {r.stderr}")
+            self.assertIn(fragment, r.stderr, args)
+            self.assertNotIn("internal error", r.stderr, args)
+            self.assertFalse(os.path.exists(os.path.join(out, "final.png")), "wrote output despite bad input")
+
+    def test_bad_flags_and_values(self):
+        self.expect_refused(["run", "--no-such-flag"], "no-such-flag")
+        self.expect_refused(["no-such-command"], "no-such-command")
+        self.expect_refused(["run", "--size", "10x10"], "--size 10x10")
+        self.expect_refused(["run", "--size", "big"], "--size big")
+        self.expect_refused(["run", "--frames", "0"], "--frames 0")
+        self.expect_refused(["run", "--frames", "many"], "--frames")
+        self.expect_refused(["run", "--eye", "1,2"], "--eye 1,2")
+        self.expect_refused(["run", "--target", "a,b,c"], "--target")
+        self.expect_refused(["run", "--fov", "190"], "--fov")
+        self.expect_refused(["run", "--set", "tonemap.exposure=abc"], "tonemap.exposure: 'abc' is not a number")
+        self.expect_refused(["run", "--set", "no.such=1"], "unknown parameter 'no.such'")
+        self.expect_refused(["run", "--set", "tonemap.operator=fancy"], "is not one of")
+        self.expect_refused(["run", "--set", "novalue"], "name=value")
+        self.expect_refused(["run", "--device", "7"], "--device 7")
+        self.expect_refused(["run", "--eye", "1,1,1", "--target", "1,1,1"], "same point")
+
+    def test_bad_scenes(self):
+        self.expect_refused(["run", "--scene", "/nonexistent/scene.json"], "/nonexistent/scene.json")
+        self.expect_refused(["run", "--scene", "scene.xyz"], "scene.xyz")
+        bad = os.path.join(DATA, "cli", "bad_syntax.json")
+        self.expect_refused(["run", "--scene", bad], "bad_syntax.json:3")
+
+    def test_output_directory_is_protected(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            precious = os.path.join(tmp, "notes.txt")
+            with open(precious, "w") as f:
+                f.write("keep me")
+            self.expect_refused(["run", *SMALL, "--out", tmp], "--force")
+            with open(precious) as f:
+                self.assertEqual(f.read(), "keep me")
+            file_out = os.path.join(tmp, "afile")
+            with open(file_out, "w") as f:
+                f.write("x")
+            self.expect_refused(["run", *SMALL, "--out", file_out], "not a directory")
+
+
+if __name__ == "__main__":
+    unittest.main()

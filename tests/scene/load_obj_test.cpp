@@ -1,0 +1,226 @@
+// OBJ + MTL loading: materials keyed on usemtl, Kd/Ke, default material, normals, triangulation,
+// defaults for a bare OBJ, and the errors for bad files.
+#include "core/scene/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace cs {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string data(const std::string& rel) { return std::string(CONESCOPE_TEST_DATA) + "/scenes/" + rel; }
+
+class TempDir {
+public:
+    TempDir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path_ = fs::temp_directory_path() /
+                ("conescope-scene-" + std::to_string(::getpid()) + "-" + info->test_suite_name() + "-" + info->name());
+        fs::remove_all(path_);
+        fs::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    std::string write(const std::string& name, const std::string& text) const {
+        const fs::path p = path_ / name;
+        std::ofstream(p, std::ios::binary) << text;
+        return p.string();
+    }
+
+private:
+    fs::path path_;
+};
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+const Material& material(const Scene& s, const Vertex& v) { return s.materials.at(v.material); }
+
+// The material of every triangle whose face normal is `n`, checking they all agree.
+std::string material_of_face(const Scene& s, glm::vec3 n) {
+    std::string name;
+    int found = 0;
+    for (const Mesh& m : s.meshes) {
+        for (size_t t = 0; t < m.indices.size(); t += 3) {
+            const Vertex& a = m.vertices[m.indices[t]];
+            const Vertex& b = m.vertices[m.indices[t + 1]];
+            const Vertex& c = m.vertices[m.indices[t + 2]];
+            const glm::vec3 g = glm::normalize(glm::cross(b.position - a.position, c.position - a.position));
+            if (glm::dot(g, n) < 0.999f) continue;
+            EXPECT_EQ(a.material, b.material);
+            EXPECT_EQ(a.material, c.material);
+            const std::string mat = s.materials[a.material].name;
+            if (found++ == 0) name = mat;
+            EXPECT_EQ(mat, name);
+        }
+    }
+    EXPECT_EQ(found, 2) << "expected one quad (2 triangles) facing " << n.x << "," << n.y << "," << n.z;
+    return name;
+}
+
+TEST(LoadObjTest, MaterialsFollowUsemtlNotGroups) {
+    auto r = load_obj_scene(data("box.obj"));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const Scene& s = r.value();
+    EXPECT_EQ(s.triangle_count(), 12u);  // 6 quads, triangulated
+    EXPECT_EQ(material_of_face(s, {0, -1, 0}), kDefaultMaterialName);  // before any usemtl
+    EXPECT_EQ(material_of_face(s, {0, 0, -1}), "white");
+    EXPECT_EQ(material_of_face(s, {0, 0, 1}), "white");
+    EXPECT_EQ(material_of_face(s, {-1, 0, 0}), "white");  // in group "glowgroup"
+    EXPECT_EQ(material_of_face(s, {1, 0, 0}), "glow");
+    EXPECT_EQ(material_of_face(s, {0, 1, 0}), "glow");    // in group "whitegroup"
+}
+
+TEST(LoadObjTest, KdIsAlbedoKeIsEmissionAndDefaultIsGrey) {
+    auto r = load_obj_scene(data("box.obj"));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const Scene& s = r.value();
+    bool saw_white = false, saw_glow = false, saw_default = false;
+    for (const Material& m : s.materials) {
+        if (m.name == "white") {
+            saw_white = true;
+            EXPECT_EQ(m.albedo, glm::vec3(0.7f));
+            EXPECT_EQ(m.emission, glm::vec3(0.0f));
+        } else if (m.name == "glow") {
+            saw_glow = true;
+            EXPECT_EQ(m.albedo, glm::vec3(0.5f, 0.4f, 0.3f));
+            EXPECT_EQ(m.emission, glm::vec3(4.0f, 3.0f, 2.0f));
+        } else if (m.name == kDefaultMaterialName) {
+            saw_default = true;
+            EXPECT_EQ(m.albedo, glm::vec3(0.8f));
+            EXPECT_EQ(m.emission, glm::vec3(0.0f));
+        }
+    }
+    EXPECT_TRUE(saw_white && saw_glow && saw_default);
+}
+
+TEST(LoadObjTest, FlatNormalsWithoutVn) {
+    auto r = load_obj_scene(data("box.obj"));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    for (const Mesh& m : r->meshes) {
+        for (size_t t = 0; t < m.indices.size(); t += 3) {
+            const Vertex& a = m.vertices[m.indices[t]];
+            const Vertex& b = m.vertices[m.indices[t + 1]];
+            const Vertex& c = m.vertices[m.indices[t + 2]];
+            const glm::vec3 g = glm::normalize(glm::cross(b.position - a.position, c.position - a.position));
+            for (const Vertex* v : {&a, &b, &c}) EXPECT_NEAR(glm::dot(v->normal, g), 1.0f, 1e-6f) << m.name;
+        }
+    }
+}
+
+TEST(LoadObjTest, FileNormalsAndRelativeIndices) {
+    auto r = load_obj_scene(data("smooth.obj"));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const Scene& s = r.value();
+    ASSERT_EQ(s.meshes.size(), 1u);
+    const Mesh& m = s.meshes[0];
+    EXPECT_EQ(m.triangle_count(), 2u);
+    EXPECT_EQ(m.vertices.size(), 4u);  // corners with a file normal are shared
+    for (const Vertex& v : m.vertices) {
+        EXPECT_EQ(v.normal, glm::vec3(0, 0, 1));  // normalised from (0, 0, 2)
+        EXPECT_EQ(material(s, v).name, kDefaultMaterialName);
+    }
+    const Aabb b = s.bounds();
+    EXPECT_EQ(b.min, glm::vec3(0, 0, 0));
+    EXPECT_EQ(b.max, glm::vec3(1, 1, 0));
+}
+
+TEST(LoadObjTest, BareObjGetsCameraSkyAndSunDefaults) {
+    auto r = load_obj_scene(data("box.obj"));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const Scene& s = r.value();
+    EXPECT_EQ(s.name, data("box.obj"));
+    EXPECT_NEAR(s.camera.fov_y_deg, 50.0f, 1e-6f);
+    EXPECT_NEAR(s.camera.target.x, 0.5f, 1e-6f);
+    EXPECT_NEAR(s.camera.target.y, 0.5f, 1e-6f);
+    EXPECT_NEAR(s.camera.target.z, 0.5f, 1e-6f);
+    EXPECT_GT(s.camera.eye.z, 1.0f);  // in front, looking along -z
+    EXPECT_NEAR(s.camera.eye.x, 0.5f, 1e-6f);
+    EXPECT_EQ(s.sky.radiance, glm::vec3(0.3f));
+    EXPECT_GT(s.sun.irradiance.x, 0.0f);
+    EXPECT_GT(s.sun.direction.y, 0.0f);
+    EXPECT_TRUE(validate_scene(s, "x").ok());
+}
+
+TEST(LoadObjTest, FaceIndexOutOfRangeGivesFaceAndLine) {
+    const std::string path = data("bad_index.obj");
+    auto r = load_obj_scene(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, path + ": face 2 (line 7): vertex index 7 out of range (file has 3 vertices)");
+}
+
+TEST(LoadObjTest, OtherBadFaces) {
+    TempDir dir;
+    struct Case {
+        const char* text;
+        const char* expect;
+    } cases[] = {
+        // Negative indices are relative to the vertices read so far: -4 reaches before the first.
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n", "face 1 (line 4): vertex index -4 out of range (file has 3 vertices)"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "face 1 (line 4): vertex index 0 out of range"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n", "face 1 (line 5): normal index 2 out of range (file has 1 normals)"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n", "texture coordinate index 1 out of range (file has 0 texture coordinates)"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "face 1 (line 4): has 2 vertices"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", "face 1 (line 4): bad vertex reference 'x'"},
+        {"v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\nf 3 2 9\r\n", "face 2 (line 5): vertex index 9 out of range"},
+    };
+    int i = 0;
+    for (const Case& c : cases) {
+        const std::string path = dir.write("case" + std::to_string(i++) + ".obj", c.text);
+        auto r = load_obj_scene(path);
+        ASSERT_FALSE(r.ok()) << c.text;
+        EXPECT_TRUE(contains(r.error().message, path + ": ")) << r.error().message;
+        EXPECT_TRUE(contains(r.error().message, c.expect)) << r.error().message;
+    }
+}
+
+TEST(LoadObjTest, MissingMtlIsAnErrorNamingIt) {
+    const std::string path = data("missing_mtl.obj");
+    auto r = load_obj_scene(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_TRUE(contains(r.error().message, path)) << r.error().message;
+    EXPECT_TRUE(contains(r.error().message, "nothere.mtl")) << r.error().message;
+    EXPECT_TRUE(contains(r.error().message, "not found")) << r.error().message;
+}
+
+TEST(LoadObjTest, UndefinedMaterialIsAnError) {
+    const std::string path = data("undefined_material.obj");
+    auto r = load_obj_scene(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_TRUE(contains(r.error().message, path + ":6:")) << r.error().message;
+    EXPECT_TRUE(contains(r.error().message, "'nosuch'")) << r.error().message;
+}
+
+TEST(LoadObjTest, EmptyObjIsAnError) {
+    const std::string path = data("empty.obj");
+    auto r = load_obj_scene(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_TRUE(contains(r.error().message, path + ": no faces")) << r.error().message;
+    TempDir dir;
+    const std::string zero = dir.write("zero.obj", "");
+    auto z = load_obj_scene(zero);
+    ASSERT_FALSE(z.ok());
+    EXPECT_TRUE(contains(z.error().message, "no faces")) << z.error().message;
+}
+
+TEST(LoadObjTest, BinaryGarbageDoesNotCrash) {
+    TempDir dir;
+    std::string junk;
+    for (int i = 0; i < 4096; ++i) junk.push_back(static_cast<char>((i * 7919 + 13) & 0xff));
+    auto r = load_obj_scene(dir.write("junk.obj", junk));
+    EXPECT_FALSE(r.ok());
+    // A coordinate too large for a float is caught by validation.
+    auto inf = load_obj_scene(dir.write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1e39 0\nf 1 2 3\n"));
+    ASSERT_FALSE(inf.ok());
+    EXPECT_TRUE(contains(inf.error().message, "inf.obj")) << inf.error().message;
+    EXPECT_TRUE(contains(inf.error().message, "not finite")) << inf.error().message;
+}
+
+}  // namespace
+}  // namespace cs
