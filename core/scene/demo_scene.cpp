@@ -189,7 +189,7 @@ void add_building(Scene& scene, int number, glm::vec2 pos, const BuildingMateria
     const float d = 4.5f + 2.5f * hash01(id, 2);  // along local z (front faces the square)
     const int storeys = 1 + static_cast<int>(3.0f * hash01(id, 3));
     const bool pitched = hash01(id, 4) < 0.65f;
-    const uint32_t wall = mats.walls[hash_u32(id * 7u + 3u) % 4u];
+    const uint32_t wall = mats.walls[(id * 3u) % 4u];  // each colour on 3-4 houses, neighbours differ
     const float yaw = std::atan2(-pos.x, -pos.y);  // local +Z towards the town centre
 
     float lo, hi;

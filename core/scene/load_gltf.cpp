@@ -91,11 +91,17 @@ Result<AccessorView> view_accessor(const tinygltf::Model& model, int index, cons
     }
     const tinygltf::Buffer& buf = model.buffers[bv.buffer];
     view.stride = bv.byteStride ? bv.byteStride : elem;
-    const unsigned long long need =
-        acc.count == 0 ? 0ull
-                       : static_cast<unsigned long long>(acc.byteOffset) +
-                             static_cast<unsigned long long>(view.stride) * (acc.count - 1) + elem;
-    if (static_cast<unsigned long long>(bv.byteOffset) + bv.byteLength > buf.data.size() || need > bv.byteLength) {
+    if (view.stride > 4096) {  // glTF allows at most 252; also keeps the sums below from overflowing
+        return make_error(what + ": buffer view " + std::to_string(acc.bufferView) + " has byteStride " +
+                          std::to_string(view.stride));
+    }
+    // All terms are bounded (count < 2^30, stride <= 4096) or compared before adding, so no sum wraps.
+    const bool view_fits = bv.byteOffset <= buf.data.size() && bv.byteLength <= buf.data.size() - bv.byteOffset;
+    const bool accessor_fits =
+        acc.byteOffset <= bv.byteLength &&
+        (acc.count == 0 || static_cast<unsigned long long>(view.stride) * (acc.count - 1) + elem <=
+                               static_cast<unsigned long long>(bv.byteLength - acc.byteOffset));
+    if (!view_fits || !accessor_fits) {
         return make_error(what + ": accessor " + std::to_string(index) + " (" + std::to_string(acc.count) +
                           " elements) reads past the end of its buffer view or buffer (buffer view " +
                           std::to_string(acc.bufferView) + ": offset " + std::to_string(bv.byteOffset) +

@@ -52,6 +52,30 @@ bool parse_int(const std::string& s, long& out) {
     return errno == 0 && end && *end == '\0';
 }
 
+// The file names of an `mtllib` line, split the way tinyobjloader's SplitString does: on
+// spaces, a backslash making the next character literal.
+std::vector<std::string> mtllib_names(const std::string& line) {
+    std::vector<std::string> names;
+    std::string cur;
+    bool escaping = false;
+    for (size_t i = line.find("mtllib") + 6; i < line.size(); ++i) {
+        const char c = line[i];
+        if (escaping) {
+            escaping = false;
+        } else if (c == '\\') {
+            escaping = true;
+            continue;
+        } else if (c == ' ') {
+            if (!cur.empty()) names.push_back(std::move(cur));
+            cur.clear();
+            continue;
+        }
+        cur.push_back(c);
+    }
+    if (!cur.empty()) names.push_back(std::move(cur));
+    return names;
+}
+
 struct PreScan {
     size_t faces = 0;
     std::vector<std::pair<std::string, size_t>> usemtl;                // name, line
@@ -96,7 +120,7 @@ Status prescan_obj(const std::string& path, const std::string& text, PreScan& sc
             continue;
         }
         if (key == "mtllib") {
-            scan.mtllibs.emplace_back(std::vector<std::string>(toks.begin() + 1, toks.end()), line_no);
+            scan.mtllibs.emplace_back(mtllib_names(lines[li]), line_no);
             continue;
         }
         if (key != "f") continue;

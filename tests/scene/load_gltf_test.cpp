@@ -198,6 +198,24 @@ TEST(LoadGltfTest, GlbMadeFromTheGltf) {
     check_quad_scene(u.value());
 }
 
+TEST(LoadGltfTest, ExternalBufferIsFoundNextToTheFile) {
+    TempDir dir;
+    json j = fixture();
+    const std::string uri = j["buffers"][0]["uri"].get<std::string>();
+    dir.write("quad.bin", base64_decode(uri.substr(uri.find(',') + 1)));
+    j["buffers"][0]["uri"] = "quad.bin";
+    auto r = load_gltf_scene(dir.write("external.gltf", j.dump()));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    check_quad_scene(r.value());
+    // And a missing one is an error naming it.
+    j["buffers"][0]["uri"] = "missing.bin";
+    const std::string path = dir.write("missing.gltf", j.dump());
+    auto m = load_gltf_scene(path);
+    ASSERT_FALSE(m.ok());
+    EXPECT_EQ(m.error().message.rfind(path + ": ", 0), 0u) << m.error().message;
+    EXPECT_TRUE(contains(m.error().message, "missing.bin")) << m.error().message;
+}
+
 TEST(LoadGltfTest, TruncatedGlb) {
     TempDir dir;
     const std::string glb = make_glb(fixture());
@@ -243,6 +261,8 @@ TEST(LoadGltfTest, BadContentIsAnErrorNotACrash) {
         {[](json& j) { j["meshes"][0]["primitives"][0]["attributes"].erase("POSITION"); },
          {"mesh 'quad' primitive 0", "POSITION"}},
         {[](json& j) { j["accessors"][0]["count"] = 1000; }, {"mesh 'quad' primitive 0", "reads past the end"}},
+        {[](json& j) { j["accessors"][0]["byteOffset"] = 4; }, {"mesh 'quad' primitive 0", "reads past the end"}},
+        {[](json& j) { j["bufferViews"][1]["byteLength"] = 4000; }, {"reads past the end"}},
         {[](json& j) { j["accessors"][3]["count"] = 2; }, {"primitive 1", "index 2 out of range"}},
         {[](json& j) {
              j["accessors"][2]["componentType"] = 5126;  // float indices: 3 of them fit the 12 bytes

@@ -189,6 +189,20 @@ TEST(LoadObjTest, MissingMtlIsAnErrorNamingIt) {
     EXPECT_TRUE(contains(r.error().message, "not found")) << r.error().message;
 }
 
+TEST(LoadObjTest, MtllibWithEscapedSpaceAndCrlf) {
+    TempDir dir;
+    dir.write("my box.mtl", "newmtl lamp\r\nKd 0.2 0.3 0.4\r\nKe 1 2 3\r\n");
+    const std::string path =
+        dir.write("lamp.obj", "mtllib my\\ box.mtl\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nusemtl lamp\r\nf 1 2 3\r\n");
+    auto r = load_obj_scene(path);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    ASSERT_EQ(r->meshes.size(), 1u);
+    const Material& m = material(r.value(), r->meshes[0].vertices[0]);
+    EXPECT_EQ(m.name, "lamp");
+    EXPECT_EQ(m.albedo, glm::vec3(0.2f, 0.3f, 0.4f));
+    EXPECT_EQ(m.emission, glm::vec3(1.0f, 2.0f, 3.0f));
+}
+
 TEST(LoadObjTest, UndefinedMaterialIsAnError) {
     const std::string path = data("undefined_material.obj");
     auto r = load_obj_scene(path);
