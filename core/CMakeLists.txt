@@ -4,6 +4,9 @@ add_subdirectory(scene)
 
 add_library(cs_core STATIC
   params.cpp
+  cascades/cascade_config.cpp
+  cascades/cascades.cpp
+  cascades/cascade_export.cpp
   vk/context.cpp
   vk/resources.cpp
   vk/shader_compiler.cpp
@@ -16,6 +19,7 @@ add_library(cs_core STATIC
   frame/renderer.cpp
   frame/scene_gpu.cpp
   output/image_writer.cpp
+  output/vtk_xml.cpp
   snapshot.cpp
   output/timings_report.cpp
 )

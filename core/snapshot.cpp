@@ -50,4 +50,34 @@ ImageSnapshot snapshot_image(Image& image) {
     return s;
 }
 
+VolumeSnapshot snapshot_volume(Image& image) {
+    const ImageDesc& d = image.desc();
+    CS_CHECK(d.type == VK_IMAGE_TYPE_3D, "snapshot_volume takes 3D images");
+    std::vector<std::byte> raw = image.read_back();
+    VolumeSnapshot s;
+    s.name = image.name();
+    s.width = d.width;
+    s.height = d.height;
+    s.depth = d.depth;
+    const size_t n = size_t(d.width) * d.height * d.depth;
+    switch (d.format) {
+        case VK_FORMAT_R16G16B16A16_SFLOAT: {
+            s.channels = 4;
+            s.texels.resize(n * 4);
+            const auto* h = reinterpret_cast<const uint16_t*>(raw.data());
+            for (size_t i = 0; i < n * 4; ++i) s.texels[i] = half_to_float(h[i]);
+            break;
+        }
+        case VK_FORMAT_R32_SINT: {
+            s.channels = 1;
+            s.texels.resize(n);
+            const auto* v = reinterpret_cast<const int32_t*>(raw.data());
+            for (size_t i = 0; i < n; ++i) s.texels[i] = float(v[i]);
+            break;
+        }
+        default: fail_check("snapshot_volume", "format not supported", __FILE__, __LINE__);
+    }
+    return s;
+}
+
 }  // namespace cs

@@ -24,4 +24,18 @@ struct ImageSnapshot {
 // Reads a 2D image back (waits for the device).
 ImageSnapshot snapshot_image(Image& image);
 
+// A 3D image as floats, x fastest, then y, then z; `channels` per texel (RGBA16F: 4, R32_SINT: 1).
+struct VolumeSnapshot {
+    std::string name;
+    uint32_t width = 0, height = 0, depth = 0, channels = 0;
+    std::vector<float> texels;
+
+    float at(uint32_t x, uint32_t y, uint32_t z, uint32_t c) const {
+        return texels[((size_t(z) * height + y) * width + x) * channels + c];
+    }
+};
+
+// Reads a 3D image back (waits for the device).
+VolumeSnapshot snapshot_volume(Image& image);
+
 }  // namespace cs

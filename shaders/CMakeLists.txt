@@ -6,4 +6,14 @@ cs_compile_shaders(TARGET cs_shaders OUTPUT_DIR "${CONESCOPE_SPIRV_DIR}" SOURCES
   preview_direct.comp
   tonemap.comp
   layout_probe.comp
+  cascade_voxelize.vert
+  cascade_voxelize.frag
+  cascade_solid_fill.comp
+  cascade_resolve.comp
+  cascade_inject.comp
+  cascade_light.comp
+  cascade_propagate.comp
+  cascade_precombine.comp
+  cascade_far.comp
+  cascade_scroll.comp
 )

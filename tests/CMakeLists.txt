@@ -9,6 +9,7 @@ add_executable(gpu_tests
   gpu/pass_graph_test.cpp
   gpu/gbuffer_test.cpp
   gpu/shader_compiler_test.cpp
+  gpu/cascades_test.cpp
 )
 target_compile_options(gpu_tests PRIVATE ${CS_WARNINGS})
 target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -19,6 +20,8 @@ add_executable(unit_tests
   unit/params_test.cpp
   unit/timing_test.cpp
   unit/cli_values_test.cpp
+  unit/cascade_config_test.cpp
+  unit/vtk_xml_test.cpp
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)

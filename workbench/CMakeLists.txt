@@ -3,10 +3,11 @@ add_library(cs_workbench STATIC
   cli_values.cpp
   output_dir.cpp
   run_command.cpp
+  session.cpp
 )
 target_include_directories(cs_workbench PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(cs_workbench PRIVATE ${CS_WARNINGS})
-target_link_libraries(cs_workbench PUBLIC cs_core)
+target_link_libraries(cs_workbench PUBLIC cs_core PRIVATE CLI11::CLI11)
 
 add_executable(conescope main.cpp)
 set_target_properties(conescope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

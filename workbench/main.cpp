@@ -1,5 +1,5 @@
-// conescope: the command line. Subcommands: run, devices, params. (`gui`, `export`, `bench`,
-// `record`, `replay` and `compare` arrive with their issues.)
+// conescope: the command line. Subcommands: run, export cascades, devices, params. (`gui`,
+// `bench`, `record`, `replay` and `compare` arrive with their issues.)
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -51,19 +51,19 @@ int main(int argc, char** argv) {
 
     cs::RunOptions run;
     CLI::App* run_cmd = app.add_subcommand("run", "render frames of a scene headless and write images and timings");
-    run_cmd->add_option("--scene", run.scene, "demo, cornell, or a .obj/.gltf/.glb/.json scene file")
-        ->capture_default_str();
-    run_cmd->add_option("--frames", run.frames, "frames to render (30 Hz scene time)")->capture_default_str();
-    run_cmd->add_option("--size", run.size, "image size WIDTHxHEIGHT")->capture_default_str();
-    run_cmd->add_option("--eye", run.eye, "camera position X,Y,Z in metres (overrides the scene's)");
-    run_cmd->add_option("--target", run.target, "camera target X,Y,Z in metres");
-    run_cmd->add_option("--fov", run.fov_deg, "vertical field of view in degrees");
-    run_cmd->add_option("--set", run.sets, "set a pipeline parameter, name=value (see `conescope params`)");
-    run_cmd->add_option("--out", run.out, "output directory")->capture_default_str();
-    run_cmd->add_option("--device", run.device, "Vulkan device index (see `conescope devices`); default: a GPU if any");
-    run_cmd->add_flag("--validate", run.validate, "enable VK_LAYER_KHRONOS_validation; errors make the run exit 1");
-    run_cmd->add_flag("--dump-passes", run.dump_passes, "also write every pass's output images to DIR/passes/");
-    run_cmd->add_flag("--force", run.force, "write into an output directory that holds other files");
+    cs::add_session_flags(*run_cmd, run.session);
+    run_cmd->add_flag("--dump-passes", run.dump_passes, "also write every pass's 2D output images to DIR/passes/");
+
+    cs::ExportOptions export_options;
+    export_options.session.frames = 64;
+    export_options.session.out = "out/cascades";
+    CLI::App* export_cmd = app.add_subcommand("export", "write pipeline data as files for other tools");
+    export_cmd->require_subcommand(1);
+    CLI::App* export_cascades = export_cmd->add_subcommand(
+        "cascades", "render frames, then write every cascade texture per level as VTK ImageData (.vti) for ParaView");
+    cs::add_session_flags(*export_cascades, export_options.session);
+    export_cascades->add_option("--only", export_options.only, "texture names to export (default: all)")
+        ->delimiter(',');
 
     app.add_subcommand("devices", "list the Vulkan devices and which one --device N selects");
     app.add_subcommand("params", "list every pipeline parameter with its default, range and meaning");
@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     if (run_cmd->parsed()) return cs::run_command(run);
+    if (export_cascades->parsed()) return cs::export_cascades_command(export_options);
     if (app.got_subcommand("devices")) return devices_command();
     if (app.got_subcommand("params")) return params_command();
     std::printf("%s", app.help().c_str());

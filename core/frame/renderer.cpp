@@ -4,13 +4,18 @@
 
 #include <cmath>
 
+#include "core/cascades/cascades.h"
 #include "core/passes/gbuffer_pass.h"
 #include "core/passes/preview_direct_pass.h"
 #include "core/passes/tonemap_pass.h"
 
 namespace cs {
 
-void Renderer::declare_params(ParamRegistry& params) { TonemapPass::declare_params(params); }
+void Renderer::declare_params(ParamRegistry& params) {
+    params.declare_bool("cascades.enabled", true, "run Phase A, the voxel cascade update (P1-P16), every frame");
+    declare_cascade_params(params);
+    TonemapPass::declare_params(params);
+}
 
 namespace {
 
@@ -43,6 +48,10 @@ Renderer::Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params
     ldr_ = make_target(ctx, "final-ldr", VK_FORMAT_R8G8B8A8_UNORM, width, height, VK_IMAGE_USAGE_STORAGE_BIT);
 
     graph_ = std::make_unique<PassGraph>(ctx);
+    if (params.get_bool("cascades.enabled")) {
+        cascades_ = std::make_unique<Cascades>(ctx, cascade_config_from(params), scene_gpu_, scene, constants_);
+        cascades_->add_passes(*graph_);
+    }
     gbuffer_pass_ = std::make_unique<GBufferPass>(ctx, scene_gpu_, gbuffer_, constants_);
     preview_pass_ = std::make_unique<PreviewDirectPass>(ctx, scene_gpu_, gbuffer_, constants_, radiance_);
     tonemap_pass_ = std::make_unique<TonemapPass>(ctx, constants_, radiance_, ldr_);
@@ -74,7 +83,13 @@ gpu::FrameConstants Renderer::frame_constants(double t_seconds, uint64_t frame) 
 
 void Renderer::render_frame(double t_seconds) {
     const uint32_t slot = graph_->begin_frame();
-    constants_.write(slot, frame_constants(t_seconds, graph_->frames_submitted()));
+    const uint64_t frame = graph_->frames_submitted();
+    constants_.write(slot, frame_constants(t_seconds, frame));
+    if (cascades_) {
+        cascades_->set_debug_freeze_light(params_.get_bool("cascades.debug_freeze_light"));
+        cascades_->prepare_frame(slot, frame, camera_.eye);
+        cascade_levels_per_frame_.push_back(cascades_->updated_levels());
+    }
     gbuffer_pass_->set_time(t_seconds);
     graph_->execute();
 }

@@ -1,7 +1,7 @@
 // The frame: the scene on the GPU, the pass graph and every pass, in pipeline order.
-// Today: gbuffer -> preview-direct -> tonemap. Phase A (cascade-update) passes go before the
-// G-buffer and the Phase B passes (screen-trace, specular, upscale-combine) after it, each
-// added to the same graph so timings, barriers and labels come for free.
+// Phase A, the cascade-update passes (core/cascades), then gbuffer -> preview-direct ->
+// tonemap. The Phase B passes (screen-trace, specular, upscale-combine) go after the G-buffer,
+// each added to the same graph so timings, barriers and labels come for free.
 #pragma once
 
 #include <memory>
@@ -14,6 +14,7 @@
 
 namespace cs {
 
+class Cascades;
 class GBufferPass;
 class PreviewDirectPass;
 class TonemapPass;
@@ -42,6 +43,11 @@ public:
     uint32_t height() const { return height_; }
     const Scene& scene() const { return scene_; }
 
+    // The voxel cascades (null when `cascades.enabled` is false).
+    Cascades* cascades() { return cascades_.get(); }
+    // The cascade levels each submitted frame updated, by frame number.
+    const std::vector<std::vector<int>>& cascade_levels_per_frame() const { return cascade_levels_per_frame_; }
+
     // The constants a frame at time t with the current camera and parameters gets.
     gpu::FrameConstants frame_constants(double t_seconds, uint64_t frame) const;
 
@@ -57,6 +63,8 @@ private:
     Image radiance_;
     Image ldr_;
     std::unique_ptr<PassGraph> graph_;
+    std::unique_ptr<Cascades> cascades_;
+    std::vector<std::vector<int>> cascade_levels_per_frame_;
     std::unique_ptr<GBufferPass> gbuffer_pass_;
     std::unique_ptr<PreviewDirectPass> preview_pass_;
     std::unique_ptr<TonemapPass> tonemap_pass_;

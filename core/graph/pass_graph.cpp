@@ -25,6 +25,7 @@ VkPipelineStageFlags2 shader_stages(PassKind kind) {
         case PassKind::Compute: return VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
         case PassKind::Graphics: return VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
         case PassKind::Transfer: return VK_PIPELINE_STAGE_2_COPY_BIT;
+        case PassKind::Mixed: return VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
     }
     return VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
 }
@@ -34,13 +35,18 @@ AccessInfo image_access_info(ImageAccess a, PassKind kind) {
     switch (a) {
         case ImageAccess::Sampled:
             return {VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sh, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, false};
+        // Storage accesses may also sample the image in GENERAL layout (e.g. trilinear reads of
+        // one tile while writing another), so they include sampled reads.
         case ImageAccess::StorageRead:
-            return {VK_IMAGE_LAYOUT_GENERAL, sh, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, false};
+            return {VK_IMAGE_LAYOUT_GENERAL, sh, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                    false};
         case ImageAccess::StorageWrite:
             return {VK_IMAGE_LAYOUT_GENERAL, sh, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, true};
         case ImageAccess::StorageReadWrite:
             return {VK_IMAGE_LAYOUT_GENERAL, sh,
-                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, true};
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT |
+                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    true};
         case ImageAccess::ColorAttachment:
             return {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                     VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, true};
@@ -98,6 +104,7 @@ PassGraph::PassGraph(Context& ctx, uint32_t max_passes) : ctx_(ctx), max_passes_
         family = families[ctx.queue_family()];
     }
     if (family.timestampValidBits < 64) timestamp_mask_ = (1ull << family.timestampValidBits) - 1;
+    contiguous_timing_ = ctx.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
 
     for (auto& slot : slots_) {
         VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -118,7 +125,7 @@ PassGraph::PassGraph(Context& ctx, uint32_t max_passes) : ctx_(ctx), max_passes_
         slot.fence = UniqueHandle<VkFence>(ctx.device(), fence, vkDestroyFence);
         VkQueryPoolCreateInfo query_info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
         query_info.queryType = VK_QUERY_TYPE_TIMESTAMP;
-        query_info.queryCount = 2 * max_passes_;
+        query_info.queryCount = 2 * max_passes_ + 1;  // + the frame's start
         VkQueryPool queries;
         VK_CHECK(vkCreateQueryPool(ctx.device(), &query_info, nullptr, &queries));
         slot.queries = UniqueHandle<VkQueryPool>(ctx.device(), queries, vkDestroyQueryPool);
@@ -165,20 +172,23 @@ void PassGraph::collect(Slot& slot) {
     slot.pending = false;
     const uint32_t n = uint32_t(slot.record.events.size());
     if (n == 0) return;
-    std::vector<uint64_t> ticks(2 * n);
-    VK_CHECK(vkGetQueryPoolResults(ctx_.device(), slot.queries, 0, 2 * n, ticks.size() * sizeof(uint64_t),
+    std::vector<uint64_t> ticks(2 * n + 1);
+    VK_CHECK(vkGetQueryPoolResults(ctx_.device(), slot.queries, 0, 2 * n + 1, ticks.size() * sizeof(uint64_t),
                                    ticks.data(), sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     const double period = ctx_.timestamp_period_ns();
     if (!gpu_epoch_set_) {
         gpu_epoch_ticks_ = ticks[0] & timestamp_mask_;
         gpu_epoch_set_ = true;
     }
+    auto to_ns = [&](uint64_t t) { return double(int64_t((t & timestamp_mask_) - gpu_epoch_ticks_)) * period; };
     for (uint32_t i = 0; i < n; ++i) {
         PassEvent& e = slot.record.events[i];
-        const uint64_t begin = ticks[2 * i] & timestamp_mask_;
-        const uint64_t end = ticks[2 * i + 1] & timestamp_mask_;
-        e.gpu_begin_ns = double(int64_t(begin - gpu_epoch_ticks_)) * period;
-        e.gpu_end_ns = double(int64_t(end - gpu_epoch_ticks_)) * period;
+        // On lavapipe a pass's work lands between the previous pass's end timestamp and its own
+        // begin timestamp (the timestamps do not wait for the dispatches before them; the
+        // barriers do), so a pass's time there is the interval since the previous pass ended.
+        // GPUs honour ALL_COMMANDS timestamps, and their passes get [begin, end].
+        e.gpu_begin_ns = contiguous_timing_ ? to_ns(ticks[2 * i]) : to_ns(ticks[2 * i + 1]);
+        e.gpu_end_ns = to_ns(ticks[2 * i + 2]);
         gpu_ms_[e.pass].add(std::max(0.0, (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6));
         cpu_ms_[e.pass].add((e.cpu_end_ns - e.cpu_begin_ns) * 1e-6);
     }
@@ -262,12 +272,13 @@ void PassGraph::execute() {
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
-    vkCmdResetQueryPool(slot.cmd, slot.queries, 0, 2 * max_passes_);
+    vkCmdResetQueryPool(slot.cmd, slot.queries, 0, 2 * max_passes_ + 1);
+    vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, 0);
 
     slot.record = FrameRecord{};
     slot.record.frame = frame_;
     PassContext pc{ctx_, slot.cmd, current_slot_, frame_};
-    uint32_t query = 0;
+    uint32_t query = 1;
     for (uint32_t i = 0; i < passes_.size(); ++i) {
         const PassDesc& pass = passes_[i];
         if (pass.enabled && !pass.enabled()) continue;

@@ -25,7 +25,9 @@ namespace cs {
 
 inline constexpr uint32_t kFramesInFlight = 2;
 
-enum class PassKind { Compute, Graphics, Transfer };
+// Mixed: a pass that records several kinds of work (e.g. draws, then dispatches) and orders
+// them itself; the graph then synchronises it against all stages.
+enum class PassKind { Compute, Graphics, Transfer, Mixed };
 
 enum class ImageAccess {
     Sampled,           // texture() in a shader
@@ -144,6 +146,7 @@ private:
     uint64_t gpu_epoch_ticks_ = 0;
     bool gpu_epoch_set_ = false;
     uint64_t timestamp_mask_ = ~0ull;
+    bool contiguous_timing_ = false;  // see collect(): CPU devices (lavapipe)
 };
 
 // True when `name` is kebab-case: lower-case letters and digits in words joined by single '-'.

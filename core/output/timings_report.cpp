@@ -96,6 +96,23 @@ json timings_json(const RunInfo& run, const PassGraph& graph, const MemoryLedger
     }
     j["frame_gpu_ms"] = stats_json(fs);
 
+    // Per frame: which cascade levels it updated and what the cascade update cost.
+    json per_frame = json::array();
+    for (const auto& r : graph.frame_records()) {
+        double cascade_ms = 0.0, total_ms = 0.0;
+        for (const auto& e : r.events) {
+            const double ms = (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6;
+            total_ms += ms;
+            if (graph.passes()[e.pass].group == BudgetGroup::CascadeUpdate) cascade_ms += ms;
+        }
+        json levels = json::array();
+        if (r.frame < run.cascade_levels_per_frame.size())
+            for (int l : run.cascade_levels_per_frame[r.frame]) levels.push_back(l);
+        per_frame.push_back({{"frame", r.frame}, {"cascade_levels", levels}, {"cascade_update_gpu_ms", cascade_ms},
+                             {"gpu_ms", total_ms}});
+    }
+    j["per_frame"] = per_frame;
+
     json resources = json::array();
     for (const auto& [name, bytes] : memory.snapshot()) resources.push_back({{"name", name}, {"bytes", bytes}});
     j["memory"] = {{"resources", resources}, {"total_bytes", memory.total()}};

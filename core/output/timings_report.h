@@ -20,6 +20,7 @@ struct RunInfo {
     bool validation = false;
     uint32_t validation_errors = 0;
     std::map<std::string, std::string> params;  // every parameter's value in this run
+    std::vector<std::vector<int>> cascade_levels_per_frame;  // levels each frame updated (P5)
 };
 
 struct GroupTiming {

@@ -136,6 +136,8 @@ DeviceInfo describe(uint32_t index, VkPhysicalDevice device) {
         info.unusable_reason = "lacks dynamicRendering or synchronization2";
     else if (!props.properties.limits.timestampComputeAndGraphics)
         info.unusable_reason = "lacks timestampComputeAndGraphics (no per-pass GPU timings)";
+    else if (!features.features.fragmentStoresAndAtomics || !features.features.depthClamp)
+        info.unusable_reason = "lacks fragmentStoresAndAtomics or depthClamp (voxelization)";
     else if (!has_extension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME))
         info.unusable_reason = "lacks VK_KHR_push_descriptor";
     else if (find_queue_family(device) < 0)
@@ -307,6 +309,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
     vkGetPhysicalDeviceFeatures(ctx->physical_, &supported);
     features.features.shaderStorageImageWriteWithoutFormat = supported.shaderStorageImageWriteWithoutFormat;
     features.features.fragmentStoresAndAtomics = supported.fragmentStoresAndAtomics;
+    features.features.depthClamp = supported.depthClamp;
 
     const char* extensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
     VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features};

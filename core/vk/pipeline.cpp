@@ -77,9 +77,9 @@ DescriptorPush& DescriptorPush::storage_image(const Image& image) {
     return *this;
 }
 
-DescriptorPush& DescriptorPush::sampled_image(const Image& image, VkSampler sampler) {
+DescriptorPush& DescriptorPush::sampled_image(const Image& image, VkSampler sampler, VkImageLayout layout) {
     Entry e{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
-    e.image = {sampler, image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    e.image = {sampler, image.view(), layout};
     entries_.push_back(e);
     return *this;
 }

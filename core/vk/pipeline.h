@@ -43,7 +43,9 @@ public:
     DescriptorPush& uniform(const Buffer& buffer);
     DescriptorPush& storage(const Buffer& buffer);
     DescriptorPush& storage_image(const Image& image);  // image in GENERAL layout
-    DescriptorPush& sampled_image(const Image& image, VkSampler sampler);  // SHADER_READ_ONLY layout
+    // The image in SHADER_READ_ONLY_OPTIMAL layout, or GENERAL when the pass also writes it.
+    DescriptorPush& sampled_image(const Image& image, VkSampler sampler,
+                                  VkImageLayout layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     void push(const Context& ctx, VkCommandBuffer cmd, VkPipelineBindPoint bind_point, VkPipelineLayout layout);
 
 private:

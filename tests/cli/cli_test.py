@@ -9,6 +9,8 @@ import unittest
 EXE = os.environ["CONESCOPE"]
 DATA = os.environ["CONESCOPE_TEST_DATA"]
 SMALL = ["--size", "160x90", "--frames", "3"]
+CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", "cascade-voxelize", "cascade-inject", "cascade-light",
+                  "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far"]
 
 
 def conescope(*args, timeout=300):
@@ -61,8 +63,11 @@ class RunWritesEverything(unittest.TestCase):
         self.assertEqual(t["frames"], 3)
         self.assertEqual(t["validation"], {"enabled": True, "errors": 0})
         names = [p["name"] for p in t["passes"]]
-        self.assertEqual(names, ["gbuffer", "preview-direct", "tonemap"])
+        self.assertEqual(names, CASCADE_PASSES + ["gbuffer", "preview-direct", "tonemap"])
         for p in t["passes"]:
+            if p["name"].startswith("cascade-scroll"):  # only on frames where a level moves
+                self.assertEqual(p["samples"], 0, p["name"])
+                continue
             self.assertEqual(p["samples"], 3, p["name"])
             for key in ("gpu_ms", "cpu_ms"):
                 s = p[key]
@@ -73,8 +78,16 @@ class RunWritesEverything(unittest.TestCase):
         self.assertEqual([groups[n]["budget_ms"] for n in ("cascade-update", "screen-trace", "specular", "upscale-combine")],
                          [3.0, 3.0, 3.5, 2.5])
         self.assertGreater(groups["other"]["measured_median_ms"], 0.0)
+        self.assertGreater(groups["cascade-update"]["measured_median_ms"], 0.0)
+        self.assertIsNone(groups["screen-trace"]["measured_median_ms"])
+        # P5 (ctz): frames 0, 1, 2 update levels 5, 0, 1.
+        self.assertEqual([f["cascade_levels"] for f in t["per_frame"]], [[5], [0], [1]])
+        for f in t["per_frame"]:
+            self.assertGreater(f["cascade_update_gpu_ms"], 0.0)
         resources = {r["name"]: r["bytes"] for r in t["memory"]["resources"]}
         self.assertGreaterEqual(resources["gbuffer-albedo"], 160 * 90 * 8)
+        self.assertGreaterEqual(resources["cascade-albedo"], 192 * 192 * 32 * 8)
+        self.assertGreaterEqual(resources["cascade-precombined"], 512 * 192 * 32 * 8)
         self.assertEqual(t["memory"]["total_bytes"], sum(resources.values()))
         self.assertEqual(t["params"]["tonemap.operator"], "aces")
 
@@ -84,8 +97,9 @@ class RunWritesEverything(unittest.TestCase):
         events = [e for e in trace["traceEvents"] if e["ph"] == "X"]
         gpu = [e for e in events if e["cat"] == "gpu"]
         cpu = [e for e in events if e["cat"] == "cpu"]
-        self.assertEqual(len(gpu), 3 * 3)
-        self.assertEqual(len(cpu), 3 * 3)
+        passes_per_frame = len(CASCADE_PASSES) - 2 + 3  # the scroll passes do not run
+        self.assertEqual(len(gpu), 3 * passes_per_frame)
+        self.assertEqual(len(cpu), 3 * passes_per_frame)
         self.assertEqual({e["tid"] for e in gpu} & {e["tid"] for e in cpu}, set())
         self.assertTrue(all(e["dur"] > 0 for e in gpu))
         thread_names = {e["args"]["name"] for e in trace["traceEvents"] if e["ph"] == "M" and e["name"] == "thread_name"}

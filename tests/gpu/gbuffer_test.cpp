@@ -156,8 +156,14 @@ TEST_F(GBufferTest, DemoFrameIsLitAndTimesEveryPass) {
     ParamRegistry params;
     auto r = render(scene, 160, 90, params, 3);
     for (uint32_t i = 0; i < r->graph().passes().size(); ++i) {
-        EXPECT_EQ(r->graph().gpu_ms(i).size(), 3u) << r->graph().passes()[i].name;
-        EXPECT_GT(r->graph().gpu_ms(i).stats().min, 0.0) << r->graph().passes()[i].name;
+        const std::string& name = r->graph().passes()[i].name;
+        // The scroll passes run only on frames where a level moves; the camera stands still.
+        if (name == "cascade-scroll" || name == "cascade-scroll-commit") {
+            EXPECT_EQ(r->graph().gpu_ms(i).size(), 0u) << name;
+            continue;
+        }
+        EXPECT_EQ(r->graph().gpu_ms(i).size(), 3u) << name;
+        EXPECT_GT(r->graph().gpu_ms(i).stats().min, 0.0) << name;
     }
     const ImageSnapshot ldr = snapshot_image(r->ldr());
     double sum = 0.0;

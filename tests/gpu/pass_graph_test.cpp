@@ -102,6 +102,19 @@ TEST_F(PassGraphTest, ChainedPassesSeeEachOthersWritesAndAreTimed) {
     graph.add_pass({"disabled-pass", BudgetGroup::Other, "", PassKind::Compute, {{&c, ImageAccess::StorageWrite}}, {},
                     [&](PassContext&) { ADD_FAILURE() << "a disabled pass was recorded"; }, [&] { return extra_enabled; }});
 
+    // A busy pass at the end that nothing reads: its work must still be inside its timestamps.
+    Image d = make_image("test-d");
+    graph.add_pass({"fill-d-last", BudgetGroup::Other, "", PassKind::Compute, {{&d, ImageAccess::StorageWrite}}, {},
+                    [&](PassContext& pc) {
+                        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fill.pipeline);
+                        DescriptorPush().storage_image(d).push(ctx(), pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
+                                                               fill.layout.layout);
+                        FillPush push{1.0f, 2000};
+                        vkCmdPushConstants(pc.cmd, fill.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+                        vkCmdDispatch(pc.cmd, kSize / 8, kSize / 8, 1);
+                    },
+                    {}});
+
     const int frames = 5;
     for (int f = 0; f < frames; ++f) {
         graph.begin_frame();
@@ -125,7 +138,7 @@ TEST_F(PassGraphTest, ChainedPassesSeeEachOthersWritesAndAreTimed) {
     for (size_t r = 0; r < graph.frame_records().size(); ++r) {
         const FrameRecord& record = graph.frame_records()[r];
         EXPECT_EQ(record.frame, r);
-        ASSERT_EQ(record.events.size(), 3u);
+        ASSERT_EQ(record.events.size(), 4u);
         for (size_t e = 0; e < record.events.size(); ++e) {
             EXPECT_LE(record.events[e].gpu_begin_ns, record.events[e].gpu_end_ns);
             if (e > 0) {
@@ -133,8 +146,10 @@ TEST_F(PassGraphTest, ChainedPassesSeeEachOthersWritesAndAreTimed) {
             }
         }
     }
-    // The busy fill pass does far more work than a scale pass: its timestamps must show it.
-    EXPECT_GT(graph.gpu_ms(0).stats().median, graph.gpu_ms(1).stats().median);
+    // The busy fill passes do far more work than a scale pass: their timestamps must show it,
+    // also for the last pass, which no later pass waits on.
+    EXPECT_GT(graph.gpu_ms(0).stats().median, 5.0 * graph.gpu_ms(1).stats().median);
+    EXPECT_GT(graph.gpu_ms(4).stats().median, 5.0 * graph.gpu_ms(1).stats().median);
 }
 
 }  // namespace

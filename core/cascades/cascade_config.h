@@ -1,0 +1,51 @@
+// Configuration of the voxel cascades (P1, P5, P15): their parameters, the update schedule,
+// each level's world placement and the 16 cone directions.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/params.h"
+
+namespace cs {
+
+inline constexpr int kCascadeDirections = 16;
+inline constexpr int kCascadeFaces = 6;
+
+struct CascadeConfig {
+    int count = 6;            // cascades.count
+    int resolution = 32;      // cascades.resolution (voxels per axis per level)
+    float voxel_size = 0.4f;  // cascades.voxel_size: level 0's voxel edge, metres
+    float ratio = 2.0f;       // cascades.ratio: voxel size growth per level
+    std::string schedule = "ctz";  // cascades.schedule: ctz | round-robin | all
+    float boost_scale = 10.0f;     // bounce.boost_scale (P11)
+    float boost_limit = 0.5f;      // bounce.boost_limit (P11)
+    float far_split_voxels = 4.0f; // cascades.far_split: where the far-cone texture (P14) starts, in voxels of the level
+    bool debug_freeze_light = false;  // cascades.debug_freeze_light: DEBUG, skip light transport (inspect scrolling)
+
+    float level_voxel_size(int level) const;
+    float level_extent(int level) const { return level_voxel_size(level) * float(resolution); }
+};
+
+void declare_cascade_params(ParamRegistry& params);
+CascadeConfig cascade_config_from(const ParamRegistry& params);
+
+// P5: the levels updated on frame `frame` (counted from 0). `ctz`: one level a frame,
+// level = ctz(frame | ~((1 << (count - 1)) - 1)), so levels 0 .. count-1 update on 1/2, 1/4, ...
+// of frames and the last two levels equally often; `round-robin`: frame % count; `all`: every level.
+std::vector<int> levels_for_frame(const std::string& schedule, uint64_t frame, int count);
+
+// P1, P6(1): the min corner, in whole voxels of `level`, of a level centred on `camera`.
+glm::ivec3 level_min_index(const CascadeConfig& config, int level, const glm::vec3& camera);
+
+// P15: 16 unit vectors forming a spherical 5-design: the average over them of any polynomial
+// of degree <= 5 equals its average over the sphere.
+const std::array<glm::vec3, kCascadeDirections>& cascade_directions();
+
+// Unit normal of face f: 0 +X, 1 -X, 2 +Y, 3 -Y, 4 +Z, 5 -Z.
+glm::vec3 face_direction(int face);
+
+}  // namespace cs

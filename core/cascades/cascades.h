@@ -1,0 +1,87 @@
+// The voxel cascades (Phase A, P1-P16): their textures, the per-level placement and update
+// bookkeeping, and the passes of the `cascade-update` budget group:
+//   cascade-scroll -> cascade-scroll-commit -> cascade-voxelize -> cascade-inject ->
+//   cascade-light -> cascade-light-commit -> cascade-propagate -> cascade-precombine -> cascade-far
+// Each frame the schedule (P5) picks the levels to update; every pass then works on those.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/cascades/cascade_config.h"
+#include "core/frame/frame_resources.h"
+#include "core/frame/scene_gpu.h"
+#include "core/graph/pass_graph.h"
+#include "core/vk/pipeline.h"
+#include "shaders/shared/cascade_types.h"
+
+namespace cs {
+
+// Every 3D texture of the cascades. Attribute and light textures: (6R) x (CR) x R RGBA16F,
+// packed as in cascade_types.h; pre-combined and far: (16R) x (CR) x R.
+struct CascadeTextures {
+    Image albedo, normal, occlusion, emission;        // P4 attributes (occlusion in .r)
+    Image input, direct, bounce, bounce_bounce;       // P9 light, as of the last step
+    Image direct_next, bounce_next, bounce_bounce_next;  // this step's results (P10: no feedback)
+    Image precombined;                                // P13: rgb Bounce-Bounce, a occlusion, per direction
+    Image far;                                        // P14: rgb far-cone radiance, a far-cone opacity
+    Image voxel_accum, voxel_winding;                 // voxelization scratch (r32i)
+
+    // The textures a user inspects (export, views), with stable names.
+    std::vector<std::pair<std::string, Image*>> inspectable();
+};
+
+struct CascadeLevelState {
+    glm::ivec3 min_index{0};  // placement of the level's data, in whole voxels of the level
+    bool filled = false;      // has been voxelized and lit at least once
+};
+
+class Cascades {
+public:
+    Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, const Scene& scene_desc,
+             FrameConstantsRing& frame_constants);
+    ~Cascades();
+
+    // Adds the cascade-update passes to the graph (in pipeline order).
+    void add_passes(PassGraph& graph);
+    // Before recording frame `frame`: picks the levels to update (P5), moves them to the camera
+    // (P6), and writes the slot's constants.
+    void prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& camera);
+
+    const CascadeConfig& config() const { return config_; }
+    // Live: the debug switch `cascades.debug_freeze_light` (the other parameters need a new renderer).
+    void set_debug_freeze_light(bool freeze) { config_.debug_freeze_light = freeze; }
+    CascadeTextures& textures() { return textures_; }
+    const std::vector<int>& updated_levels() const { return updated_; }
+    const std::vector<CascadeLevelState>& levels() const { return levels_; }
+    // The constants of the most recent frame (placement of every level's data).
+    const gpu::CascadeConstants& constants() const { return constants_cpu_; }
+    const Buffer& constants_buffer(uint32_t slot) const { return constants_[slot]; }
+
+    // Pass names in frame order.
+    static const std::vector<std::string>& pass_names();
+
+private:
+    struct Pipelines;
+    void record_scroll(PassContext& pc);
+    void record_commit(PassContext& pc, const std::vector<int>& levels, Image* const* from, Image* const* to);
+    void record_voxelize(PassContext& pc);
+    void record_per_level(PassContext& pc, const ComputePipeline& pipeline, const std::vector<int>& levels,
+                          DescriptorPush push, uint32_t groups_z_per_level);
+    void record_propagate(PassContext& pc);
+
+    Context& ctx_;
+    CascadeConfig config_;
+    SceneGpu& scene_;
+    const Scene& scene_desc_;
+    FrameConstantsRing& frame_constants_;
+    CascadeTextures textures_;
+    Buffer constants_[kFramesInFlight];
+    gpu::CascadeConstants constants_cpu_{};
+    std::unique_ptr<Pipelines> pipelines_;
+    UniqueHandle<VkSampler> linear_;
+    std::vector<CascadeLevelState> levels_;
+    std::vector<int> updated_, scrolled_, voxelized_;
+};
+
+}  // namespace cs

@@ -1,0 +1,32 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Pass `cascade-precombine` (P13): for each of the 16 fixed directions, the blend of the 3
+// faces a cone along it sees, done once per voxel instead of at every trace step:
+// rgb = Bounce-Bounce radiance, a = occlusion, face weights normalised to sum to 1.
+#include "shared/cascade_types.h"
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(set = 0, binding = 0) uniform Cascade { CascadeConstants cascade; };
+layout(set = 0, binding = 1, rgba16f) uniform readonly image3D in_bounce_bounce;
+layout(set = 0, binding = 2, rgba16f) uniform readonly image3D in_occlusion;
+layout(set = 0, binding = 3, rgba16f) uniform writeonly image3D out_precombined;
+layout(push_constant) uniform Push { CascadePush push; };
+
+#include "shared/cascade.glsl"
+
+void main() {
+    int r = cascade_resolution();
+    int l = push.level.x;
+    ivec3 v = ivec3(gl_GlobalInvocationID.xy, int(gl_GlobalInvocationID.z) % r);
+    int dir = int(gl_GlobalInvocationID.z) / r;
+    if (any(greaterThanEqual(v.xy, ivec2(r))) || dir >= CASCADE_DIRECTIONS) return;
+    ivec3 faces;
+    vec3 weights;
+    faces_seen(cascade.directions[dir].xyz, faces, weights);
+    vec4 sum = vec4(0.0);
+    for (int a = 0; a < 3; ++a) {
+        ivec3 t = cascade_texel(faces[a], l, v);
+        sum += weights[a] * vec4(imageLoad(in_bounce_bounce, t).rgb, imageLoad(in_occlusion, t).r);
+    }
+    imageStore(out_precombined, cascade_texel(dir, l, v), sum);
+}

@@ -1,0 +1,77 @@
+// Addressing and sampling of the voxel cascades (layout in cascade_types.h). The including
+// shader declares `cascade` (a CascadeConstants uniform) before including this file.
+#ifndef CONESCOPE_SHADERS_SHARED_CASCADE_GLSL
+#define CONESCOPE_SHADERS_SHARED_CASCADE_GLSL
+
+#define FACE_PX 0
+#define FACE_NX 1
+#define FACE_PY 2
+#define FACE_NY 3
+#define FACE_PZ 4
+#define FACE_NZ 5
+
+int cascade_resolution() { return int(cascade.info.y); }
+int cascade_count() { return int(cascade.info.x); }
+float level_voxel(int l) { return cascade.levels[l].origin_voxel.w; }
+vec3 level_origin(int l) { return cascade.levels[l].origin_voxel.xyz; }
+
+vec3 face_dir(int f) {
+    vec3 d = vec3(0.0);
+    d[f / 2] = (f % 2 == 0) ? 1.0 : -1.0;
+    return d;
+}
+
+// Continuous voxel coordinates of world point p in level l: voxel (i,j,k) spans [i, i+1).
+vec3 level_coord(int l, vec3 p) { return (p - level_origin(l)) / level_voxel(l); }
+
+// True when p is at least `margin` voxels inside level l's box.
+bool inside_level(int l, vec3 p, float margin) {
+    vec3 c = level_coord(l, p);
+    float r = float(cascade_resolution());
+    return all(greaterThanEqual(c, vec3(margin))) && all(lessThanEqual(c, vec3(r - margin)));
+}
+
+// World centre of voxel v of level l.
+vec3 voxel_centre(int l, ivec3 v) { return level_origin(l) + (vec3(v) + 0.5) * level_voxel(l); }
+
+// Texel of voxel v, face (or direction) `slot` in a texture with `slots` slots across x.
+ivec3 cascade_texel(int slot, int l, ivec3 v) {
+    int r = cascade_resolution();
+    return ivec3(slot * r + v.x, l * r + v.y, v.z);
+}
+
+// Normalised texture coordinate of continuous voxel coordinate c in slot `slot` of level l,
+// clamped half a texel inside the R^3 tile so filtering never bleeds between tiles (P3).
+vec3 cascade_uvw(int slot, int slots, int l, vec3 c) {
+    float r = float(cascade_resolution());
+    vec3 cc = clamp(c, vec3(0.5), vec3(r - 0.5));
+    return vec3((float(slot) * r + cc.x) / (float(slots) * r), (float(l) * r + cc.y) / (float(cascade_count()) * r),
+                cc.z / r);
+}
+
+// The three faces a cone along d sees (those facing -d) and their weights, which sum to 1 so
+// diagonal directions are not brighter than axial ones (P13).
+void faces_seen(vec3 d, out ivec3 faces, out vec3 weights) {
+    faces = ivec3(d.x > 0.0 ? FACE_NX : FACE_PX, d.y > 0.0 ? FACE_NY : FACE_PY, d.z > 0.0 ? FACE_NZ : FACE_PZ);
+    vec3 a = abs(d);
+    weights = a / max(a.x + a.y + a.z, 1e-8);
+}
+
+// Level whose voxels match a cone footprint of diameter `diameter` at p: the finest level
+// >= min_level that contains p (one voxel of margin), or -1 once the cone has left the top
+// level (P16: clamped to the top cascade, then the cone ends).
+int level_for_footprint(vec3 p, float diameter, int min_level) {
+    float ratio = cascade_count() > 1 ? level_voxel(1) / level_voxel(0) : 2.0;
+    int l = max(min_level, int(floor(log(max(diameter / level_voxel(0), 1.0)) / log(ratio))));
+    l = min(l, cascade_count() - 1);  // P16: a footprint wider than the top level's voxels samples the top level
+    for (; l < cascade_count(); ++l)
+        if (cascade.levels[l].min_index.w != 0 && inside_level(l, p, 1.0)) return l;
+    return -1;
+}
+
+// Opacity of a sample taken over `step` metres from a voxel of size `voxel` with opacity a.
+float opacity_for_step(float a, float step, float voxel) {
+    return 1.0 - pow(clamp(1.0 - a, 0.0, 1.0), step / voxel);
+}
+
+#endif

@@ -1,0 +1,38 @@
+// Cone tracing through the pre-combined direction texture (P13), shared by the far-cone pass
+// (P14) and the screen-space trace (P17). The including shader declares `cascade` and a
+// sampler3D `precombined` first.
+#ifndef CONESCOPE_SHADERS_SHARED_CONE_TRACE_GLSL
+#define CONESCOPE_SHADERS_SHARED_CONE_TRACE_GLSL
+
+// Front-to-back accumulation along direction index `dir` from distance t0 to t1 (metres) from
+// `origin`, starting in level `start_level`. Returns rgb radiance and a = 1 - transmittance;
+// `escaped` tells whether the cone left the top cascade (then the sky shows through).
+vec4 trace_precombined(vec3 origin, int dir, float tan_half, int start_level, float t0, float t1, out bool escaped) {
+    vec3 d = cascade.directions[dir].xyz;
+    vec3 radiance = vec3(0.0);
+    float transmittance = 1.0;
+    float t = t0;
+    escaped = false;
+    for (int step = 0; step < 256 && transmittance > 0.01 && t < t1; ++step) {
+        vec3 p = origin + d * t;
+        float diameter = max(2.0 * t * tan_half, level_voxel(start_level));
+        int l = level_for_footprint(p, diameter, start_level);
+        if (l < 0) {
+            escaped = true;
+            break;
+        }
+        float voxel = level_voxel(l);
+        // Half a voxel of the level sampled: where the footprint outgrows the top level (P16) a
+        // longer step would jump over walls one voxel thick.
+        float step_length = 0.5 * voxel;
+        vec4 s = textureLod(precombined, cascade_uvw(dir, CASCADE_DIRECTIONS, l, level_coord(l, p)), 0.0);
+        float alpha = opacity_for_step(s.a, step_length, voxel);
+        if (s.a > 1e-4) radiance += transmittance * alpha / s.a * s.rgb;
+        transmittance *= 1.0 - alpha;
+        t += step_length;
+    }
+    if (t >= cascade.cone.w) escaped = true;
+    return vec4(radiance, 1.0 - transmittance);
+}
+
+#endif

@@ -1,0 +1,369 @@
+// Phase A, the voxel cascades (P1-P16), read back from the GPU and checked against numbers
+// worked out from the test scenes. Scenes are built here from boxes with known extents.
+#include <cmath>
+
+#include "core/cascades/cascades.h"
+#include "core/frame/renderer.h"
+#include "core/snapshot.h"
+#include "gpu/gpu_test.h"
+
+namespace cs::test {
+namespace {
+
+constexpr int kR = 32;
+
+// A closed box, normals out (or in, for a room's inner shell).
+void add_box(Scene& scene, const std::string& name, glm::vec3 lo, glm::vec3 hi, uint32_t material, bool inward = false) {
+    Mesh m;
+    m.name = name;
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side = 0; side < 2; ++side) {
+            glm::vec3 n(0.0f);
+            n[axis] = (side ? 1.0f : -1.0f) * (inward ? -1.0f : 1.0f);
+            const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            const uint32_t base = uint32_t(m.vertices.size());
+            for (int k = 0; k < 4; ++k) {
+                glm::vec3 p;
+                p[axis] = side ? hi[axis] : lo[axis];
+                p[u] = (k == 1 || k == 2) ? hi[u] : lo[u];
+                p[v] = (k >= 2) ? hi[v] : lo[v];
+                m.vertices.push_back({p, n, material});
+            }
+            m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+        }
+    scene.meshes.push_back(std::move(m));
+}
+
+Scene empty_scene(glm::vec3 eye) {
+    Scene s;
+    s.name = "test";
+    s.materials = {{"white", glm::vec3(0.8f), glm::vec3(0.0f)}};
+    s.camera.eye = eye;
+    s.camera.target = eye + glm::vec3(0.0f, 0.0f, -1.0f);
+    return s;
+}
+
+// Room with 0.2 m thick walls: inner [0.4, 2.8]^3, outer [0.2, 3.0]^3.
+void add_room(Scene& s, uint32_t material) {
+    add_box(s, "room-outer", glm::vec3(0.2f), glm::vec3(3.0f), material);
+    add_box(s, "room-inner", glm::vec3(0.4f), glm::vec3(2.8f), material, true);
+}
+
+class CascadesTest : public GpuTest {
+protected:
+    // Renders `frames` frames with the given parameter overrides (resolution 32 always).
+    std::unique_ptr<Renderer> render(const Scene& scene, std::vector<std::string> sets, int frames) {
+        params_ = std::make_unique<ParamRegistry>();
+        Renderer::declare_params(*params_);
+        sets.push_back("cascades.resolution=" + std::to_string(kR));
+        for (const auto& s : sets) EXPECT_TRUE(params_->set_assignment(s).ok()) << s;
+        auto r = std::make_unique<Renderer>(ctx(), scene, *params_, 32, 32);
+        for (int f = 0; f < frames; ++f) r->render_frame(f / 30.0);
+        r->finish();
+        return r;
+    }
+    std::unique_ptr<ParamRegistry> params_;
+};
+
+// Value of `slot` (face 0..5 or direction 0..15), level l, voxel (i,j,k), channel c.
+float at(const VolumeSnapshot& v, int slot, int l, int i, int j, int k, int c) {
+    return v.at(uint32_t(slot * kR + i), uint32_t(l * kR + j), uint32_t(k), uint32_t(c));
+}
+
+TEST_F(CascadesTest, SolidBoxVoxelizesFilled) {
+    // Level 0: voxel 0.1 m, camera at 1.605 -> the level spans [0, 3.2]^3.
+    Scene s = empty_scene(glm::vec3(1.605f));
+    s.materials[0].albedo = {0.6f, 0.5f, 0.4f};
+    const glm::vec3 lo(0.425f, 0.625f, 0.825f), hi(2.425f, 1.825f, 2.425f);  // 2.0 x 1.2 x 1.6 m
+    add_box(s, "box", lo, hi, 0);
+    auto r = render(s, {"cascades.count=1", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 1);
+    const auto& level = r->cascades()->constants().levels[0];
+    ASSERT_EQ(glm::vec3(level.origin_voxel), glm::vec3(0.0f));
+    const VolumeSnapshot occ = snapshot_volume(r->cascades()->textures().occlusion);
+    const VolumeSnapshot albedo = snapshot_volume(r->cascades()->textures().albedo);
+
+    int opaque = 0;
+    for (int k = 0; k < kR; ++k)
+        for (int j = 0; j < kR; ++j)
+            for (int i = 0; i < kR; ++i) {
+                const glm::vec3 c = (glm::vec3(i, j, k) + 0.5f) * 0.1f;
+                float min_occ = 1.0f, max_occ = 0.0f;
+                for (int f = 0; f < 6; ++f) {
+                    min_occ = std::min(min_occ, at(occ, f, 0, i, j, k, 0));
+                    max_occ = std::max(max_occ, at(occ, f, 0, i, j, k, 0));
+                }
+                opaque += min_occ >= 0.5f;
+                const bool deep_inside = glm::all(glm::greaterThan(c, lo + 0.1f)) && glm::all(glm::lessThan(c, hi - 0.1f));
+                const bool far_outside = glm::any(glm::lessThan(c, lo - 0.1f)) || glm::any(glm::greaterThan(c, hi + 0.1f));
+                if (deep_inside) {
+                    ASSERT_EQ(min_occ, 1.0f) << "hole inside the box at " << i << "," << j << "," << k;
+                }
+                if (far_outside) {
+                    ASSERT_EQ(max_occ, 0.0f) << "occlusion outside the box at " << i << "," << j << "," << k;
+                }
+            }
+    // 20 x 12 x 16 voxel centres lie inside: 3840 voxels of 1 litre = 3.84 m^3, the box's volume.
+    const double volume = opaque * 0.001;
+    EXPECT_NEAR(volume, 3.84, 0.02 * 3.84) << opaque << " opaque voxels";
+    // The surface voxel holding the +x face (x = 2.425 in voxel 24) shows the albedo on its
+    // +x face and nothing on its -x face, which no surface faces.
+    EXPECT_NEAR(at(albedo, 0, 0, 24, 10, 15, 0), 0.6f, 2e-3f);
+    EXPECT_NEAR(at(albedo, 0, 0, 24, 10, 15, 2), 0.4f, 2e-3f);
+    EXPECT_EQ(at(albedo, 1, 0, 24, 10, 15, 0), 0.0f);
+    // The first inner layer (P8) carries the surface attributes; deeper voxels are black.
+    EXPECT_NEAR(at(albedo, 0, 0, 23, 10, 15, 0), 0.6f, 2e-3f);
+    EXPECT_EQ(at(albedo, 0, 0, 15, 10, 15, 0), 0.0f);
+}
+
+TEST_F(CascadesTest, OneVoxelWallsHaveNoHolesAlongAnyAxis) {
+    Scene s = empty_scene(glm::vec3(1.605f));
+    // Three 6 cm slabs, each inside one voxel layer, one facing each axis, kept apart.
+    add_box(s, "wall-x", {0.42f, 0.6f, 0.6f}, {0.48f, 2.2f, 2.2f}, 0);
+    add_box(s, "wall-y", {0.6f, 2.62f, 0.6f}, {2.2f, 2.68f, 2.2f}, 0);
+    add_box(s, "wall-z", {0.6f, 0.6f, 2.82f}, {2.2f, 2.2f, 2.88f}, 0);
+    auto r = render(s, {"cascades.count=1", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 1);
+    const VolumeSnapshot occ = snapshot_volume(r->cascades()->textures().occlusion);
+    int holes = 0;
+    for (int a = 6; a < 22; ++a)
+        for (int b = 6; b < 22; ++b) {
+            // Looking along the wall's normal through its voxel layer, both faces are opaque.
+            for (int side = 0; side < 2; ++side) {
+                holes += at(occ, 0 + side, 0, 4, a, b, 0) < 0.99f;   // wall-x: voxel layer i = 4
+                holes += at(occ, 2 + side, 0, a, 26, b, 0) < 0.99f;  // wall-y: j = 26
+                holes += at(occ, 4 + side, 0, a, b, 28, 0) < 0.99f;  // wall-z: k = 28
+            }
+        }
+    EXPECT_EQ(holes, 0);
+}
+
+TEST_F(CascadesTest, UniformSkyGivesIrradiancePiL) {
+    // A lone 8 cm quad facing up in the middle of a voxel, under a uniform sky: its +Y face
+    // reflects albedo / pi * E, with E = pi L for an unoccluded hemisphere.
+    Scene s = empty_scene(glm::vec3(1.605f));
+    s.materials[0].albedo = glm::vec3(0.5f);
+    s.sky.radiance = {0.5f, 1.0f, 2.0f};
+    Mesh quad;
+    quad.name = "probe";
+    for (glm::vec2 c : {glm::vec2(1.61f, 1.61f), glm::vec2(1.69f, 1.61f), glm::vec2(1.69f, 1.69f), glm::vec2(1.61f, 1.69f)})
+        quad.vertices.push_back({glm::vec3(c.x, 1.65f, c.y), glm::vec3(0, 1, 0), 0});
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    s.meshes.push_back(quad);
+    auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 2);
+    const VolumeSnapshot direct = snapshot_volume(r->cascades()->textures().direct);
+    const glm::vec3 want = 0.5f * s.sky.radiance;
+    for (int c = 0; c < 3; ++c) {
+        const float got = at(direct, 2, 0, 16, 16, 16, c);
+        // 5%: the probe's own voxel, one voxel behind each cone's start, leaks into the first
+        // trilinear samples and shades the cones a little.
+        EXPECT_NEAR(got, want[c], 0.05f * want[c]) << "channel " << c << ": irradiance " << got / 0.5f * 3.14159f
+                                                   << " vs pi L = " << 3.14159f * s.sky.radiance[c];
+        EXPECT_EQ(at(direct, 3, 0, 16, 16, 16, c), 0.0f) << "the quad's underside reflects nothing";
+    }
+}
+
+TEST_F(CascadesTest, BouncesInAClosedWhiteBoxEachAddLess) {
+    Scene s = empty_scene(glm::vec3(1.605f));
+    add_room(s, 0);
+    s.materials.push_back({"lamp", glm::vec3(0.8f), glm::vec3(20.0f)});
+    add_box(s, "lamp", {1.3f, 2.72f, 1.3f}, {1.9f, 2.78f, 1.9f}, 1);
+    auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all", "bounce.boost_scale=0"}, 6);
+    auto& t = r->cascades()->textures();
+    const VolumeSnapshot input = snapshot_volume(t.input), direct = snapshot_volume(t.direct),
+                         bounce = snapshot_volume(t.bounce), bb = snapshot_volume(t.bounce_bounce);
+    double d = 0, b = 0, second = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int k = 0; k < kR; ++k)
+            for (int j = 0; j < kR; ++j)
+                for (int i = 0; i < kR; ++i)
+                    for (int c = 0; c < 3; ++c) {
+                        d += at(direct, f, 0, i, j, k, c);
+                        b += at(bounce, f, 0, i, j, k, c);
+                        second += at(bb, f, 0, i, j, k, c) - at(input, f, 0, i, j, k, c) - at(direct, f, 0, i, j, k, c) -
+                                  at(bounce, f, 0, i, j, k, c);
+                    }
+    std::printf("closed white box (albedo 0.8): direct %.2f, first bounce %.2f, second bounce %.2f\n", d, b, second);
+    EXPECT_GT(d, 0.0);
+    EXPECT_GT(b, 0.0);
+    EXPECT_GT(second, 0.0);
+    EXPECT_LT(b, d) << "the first bounce adds less than the direct light";
+    EXPECT_LT(second, b) << "the second bounce adds less than the first";
+    EXPECT_GT(b, 0.1 * d) << "a white box should bounce a good part of its light";
+    // Bounce-Bounce >= direct + bounce >= direct, everywhere.
+    for (int k = 0; k < kR; k += 3)
+        for (int j = 0; j < kR; j += 3)
+            for (int i = 0; i < kR; i += 3)
+                for (int f = 0; f < 6; ++f)
+                    ASSERT_GE(at(bb, f, 0, i, j, k, 0) + 1e-3f, at(direct, f, 0, i, j, k, 0) + at(bounce, f, 0, i, j, k, 0));
+}
+
+TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
+    Scene s = empty_scene(glm::vec3(1.605f));
+    add_room(s, 0);
+    s.sun.direction = glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f));
+    s.sun.irradiance = glm::vec3(3.0f);
+    s.sky.radiance = glm::vec3(0.3f);
+    auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 5);
+    const VolumeSnapshot bb = snapshot_volume(r->cascades()->textures().bounce_bounce);
+    const VolumeSnapshot normal = snapshot_volume(r->cascades()->textures().normal);
+    double inside = 0, outside = 0;
+    int n_inside = 0, n_outside = 0;
+    for (int k = 0; k < kR; ++k)
+        for (int j = 0; j < kR; ++j)
+            for (int i = 0; i < kR; ++i) {
+                if (at(normal, 0, 0, i, j, k, 3) < 1.0f) continue;  // surface voxels only
+                const glm::vec3 c = (glm::vec3(i, j, k) + 0.5f) * 0.1f;
+                const bool in_room = glm::all(glm::greaterThan(c, glm::vec3(0.4f))) && glm::all(glm::lessThan(c, glm::vec3(2.8f)));
+                double sum = 0;
+                for (int f = 0; f < 6; ++f) sum += at(bb, f, 0, i, j, k, 1);
+                (in_room ? inside : outside) += sum;
+                (in_room ? n_inside : n_outside) += 1;
+            }
+    if (std::getenv("CS_DEBUG_COLUMN")) {
+        const VolumeSnapshot occ = snapshot_volume(r->cascades()->textures().occlusion);
+        const VolumeSnapshot direct = snapshot_volume(r->cascades()->textures().direct);
+        for (int j = 0; j < kR; ++j)
+            std::printf("j=%2d occ(+y)=%.2f occ(+x)=%.2f normal.w=%.2f bb(+y)=%.3f direct(+y)=%.3f\n", j,
+                        at(occ, 2, 0, 16, j, 16, 0), at(occ, 0, 0, 16, j, 16, 0), at(normal, 0, 0, 16, j, 16, 3),
+                        at(bb, 2, 0, 16, j, 16, 1), at(direct, 2, 0, 16, j, 16, 1));
+    }
+    ASSERT_GT(n_inside, 100);
+    ASSERT_GT(n_outside, 100);
+    const double leaked = (inside / n_inside) / (outside / n_outside);
+    std::printf("sealed box: mean radiance inside / outside = %.4f (leaked fraction)\n", leaked);
+    // Measured 3.9% with 0.2 m walls (two voxels of level 0, one of level 1): trilinear samples
+    // of the one-voxel wall at level 1 let a little through.
+    EXPECT_LT(leaked, 0.05);
+}
+
+TEST_F(CascadesTest, PrecombinedEqualsTheThreeFaceBlend) {
+    Scene s = empty_scene(glm::vec3(1.605f));
+    add_room(s, 0);
+    s.sky.radiance = glm::vec3(0.3f);
+    s.sun.direction = glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f));
+    s.sun.irradiance = glm::vec3(3.0f);
+    auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 2);
+    auto& t = r->cascades()->textures();
+    const VolumeSnapshot bb = snapshot_volume(t.bounce_bounce), occ = snapshot_volume(t.occlusion),
+                         pre = snapshot_volume(t.precombined);
+    const auto& dirs = cascade_directions();
+    double max_err = 0.0;
+    int checked = 0;
+    for (int d = 0; d < kCascadeDirections; ++d) {
+        const glm::vec3 dir = dirs[size_t(d)];
+        const glm::vec3 w = glm::abs(dir) / (std::abs(dir.x) + std::abs(dir.y) + std::abs(dir.z));
+        const int faces[3] = {dir.x > 0 ? 1 : 0, dir.y > 0 ? 3 : 2, dir.z > 0 ? 5 : 4};
+        for (int k = 0; k < kR; k += 2)
+            for (int j = 0; j < kR; j += 2)
+                for (int i = 0; i < kR; i += 2)
+                    for (int c = 0; c < 4; ++c) {
+                        double want = 0;
+                        for (int a = 0; a < 3; ++a)
+                            want += w[a] * (c < 3 ? at(bb, faces[a], 0, i, j, k, c) : at(occ, faces[a], 0, i, j, k, 0));
+                        const double got = at(pre, d, 0, i, j, k, c);
+                        max_err = std::max(max_err, std::abs(got - want) / std::max(1.0, std::abs(want)));
+                        ++checked;
+                    }
+    }
+    EXPECT_LT(max_err, 2e-3) << "relative to max(1, value), over " << checked << " values (RGBA16F storage)";
+}
+
+Scene floor_scene(glm::vec3 eye) {
+    Scene s = empty_scene(eye);
+    s.sky.radiance = {0.4f, 0.6f, 1.0f};
+    add_box(s, "floor", {-5.0f, 0.52f, -5.0f}, {10.0f, 0.58f, 10.0f}, 0);
+    add_box(s, "block", {1.0f, 0.58f, 1.0f}, {1.6f, 1.2f, 1.6f}, 0);
+    return s;
+}
+
+TEST_F(CascadesTest, MovingByWholeVoxelsAndBackMatchesNeverMoving) {
+    const glm::vec3 c0(1.605f, 1.605f, 1.605f);
+    const std::vector<std::string> sets = {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all"};
+    Scene s = floor_scene(c0);
+    auto still = render(s, sets, 10);
+    const VolumeSnapshot still_bb = snapshot_volume(still->cascades()->textures().bounce_bounce);
+    const VolumeSnapshot still_albedo = snapshot_volume(still->cascades()->textures().albedo);
+
+    params_ = std::make_unique<ParamRegistry>();
+    Renderer::declare_params(*params_);
+    for (const auto& a : sets) ASSERT_TRUE(params_->set_assignment(a).ok());
+    ASSERT_TRUE(params_->set("cascades.resolution", std::to_string(kR)).ok());
+    Renderer moving(ctx(), s, *params_, 32, 32);
+    int frame = 0;
+    auto run = [&](glm::vec3 eye, int n) {
+        moving.camera().eye = eye;
+        for (int i = 0; i < n; ++i) moving.render_frame(frame++ / 30.0);
+    };
+    run(c0, 3);
+    run(c0 + glm::vec3(0.6f, 0.0f, -0.4f), 3);  // 3 and 2 voxels of level 1, 6 and 4 of level 0
+    run(c0, 4);
+    moving.finish();
+    EXPECT_EQ(moving.graph().gpu_ms(0).size(), 2u) << "cascade-scroll ran on the two frames the levels moved";
+    const VolumeSnapshot moved_bb = snapshot_volume(moving.cascades()->textures().bounce_bounce);
+    const VolumeSnapshot moved_albedo = snapshot_volume(moving.cascades()->textures().albedo);
+    EXPECT_EQ(moved_albedo.texels, still_albedo.texels) << "voxelization after moving back differs";
+    double max_err = 0.0;
+    for (size_t i = 0; i < still_bb.texels.size(); ++i)
+        max_err = std::max(max_err, double(std::abs(moved_bb.texels[i] - still_bb.texels[i])));
+    EXPECT_LT(max_err, 2e-3) << "Bounce-Bounce light after moving and coming back (absolute, sky 0.4..1.0)";
+}
+
+TEST_F(CascadesTest, ScrolledInSlabsComeFromTheLevelAbove) {
+    // Level 0 moves by one voxel in +x while level 1 stays: with light transport frozen (debug
+    // switch), voxels that stay take the old data shifted by one, the slab at x = 31 takes
+    // level 1's light at the same place.
+    const glm::vec3 c0(1.605f, 1.605f, 1.605f), c1(1.705f, 1.605f, 1.605f);
+    Scene s = floor_scene(c0);
+    params_ = std::make_unique<ParamRegistry>();
+    Renderer::declare_params(*params_);
+    for (const char* a : {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all", "cascades.resolution=32"})
+        ASSERT_TRUE(params_->set_assignment(a).ok());
+    Renderer r(ctx(), s, *params_, 32, 32);
+    for (int f = 0; f < 4; ++f) r.render_frame(f / 30.0);
+    r.finish();
+    const VolumeSnapshot before = snapshot_volume(r.cascades()->textures().direct);
+    const glm::ivec4 l1_before = r.cascades()->constants().levels[1].min_index;
+    ASSERT_TRUE(params_->set("cascades.debug_freeze_light", "true").ok());
+    r.camera().eye = c1;
+    r.render_frame(4 / 30.0);
+    r.finish();
+    ASSERT_EQ(r.cascades()->constants().levels[1].min_index, l1_before) << "level 1 must not move";
+    ASSERT_EQ(r.cascades()->constants().levels[0].min_index.x, r.cascades()->constants().previous[0].min_index.x + 1);
+    const VolumeSnapshot after = snapshot_volume(r.cascades()->textures().direct);
+
+    int compared = 0, lit_slab = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int k = 0; k < kR; ++k)
+            for (int j = 0; j < kR; ++j) {
+                for (int i = 0; i + 1 < kR; ++i)
+                    for (int c = 0; c < 3; ++c) ASSERT_EQ(at(after, f, 0, i, j, k, c), at(before, f, 0, i + 1, j, k, c));
+                // Slab voxel (31, j, k): level 0's origin is now x = 0.1 m, so its centre is at
+                // x = 0.1 + 31.5 * 0.1 = 3.25 m; level 1 (origin -1.6 m, voxel 0.2 m) has it at 24.25.
+                const float l1x = 24.25f, l1y = (j + 0.5f) * 0.5f + 8.0f, l1z = (k + 0.5f) * 0.5f + 8.0f;
+                auto level1 = [&](float x, float y, float z, int c) {
+                    // trilinear, as the GPU samples it (texel centres at n + 0.5)
+                    const float fx = x - 0.5f, fy = y - 0.5f, fz = z - 0.5f;
+                    const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy)), z0 = int(std::floor(fz));
+                    const float tx = fx - x0, ty = fy - y0, tz = fz - z0;
+                    float sum = 0;
+                    for (int dz = 0; dz < 2; ++dz)
+                        for (int dy = 0; dy < 2; ++dy)
+                            for (int dx = 0; dx < 2; ++dx) {
+                                const int xi = std::clamp(x0 + dx, 0, kR - 1), yi = std::clamp(y0 + dy, 0, kR - 1),
+                                          zi = std::clamp(z0 + dz, 0, kR - 1);
+                                sum += (dx ? tx : 1 - tx) * (dy ? ty : 1 - ty) * (dz ? tz : 1 - tz) *
+                                       at(before, f, 1, xi, yi, zi, c);
+                            }
+                    return sum;
+                };
+                for (int c = 0; c < 3; ++c) {
+                    const float want = level1(l1x, l1y, l1z, c), got = at(after, f, 0, kR - 1, j, k, c);
+                    ASSERT_NEAR(got, want, 0.02f * want + 2e-3f) << "slab voxel j=" << j << " k=" << k << " face " << f;
+                    lit_slab += got > 0.01f;
+                    ++compared;
+                }
+            }
+    EXPECT_GT(lit_slab, 10) << "the slab crosses the lit floor; some of it must carry light";
+}
+
+}  // namespace
+}  // namespace cs::test

@@ -1,0 +1,85 @@
+#include "workbench/session.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "core/frame/renderer.h"
+#include "workbench/output_dir.h"
+
+namespace cs {
+
+void add_session_flags(CLI::App& app, SessionOptions& o) {
+    app.add_option("--scene", o.scene, "demo, cornell, or a .obj/.gltf/.glb/.json scene file")->capture_default_str();
+    app.add_option("--frames", o.frames, "frames to render (30 Hz scene time)")->capture_default_str();
+    app.add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str();
+    app.add_option("--eye", o.eye, "camera position X,Y,Z in metres (overrides the scene's)");
+    app.add_option("--target", o.target, "camera target X,Y,Z in metres");
+    app.add_option("--fov", o.fov_deg, "vertical field of view in degrees");
+    app.add_option("--set", o.sets, "set a pipeline parameter, name=value (see `conescope params`)");
+    app.add_option("--out", o.out, "output directory")->capture_default_str();
+    app.add_option("--device", o.device, "Vulkan device index (see `conescope devices`); default: a GPU if any");
+    app.add_flag("--validate", o.validate, "enable VK_LAYER_KHRONOS_validation; errors make the command exit 1");
+    app.add_flag("--force", o.force, "write into an output directory that holds other files");
+}
+
+int open_session(const SessionOptions& o, const std::string& command, Session& session) {
+    auto bad_input = [&](const std::string& message) {
+        std::fprintf(stderr, "conescope %s: %s\n", command.c_str(), message.c_str());
+        return 2;
+    };
+    if (o.frames < 1 || o.frames > 100000) return bad_input("--frames " + std::to_string(o.frames) + ": expected 1 to 100000");
+    auto size = parse_size("--size", o.size);
+    if (!size) return bad_input(size.error().message);
+    session.size = *size;
+    if (o.fov_deg && !(*o.fov_deg > 0.0 && *o.fov_deg < 180.0))
+        return bad_input("--fov " + std::to_string(*o.fov_deg) + ": expected degrees between 0 and 180");
+    auto loaded = load_scene(o.scene);
+    if (!loaded) return bad_input(loaded.error().message);
+    session.scene = std::move(loaded).value();
+    Camera& camera = session.scene.camera;
+    if (o.eye) {
+        auto v = parse_vec3("--eye", *o.eye);
+        if (!v) return bad_input(v.error().message);
+        camera.eye = *v;
+    }
+    if (o.target) {
+        auto v = parse_vec3("--target", *o.target);
+        if (!v) return bad_input(v.error().message);
+        camera.target = *v;
+    }
+    if (o.fov_deg) camera.fov_y_deg = float(*o.fov_deg);
+    if (glm::length(camera.eye - camera.target) < 1e-6f)
+        return bad_input("--eye and --target: the camera's eye and target are the same point");
+
+    Renderer::declare_params(session.params);
+    for (const auto& [name, value] : session.scene.params)
+        if (auto s = session.params.set(name, value); !s) return bad_input(o.scene + ": params: " + s.error().message);
+    for (const auto& assignment : o.sets)
+        if (auto s = session.params.set_assignment(assignment); !s) return bad_input("--set " + s.error().message);
+
+    if (o.device >= 0) {
+        auto devices = Context::list_devices();
+        if (devices && size_t(o.device) >= devices->size())
+            return bad_input("--device " + std::to_string(o.device) + ": there are " +
+                             std::to_string(devices->size()) + " Vulkan device(s); see `conescope devices`");
+    }
+    if (auto s = prepare_output_dir(o.out, "--out", o.force); !s) return bad_input(s.error().message);
+
+    auto ctx = Context::create({o.device, o.validate});
+    if (!ctx) {
+        std::fprintf(stderr, "conescope %s: %s\n", command.c_str(), ctx.error().message.c_str());
+        return 1;
+    }
+    session.ctx = std::move(ctx).value();
+    const DeviceInfo& d = session.ctx->info();
+    std::printf("device %u: %s (%s), driver %s, Vulkan %s%s\n", d.index, d.name.c_str(), d.type.c_str(),
+                d.driver.c_str(), d.api_version.c_str(), o.validate ? ", validation on" : "");
+    std::printf("scene %s: %zu triangles, %zu capsules, %zu point lights; %d frames at %ux%u\n",
+                session.scene.name.c_str(), session.scene.triangle_count(), session.scene.capsules.size(),
+                session.scene.point_lights.size(), o.frames, size->width, size->height);
+    std::fflush(stdout);
+    return 0;
+}
+
+}  // namespace cs

@@ -1,0 +1,54 @@
+// What `run`, `export` (and later `bench`, `record`) share: the flags that pick a scene, a
+// camera, parameters, a size, an output directory and a device, checked in that order before
+// the device starts, and the opened session they give.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/params.h"
+#include "core/scene/scene.h"
+#include "core/vk/context.h"
+#include "workbench/cli_values.h"
+
+namespace CLI {
+class App;
+}
+
+namespace cs {
+
+struct SessionOptions {
+    std::string scene = "demo";
+    int frames = 16;
+    std::string size = "640x360";
+    std::optional<std::string> eye, target;
+    std::optional<double> fov_deg;
+    std::vector<std::string> sets;  // name=value
+    std::string out = "out/run";
+    int device = -1;
+    bool validate = false;
+    bool force = false;
+};
+
+// Adds the shared flags to a subcommand.
+void add_session_flags(CLI::App& command, SessionOptions& options);
+
+struct Session {
+    Scene scene;
+    ParamRegistry params;
+    Size2D size;
+    std::unique_ptr<Context> ctx;
+};
+
+// Checks every flag, loads the scene, applies its params then --set, prepares the output
+// directory and opens the device. Returns 0 and fills `session`, or the exit code (2: bad
+// input, 1: no usable device) after printing "conescope <command>: <what is wrong>".
+int open_session(const SessionOptions& options, const std::string& command, Session& session);
+
+// Seconds of scene time between two frames: runs are on a fixed 30 Hz timeline so the same
+// flags give the same frames whatever the device's speed.
+inline constexpr double kFrameSeconds = 1.0 / 30.0;
+
+}  // namespace cs
