@@ -18,6 +18,7 @@ add_library(cs_core STATIC
   passes/tonemap_pass.cpp
   frame/renderer.cpp
   frame/scene_gpu.cpp
+  frame/mesh_pipeline.cpp
   output/image_writer.cpp
   output/vtk_xml.cpp
   snapshot.cpp

@@ -4,6 +4,7 @@ add_library(cs_workbench STATIC
   output_dir.cpp
   run_command.cpp
   session.cpp
+  bench_command.cpp
 )
 target_include_directories(cs_workbench PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(cs_workbench PRIVATE ${CS_WARNINGS})

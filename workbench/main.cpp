@@ -1,5 +1,5 @@
-// conescope: the command line. Subcommands: run, export cascades, devices, params. (`gui`,
-// `bench`, `record`, `replay` and `compare` arrive with their issues.)
+// conescope: the command line. Subcommands: run, export cascades, bench cascades, devices,
+// params. (`gui`, `record`, `replay` and `compare` arrive with their issues.)
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -7,6 +7,7 @@
 #include "core/frame/renderer.h"
 #include "core/params.h"
 #include "core/vk/context.h"
+#include "workbench/bench_command.h"
 #include "workbench/run_command.h"
 
 namespace {
@@ -65,6 +66,16 @@ int main(int argc, char** argv) {
     export_cascades->add_option("--only", export_options.only, "texture names to export (default: all)")
         ->delimiter(',');
 
+    cs::BenchOptions bench;
+    bench.session.frames = 72;
+    bench.session.out = "";
+    CLI::App* bench_cmd = app.add_subcommand("bench", "measure pipeline variants side by side in one process");
+    bench_cmd->require_subcommand(1);
+    CLI::App* bench_cascades = bench_cmd->add_subcommand(
+        "cascades", "amortized cascade update: the ctz schedule (P5) against updating all levels every frame");
+    cs::add_session_flags(*bench_cascades, bench.session);
+    bench_cascades->add_option("--json", bench.json, "also write the results as JSON to this file");
+
     app.add_subcommand("devices", "list the Vulkan devices and which one --device N selects");
     app.add_subcommand("params", "list every pipeline parameter with its default, range and meaning");
 
@@ -81,6 +92,7 @@ int main(int argc, char** argv) {
     }
     if (run_cmd->parsed()) return cs::run_command(run);
     if (export_cascades->parsed()) return cs::export_cascades_command(export_options);
+    if (bench_cascades->parsed()) return cs::bench_cascades_command(bench);
     if (app.got_subcommand("devices")) return devices_command();
     if (app.got_subcommand("params")) return params_command();
     std::printf("%s", app.help().c_str());

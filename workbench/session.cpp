@@ -17,7 +17,7 @@ void add_session_flags(CLI::App& app, SessionOptions& o) {
     app.add_option("--target", o.target, "camera target X,Y,Z in metres");
     app.add_option("--fov", o.fov_deg, "vertical field of view in degrees");
     app.add_option("--set", o.sets, "set a pipeline parameter, name=value (see `conescope params`)");
-    app.add_option("--out", o.out, "output directory")->capture_default_str();
+    if (!o.out.empty()) app.add_option("--out", o.out, "output directory")->capture_default_str();
     app.add_option("--device", o.device, "Vulkan device index (see `conescope devices`); default: a GPU if any");
     app.add_flag("--validate", o.validate, "enable VK_LAYER_KHRONOS_validation; errors make the command exit 1");
     app.add_flag("--force", o.force, "write into an output directory that holds other files");
@@ -64,7 +64,8 @@ int open_session(const SessionOptions& o, const std::string& command, Session& s
             return bad_input("--device " + std::to_string(o.device) + ": there are " +
                              std::to_string(devices->size()) + " Vulkan device(s); see `conescope devices`");
     }
-    if (auto s = prepare_output_dir(o.out, "--out", o.force); !s) return bad_input(s.error().message);
+    if (!o.out.empty())
+        if (auto s = prepare_output_dir(o.out, "--out", o.force); !s) return bad_input(s.error().message);
 
     auto ctx = Context::create({o.device, o.validate});
     if (!ctx) {

@@ -26,13 +26,13 @@ struct SessionOptions {
     std::optional<std::string> eye, target;
     std::optional<double> fov_deg;
     std::vector<std::string> sets;  // name=value
-    std::string out = "out/run";
+    std::string out = "out/run";  // empty: the command writes no output directory (no --out flag)
     int device = -1;
     bool validate = false;
     bool force = false;
 };
 
-// Adds the shared flags to a subcommand.
+// Adds the shared flags to a subcommand (set `options.out` and `frames` defaults first).
 void add_session_flags(CLI::App& command, SessionOptions& options);
 
 struct Session {

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/check.h"
+#include "core/frame/mesh_pipeline.h"
 
 namespace cs {
 
@@ -135,65 +136,13 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     p.voxelize_layout = create_push_descriptor_layout(ctx, {kUbo, kSsbo, kStorage, kStorage},
                                                       VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
                                                       sizeof(gpu::VoxelizePush));
-    auto vert_code = load_spirv("cascade_voxelize.vert");
-    auto frag_code = load_spirv("cascade_voxelize.frag");
-    CS_CHECK(vert_code.ok() && frag_code.ok(), "cascade_voxelize SPIR-V missing");
-    auto vert = create_shader_module(ctx, *vert_code);
-    auto frag = create_shader_module(ctx, *frag_code);
-    VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
-                                                 {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
-    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stages[0].module = vert;
-    stages[0].pName = "main";
-    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = frag;
-    stages[1].pName = "main";
-    VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    VkVertexInputAttributeDescription attributes[3] = {
-        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(Vertex, position))},
-        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(Vertex, normal))},
-        {2, 0, VK_FORMAT_R32_UINT, uint32_t(offsetof(Vertex, material))},
-    };
-    VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vertex_input.vertexBindingDescriptionCount = 1;
-    vertex_input.pVertexBindingDescriptions = &binding;
-    vertex_input.vertexAttributeDescriptionCount = 3;
-    vertex_input.pVertexAttributeDescriptions = attributes;
-    VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-    viewport.viewportCount = 1;
-    viewport.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    raster.depthClampEnable = VK_TRUE;  // keep crossings in front of the level (winding count)
-    raster.polygonMode = VK_POLYGON_MODE_FILL;
-    raster.cullMode = VK_CULL_MODE_NONE;
-    raster.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dynamic.dynamicStateCount = 2;
-    dynamic.pDynamicStates = dynamic_states;
-    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
-    info.stageCount = 2;
-    info.pStages = stages;
-    info.pVertexInputState = &vertex_input;
-    info.pInputAssemblyState = &assembly;
-    info.pViewportState = &viewport;
-    info.pRasterizationState = &raster;
-    info.pMultisampleState = &multisample;
-    info.pDepthStencilState = &depth;
-    info.pColorBlendState = &blend;
-    info.pDynamicState = &dynamic;
-    info.layout = p.voxelize_layout.layout;
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    VK_CHECK(vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
-    ctx.set_name(VK_OBJECT_TYPE_PIPELINE, uint64_t(pipeline), "cascade-voxelize");
-    p.voxelize = UniqueHandle<VkPipeline>(ctx.device(), pipeline, vkDestroyPipeline);
+    MeshPipelineDesc desc;
+    desc.name = "cascade-voxelize";
+    desc.vertex_shader = "cascade_voxelize.vert";
+    desc.fragment_shader = "cascade_voxelize.frag";
+    desc.layout = p.voxelize_layout.layout;
+    desc.depth_clamp = true;  // keep crossings in front of the level (winding count)
+    p.voxelize = create_mesh_pipeline(ctx, desc);
 }
 
 Cascades::~Cascades() = default;
@@ -293,11 +242,7 @@ void Cascades::record_voxelize(PassContext& pc) {
                 gpu::VoxelizePush push{scene_.transform(i, 0.0), glm::ivec4(l, axis, 0, 0)};
                 vkCmdPushConstants(pc.cmd, p.voxelize_layout.layout,
                                    VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
-                VkBuffer vb = mesh.vertices.handle();
-                VkDeviceSize offset = 0;
-                vkCmdBindVertexBuffers(pc.cmd, 0, 1, &vb, &offset);
-                vkCmdBindIndexBuffer(pc.cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
-                vkCmdDrawIndexed(pc.cmd, mesh.index_count, 1, 0, 0, 0);
+                draw_mesh(pc.cmd, mesh);
             }
         }
         vkCmdEndRendering(pc.cmd);
@@ -353,6 +298,23 @@ void Cascades::record_propagate(PassContext& pc) {
     }
 }
 
+void Cascades::add_commit_pass(PassGraph& graph, const char* name, const char* stages, const std::vector<int>& levels,
+                               std::function<bool()> enabled) {
+    auto& t = textures_;
+    using IA = ImageAccess;
+    graph.add_pass({name, BudgetGroup::CascadeUpdate, stages, PassKind::Transfer,
+                    {{&t.direct_next, IA::TransferSrc}, {&t.bounce_next, IA::TransferSrc},
+                     {&t.bounce_bounce_next, IA::TransferSrc}, {&t.direct, IA::TransferDst},
+                     {&t.bounce, IA::TransferDst}, {&t.bounce_bounce, IA::TransferDst}},
+                    {},
+                    [this, &t, &levels](PassContext& pc) {
+                        Image* from[3] = {&t.direct_next, &t.bounce_next, &t.bounce_bounce_next};
+                        Image* to[3] = {&t.direct, &t.bounce, &t.bounce_bounce};
+                        record_commit(pc, levels, from, to);
+                    },
+                    std::move(enabled)});
+}
+
 void Cascades::add_passes(PassGraph& graph) {
     auto& t = textures_;
     Pipelines& p = *pipelines_;
@@ -378,17 +340,7 @@ void Cascades::add_passes(PassGraph& graph) {
                                          uint32_t(config_.resolution) / 4);
                     },
                     any_scrolled});
-    graph.add_pass({"cascade-scroll-commit", BudgetGroup::CascadeUpdate, "P6", PassKind::Transfer,
-                    {{&t.direct_next, IA::TransferSrc}, {&t.bounce_next, IA::TransferSrc},
-                     {&t.bounce_bounce_next, IA::TransferSrc}, {&t.direct, IA::TransferDst},
-                     {&t.bounce, IA::TransferDst}, {&t.bounce_bounce, IA::TransferDst}},
-                    {},
-                    [this, &t](PassContext& pc) {
-                        Image* from[3] = {&t.direct_next, &t.bounce_next, &t.bounce_bounce_next};
-                        Image* to[3] = {&t.direct, &t.bounce, &t.bounce_bounce};
-                        record_commit(pc, scrolled_, from, to);
-                    },
-                    any_scrolled});
+    add_commit_pass(graph, "cascade-scroll-commit", "P6", scrolled_, any_scrolled);
 
     PassDesc voxelize{"cascade-voxelize", BudgetGroup::CascadeUpdate, "P7 P8", PassKind::Mixed,
                       {{&t.voxel_accum, IA::StorageReadWrite}, {&t.voxel_winding, IA::StorageReadWrite},
@@ -442,17 +394,7 @@ void Cascades::add_passes(PassGraph& graph) {
                     },
                     light_on});
 
-    graph.add_pass({"cascade-light-commit", BudgetGroup::CascadeUpdate, "P10", PassKind::Transfer,
-                    {{&t.direct_next, IA::TransferSrc}, {&t.bounce_next, IA::TransferSrc},
-                     {&t.bounce_bounce_next, IA::TransferSrc}, {&t.direct, IA::TransferDst},
-                     {&t.bounce, IA::TransferDst}, {&t.bounce_bounce, IA::TransferDst}},
-                    {},
-                    [this, &t](PassContext& pc) {
-                        Image* from[3] = {&t.direct_next, &t.bounce_next, &t.bounce_bounce_next};
-                        Image* to[3] = {&t.direct, &t.bounce, &t.bounce_bounce};
-                        record_commit(pc, updated_, from, to);
-                    },
-                    light_on});
+    add_commit_pass(graph, "cascade-light-commit", "P10", updated_, light_on);
 
     graph.add_pass({"cascade-propagate", BudgetGroup::CascadeUpdate, "P12", PassKind::Compute,
                     {{&t.direct, IA::StorageReadWrite}, {&t.bounce, IA::StorageReadWrite},

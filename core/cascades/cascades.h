@@ -5,6 +5,7 @@
 // Each frame the schedule (P5) picks the levels to update; every pass then works on those.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -65,6 +66,9 @@ private:
     struct Pipelines;
     void record_scroll(PassContext& pc);
     void record_commit(PassContext& pc, const std::vector<int>& levels, Image* const* from, Image* const* to);
+    // Copies the `*_next` light tiles of `levels` back to the current textures.
+    void add_commit_pass(PassGraph& graph, const char* name, const char* stages, const std::vector<int>& levels,
+                         std::function<bool()> enabled);
     void record_voxelize(PassContext& pc);
     void record_per_level(PassContext& pc, const ComputePipeline& pipeline, const std::vector<int>& levels,
                           DescriptorPush push, uint32_t groups_z_per_level);

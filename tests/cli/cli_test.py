@@ -2,6 +2,7 @@
 and how it refuses bad input. Small sizes and few frames keep this quick on lavapipe."""
 import json
 import os
+import re
 import subprocess
 import tempfile
 import unittest
@@ -125,9 +126,68 @@ class RunsOtherScenes(unittest.TestCase):
             self.assertEqual(conescope("run", *SMALL, "--out", out).returncode, 0)
 
 
+class ExportCascades(unittest.TestCase):
+    def test_vti_files_sit_at_the_levels_world_position(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = conescope("export", "cascades", "--scene", "cornell", "--frames", "2", "--size", "160x90",
+                          "--set", "cascades.resolution=16", "--set", "cascades.count=2",
+                          "--set", "cascades.schedule=all", "--set", "cascades.voxel_size=0.05",
+                          "--only", "albedo,occlusion", "--out", tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "cascades.json")) as f:
+                index = json.load(f)
+            self.assertEqual(index["resolution"], 16)
+            files = {e["file"]: e for e in index["files"]}
+            self.assertEqual(sorted(files), ["albedo-level0.vti", "albedo-level1.vti",
+                                             "occlusion-level0.vti", "occlusion-level1.vti"])
+            # Cornell camera at (0.278, 0.273, -0.8): level 1 (voxel 0.1 m) starts at
+            # (floor(c / 0.1) - 8) * 0.1 = (-0.6, -0.6, -1.6).
+            e = files["albedo-level1.vti"]
+            self.assertAlmostEqual(e["spacing"], 0.1, places=6)
+            for got, want in zip(e["origin"], (-0.6, -0.6, -1.6)):
+                self.assertAlmostEqual(got, want, places=5)
+            with open(os.path.join(tmp, "albedo-level1.vti")) as f:
+                head = f.read(2000)
+            m = re.search(r'<ImageData WholeExtent="([^"]+)" Origin="([^"]+)" Spacing="([^"]+)"', head)
+            self.assertIsNotNone(m, head[:400])
+            self.assertEqual(m.group(1), "0 16 0 16 0 16")
+            for got, want in zip(map(float, m.group(2).split()), e["origin"]):
+                self.assertAlmostEqual(got, want, places=5)
+            self.assertAlmostEqual(float(m.group(3).split()[0]), 0.1, places=6)
+            for face in ("+x", "-x", "+y", "-y", "+z", "-z"):
+                self.assertIn('Name="%s"' % face, open(os.path.join(tmp, "albedo-level1.vti")).read())
+            self.assertTrue(os.path.getsize(os.path.join(tmp, "scene.vtp")) > 1000)
+
+    def test_bad_input(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = conescope("export", "cascades", "--only", "albedo,nonsense", "--out", tmp)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("--only nonsense", r.stderr)
+            r = conescope("export", "cascades", "--set", "cascades.enabled=false", "--out", os.path.join(tmp, "x"))
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("cascades.enabled", r.stderr)
+            r = conescope("export")
+            self.assertEqual(r.returncode, 2)
+            r = conescope("bench", "cascades", "--frames", "5")
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("--frames 5", r.stderr)
+            existing = os.path.join(tmp, "bench.json")
+            with open(existing, "w") as f:
+                f.write("{}")
+            r = conescope("bench", "cascades", "--json", existing)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("--force", r.stderr)
+            with open(existing) as f:
+                self.assertEqual(f.read(), "{}")
+            r = conescope("run", "--set", "cascades.resolution=100", "--out", os.path.join(tmp, "y"))
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("cascades.resolution", r.stderr)
+
+
 class Help(unittest.TestCase):
     def test_help_everywhere(self):
-        for args in (["--help"], ["run", "--help"], ["devices", "--help"], ["params", "--help"]):
+        for args in (["--help"], ["run", "--help"], ["devices", "--help"], ["params", "--help"],
+                     ["export", "cascades", "--help"], ["bench", "cascades", "--help"]):
             r = conescope(*args)
             self.assertEqual(r.returncode, 0, args)
             self.assertIn("Usage", r.stdout, args)
