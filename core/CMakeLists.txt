@@ -16,6 +16,7 @@ add_library(cs_core STATIC
   passes/gbuffer_pass.cpp
   passes/preview_direct_pass.cpp
   passes/tonemap_pass.cpp
+  passes/screen_diffuse.cpp
   frame/renderer.cpp
   frame/scene_gpu.cpp
   frame/mesh_pipeline.cpp

@@ -16,4 +16,9 @@ cs_compile_shaders(TARGET cs_shaders OUTPUT_DIR "${CONESCOPE_SPIRV_DIR}" SOURCES
   cascade_precombine.comp
   cascade_far.comp
   cascade_scroll.comp
+  screen_trace.comp
+  upscale.comp
+  fail_args.comp
+  fail_trace.comp
+  combine.comp
 )

@@ -34,8 +34,12 @@ void main() {
     int k0 = depth < 0.0 ? 0 : int(ceil(depth - 0.5));
     if (k0 < r && along != 0.0) imageAtomicAdd(winding, ivec3(s, axis * r + k0), along < 0.0 ? 1 : -1);
 
-    if (depth < 0.0 || depth >= float(r)) return;
-    ivec3 a = ivec3(s / 4, int(depth));  // (u, v, depth) in voxels
+    // A surface lying on a voxel boundary belongs to the voxel behind it (the side its normal
+    // points away from): the solid's outer layer, leaving the voxel in front of it clear, so
+    // cones leaving the surface are not shadowed by a voxel of air.
+    float voxel_depth = depth - 1e-3 * sign(along);
+    if (voxel_depth < 0.0 || voxel_depth >= float(r)) return;
+    ivec3 a = ivec3(s / 4, int(voxel_depth));  // (u, v, depth) in voxels
     ivec3 v = axis == 0 ? ivec3(a.z, a.x, a.y) : (axis == 1 ? ivec3(a.y, a.z, a.x) : a);
 
     imageAtomicAdd(accum, accum_texel(v, ACCUM_COUNT + axis), 1);

@@ -21,10 +21,11 @@ bool writes(ImageAccess a) {
            a == ImageAccess::DepthAttachment || a == ImageAccess::TransferDst;
 }
 
-// Every 2D image each pass writes, as DIR/passes/<pass>/<image>.exr (.png for display images).
+// Every 2D image each pass that ran writes, as DIR/passes/<pass>/<image>.exr (.png for display images).
 // 3D cascade textures are exported with `conescope export cascades` instead.
 Status dump_pass_outputs(PassGraph& graph, const std::string& dir, std::vector<std::string>& written) {
     for (const auto& pass : graph.passes()) {
+        if (pass.enabled && !pass.enabled()) continue;  // did not run: its images are not this frame's
         for (const auto& use : pass.images) {
             if (!writes(use.access) || use.image->desc().type != VK_IMAGE_TYPE_2D) continue;
             const fs::path pass_dir = fs::path(dir) / "passes" / pass.name;
@@ -52,6 +53,7 @@ RunInfo run_info(const Session& session, const Renderer& renderer, int frames, b
     info.validation_errors = session.ctx->validation_error_count();
     for (const auto& name : session.params.names()) info.params[name] = session.params.value_text(name);
     info.cascade_levels_per_frame = renderer.cascade_levels_per_frame();
+    info.fail_pixels_per_frame = renderer.fail_counts_per_frame();
     return info;
 }
 

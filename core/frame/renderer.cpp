@@ -7,6 +7,7 @@
 #include "core/cascades/cascades.h"
 #include "core/passes/gbuffer_pass.h"
 #include "core/passes/preview_direct_pass.h"
+#include "core/passes/screen_diffuse.h"
 #include "core/passes/tonemap_pass.h"
 
 namespace cs {
@@ -14,6 +15,10 @@ namespace cs {
 void Renderer::declare_params(ParamRegistry& params) {
     params.declare_bool("cascades.enabled", true, "run Phase A, the voxel cascade update (P1-P16), every frame");
     declare_cascade_params(params);
+    ScreenDiffuse::declare_params(params);
+    params.declare_choice("view.shading", "cone-traced", {"cone-traced", "preview-direct"},
+                          "final image: cone-traced diffuse (P17), or the preview-direct debug view "
+                          "(unshadowed direct light only); live");
     TonemapPass::declare_params(params);
 }
 
@@ -56,11 +61,27 @@ Renderer::Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params
     preview_pass_ = std::make_unique<PreviewDirectPass>(ctx, scene_gpu_, gbuffer_, constants_, radiance_);
     tonemap_pass_ = std::make_unique<TonemapPass>(ctx, constants_, radiance_, ldr_);
     gbuffer_pass_->add_to(*graph_);
-    preview_pass_->add_to(*graph_);
+    if (cascades_) {
+        screen_diffuse_ = std::make_unique<ScreenDiffuse>(ctx, params, *cascades_, gbuffer_, constants_, radiance_);
+        screen_diffuse_->add_passes(*graph_, [this] { return cone_traced(); });
+    }
+    preview_pass_->add_to(*graph_, [this] { return !cone_traced(); });
     tonemap_pass_->add_to(*graph_);
 }
 
 Renderer::~Renderer() { graph_->wait_idle(); }
+
+bool Renderer::cone_traced() const {
+    return screen_diffuse_ && params_.get_choice("view.shading") == "cone-traced";
+}
+
+void Renderer::collect_fail_count(uint32_t slot) {
+    if (slot_frame_[slot] < 0) return;
+    const size_t frame = size_t(slot_frame_[slot]);
+    if (fail_counts_.size() <= frame) fail_counts_.resize(frame + 1, 0);
+    if (screen_diffuse_ && screen_diffuse_->scale() > 1) fail_counts_[frame] = screen_diffuse_->fail_count(slot);
+    slot_frame_[slot] = -1;
+}
 
 gpu::FrameConstants Renderer::frame_constants(double t_seconds, uint64_t frame) const {
     gpu::FrameConstants c{};
@@ -83,7 +104,9 @@ gpu::FrameConstants Renderer::frame_constants(double t_seconds, uint64_t frame) 
 
 void Renderer::render_frame(double t_seconds) {
     const uint32_t slot = graph_->begin_frame();
+    collect_fail_count(slot);  // the slot's previous frame has finished
     const uint64_t frame = graph_->frames_submitted();
+    slot_frame_[slot] = int64_t(frame);
     constants_.write(slot, frame_constants(t_seconds, frame));
     if (cascades_) {
         cascades_->set_debug_freeze_light(params_.get_bool("cascades.debug_freeze_light"));
@@ -94,6 +117,9 @@ void Renderer::render_frame(double t_seconds) {
     graph_->execute();
 }
 
-void Renderer::finish() { graph_->wait_idle(); }
+void Renderer::finish() {
+    graph_->wait_idle();
+    for (uint32_t slot = 0; slot < kFramesInFlight; ++slot) collect_fail_count(slot);
+}
 
 }  // namespace cs

@@ -1,7 +1,7 @@
 // The frame: the scene on the GPU, the pass graph and every pass, in pipeline order.
-// Phase A, the cascade-update passes (core/cascades), then gbuffer -> preview-direct ->
-// tonemap. The Phase B passes (screen-trace, specular, upscale-combine) go after the G-buffer,
-// each added to the same graph so timings, barriers and labels come for free.
+// Phase A, the cascade-update passes (core/cascades), then gbuffer, Phase B (screen-trace,
+// upscale, fail-trace, combine; core/passes/screen_diffuse.h) or the preview-direct debug view,
+// then tonemap; all in one graph so timings, barriers and labels come for free.
 #pragma once
 
 #include <memory>
@@ -17,6 +17,7 @@ namespace cs {
 class Cascades;
 class GBufferPass;
 class PreviewDirectPass;
+class ScreenDiffuse;
 class TonemapPass;
 
 class Renderer {
@@ -45,6 +46,12 @@ public:
 
     // The voxel cascades (null when `cascades.enabled` is false).
     Cascades* cascades() { return cascades_.get(); }
+    // Phase B (null without cascades).
+    ScreenDiffuse* screen_diffuse() { return screen_diffuse_.get(); }
+    // True when this frame shows the cone-traced shading (else the preview-direct debug view).
+    bool cone_traced() const;
+    // Fail-case pixels of the upscale per frame whose GPU work has finished (0 when no upscale).
+    const std::vector<uint32_t>& fail_counts_per_frame() const { return fail_counts_; }
     // The cascade levels each submitted frame updated, by frame number.
     const std::vector<std::vector<int>>& cascade_levels_per_frame() const { return cascade_levels_per_frame_; }
 
@@ -64,6 +71,10 @@ private:
     Image ldr_;
     std::unique_ptr<PassGraph> graph_;
     std::unique_ptr<Cascades> cascades_;
+    std::unique_ptr<ScreenDiffuse> screen_diffuse_;
+    std::vector<uint32_t> fail_counts_;
+    int64_t slot_frame_[kFramesInFlight] = {-1, -1};  // the frame each slot last carried
+    void collect_fail_count(uint32_t slot);
     std::vector<std::vector<int>> cascade_levels_per_frame_;
     std::unique_ptr<GBufferPass> gbuffer_pass_;
     std::unique_ptr<PreviewDirectPass> preview_pass_;

@@ -108,8 +108,9 @@ json timings_json(const RunInfo& run, const PassGraph& graph, const MemoryLedger
         json levels = json::array();
         if (r.frame < run.cascade_levels_per_frame.size())
             for (int l : run.cascade_levels_per_frame[r.frame]) levels.push_back(l);
+        const uint32_t fails = r.frame < run.fail_pixels_per_frame.size() ? run.fail_pixels_per_frame[r.frame] : 0;
         per_frame.push_back({{"frame", r.frame}, {"cascade_levels", levels}, {"cascade_update_gpu_ms", cascade_ms},
-                             {"gpu_ms", total_ms}});
+                             {"fail_pixels", fails}, {"gpu_ms", total_ms}});
     }
     j["per_frame"] = per_frame;
 

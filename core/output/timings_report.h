@@ -21,6 +21,7 @@ struct RunInfo {
     uint32_t validation_errors = 0;
     std::map<std::string, std::string> params;  // every parameter's value in this run
     std::vector<std::vector<int>> cascade_levels_per_frame;  // levels each frame updated (P5)
+    std::vector<uint32_t> fail_pixels_per_frame;             // upscale fail cases (P17)
 };
 
 struct GroupTiming {

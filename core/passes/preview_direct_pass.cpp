@@ -16,7 +16,7 @@ PreviewDirectPass::PreviewDirectPass(Context& ctx, SceneGpu& scene, GBuffer& gbu
     sampler_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
 }
 
-void PreviewDirectPass::add_to(PassGraph& graph) {
+void PreviewDirectPass::add_to(PassGraph& graph, std::function<bool()> enabled) {
     PassDesc desc;
     desc.name = "preview-direct";
     desc.group = BudgetGroup::Other;
@@ -40,6 +40,7 @@ void PreviewDirectPass::add_to(PassGraph& graph) {
             .push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.layout.layout);
         vkCmdDispatch(pc.cmd, group_count(radiance_.desc().width, 8), group_count(radiance_.desc().height, 8), 1);
     };
+    desc.enabled = std::move(enabled);
     graph.add_pass(std::move(desc));
 }
 

@@ -1,5 +1,5 @@
 // Pass `preview-direct` (group `other`): a PREVIEW shading, named so, for until the
-// cone-traced lighting lands: unshadowed sun, open-sky and point-light irradiance times
+// cone-traced lighting, and a debug view (view.shading=preview-direct) since: unshadowed sun, open-sky and point-light irradiance times
 // albedo / pi, plus emission. It knows nothing of occlusion or bounce light.
 #pragma once
 
@@ -12,7 +12,9 @@ namespace cs {
 class PreviewDirectPass {
 public:
     PreviewDirectPass(Context& ctx, SceneGpu& scene, GBuffer& gbuffer, FrameConstantsRing& constants, Image& radiance);
-    void add_to(PassGraph& graph);
+    // `enabled`: whether the preview is the shading shown this frame (a debug view once the
+    // cone-traced lighting runs).
+    void add_to(PassGraph& graph, std::function<bool()> enabled);
 
 private:
     Context& ctx_;

@@ -89,6 +89,9 @@ Mesh block_mesh(const char* name, const std::array<Quad, 5>& faces, uint32_t mat
 Scene make_cornell_scene() {
     Scene scene;
     scene.name = "cornell";
+    // The box is 0.56 m across: level 0 voxels of 2 cm (a 0.64 m level) resolve it; the
+    // default 0.4 m is for the town. A scene's params apply before --set.
+    scene.params.push_back({"cascades.voxel_size", "0.02"});
     scene.materials = {
         {"white", kWhite, glm::vec3(0.0f)},
         {"red", kRed, glm::vec3(0.0f)},

@@ -35,4 +35,42 @@ vec4 trace_precombined(vec3 origin, int dir, float tan_half, int start_level, fl
     return vec4(radiance, 1.0 - transmittance);
 }
 
+#ifdef CONE_TRACE_FACES
+// The reference for P13: the same trace, but every step blends the 3 faces it sees from the
+// anisotropic Bounce-Bounce and occlusion textures (the including shader declares the
+// samplers `tex_bounce_bounce` and `tex_occlusion`).
+vec4 trace_faces(vec3 origin, vec3 d, float tan_half, int start_level, float t0, float t1, out bool escaped) {
+    ivec3 faces;
+    vec3 weights;
+    faces_seen(d, faces, weights);
+    vec3 radiance = vec3(0.0);
+    float transmittance = 1.0;
+    float t = t0;
+    escaped = false;
+    for (int step = 0; step < 256 && transmittance > 0.01 && t < t1; ++step) {
+        vec3 p = origin + d * t;
+        float diameter = max(2.0 * t * tan_half, level_voxel(start_level));
+        int l = level_for_footprint(p, diameter, start_level);
+        if (l < 0) {
+            escaped = true;
+            break;
+        }
+        float voxel = level_voxel(l);
+        float step_length = 0.5 * voxel;
+        vec3 c = level_coord(l, p);
+        vec4 s = vec4(0.0);
+        for (int a = 0; a < 3; ++a) {
+            vec3 uvw = cascade_uvw(faces[a], 6, l, c);
+            s += weights[a] * vec4(textureLod(tex_bounce_bounce, uvw, 0.0).rgb, textureLod(tex_occlusion, uvw, 0.0).r);
+        }
+        float alpha = opacity_for_step(s.a, step_length, voxel);
+        if (s.a > 1e-4) radiance += transmittance * alpha / s.a * s.rgb;
+        transmittance *= 1.0 - alpha;
+        t += step_length;
+    }
+    if (t >= cascade.cone.w) escaped = true;
+    return vec4(radiance, 1.0 - transmittance);
+}
+#endif
+
 #endif

@@ -37,7 +37,16 @@ struct DrawConstants {
     mat4 model;  // object -> world; rigid (rotation + translation), so it also maps normals
 };
 
+// Push constants of the screen-space passes (P17, P18, P25).
+struct TracePush {
+    uvec4 size;    // x, y: size of the image the pass writes; z: trace.scale; w: flags (TRACE_*)
+    vec4 params;   // x: trace.bias (voxels); y: near/far split (voxels); z: upscale depth tolerance (relative); w: normal tolerance (cos)
+};
+
 CS_GPU_END
+
+#define TRACE_PRECOMBINED 1u
+#define TRACE_NEAR_FAR 2u
 
 #define TONEMAP_ACES 0u
 #define TONEMAP_REINHARD 1u
@@ -51,5 +60,6 @@ CS_GPU_ASSERT_OFFSET(FrameConstants, tonemap, 336);
 CS_GPU_ASSERT_SIZE(GpuMaterial, 32);
 CS_GPU_ASSERT_SIZE(GpuPointLight, 32);
 CS_GPU_ASSERT_SIZE(DrawConstants, 64);
+CS_GPU_ASSERT_SIZE(TracePush, 32);
 
 #endif

@@ -12,6 +12,7 @@ DATA = os.environ["CONESCOPE_TEST_DATA"]
 SMALL = ["--size", "160x90", "--frames", "3"]
 CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", "cascade-voxelize", "cascade-inject", "cascade-light",
                   "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far"]
+SCREEN_PASSES = ["screen-trace", "upscale", "fail-trace", "combine"]
 
 
 def conescope(*args, timeout=300):
@@ -44,7 +45,8 @@ class RunWritesEverything(unittest.TestCase):
         for name in ("final.exr", "final.png", "timings.json", "trace.json",
                      "passes/gbuffer/gbuffer-albedo.exr", "passes/gbuffer/gbuffer-normal.exr",
                      "passes/gbuffer/gbuffer-depth.exr", "passes/gbuffer/gbuffer-emission.exr",
-                     "passes/preview-direct/final-radiance.exr", "passes/tonemap/final-ldr.png"):
+                     "passes/combine/final-radiance.exr", "passes/tonemap/final-ldr.png",
+                     "passes/screen-trace/screen-trace-irradiance.exr", "passes/upscale/fail-mask.png"):
             path = os.path.join(self.out, name)
             self.assertTrue(os.path.isfile(path), name)
             self.assertGreater(os.path.getsize(path), 100, name)
@@ -64,9 +66,10 @@ class RunWritesEverything(unittest.TestCase):
         self.assertEqual(t["frames"], 3)
         self.assertEqual(t["validation"], {"enabled": True, "errors": 0})
         names = [p["name"] for p in t["passes"]]
-        self.assertEqual(names, CASCADE_PASSES + ["gbuffer", "preview-direct", "tonemap"])
+        self.assertEqual(names, CASCADE_PASSES + ["gbuffer"] + SCREEN_PASSES + ["preview-direct", "tonemap"])
         for p in t["passes"]:
-            if p["name"].startswith("cascade-scroll"):  # only on frames where a level moves
+            # scroll: only on frames where a level moves; preview-direct: a debug view
+            if p["name"].startswith("cascade-scroll") or p["name"] == "preview-direct":
                 self.assertEqual(p["samples"], 0, p["name"])
                 continue
             self.assertEqual(p["samples"], 3, p["name"])
@@ -80,11 +83,14 @@ class RunWritesEverything(unittest.TestCase):
                          [3.0, 3.0, 3.5, 2.5])
         self.assertGreater(groups["other"]["measured_median_ms"], 0.0)
         self.assertGreater(groups["cascade-update"]["measured_median_ms"], 0.0)
-        self.assertIsNone(groups["screen-trace"]["measured_median_ms"])
+        self.assertGreater(groups["screen-trace"]["measured_median_ms"], 0.0)
+        self.assertGreater(groups["upscale-combine"]["measured_median_ms"], 0.0)
+        self.assertIsNone(groups["specular"]["measured_median_ms"])
         # P5 (ctz): frames 0, 1, 2 update levels 5, 0, 1.
         self.assertEqual([f["cascade_levels"] for f in t["per_frame"]], [[5], [0], [1]])
         for f in t["per_frame"]:
             self.assertGreater(f["cascade_update_gpu_ms"], 0.0)
+            self.assertGreater(f["fail_pixels"], 0)  # the demo has depth edges
         resources = {r["name"]: r["bytes"] for r in t["memory"]["resources"]}
         self.assertGreaterEqual(resources["gbuffer-albedo"], 160 * 90 * 8)
         self.assertGreaterEqual(resources["cascade-albedo"], 192 * 192 * 32 * 8)
@@ -98,7 +104,7 @@ class RunWritesEverything(unittest.TestCase):
         events = [e for e in trace["traceEvents"] if e["ph"] == "X"]
         gpu = [e for e in events if e["cat"] == "gpu"]
         cpu = [e for e in events if e["cat"] == "cpu"]
-        passes_per_frame = len(CASCADE_PASSES) - 2 + 3  # the scroll passes do not run
+        passes_per_frame = len(CASCADE_PASSES) - 2 + 1 + len(SCREEN_PASSES) + 1  # no scroll, no preview
         self.assertEqual(len(gpu), 3 * passes_per_frame)
         self.assertEqual(len(cpu), 3 * passes_per_frame)
         self.assertEqual({e["tid"] for e in gpu} & {e["tid"] for e in cpu}, set())

@@ -43,14 +43,14 @@ Scene empty_scene(glm::vec3 eye) {
     return s;
 }
 
-// Room with 0.2 m thick walls: inner [0.4, 2.8]^3, outer [0.2, 3.0]^3.
-void add_room(Scene& s, uint32_t material) {
-    add_box(s, "room-outer", glm::vec3(0.2f), glm::vec3(3.0f), material);
+// Room with walls `wall` m thick: inner [0.4, 2.8]^3, outer [0.4 - wall, 2.8 + wall]^3.
+void add_room(Scene& s, uint32_t material, float wall = 0.2f) {
+    add_box(s, "room-outer", glm::vec3(0.4f - wall), glm::vec3(2.8f + wall), material);
     add_box(s, "room-inner", glm::vec3(0.4f), glm::vec3(2.8f), material, true);
 }
 
 class CascadesTest : public GpuTest {
-protected:
+public:
     // Renders `frames` frames with the given parameter overrides (resolution 32 always).
     std::unique_ptr<Renderer> render(const Scene& scene, std::vector<std::string> sets, int frames) {
         params_ = std::make_unique<ParamRegistry>();
@@ -62,6 +62,8 @@ protected:
         r->finish();
         return r;
     }
+
+protected:
     std::unique_ptr<ParamRegistry> params_;
 };
 
@@ -196,15 +198,19 @@ TEST_F(CascadesTest, BouncesInAClosedWhiteBoxEachAddLess) {
                     ASSERT_GE(at(bb, f, 0, i, j, k, 0) + 1e-3f, at(direct, f, 0, i, j, k, 0) + at(bounce, f, 0, i, j, k, 0));
 }
 
-TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
+// Mean radiance leaving the faces that look into a sealed room, over the mean of the faces
+// that look out of it, with the sun and sky outside.
+double sealed_room_leak(CascadesTest& t, float wall) {
     Scene s = empty_scene(glm::vec3(1.605f));
-    add_room(s, 0);
+    add_room(s, 0, wall);
     s.sun.direction = glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f));
     s.sun.irradiance = glm::vec3(3.0f);
     s.sky.radiance = glm::vec3(0.3f);
-    auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 5);
+    auto r = t.render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 5);
     const VolumeSnapshot bb = snapshot_volume(r->cascades()->textures().bounce_bounce);
     const VolumeSnapshot normal = snapshot_volume(r->cascades()->textures().normal);
+    const VolumeSnapshot albedo = snapshot_volume(r->cascades()->textures().albedo);
+    // Faces of surface voxels that look into the room against those that look out of it.
     double inside = 0, outside = 0;
     int n_inside = 0, n_outside = 0;
     for (int k = 0; k < kR; ++k)
@@ -212,27 +218,36 @@ TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
             for (int i = 0; i < kR; ++i) {
                 if (at(normal, 0, 0, i, j, k, 3) < 1.0f) continue;  // surface voxels only
                 const glm::vec3 c = (glm::vec3(i, j, k) + 0.5f) * 0.1f;
-                const bool in_room = glm::all(glm::greaterThan(c, glm::vec3(0.4f))) && glm::all(glm::lessThan(c, glm::vec3(2.8f)));
-                double sum = 0;
-                for (int f = 0; f < 6; ++f) sum += at(bb, f, 0, i, j, k, 1);
-                (in_room ? inside : outside) += sum;
-                (in_room ? n_inside : n_outside) += 1;
+                for (int f = 0; f < 6; ++f) {
+                    if (at(albedo, f, 0, i, j, k, 1) <= 0.0f) continue;  // no surface faces that way
+                    const glm::vec3 q = c + face_direction(f) * 0.1f;
+                    const bool into_room = glm::all(glm::greaterThan(q, glm::vec3(0.4f))) && glm::all(glm::lessThan(q, glm::vec3(2.8f)));
+                    const bool out_of_box = glm::any(glm::lessThan(q, glm::vec3(0.4f - wall))) || glm::any(glm::greaterThan(q, glm::vec3(2.8f + wall)));
+                    const double v = at(bb, f, 0, i, j, k, 1);
+                    if (into_room) {
+                        inside += v;
+                        ++n_inside;
+                    } else if (out_of_box) {
+                        outside += v;
+                        ++n_outside;
+                    }
+                }
             }
-    if (std::getenv("CS_DEBUG_COLUMN")) {
-        const VolumeSnapshot occ = snapshot_volume(r->cascades()->textures().occlusion);
-        const VolumeSnapshot direct = snapshot_volume(r->cascades()->textures().direct);
-        for (int j = 0; j < kR; ++j)
-            std::printf("j=%2d occ(+y)=%.2f occ(+x)=%.2f normal.w=%.2f bb(+y)=%.3f direct(+y)=%.3f\n", j,
-                        at(occ, 2, 0, 16, j, 16, 0), at(occ, 0, 0, 16, j, 16, 0), at(normal, 0, 0, 16, j, 16, 3),
-                        at(bb, 2, 0, 16, j, 16, 1), at(direct, 2, 0, 16, j, 16, 1));
-    }
-    ASSERT_GT(n_inside, 100);
-    ASSERT_GT(n_outside, 100);
-    const double leaked = (inside / n_inside) / (outside / n_outside);
-    std::printf("sealed box: mean radiance inside / outside = %.4f (leaked fraction)\n", leaked);
-    // Measured 3.9% with 0.2 m walls (two voxels of level 0, one of level 1): trilinear samples
-    // of the one-voxel wall at level 1 let a little through.
-    EXPECT_LT(leaked, 0.05);
+    EXPECT_GT(n_inside, 100);
+    EXPECT_GT(n_outside, 100);
+    return (inside / std::max(n_inside, 1)) / (outside / std::max(n_outside, 1));
+}
+
+TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
+    // Walls two voxels of level 1 thick (0.4 m): the light stays out.
+    const double thick = sealed_room_leak(*this, 0.4f);
+    std::printf("sealed box, 0.4 m walls: leaked fraction (inside / outside radiance) = %.4f\n", thick);
+    EXPECT_LT(thick, 0.02);
+    // Walls one voxel of level 1 thick (0.2 m): trilinear samples of a one-voxel wall never
+    // reach full opacity with half-voxel steps, so some light gets through. Reported, bounded.
+    const double thin = sealed_room_leak(*this, 0.2f);
+    std::printf("sealed box, 0.2 m walls: leaked fraction (inside / outside radiance) = %.4f\n", thin);
+    EXPECT_LT(thin, 0.10);
 }
 
 TEST_F(CascadesTest, PrecombinedEqualsTheThreeFaceBlend) {

@@ -34,8 +34,10 @@ void expect_near(const glm::vec3& got, const glm::vec3& want, float tol, const s
 
 class GBufferTest : public GpuTest {
 protected:
+    // The preview-direct shading and the G-buffer alone: the cascades are not needed here.
     std::unique_ptr<Renderer> render(const Scene& scene, uint32_t w, uint32_t h, ParamRegistry& params, int frames = 1) {
         Renderer::declare_params(params);
+        EXPECT_TRUE(params.set("cascades.enabled", "false").ok());
         auto r = std::make_unique<Renderer>(ctx(), scene, params, w, h);
         for (int f = 0; f < frames; ++f) r->render_frame(f / 30.0);
         r->finish();
@@ -135,6 +137,7 @@ TEST_F(GBufferTest, TonemapClampIsSrgbEncodedRadiance) {
     s.sky.radiance = glm::vec3(0.4f, 0.1f, 1.6f);  // radiance 0.2, 0.05, 0.8 after albedo 0.5
     ParamRegistry params;
     Renderer::declare_params(params);
+    ASSERT_TRUE(params.set("cascades.enabled", "false").ok());
     ASSERT_TRUE(params.set("tonemap.operator", "clamp").ok());
     ASSERT_TRUE(params.set("tonemap.exposure", "1").ok());
     auto r = std::make_unique<Renderer>(ctx(), s, params, 32, 32);
@@ -154,11 +157,15 @@ TEST_F(GBufferTest, TonemapClampIsSrgbEncodedRadiance) {
 TEST_F(GBufferTest, DemoFrameIsLitAndTimesEveryPass) {
     const Scene scene = make_demo_scene();
     ParamRegistry params;
-    auto r = render(scene, 160, 90, params, 3);
+    Renderer::declare_params(params);
+    auto r = std::make_unique<Renderer>(ctx(), scene, params, 160, 90);
+    for (int f = 0; f < 3; ++f) r->render_frame(f / 30.0);
+    r->finish();
     for (uint32_t i = 0; i < r->graph().passes().size(); ++i) {
         const std::string& name = r->graph().passes()[i].name;
-        // The scroll passes run only on frames where a level moves; the camera stands still.
-        if (name == "cascade-scroll" || name == "cascade-scroll-commit") {
+        // The scroll passes run only on frames where a level moves (the camera stands still),
+        // preview-direct only as a debug view.
+        if (name == "cascade-scroll" || name == "cascade-scroll-commit" || name == "preview-direct") {
             EXPECT_EQ(r->graph().gpu_ms(i).size(), 0u) << name;
             continue;
         }

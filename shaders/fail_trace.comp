@@ -1,0 +1,26 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Pass `fail-trace` (P17): a full-resolution cone trace for every pixel the upscale could not
+// fill, dispatched indirectly with as many workgroups as there are fail cases.
+#include "shared/gpu_types.h"
+#include "shared/cascade_types.h"
+#include "shared/common.glsl"
+
+layout(local_size_x = 64) in;
+#include "shared/screen_bindings.glsl"
+layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D out_irradiance;
+layout(set = 0, binding = 9) readonly buffer Fails { uint fail_count; uint pad0, pad1, pad2; uvec2 fail_pixels[]; };
+
+#include "shared/cascade.glsl"
+#include "shared/screen_trace.glsl"
+
+void main() {
+    uint index = gl_GlobalInvocationID.x;
+    if (index >= fail_count) return;
+    ivec2 pixel = ivec2(fail_pixels[index]);
+    vec4 normal = texelFetch(gbuffer_normal, pixel, 0);
+    vec3 p = reconstruct_world_position(pixel, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, pixel, 0).r,
+                                        frame.inv_view_proj);
+    vec3 e = pixel_irradiance(p, normalize(normal.xyz), push.size.w, push.params.x, push.params.y);
+    imageStore(out_irradiance, pixel, vec4(e, 1.0));
+}

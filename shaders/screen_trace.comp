@@ -1,0 +1,31 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Pass `screen-trace` (P17, P18, P25): diffuse irradiance per pixel from 16 cones through the
+// cascades, at 1/trace.scale of the width and of the height. Each low-resolution pixel takes
+// the G-buffer sample at the centre of its footprint. rgb: irradiance; a: 1 where geometry.
+#include "shared/gpu_types.h"
+#include "shared/cascade_types.h"
+#include "shared/common.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+#include "shared/screen_bindings.glsl"
+layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D out_irradiance;
+
+#include "shared/cascade.glsl"
+#include "shared/screen_trace.glsl"
+
+void main() {
+    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(uvec2(q), push.size.xy))) return;
+    int scale = int(push.size.z);
+    ivec2 full = min(q * scale + scale / 2, ivec2(frame.frame_info.xy) - 1);
+    vec4 normal = texelFetch(gbuffer_normal, full, 0);
+    if (normal.w == 0.0) {
+        imageStore(out_irradiance, q, vec4(0.0));
+        return;
+    }
+    vec3 p = reconstruct_world_position(full, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, full, 0).r,
+                                        frame.inv_view_proj);
+    vec3 e = pixel_irradiance(p, normalize(normal.xyz), push.size.w, push.params.x, push.params.y);
+    imageStore(out_irradiance, q, vec4(e, 1.0));
+}

@@ -1,0 +1,13 @@
+// Bindings shared by the screen-space trace passes (screen-trace, fail-trace).
+#ifndef CONESCOPE_SHADERS_SHARED_SCREEN_BINDINGS_GLSL
+#define CONESCOPE_SHADERS_SHARED_SCREEN_BINDINGS_GLSL
+layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
+layout(set = 0, binding = 1) uniform Cascade { CascadeConstants cascade; };
+layout(set = 0, binding = 2) uniform sampler2D gbuffer_depth;
+layout(set = 0, binding = 3) uniform sampler2D gbuffer_normal;
+layout(set = 0, binding = 4) uniform sampler3D precombined;
+layout(set = 0, binding = 5) uniform sampler3D far_cones;
+layout(set = 0, binding = 6) uniform sampler3D tex_bounce_bounce;
+layout(set = 0, binding = 7) uniform sampler3D tex_occlusion;
+layout(push_constant) uniform Push { TracePush push; };
+#endif

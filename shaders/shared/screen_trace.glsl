@@ -1,0 +1,79 @@
+// Per-pixel diffuse irradiance by cone tracing the cascades (P17, P18, P25), shared by the
+// low-resolution trace and the fail-case traces. The including shader declares `cascade`,
+// `frame` and the samplers `precombined`, `far_cones`, `tex_bounce_bounce`, `tex_occlusion`.
+#ifndef CONESCOPE_SHADERS_SHARED_SCREEN_TRACE_GLSL
+#define CONESCOPE_SHADERS_SHARED_SCREEN_TRACE_GLSL
+
+#define CONE_TRACE_FACES
+#include "cone_trace.glsl"
+
+const float SCREEN_PI = 3.14159265358979;
+
+// Radiance arriving at `origin` along direction `dir` through a cone starting in level l.
+vec3 cone_radiance(vec3 origin, int dir, int l, uint flags, float split_voxels) {
+    float tan_half = cascade.cone.x;
+    float end = cascade.cone.w;
+    // The first sample one voxel out: nearer, the cone would sample its own surface's voxel.
+    float start = level_voxel(l);
+    bool escaped;
+    if ((flags & TRACE_NEAR_FAR) != 0u) {
+        // P18: the near part from the pre-combined texture, the far part interpolated from the
+        // far-cone texture (P14) at the cone's origin, behind what the near part let through.
+        float split = split_voxels * level_voxel(l);
+        vec4 near = (flags & TRACE_PRECOMBINED) != 0u ? trace_precombined(origin, dir, tan_half, l, start, split, escaped)
+                                                      : trace_faces(origin, cascade.directions[dir].xyz, tan_half, l, start, split, escaped);
+        if (escaped) return near.rgb + (1.0 - near.a) * cascade.sky_radiance.rgb;
+        vec4 far = textureLod(far_cones, cascade_uvw(dir, CASCADE_DIRECTIONS, l, level_coord(l, origin)), 0.0);
+        return near.rgb + (1.0 - near.a) * far.rgb;
+    }
+    vec4 full = (flags & TRACE_PRECOMBINED) != 0u ? trace_precombined(origin, dir, tan_half, l, start, end, escaped)
+                                                  : trace_faces(origin, cascade.directions[dir].xyz, tan_half, l, start, end, escaped);
+    if (escaped) full.rgb += (1.0 - full.a) * cascade.sky_radiance.rgb;
+    return full.rgb;
+}
+
+// Irradiance at surface point p with normal n from the 16 cones starting in level l, each
+// weighted by the cosine to the normal: E = pi * sum w_i L_i / sum w_i, plus the sun.
+vec3 irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_voxels, float split_voxels) {
+    // P25: cones start off the surface so a voxel does not shadow its own surface.
+    vec3 origin = p + n * bias_voxels * level_voxel(l);
+    vec3 sum = vec3(0.0);
+    float wsum = 0.0;
+    for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
+        float w = max(dot(cascade.directions[i].xyz, n), 0.0);
+        if (w <= 0.0) continue;
+        sum += w * cone_radiance(origin, i, l, flags, split_voxels);
+        wsum += w;
+    }
+    vec3 e = wsum > 0.0 ? SCREEN_PI * sum / wsum : vec3(0.0);
+    // The sun: one narrow cone through the anisotropic occlusion (the 16 wide cones would
+    // smear it over a quarter of the sky), E_sun * visibility * cos.
+    float ndl = dot(n, cascade.sun_direction.xyz);
+    if (cascade.sun_direction.w > 0.0 && ndl > 0.0) {
+        bool escaped;
+        float visibility = 1.0 - trace_faces(origin, cascade.sun_direction.xyz, 0.05, l, level_voxel(l), cascade.cone.w, escaped).a;
+        e += cascade.sun_irradiance.rgb * visibility * ndl;
+    }
+    return e;
+}
+
+// P17: the starting cascade is the finest level holding p with room for the near part; within
+// two voxels of that level's border the result blends into the next level, so the switch
+// between levels leaves no seam.
+vec3 pixel_irradiance(vec3 p, vec3 n, uint flags, float bias_voxels, float split_voxels) {
+    int count = cascade_count();
+    int l = 0;
+    float margin = 2.0;
+    while (l < count - 1 && !(cascade.levels[l].min_index.w != 0 && inside_level(l, p, margin))) ++l;
+    vec3 e = irradiance_from_level(p, n, l, flags, bias_voxels, split_voxels);
+    if (l + 1 < count && cascade.levels[l + 1].min_index.w != 0) {
+        vec3 c = level_coord(l, p);
+        float r = float(cascade_resolution());
+        float border = min(min(min(c.x, c.y), c.z), min(min(r - c.x, r - c.y), r - c.z));
+        float blend = clamp((2.0 * margin - border) / margin, 0.0, 1.0);
+        if (blend > 0.0) e = mix(e, irradiance_from_level(p, n, l + 1, flags, bias_voxels, split_voxels), blend);
+    }
+    return e;
+}
+
+#endif

@@ -1,0 +1,65 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Pass `upscale` (P17): depth- and normal-aware upscale of the low-resolution irradiance. A
+// full-resolution pixel blends the 4 low-resolution samples around it, bilinearly weighted,
+// keeping only those on the same surface: relative view-depth difference below the depth
+// tolerance and normals within the normal tolerance. A pixel with none is a fail case: it goes
+// to the append buffer for its own cone trace (pass `fail-trace`) and to the fail mask.
+#include "shared/gpu_types.h"
+#include "shared/common.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
+layout(set = 0, binding = 1) uniform sampler2D gbuffer_depth;
+layout(set = 0, binding = 2) uniform sampler2D gbuffer_normal;
+layout(set = 0, binding = 3) uniform sampler2D low_irradiance;
+layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D out_irradiance;
+layout(set = 0, binding = 5, rgba8) uniform writeonly image2D out_fail_mask;
+layout(set = 0, binding = 6) buffer Fails { uint fail_count; uint pad0, pad1, pad2; uvec2 fail_pixels[]; };
+layout(push_constant) uniform Push { TracePush push; };
+
+float view_depth(ivec2 pixel) {
+    vec3 p = reconstruct_world_position(pixel, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, pixel, 0).r,
+                                        frame.inv_view_proj);
+    return length(p - frame.camera_position.xyz);
+}
+
+void main() {
+    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = ivec2(frame.frame_info.xy);
+    if (any(greaterThanEqual(pixel, size))) return;
+    vec4 normal = texelFetch(gbuffer_normal, pixel, 0);
+    imageStore(out_fail_mask, pixel, vec4(0.0, 0.0, 0.0, 1.0));
+    if (normal.w == 0.0) {
+        imageStore(out_irradiance, pixel, vec4(0.0));
+        return;
+    }
+    int scale = int(push.size.z);
+    ivec2 low_size = ivec2(push.size.xy);
+    vec2 u = (vec2(pixel) + 0.5) / float(scale) - 0.5;
+    ivec2 base = ivec2(floor(u));
+    vec2 f = u - vec2(base);
+    float z = view_depth(pixel);
+    vec3 n = normalize(normal.xyz);
+    vec3 sum = vec3(0.0);
+    float wsum = 0.0;
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) {
+            ivec2 q = clamp(base + ivec2(i, j), ivec2(0), low_size - 1);
+            ivec2 full = min(q * scale + scale / 2, size - 1);
+            vec4 nq = texelFetch(gbuffer_normal, full, 0);
+            if (nq.w == 0.0) continue;
+            float zq = view_depth(full);
+            if (abs(zq - z) > push.params.z * z || dot(normalize(nq.xyz), n) < push.params.w) continue;
+            float w = (i == 1 ? f.x : 1.0 - f.x) * (j == 1 ? f.y : 1.0 - f.y) + 1e-4;
+            sum += w * texelFetch(low_irradiance, q, 0).rgb;
+            wsum += w;
+        }
+    if (wsum > 0.0) {
+        imageStore(out_irradiance, pixel, vec4(sum / wsum, 1.0));
+        return;
+    }
+    uint slot = atomicAdd(fail_count, 1u);
+    fail_pixels[slot] = uvec2(pixel);
+    imageStore(out_fail_mask, pixel, vec4(1.0, 0.0, 1.0, 1.0));
+}

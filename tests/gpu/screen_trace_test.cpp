@@ -1,0 +1,159 @@
+// Phase B: per-pixel diffuse by cone tracing (P17, P18, P25), read back and checked.
+#include <cmath>
+
+#include "core/frame/renderer.h"
+#include "core/passes/screen_diffuse.h"
+#include "core/snapshot.h"
+#include "gpu/gpu_test.h"
+
+namespace cs::test {
+namespace {
+
+void add_box(Scene& scene, const std::string& name, glm::vec3 lo, glm::vec3 hi, uint32_t material) {
+    Mesh m;
+    m.name = name;
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side = 0; side < 2; ++side) {
+            glm::vec3 n(0.0f);
+            n[axis] = side ? 1.0f : -1.0f;
+            const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            const uint32_t base = uint32_t(m.vertices.size());
+            for (int k = 0; k < 4; ++k) {
+                glm::vec3 p;
+                p[axis] = side ? hi[axis] : lo[axis];
+                p[u] = (k == 1 || k == 2) ? hi[u] : lo[u];
+                p[v] = (k >= 2) ? hi[v] : lo[v];
+                m.vertices.push_back({p, n, material});
+            }
+            m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+        }
+    scene.meshes.push_back(std::move(m));
+}
+
+class ScreenTraceTest : public GpuTest {
+public:
+    std::unique_ptr<Renderer> render(const Scene& scene, std::vector<std::string> sets, int frames, uint32_t w = 160,
+                                     uint32_t h = 90) {
+        params_ = std::make_unique<ParamRegistry>();
+        Renderer::declare_params(*params_);
+        for (const auto& [name, value] : scene.params) EXPECT_TRUE(params_->set(name, value).ok()) << name;
+        for (const auto& s : sets) EXPECT_TRUE(params_->set_assignment(s).ok()) << s;
+        auto r = std::make_unique<Renderer>(ctx(), scene, *params_, w, h);
+        for (int f = 0; f < frames; ++f) r->render_frame(f / 30.0);
+        r->finish();
+        return r;
+    }
+
+protected:
+    std::unique_ptr<ParamRegistry> params_;
+};
+
+// Relative RMSE of linear radiance (rgb), sqrt(sum |a - b|^2 / sum |b|^2).
+double relative_rmse(const ImageSnapshot& a, const ImageSnapshot& b) {
+    double num = 0, den = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        if (i % 4 == 3) continue;
+        num += double(a.pixels[i] - b.pixels[i]) * (a.pixels[i] - b.pixels[i]);
+        den += double(b.pixels[i]) * b.pixels[i];
+    }
+    return std::sqrt(num / std::max(den, 1e-20));
+}
+
+// A 40 m square slab, albedo 0.5, its top at y = 0, under a uniform sky; camera above it
+// looking straight down, so the whole image is the flat plane facing the camera.
+Scene plane_under_sky() {
+    Scene s;
+    s.name = "test-plane";
+    s.materials = {{"white", glm::vec3(0.5f), glm::vec3(0.0f)}};
+    add_box(s, "slab", {-20.0f, -0.3f, -20.0f}, {20.0f, 0.0f, 20.0f}, 0);
+    s.sky.radiance = {0.2f, 0.4f, 0.8f};
+    s.camera.eye = {0.1f, 6.0f, 0.1f};
+    s.camera.target = {0.1f, 0.0f, 0.1f};
+    s.camera.up = {0.0f, 0.0f, -1.0f};
+    s.camera.fov_y_deg = 40.0f;
+    return s;
+}
+
+TEST_F(ScreenTraceTest, WhitePlaneUnderUniformSkyShadesToAlbedoTimesL) {
+    const Scene s = plane_under_sky();
+    auto r = render(s, {"cascades.schedule=all", "cascades.count=4"}, 3);
+    const ImageSnapshot radiance = snapshot_image(r->radiance());
+    const glm::vec3 want = 0.5f * s.sky.radiance;
+    double sum[3] = {0, 0, 0};
+    for (uint32_t y = 0; y < radiance.height; ++y)
+        for (uint32_t x = 0; x < radiance.width; ++x)
+            for (int c = 0; c < 3; ++c) sum[c] += radiance.at(x, y, uint32_t(c));
+    const double n = double(radiance.width) * radiance.height;
+    for (int c = 0; c < 3; ++c) {
+        // 5%: cones start half a voxel off the plane (P25) and the first samples still see a
+        // little of the plane's own voxels.
+        EXPECT_NEAR(sum[c] / n, want[c], 0.05 * want[c]) << "channel " << c;
+    }
+    EXPECT_EQ(r->fail_counts_per_frame().back(), 0u) << "a flat plane facing the camera has no fail cases";
+}
+
+TEST_F(ScreenTraceTest, FailCasesSitOnDepthEdges) {
+    Scene s = plane_under_sky();
+    add_box(s, "block", {-0.8f, 0.0f, -0.6f}, {0.9f, 1.5f, 0.7f}, 0);  // stands up towards the camera
+    // Rails about one pixel wide at 160x90: thinner than a low-resolution texel, so the upscale
+    // finds no low-resolution sample on them.
+    add_box(s, "rail-1", {-2.0f, 0.0f, 1.2f}, {2.0f, 0.8f, 1.25f}, 0);
+    add_box(s, "rail-2", {1.4f, 0.0f, -2.0f}, {1.45f, 0.8f, 2.0f}, 0);
+    auto r = render(s, {"cascades.schedule=all", "cascades.count=4"}, 2);
+    ASSERT_GT(r->fail_counts_per_frame().back(), 10u);
+    const ImageSnapshot mask = snapshot_image(r->screen_diffuse()->fail_mask());
+    const ImageSnapshot depth = snapshot_image(r->gbuffer().depth);
+    const gpu::FrameConstants c = r->frame_constants(0.0, 0);
+    auto view_depth = [&](int x, int y) {
+        const glm::vec2 ndc = (glm::vec2(x, y) + 0.5f) / glm::vec2(depth.width, depth.height) * 2.0f - 1.0f;
+        glm::vec4 w = c.inv_view_proj * glm::vec4(ndc, depth.at(uint32_t(x), uint32_t(y), 0), 1.0f);
+        return glm::length(glm::vec3(w) / w.w - s.camera.eye);
+    };
+    int fails = 0, on_edge = 0;
+    const int scale = 4;
+    for (int y = 0; y < int(mask.height); ++y)
+        for (int x = 0; x < int(mask.width); ++x) {
+            if (mask.at(uint32_t(x), uint32_t(y), 0) < 0.5f) continue;
+            ++fails;
+            // A depth discontinuity (> 5%) within one low-resolution footprint of the pixel.
+            const float z = view_depth(x, y);
+            bool edge = false;
+            for (int dy = -scale; dy <= scale && !edge; ++dy)
+                for (int dx = -scale; dx <= scale && !edge; ++dx) {
+                    const int nx = std::clamp(x + dx, 0, int(mask.width) - 1), ny = std::clamp(y + dy, 0, int(mask.height) - 1);
+                    edge = std::abs(view_depth(nx, ny) - z) > 0.05f * z;
+                }
+            on_edge += edge;
+        }
+    EXPECT_EQ(uint32_t(fails), r->fail_counts_per_frame().back()) << "mask and append buffer agree";
+    EXPECT_EQ(on_edge, fails) << "every fail case lies near a depth edge";
+}
+
+// Image test: the optimized path (pre-combined, near/far, 1/4 resolution with upscale and
+// fail-case traces) against the same frames rendered with every optimization off, on the same
+// cascade state (schedule `all`, same frames). Metric: relative RMSE of linear radiance.
+double optimized_vs_reference(ScreenTraceTest& t, const Scene& s, std::vector<std::string> common, int frames) {
+    common.push_back("cascades.schedule=all");
+    std::vector<std::string> reference = common;
+    for (const char* r : {"trace.precombined=false", "trace.near_far=false", "trace.scale=1"}) reference.push_back(r);
+    auto ref = t.render(s, reference, frames);
+    const ImageSnapshot ref_image = snapshot_image(ref->radiance());
+    ref.reset();
+    auto opt = t.render(s, common, frames);
+    return relative_rmse(snapshot_image(opt->radiance()), ref_image);
+}
+
+TEST_F(ScreenTraceTest, CornellOptimizedMatchesReference) {
+    const double e = optimized_vs_reference(*this, make_cornell_scene(), {"cascades.count=4"}, 2);
+    std::printf("cornell 160x90: relative RMSE optimized vs reference = %.4f\n", e);
+    EXPECT_LT(e, 0.01);  // measured 0.2%
+}
+
+TEST_F(ScreenTraceTest, DemoOptimizedMatchesReference) {
+    const double e = optimized_vs_reference(*this, make_demo_scene(), {"cascades.count=4"}, 2);
+    std::printf("demo 160x90: relative RMSE optimized vs reference = %.4f\n", e);
+    EXPECT_LT(e, 0.05);  // measured 2.9%
+}
+
+}  // namespace
+}  // namespace cs::test
