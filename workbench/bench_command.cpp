@@ -9,6 +9,9 @@
 
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
+#include "core/snapshot.h"
+
+#include <cmath>
 
 namespace cs {
 
@@ -123,6 +126,241 @@ int bench_cascades_command(const BenchOptions& o) {
     }
     if (ctx.validation_error_count() > 0) return 1;
     return 0;
+}
+
+}  // namespace cs
+
+namespace cs {
+
+namespace {
+
+struct TraceVariant {
+    std::string name;
+    std::vector<std::pair<std::string, std::string>> params;  // live switches on its renderer
+    int renderer;  // 0: trace.scale from the flags (4), 1: full resolution, 2: schedule all
+    std::vector<BudgetGroup> groups;  // the passes it affects
+    std::vector<double> ms;           // per measured frame, the passes it affects
+    std::vector<double> trace_ms;     // per measured frame, the screen-trace group alone
+    ImageSnapshot image;
+};
+
+double group_ms(const FrameRecord& r, const PassGraph& graph, const std::vector<BudgetGroup>& groups) {
+    double ms = 0.0;
+    for (const auto& e : r.events)
+        for (BudgetGroup g : groups)
+            if (graph.passes()[e.pass].group == g) ms += (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6;
+    return ms;
+}
+
+// Relative RMSE of linear rgb, over all pixels or over those `mask` marks.
+double relative_rmse(const ImageSnapshot& a, const ImageSnapshot& b, const std::vector<uint8_t>* mask = nullptr) {
+    double num = 0, den = 0;
+    for (size_t p = 0; p < size_t(a.width) * a.height; ++p) {
+        if (mask && !(*mask)[p]) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double x = a.pixels[p * 4 + size_t(c)], y = b.pixels[p * 4 + size_t(c)];
+            num += (x - y) * (x - y);
+            den += y * y;
+        }
+    }
+    return den > 0 ? std::sqrt(num / den) : 0.0;
+}
+
+// Pixels within 2 pixels of a view-depth discontinuity above 5%: where upscaling halos show.
+std::vector<uint8_t> depth_edge_mask(Renderer& r) {
+    const ImageSnapshot depth = snapshot_image(r.gbuffer().depth);
+    const gpu::FrameConstants c = r.frame_constants(0.0, 0);
+    const int w = int(depth.width), h = int(depth.height);
+    std::vector<float> z(size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const glm::vec2 ndc = (glm::vec2(x, y) + 0.5f) / glm::vec2(w, h) * 2.0f - 1.0f;
+            const glm::vec4 p = c.inv_view_proj * glm::vec4(ndc, depth.at(uint32_t(x), uint32_t(y), 0), 1.0f);
+            z[size_t(y) * w + x] = glm::length(glm::vec3(p) / p.w - r.camera().eye);
+        }
+    std::vector<uint8_t> mask(z.size(), 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int dy = -2; dy <= 2; ++dy)
+                for (int dx = -2; dx <= 2; ++dx) {
+                    const int nx = std::clamp(x + dx, 0, w - 1), ny = std::clamp(y + dy, 0, h - 1);
+                    const float a = z[size_t(y) * w + x], b = z[size_t(ny) * w + nx];
+                    if (std::abs(a - b) > 0.05f * std::min(a, b)) mask[size_t(y) * w + x] = 1;
+                }
+    return mask;
+}
+
+}  // namespace
+
+int bench_trace_command(const BenchOptions& o) {
+    if (!o.json.empty() && std::filesystem::exists(o.json) && !o.session.force) {
+        std::fprintf(stderr, "conescope bench: --json %s: file exists; pass --force to overwrite it\n", o.json.c_str());
+        return 2;
+    }
+    if (o.session.frames < 1 || o.session.frames > 1000) {
+        std::fprintf(stderr, "conescope bench: --frames %d: expected 1 to 1000 measured frames\n", o.session.frames);
+        return 2;
+    }
+    Session session;
+    if (int code = open_session(o.session, "bench", session)) return code;
+    if (!session.params.get_bool("cascades.enabled")) {
+        std::fprintf(stderr, "conescope bench: --set cascades.enabled=false leaves nothing to trace\n");
+        return 2;
+    }
+    Context& ctx = *session.ctx;
+    const int count = session.params.get_int("cascades.count");
+    const int warmup = std::max(1 << (count - 1), 8) * 2;  // two ctz cycles: every level lit twice
+
+    // Three renderers: the optimized resolution, full resolution, and the `all` schedule.
+    std::vector<std::unique_ptr<ParamRegistry>> params;
+    std::vector<std::unique_ptr<Renderer>> renderers;
+    for (int i = 0; i < 3; ++i) {
+        auto p = std::make_unique<ParamRegistry>();
+        Renderer::declare_params(*p);
+        for (const auto& name : session.params.names()) (void)p->set(name, session.params.value_text(name));
+        if (i == 1) (void)p->set("trace.scale", "1");
+        if (i == 2) (void)p->set("cascades.schedule", "all");
+        (void)p->set("view.shading", "preview-direct");  // warm-up lights the cascades only
+        renderers.push_back(std::make_unique<Renderer>(ctx, session.scene, *p, session.size.width, session.size.height));
+        params.push_back(std::move(p));
+    }
+    const std::vector<BudgetGroup> screen = {BudgetGroup::ScreenTrace, BudgetGroup::UpscaleCombine};
+    std::vector<TraceVariant> variants = {
+        {"optimized", {}, 0, screen, {}, {}},
+        {"no-precombined", {{"trace.precombined", "false"}}, 0, screen, {}, {}},
+        {"no-near-far", {{"trace.near_far", "false"}}, 0, screen, {}, {}},
+        {"full-resolution", {}, 1, screen, {}, {}},
+        {"reference", {{"trace.precombined", "false"}, {"trace.near_far", "false"}}, 1, screen, {}, {}},
+    };
+
+    std::printf("bench: warming the cascades up for %d frames (ctz) and %d (all)\n", warmup, 1 << (count - 1));
+    std::fflush(stdout);
+    // Both ctz renderers see the same frames, so their cascades are bit-identical; the `all`
+    // renderer converges to the same state of a static scene.
+    for (int f = 0; f < warmup; ++f)
+        for (int i = 0; i < 2; ++i) renderers[size_t(i)]->render_frame(f / 30.0);
+    for (int f = 0; f < (1 << (count - 1)); ++f) renderers[2]->render_frame(f / 30.0);
+    for (int i = 0; i < 3; ++i) {
+        renderers[size_t(i)]->finish();
+        (void)params[size_t(i)]->set("cascades.paused", "true");
+        (void)params[size_t(i)]->set("view.shading", "cone-traced");
+    }
+
+    // Measured frames: the cascades are paused, so every variant traces the same cascade state;
+    // variants interleave frame by frame, one at a time on the device.
+    const double t = (warmup - 1) / 30.0;
+    // One unmeasured frame per variant first: lavapipe compiles a pipeline at its first dispatch.
+    for (int f = -1; f < o.session.frames; ++f) {
+        for (auto& v : variants) {
+            ParamRegistry& p = *params[size_t(v.renderer)];
+            for (const auto& [name, value] : v.params) (void)p.set(name, value);
+            Renderer& r = *renderers[size_t(v.renderer)];
+            r.render_frame(t);
+            r.finish();
+            if (f >= 0) {
+                v.ms.push_back(group_ms(r.graph().frame_records().back(), r.graph(), v.groups));
+                v.trace_ms.push_back(group_ms(r.graph().frame_records().back(), r.graph(), {BudgetGroup::ScreenTrace}));
+            }
+            if (f + 1 == o.session.frames) v.image = snapshot_image(r.radiance());
+            for (const auto& [name, value] : v.params) p.reset(name);
+        }
+    }
+    // The schedule: the amortized cascade update of ctz against all, over one ctz cycle.
+    const int cycle = 1 << (count - 1);
+    std::vector<double> cascade_ms[2];
+    for (int i : {0, 2}) {
+        (void)params[size_t(i)]->set("cascades.paused", "false");
+        (void)params[size_t(i)]->set("view.shading", "preview-direct");
+    }
+    for (int f = 0; f < cycle; ++f)
+        for (int k = 0; k < 2; ++k) {
+            Renderer& r = *renderers[k == 0 ? 0 : 2];
+            r.render_frame((warmup + f) / 30.0);
+            r.finish();
+            cascade_ms[k].push_back(group_ms(r.graph().frame_records().back(), r.graph(), {BudgetGroup::CascadeUpdate}));
+        }
+    (void)params[2]->set("cascades.paused", "true");
+    (void)params[2]->set("view.shading", "cone-traced");
+    renderers[2]->render_frame(t);
+    renderers[2]->finish();
+    const ImageSnapshot schedule_all_image = snapshot_image(renderers[2]->radiance());
+
+    const ImageSnapshot& reference = variants.back().image;
+    const std::vector<uint8_t> edges = depth_edge_mask(*renderers[1]);
+    auto median = [](std::vector<double> x) {
+        std::sort(x.begin(), x.end());
+        return x[x.size() / 2];
+    };
+    auto mean = [](const std::vector<double>& x) { return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size()); };
+    const double optimized_ms = median(variants[0].ms);
+
+    nlohmann::ordered_json j;
+    j["schema"] = "conescope-bench/1";
+    j["device"] = {{"name", ctx.info().name}, {"type", ctx.info().type}, {"driver", ctx.info().driver}};
+    j["scene"] = session.scene.name;
+    j["size"] = {{"width", session.size.width}, {"height", session.size.height}};
+    j["measured_frames"] = o.session.frames;
+    j["metric"] = "relative RMSE of linear radiance against the reference (all optimizations off)";
+    std::printf("\n%-16s %-34s %12s %10s %12s %12s %12s\n", "variant", "passes measured", "median ms", "speed",
+                "trace ms", "rel. RMSE", "edge RMSE");
+    for (auto& v : variants) {
+        const double ms = median(v.ms), trace = median(v.trace_ms);
+        const double err = relative_rmse(v.image, reference), edge_err = relative_rmse(v.image, reference, &edges);
+        std::printf("%-16s %-34s %12.3f %9.2fx %12.3f %11.4f%% %11.4f%%\n", v.name.c_str(),
+                    "screen-trace + upscale-combine", ms, ms / optimized_ms, trace, err * 100, edge_err * 100);
+        j["variants"].push_back({{"name", v.name},
+                                 {"passes", "screen-trace + upscale-combine"},
+                                 {"median_ms", ms},
+                                 {"screen_trace_median_ms", trace},
+                                 {"ratio_to_optimized", ms / optimized_ms},
+                                 {"relative_rmse", err},
+                                 {"edge_relative_rmse", edge_err}});
+    }
+    const double ctz = mean(cascade_ms[0]), all = mean(cascade_ms[1]);
+    const double schedule_err = relative_rmse(schedule_all_image, reference);
+    std::printf("%-16s %-34s %12.3f %9.2fx %11.4f%%\n", "schedule-all", "cascade-update (mean over a cycle)", all,
+                all / ctz, schedule_err * 100);
+    std::printf("%-16s %-34s %12.3f\n", "(ctz)", "cascade-update (mean over a cycle)", ctz);
+    j["variants"].push_back({{"name", "schedule-all"},
+                             {"passes", "cascade-update, mean over one ctz cycle"},
+                             {"mean_ms", all},
+                             {"ctz_mean_ms", ctz},
+                             {"ratio_to_optimized", all / ctz},
+                             {"relative_rmse", schedule_err}});
+
+    struct Target {
+        const char* what;
+        double speed, speed_target, error, error_target;
+    };
+    const Target targets[] = {
+        // P13 and P18 are measured on the screen trace alone, the resolution on everything it changes.
+        {"pre-combined directions vs 3-face blend", median(variants[1].trace_ms) / median(variants[0].trace_ms), 2.5,
+         relative_rmse(variants[0].image, variants[1].image), 0.01},
+        {"near/far split vs full-length cones", median(variants[2].trace_ms) / median(variants[0].trace_ms), 1.5,
+         relative_rmse(variants[0].image, variants[2].image), 0.02},
+        {"1/4 trace + upscale vs full resolution", median(variants[3].ms) / optimized_ms, 8.0,
+         relative_rmse(variants[0].image, variants[3].image), 0.05},
+    };
+    std::printf("\ntargets (speed of the optimized path; image error of it against what it replaces):\n");
+    for (const auto& tg : targets) {
+        const bool met = tg.speed >= tg.speed_target && tg.error <= tg.error_target;
+        std::printf("  %-42s %6.2fx (>= %.1fx)  %7.3f%% (<= %.0f%%)  %s\n", tg.what, tg.speed, tg.speed_target,
+                    tg.error * 100, tg.error_target * 100, met ? "met" : "MISSED");
+        j["targets"].push_back({{"what", tg.what},
+                                {"speed", tg.speed},
+                                {"speed_target", tg.speed_target},
+                                {"relative_rmse", tg.error},
+                                {"error_target", tg.error_target},
+                                {"met", met}});
+    }
+    if (!o.json.empty()) {
+        if (auto s = write_text_file(o.json, j.dump(2) + "\n"); !s) {
+            std::fprintf(stderr, "conescope bench: %s\n", s.error().message.c_str());
+            return 2;
+        }
+        std::printf("\nwrote %s\n", o.json.c_str());
+    }
+    return ctx.validation_error_count() > 0 ? 1 : 0;
 }
 
 }  // namespace cs

@@ -15,4 +15,10 @@ struct BenchOptions {
 
 int bench_cascades_command(const BenchOptions& options);
 
+// `conescope bench`: the screen-space trace's optimizations against what they replace (P13,
+// P17, P18) and the cascade schedule (P5), side by side in one process: per variant the median
+// GPU ms of the passes it affects, its speed ratio to the optimized path, and its image error
+// (relative RMSE of linear radiance) against the reference with every optimization off.
+int bench_trace_command(const BenchOptions& options);
+
 }  // namespace cs

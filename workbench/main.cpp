@@ -66,11 +66,17 @@ int main(int argc, char** argv) {
     export_cascades->add_option("--only", export_options.only, "texture names to export (default: all)")
         ->delimiter(',');
 
+    cs::BenchOptions bench_trace;
+    bench_trace.session.frames = 5;
+    bench_trace.session.out = "";
+    CLI::App* bench_cmd = app.add_subcommand(
+        "bench", "measure the screen trace's optimizations against what they replace, side by side in one process");
+    bench_cmd->require_subcommand(0, 1);
+    cs::add_session_flags(*bench_cmd, bench_trace.session);
+    bench_cmd->add_option("--json", bench_trace.json, "also write the results as JSON to this file");
     cs::BenchOptions bench;
     bench.session.frames = 72;
     bench.session.out = "";
-    CLI::App* bench_cmd = app.add_subcommand("bench", "measure pipeline variants side by side in one process");
-    bench_cmd->require_subcommand(1);
     CLI::App* bench_cascades = bench_cmd->add_subcommand(
         "cascades", "amortized cascade update: the ctz schedule (P5) against updating all levels every frame");
     cs::add_session_flags(*bench_cascades, bench.session);
@@ -93,6 +99,7 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return cs::run_command(run);
     if (export_cascades->parsed()) return cs::export_cascades_command(export_options);
     if (bench_cascades->parsed()) return cs::bench_cascades_command(bench);
+    if (bench_cmd->parsed()) return cs::bench_trace_command(bench_trace);
     if (app.got_subcommand("devices")) return devices_command();
     if (app.got_subcommand("params")) return params_command();
     std::printf("%s", app.help().c_str());

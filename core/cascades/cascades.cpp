@@ -148,10 +148,16 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
 Cascades::~Cascades() = default;
 
 void Cascades::prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& camera) {
-    updated_ = levels_for_frame(config_.schedule, frame, config_.count);
     scrolled_.clear();
     voxelized_.clear();
     gpu::CascadeConstants& c = constants_cpu_;
+    if (paused_) {  // nothing moves, nothing updates; the screen passes still need the constants
+        updated_.clear();
+        for (int l = 0; l < CASCADE_MAX_LEVELS; ++l) c.previous[l] = c.levels[l];
+        std::memcpy(constants_[slot].mapped(), &c, sizeof(c));
+        return;
+    }
+    updated_ = levels_for_frame(config_.schedule, frame, config_.count);
     for (int l = 0; l < CASCADE_MAX_LEVELS; ++l) c.previous[l] = c.levels[l];
     for (int l : updated_) {
         CascadeLevelState& state = levels_[size_t(l)];
@@ -320,7 +326,8 @@ void Cascades::add_passes(PassGraph& graph) {
     Pipelines& p = *pipelines_;
     using IA = ImageAccess;
     auto any_scrolled = [this] { return !scrolled_.empty(); };
-    auto light_on = [this] { return !config_.debug_freeze_light; };
+    auto light_on = [this] { return !paused_ && !config_.debug_freeze_light; };
+    auto updating = [this] { return !paused_; };
 
     graph.add_pass({"cascade-scroll", BudgetGroup::CascadeUpdate, "P6 P12", PassKind::Compute,
                     {{&t.direct, IA::Sampled}, {&t.bounce, IA::Sampled}, {&t.bounce_bounce, IA::Sampled},
@@ -369,7 +376,7 @@ void Cascades::add_passes(PassGraph& graph) {
                                              .storage_image(t.input),
                                          uint32_t(config_.resolution) / 4);
                     },
-                    {}});
+                    updating});
 
     graph.add_pass({"cascade-light", BudgetGroup::CascadeUpdate, "P9 P10 P11 P16", PassKind::Compute,
                     {{&t.occlusion, IA::Sampled}, {&t.input, IA::Sampled}, {&t.direct, IA::Sampled},
@@ -401,7 +408,7 @@ void Cascades::add_passes(PassGraph& graph) {
                      {&t.bounce_bounce, IA::StorageReadWrite}},
                     {},
                     [this](PassContext& pc) { record_propagate(pc); },
-                    [this] { return config_.count > 1 && !config_.debug_freeze_light; }});
+                    [this] { return config_.count > 1 && !paused_ && !config_.debug_freeze_light; }});
 
     graph.add_pass({"cascade-precombine", BudgetGroup::CascadeUpdate, "P13", PassKind::Compute,
                     {{&t.bounce_bounce, IA::StorageRead}, {&t.occlusion, IA::StorageRead},

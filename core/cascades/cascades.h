@@ -52,6 +52,8 @@ public:
     const CascadeConfig& config() const { return config_; }
     // Live: the debug switch `cascades.debug_freeze_light` (the other parameters need a new renderer).
     void set_debug_freeze_light(bool freeze) { config_.debug_freeze_light = freeze; }
+    // Live: `cascades.paused` skips every cascade pass and leaves the cascades as they are.
+    void set_paused(bool paused) { paused_ = paused; }
     CascadeTextures& textures() { return textures_; }
     const std::vector<int>& updated_levels() const { return updated_; }
     const std::vector<CascadeLevelState>& levels() const { return levels_; }
@@ -86,6 +88,7 @@ private:
     UniqueHandle<VkSampler> linear_;
     std::vector<CascadeLevelState> levels_;
     std::vector<int> updated_, scrolled_, voxelized_;
+    bool paused_ = false;
 };
 
 }  // namespace cs

@@ -110,6 +110,7 @@ void Renderer::render_frame(double t_seconds) {
     constants_.write(slot, frame_constants(t_seconds, frame));
     if (cascades_) {
         cascades_->set_debug_freeze_light(params_.get_bool("cascades.debug_freeze_light"));
+        cascades_->set_paused(params_.get_bool("cascades.paused"));
         cascades_->prepare_frame(slot, frame, camera_.eye);
         cascade_levels_per_frame_.push_back(cascades_->updated_levels());
     }

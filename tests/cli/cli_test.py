@@ -185,6 +185,12 @@ class ExportCascades(unittest.TestCase):
             self.assertIn("--force", r.stderr)
             with open(existing) as f:
                 self.assertEqual(f.read(), "{}")
+            r = conescope("bench", "--frames", "0")
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("--frames 0", r.stderr)
+            r = conescope("bench", "--json", existing)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("--force", r.stderr)
             r = conescope("run", "--set", "cascades.resolution=100", "--out", os.path.join(tmp, "y"))
             self.assertEqual(r.returncode, 2)
             self.assertIn("cascades.resolution", r.stderr)
@@ -193,7 +199,7 @@ class ExportCascades(unittest.TestCase):
 class Help(unittest.TestCase):
     def test_help_everywhere(self):
         for args in (["--help"], ["run", "--help"], ["devices", "--help"], ["params", "--help"],
-                     ["export", "cascades", "--help"], ["bench", "cascades", "--help"]):
+                     ["export", "cascades", "--help"], ["bench", "--help"], ["bench", "cascades", "--help"]):
             r = conescope(*args)
             self.assertEqual(r.returncode, 0, args)
             self.assertIn("Usage", r.stdout, args)
