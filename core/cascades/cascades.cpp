@@ -27,18 +27,6 @@ Image make_volume(Context& ctx, const std::string& name, uint32_t w, uint32_t h,
     return Image(ctx, name, desc);
 }
 
-// A barrier between the steps a pass orders itself (e.g. draw -> dispatch -> dispatch).
-void full_barrier(VkCommandBuffer cmd) {
-    VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    b.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    b.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-    b.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    b.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
-}
 
 ComputePipeline load_compute(Context& ctx, const char* file, const std::vector<VkDescriptorType>& bindings) {
     auto code = load_spirv(file);
@@ -221,10 +209,10 @@ void Cascades::record_voxelize(PassContext& pc) {
     for (int l : voxelized_) {
         VkClearColorValue zero{};
         VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-        full_barrier(pc.cmd);
+        memory_barrier_all(pc.cmd);
         vkCmdClearColorImage(pc.cmd, t.voxel_accum.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
         vkCmdClearColorImage(pc.cmd, t.voxel_winding.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
-        full_barrier(pc.cmd);
+        memory_barrier_all(pc.cmd);
 
         VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
         rendering.renderArea = {{0, 0}, {4 * r, 4 * r}};
@@ -252,7 +240,7 @@ void Cascades::record_voxelize(PassContext& pc) {
             }
         }
         vkCmdEndRendering(pc.cmd);
-        full_barrier(pc.cmd);
+        memory_barrier_all(pc.cmd);
 
         gpu::CascadePush level{glm::ivec4(l, 0, 0, 0)};
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.solid_fill.pipeline);
@@ -260,7 +248,7 @@ void Cascades::record_voxelize(PassContext& pc) {
             ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.solid_fill.layout.layout);
         vkCmdPushConstants(pc.cmd, p.solid_fill.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(level), &level);
         vkCmdDispatch(pc.cmd, group_count(4 * r, 8), group_count(4 * r, 8), 3);
-        full_barrier(pc.cmd);
+        memory_barrier_all(pc.cmd);
 
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.resolve.pipeline);
         DescriptorPush()
@@ -300,7 +288,7 @@ void Cascades::record_propagate(PassContext& pc) {
         gpu::CascadePush level{glm::ivec4(fine, 0, 0, 0)};
         vkCmdPushConstants(pc.cmd, p.propagate.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(level), &level);
         vkCmdDispatch(pc.cmd, r / 4, r / 4, r / 4);
-        full_barrier(pc.cmd);
+        memory_barrier_all(pc.cmd);
     }
 }
 

@@ -30,17 +30,6 @@ Image make_2d(Context& ctx, const std::string& name, VkFormat format, uint32_t w
     return Image(ctx, name, d);
 }
 
-void barrier_all(VkCommandBuffer cmd) {
-    VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    b.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    b.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-    b.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    b.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
-}
 
 }  // namespace
 
@@ -147,7 +136,7 @@ void ScreenDiffuse::add_passes(PassGraph& graph, std::function<bool()> enabled) 
                         const uint32_t w = full_.desc().width, h = full_.desc().height;
                         const gpu::TracePush push = trace_push(low_.desc().width, low_.desc().height);
                         vkCmdFillBuffer(pc.cmd, fails_.handle(), 0, 16, 0);
-                        barrier_all(pc.cmd);
+                        memory_barrier_all(pc.cmd);
                         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, upscale_.pipeline);
                         DescriptorPush()
                             .uniform(frame_constants_.at(pc.slot))
@@ -160,7 +149,7 @@ void ScreenDiffuse::add_passes(PassGraph& graph, std::function<bool()> enabled) 
                             .push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, upscale_.layout.layout);
                         vkCmdPushConstants(pc.cmd, upscale_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
                         vkCmdDispatch(pc.cmd, group_count(w, 8), group_count(h, 8), 1);
-                        barrier_all(pc.cmd);
+                        memory_barrier_all(pc.cmd);
                         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fail_args_.pipeline);
                         DescriptorPush().storage(fails_).storage(args_).push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
                                                                              fail_args_.layout.layout);
@@ -181,7 +170,7 @@ void ScreenDiffuse::add_passes(PassGraph& graph, std::function<bool()> enabled) 
         vkCmdPushConstants(pc.cmd, fail_trace_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         vkCmdDispatchIndirect(pc.cmd, args_.handle(), 0);
         // The count, for timings.json: read on the CPU once this frame's fence has signalled.
-        barrier_all(pc.cmd);
+        memory_barrier_all(pc.cmd);
         VkBufferCopy region{0, 0, 4};
         vkCmdCopyBuffer(pc.cmd, fails_.handle(), fail_count_readback_[pc.slot].handle(), 1, &region);
     };

@@ -143,6 +143,10 @@ bool format_is_depth(VkFormat format);
 void transition_image(VkCommandBuffer cmd, Image& image, VkImageLayout layout, VkPipelineStageFlags2 stages,
                       VkAccessFlags2 access);
 
+// A full memory barrier between the steps a pass orders itself (draw -> dispatch -> copy):
+// everything before, written, is visible to everything after.
+void memory_barrier_all(VkCommandBuffer cmd);
+
 UniqueHandle<VkSampler> create_sampler(Context& ctx, VkFilter filter, VkSamplerAddressMode address);
 
 // Converts a half float (IEEE 754 binary16) to float, for reading back RGBA16F images.
