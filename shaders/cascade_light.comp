@@ -73,7 +73,7 @@ ConeResult trace(vec3 origin, vec3 d, float tan_half, int start_level, float sta
             dir += weights[a] * textureLod(tex_direct, uvw, 0.0).rgb;
             bnc += weights[a] * textureLod(tex_bounce, uvw, 0.0).rgb;
         }
-        float alpha = opacity_for_step(occ, step_length, voxel);
+        float alpha = opacity_for_half_voxel_step(occ);
         // Radiance of a partly covered voxel is the covered part's: weight it by alpha / occ.
         float k = occ > 1e-4 ? transmittance * alpha / occ : 0.0;
         res.input_light += k * inp;

@@ -61,17 +61,17 @@ void faces_seen(vec3 d, out ivec3 faces, out vec3 weights) {
 // >= min_level that contains p (one voxel of margin), or -1 once the cone has left the top
 // level (P16: clamped to the top cascade, then the cone ends).
 int level_for_footprint(vec3 p, float diameter, int min_level) {
-    float ratio = cascade_count() > 1 ? level_voxel(1) / level_voxel(0) : 2.0;
-    int l = max(min_level, int(floor(log(max(diameter / level_voxel(0), 1.0)) / log(ratio))));
+    int l = max(min_level, int(floor(log2(max(diameter / level_voxel(0), 1.0)) * cascade.bounce.z)));
     l = min(l, cascade_count() - 1);  // P16: a footprint wider than the top level's voxels samples the top level
     for (; l < cascade_count(); ++l)
         if (cascade.levels[l].min_index.w != 0 && inside_level(l, p, 1.0)) return l;
     return -1;
 }
 
-// Opacity of a sample taken over `step` metres from a voxel of size `voxel` with opacity a.
-float opacity_for_step(float a, float step, float voxel) {
-    return 1.0 - pow(clamp(1.0 - a, 0.0, 1.0), step / voxel);
+// Opacity of a sample taken over half a voxel (every trace steps half a voxel of the level it
+// samples) from a voxel whose opacity across its whole width is a: 1 - (1 - a)^(1/2).
+float opacity_for_half_voxel_step(float a) {
+    return 1.0 - sqrt(clamp(1.0 - a, 0.0, 1.0));
 }
 
 #endif

@@ -26,7 +26,7 @@ vec4 trace_precombined(vec3 origin, int dir, float tan_half, int start_level, fl
         // longer step would jump over walls one voxel thick.
         float step_length = 0.5 * voxel;
         vec4 s = textureLod(precombined, cascade_uvw(dir, CASCADE_DIRECTIONS, l, level_coord(l, p)), 0.0);
-        float alpha = opacity_for_step(s.a, step_length, voxel);
+        float alpha = opacity_for_half_voxel_step(s.a);
         if (s.a > 1e-4) radiance += transmittance * alpha / s.a * s.rgb;
         transmittance *= 1.0 - alpha;
         t += step_length;
@@ -63,7 +63,7 @@ vec4 trace_faces(vec3 origin, vec3 d, float tan_half, int start_level, float t0,
             vec3 uvw = cascade_uvw(faces[a], 6, l, c);
             s += weights[a] * vec4(textureLod(tex_bounce_bounce, uvw, 0.0).rgb, textureLod(tex_occlusion, uvw, 0.0).r);
         }
-        float alpha = opacity_for_step(s.a, step_length, voxel);
+        float alpha = opacity_for_half_voxel_step(s.a);
         if (s.a > 1e-4) radiance += transmittance * alpha / s.a * s.rgb;
         transmittance *= 1.0 - alpha;
         t += step_length;
