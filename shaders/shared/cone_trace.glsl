@@ -36,6 +36,28 @@ vec4 trace_precombined(vec3 origin, int dir, float tan_half, int start_level, fl
 }
 
 #ifdef CONE_TRACE_FACES
+// Transmittance of a cone along d through the anisotropic occlusion alone (3 fetches a step):
+// visibility of a light, e.g. the sun. Needs the sampler `tex_occlusion`.
+float trace_transmittance(vec3 origin, vec3 d, float tan_half, int start_level, float t0, float t1) {
+    ivec3 faces;
+    vec3 weights;
+    faces_seen(d, faces, weights);
+    float transmittance = 1.0;
+    float t = t0;
+    for (int step = 0; step < 256 && transmittance > 0.01 && t < t1; ++step) {
+        vec3 p = origin + d * t;
+        float diameter = max(2.0 * t * tan_half, level_voxel(start_level));
+        int l = level_for_footprint(p, diameter, start_level);
+        if (l < 0) break;
+        vec3 c = level_coord(l, p);
+        float occ = 0.0;
+        for (int a = 0; a < 3; ++a) occ += weights[a] * textureLod(tex_occlusion, cascade_uvw(faces[a], 6, l, c), 0.0).r;
+        transmittance *= 1.0 - opacity_for_half_voxel_step(occ);
+        t += 0.5 * level_voxel(l);
+    }
+    return transmittance;
+}
+
 // The reference for P13: the same trace, but every step blends the 3 faces it sees from the
 // anisotropic Bounce-Bounce and occlusion textures (the including shader declares the
 // samplers `tex_bounce_bounce` and `tex_occlusion`).

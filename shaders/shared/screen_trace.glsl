@@ -46,12 +46,11 @@ vec3 irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_voxels,
         wsum += w;
     }
     vec3 e = wsum > 0.0 ? SCREEN_PI * sum / wsum : vec3(0.0);
-    // The sun: one narrow cone through the anisotropic occlusion (the 16 wide cones would
-    // smear it over a quarter of the sky), E_sun * visibility * cos.
+    // The sun: one narrow cone (about 6 degrees across) through the anisotropic occlusion
+    // alone (the 16 wide cones would smear it over a quarter of the sky): E_sun * visibility * cos.
     float ndl = dot(n, cascade.sun_direction.xyz);
     if (cascade.sun_direction.w > 0.0 && ndl > 0.0) {
-        bool escaped;
-        float visibility = 1.0 - trace_faces(origin, cascade.sun_direction.xyz, 0.05, l, level_voxel(l), cascade.cone.w, escaped).a;
+        float visibility = trace_transmittance(origin, cascade.sun_direction.xyz, 0.05, l, level_voxel(l), cascade.cone.w);
         e += cascade.sun_irradiance.rgb * visibility * ndl;
     }
     return e;
