@@ -34,10 +34,7 @@ double cascade_update_ms(const FrameRecord& r, const PassGraph& graph) {
 }  // namespace
 
 int bench_cascades_command(const BenchOptions& o) {
-    if (!o.json.empty() && std::filesystem::exists(o.json) && !o.session.force) {
-        std::fprintf(stderr, "conescope bench: --json %s: file exists; pass --force to overwrite it\n", o.json.c_str());
-        return 2;
-    }
+    if (int code = refuse_existing_file(o.json, "--json", o.session.force, "bench")) return code;
     if (o.session.frames < 40) {
         std::fprintf(stderr, "conescope bench: --frames %d: need at least 40 (8 warm-up frames and whole 32-frame "
                              "ctz cycles)\n", o.session.frames);
@@ -45,10 +42,7 @@ int bench_cascades_command(const BenchOptions& o) {
     }
     Session session;
     if (int code = open_session(o.session, "bench", session)) return code;
-    if (!session.params.get_bool("cascades.enabled")) {
-        std::fprintf(stderr, "conescope bench: --set cascades.enabled=false leaves nothing to measure\n");
-        return 2;
-    }
+    if (int code = require_cascades(session, "bench", "nothing to measure")) return code;
     Context& ctx = *session.ctx;
     const int count = session.params.get_int("cascades.count");
     // ctz repeats every 2^(count-1) frames: measure whole cycles after a warm-up in which every
@@ -71,7 +65,7 @@ int bench_cascades_command(const BenchOptions& o) {
     std::printf("bench: %d warm-up + %d measured frames per variant, interleaved\n", warmup, measured);
     for (int f = 0; f < warmup + measured; ++f) {
         for (auto& v : variants) {
-            v.renderer->render_frame(f / 30.0);
+            v.renderer->render_frame(f * kFrameSeconds);
             v.renderer->finish();  // one variant at a time on the device: no overlap between them
         }
     }
@@ -193,20 +187,14 @@ std::vector<uint8_t> depth_edge_mask(Renderer& r) {
 }  // namespace
 
 int bench_trace_command(const BenchOptions& o) {
-    if (!o.json.empty() && std::filesystem::exists(o.json) && !o.session.force) {
-        std::fprintf(stderr, "conescope bench: --json %s: file exists; pass --force to overwrite it\n", o.json.c_str());
-        return 2;
-    }
+    if (int code = refuse_existing_file(o.json, "--json", o.session.force, "bench")) return code;
     if (o.session.frames < 1 || o.session.frames > 1000) {
         std::fprintf(stderr, "conescope bench: --frames %d: expected 1 to 1000 measured frames\n", o.session.frames);
         return 2;
     }
     Session session;
     if (int code = open_session(o.session, "bench", session)) return code;
-    if (!session.params.get_bool("cascades.enabled")) {
-        std::fprintf(stderr, "conescope bench: --set cascades.enabled=false leaves nothing to trace\n");
-        return 2;
-    }
+    if (int code = require_cascades(session, "bench", "nothing to trace")) return code;
     Context& ctx = *session.ctx;
     const int count = session.params.get_int("cascades.count");
     const int warmup = std::max(1 << (count - 1), 8) * 2;  // two ctz cycles: every level lit twice
@@ -238,8 +226,8 @@ int bench_trace_command(const BenchOptions& o) {
     // Both ctz renderers see the same frames, so their cascades are bit-identical; the `all`
     // renderer converges to the same state of a static scene.
     for (int f = 0; f < warmup; ++f)
-        for (int i = 0; i < 2; ++i) renderers[size_t(i)]->render_frame(f / 30.0);
-    for (int f = 0; f < (1 << (count - 1)); ++f) renderers[2]->render_frame(f / 30.0);
+        for (int i = 0; i < 2; ++i) renderers[size_t(i)]->render_frame(f * kFrameSeconds);
+    for (int f = 0; f < (1 << (count - 1)); ++f) renderers[2]->render_frame(f * kFrameSeconds);
     for (int i = 0; i < 3; ++i) {
         renderers[size_t(i)]->finish();
         (void)params[size_t(i)]->set("cascades.paused", "true");
@@ -248,7 +236,7 @@ int bench_trace_command(const BenchOptions& o) {
 
     // Measured frames: the cascades are paused, so every variant traces the same cascade state;
     // variants interleave frame by frame, one at a time on the device.
-    const double t = (warmup - 1) / 30.0;
+    const double t = (warmup - 1) * kFrameSeconds;
     // One unmeasured frame per variant first: lavapipe compiles a pipeline at its first dispatch.
     for (int f = -1; f < o.session.frames; ++f) {
         for (auto& v : variants) {
@@ -275,7 +263,7 @@ int bench_trace_command(const BenchOptions& o) {
     for (int f = 0; f < cycle; ++f)
         for (int k = 0; k < 2; ++k) {
             Renderer& r = *renderers[k == 0 ? 0 : 2];
-            r.render_frame((warmup + f) / 30.0);
+            r.render_frame((warmup + f) * kFrameSeconds);
             r.finish();
             cascade_ms[k].push_back(group_ms(r.graph().frame_records().back(), r.graph(), {BudgetGroup::CascadeUpdate}));
         }

@@ -118,10 +118,7 @@ int export_cascades_command(const ExportOptions& o) {
     }
     Session session;
     if (int code = open_session(o.session, "export", session)) return code;
-    if (!session.params.get_bool("cascades.enabled")) {
-        std::fprintf(stderr, "conescope export: --set cascades.enabled=false leaves no cascades to export\n");
-        return 2;
-    }
+    if (int code = require_cascades(session, "export", "no cascades to export")) return code;
     Context& ctx = *session.ctx;
     std::vector<std::string> written;
     {

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 
 #include "core/frame/renderer.h"
 #include "workbench/output_dir.h"
@@ -21,6 +22,19 @@ void add_session_flags(CLI::App& app, SessionOptions& o) {
     app.add_option("--device", o.device, "Vulkan device index (see `conescope devices`); default: a GPU if any");
     app.add_flag("--validate", o.validate, "enable VK_LAYER_KHRONOS_validation; errors make the command exit 1");
     app.add_flag("--force", o.force, "write into an output directory that holds other files");
+}
+
+int refuse_existing_file(const std::string& path, const std::string& flag, bool force, const std::string& command) {
+    if (path.empty() || force || !std::filesystem::exists(path)) return 0;
+    std::fprintf(stderr, "conescope %s: %s %s: file exists; pass --force to overwrite it\n", command.c_str(), flag.c_str(),
+                 path.c_str());
+    return 2;
+}
+
+int require_cascades(const Session& session, const std::string& command, const std::string& what_for) {
+    if (session.params.get_bool("cascades.enabled")) return 0;
+    std::fprintf(stderr, "conescope %s: --set cascades.enabled=false leaves %s\n", command.c_str(), what_for.c_str());
+    return 2;
 }
 
 int open_session(const SessionOptions& o, const std::string& command, Session& session) {

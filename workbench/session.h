@@ -47,6 +47,11 @@ struct Session {
 // input, 1: no usable device) after printing "conescope <command>: <what is wrong>".
 int open_session(const SessionOptions& options, const std::string& command, Session& session);
 
+// Refuses (exit code 2, message naming the flag) to overwrite an existing file unless --force.
+int refuse_existing_file(const std::string& path, const std::string& flag, bool force, const std::string& command);
+// Refuses (exit code 2) a session whose parameters turn the cascades off, for commands that need them.
+int require_cascades(const Session& session, const std::string& command, const std::string& what_for);
+
 // Seconds of scene time between two frames: runs are on a fixed 30 Hz timeline so the same
 // flags give the same frames whatever the device's speed.
 inline constexpr double kFrameSeconds = 1.0 / 30.0;

@@ -17,14 +17,7 @@ constexpr float kPi = 3.14159265358979f;
 const float kConeTanHalf = std::sqrt(1.0f - 0.875f * 0.875f) / 0.875f;
 
 Image make_volume(Context& ctx, const std::string& name, uint32_t w, uint32_t h, uint32_t d, VkFormat format) {
-    ImageDesc desc;
-    desc.type = VK_IMAGE_TYPE_3D;
-    desc.format = format;
-    desc.width = w;
-    desc.height = h;
-    desc.depth = d;
-    desc.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    return Image(ctx, name, desc);
+    return create_image_3d(ctx, name, format, w, h, d, VK_IMAGE_USAGE_STORAGE_BIT);
 }
 
 

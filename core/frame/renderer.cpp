@@ -22,20 +22,6 @@ void Renderer::declare_params(ParamRegistry& params) {
     TonemapPass::declare_params(params);
 }
 
-namespace {
-
-Image make_target(Context& ctx, const std::string& name, VkFormat format, uint32_t w, uint32_t h,
-                  VkImageUsageFlags usage) {
-    ImageDesc desc;
-    desc.format = format;
-    desc.width = w;
-    desc.height = h;
-    desc.usage = usage | VK_IMAGE_USAGE_SAMPLED_BIT;
-    return Image(ctx, name, desc);
-}
-
-}  // namespace
-
 Renderer::Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params, uint32_t width, uint32_t height)
     : ctx_(ctx), scene_(scene), params_(params), width_(width), height_(height), camera_(scene.camera),
       scene_gpu_(ctx, scene) {
@@ -43,14 +29,14 @@ Renderer::Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params
         constants_.slots[i] = Buffer(ctx, "frame-constants", sizeof(gpu::FrameConstants),
                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryKind::Upload);
     const auto color = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
-    gbuffer_.depth = make_target(ctx, "gbuffer-depth", VK_FORMAT_D32_SFLOAT, width, height,
+    gbuffer_.depth = create_image_2d(ctx, "gbuffer-depth", VK_FORMAT_D32_SFLOAT, width, height,
                                  VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
-    gbuffer_.normal = make_target(ctx, "gbuffer-normal", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
-    gbuffer_.albedo = make_target(ctx, "gbuffer-albedo", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
-    gbuffer_.emission = make_target(ctx, "gbuffer-emission", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
-    radiance_ = make_target(ctx, "final-radiance", VK_FORMAT_R16G16B16A16_SFLOAT, width, height,
+    gbuffer_.normal = create_image_2d(ctx, "gbuffer-normal", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
+    gbuffer_.albedo = create_image_2d(ctx, "gbuffer-albedo", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
+    gbuffer_.emission = create_image_2d(ctx, "gbuffer-emission", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
+    radiance_ = create_image_2d(ctx, "final-radiance", VK_FORMAT_R16G16B16A16_SFLOAT, width, height,
                             VK_IMAGE_USAGE_STORAGE_BIT);
-    ldr_ = make_target(ctx, "final-ldr", VK_FORMAT_R8G8B8A8_UNORM, width, height, VK_IMAGE_USAGE_STORAGE_BIT);
+    ldr_ = create_image_2d(ctx, "final-ldr", VK_FORMAT_R8G8B8A8_UNORM, width, height, VK_IMAGE_USAGE_STORAGE_BIT);
 
     graph_ = std::make_unique<PassGraph>(ctx);
     if (params.get_bool("cascades.enabled")) {

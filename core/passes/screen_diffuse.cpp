@@ -21,15 +21,6 @@ ComputePipeline load(Context& ctx, const char* file, const char* name, const std
     return create_compute_pipeline(ctx, name, *code, bindings, sizeof(gpu::TracePush));
 }
 
-Image make_2d(Context& ctx, const std::string& name, VkFormat format, uint32_t w, uint32_t h) {
-    ImageDesc d;
-    d.format = format;
-    d.width = w;
-    d.height = h;
-    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    return Image(ctx, name, d);
-}
-
 
 }  // namespace
 
@@ -50,10 +41,10 @@ ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades
     : ctx_(ctx), params_(params), cascades_(cascades), gbuffer_(gbuffer), frame_constants_(frame_constants),
       radiance_(radiance), scale_(uint32_t(params.get_int("trace.scale"))) {
     const uint32_t w = gbuffer.depth.desc().width, h = gbuffer.depth.desc().height;
-    low_ = make_2d(ctx, "screen-trace-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, (w + scale_ - 1) / scale_,
-                   (h + scale_ - 1) / scale_);
-    full_ = make_2d(ctx, "upscaled-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, scale_ == 1 ? 1 : w, scale_ == 1 ? 1 : h);
-    fail_mask_ = make_2d(ctx, "fail-mask", VK_FORMAT_R8G8B8A8_UNORM, w, h);
+    low_ = create_image_2d(ctx, "screen-trace-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, (w + scale_ - 1) / scale_,
+                   (h + scale_ - 1) / scale_, VK_IMAGE_USAGE_STORAGE_BIT);
+    full_ = create_image_2d(ctx, "upscaled-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, scale_ == 1 ? 1 : w, scale_ == 1 ? 1 : h, VK_IMAGE_USAGE_STORAGE_BIT);
+    fail_mask_ = create_image_2d(ctx, "fail-mask", VK_FORMAT_R8G8B8A8_UNORM, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     fails_ = Buffer(ctx, "fail-pixels", 16 + 8 * VkDeviceSize(w) * h, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                     MemoryKind::DeviceLocal);
     args_ = Buffer(ctx, "fail-dispatch-args", 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,

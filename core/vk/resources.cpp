@@ -120,6 +120,28 @@ uint32_t format_texel_bytes(VkFormat format) {
 
 bool format_is_depth(VkFormat format) { return format == VK_FORMAT_D32_SFLOAT; }
 
+Image create_image_2d(Context& ctx, const std::string& name, VkFormat format, uint32_t width, uint32_t height,
+                      VkImageUsageFlags usage) {
+    ImageDesc desc;
+    desc.format = format;
+    desc.width = width;
+    desc.height = height;
+    desc.usage = usage | VK_IMAGE_USAGE_SAMPLED_BIT;
+    return Image(ctx, name, desc);
+}
+
+Image create_image_3d(Context& ctx, const std::string& name, VkFormat format, uint32_t width, uint32_t height,
+                      uint32_t depth, VkImageUsageFlags usage) {
+    ImageDesc desc;
+    desc.type = VK_IMAGE_TYPE_3D;
+    desc.format = format;
+    desc.width = width;
+    desc.height = height;
+    desc.depth = depth;
+    desc.usage = usage | VK_IMAGE_USAGE_SAMPLED_BIT;
+    return Image(ctx, name, desc);
+}
+
 Image::Image(Context& ctx, std::string name, const ImageDesc& desc) : ctx_(&ctx), name_(std::move(name)), desc_(desc) {
     VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     info.imageType = desc.type;

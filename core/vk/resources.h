@@ -134,6 +134,12 @@ private:
     VkDeviceSize allocation_size_ = 0;
 };
 
+// A 2D or 3D image with one mip level; `usage` is or'ed with SAMPLED (and TRANSFER, as every Image).
+Image create_image_2d(Context& ctx, const std::string& name, VkFormat format, uint32_t width, uint32_t height,
+                      VkImageUsageFlags usage);
+Image create_image_3d(Context& ctx, const std::string& name, VkFormat format, uint32_t width, uint32_t height,
+                      uint32_t depth, VkImageUsageFlags usage);
+
 // Bytes per texel of the formats ConeScope uses (aborts on others).
 uint32_t format_texel_bytes(VkFormat format);
 bool format_is_depth(VkFormat format);
