@@ -23,6 +23,8 @@ add_executable(unit_tests
   unit/cli_values_test.cpp
   unit/cascade_config_test.cpp
   unit/vtk_xml_test.cpp
+  unit/capture_file_test.cpp
+  unit/camera_path_test.cpp
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)
@@ -36,3 +38,8 @@ add_test(NAME cli_tests
 set_tests_properties(cli_tests PROPERTIES
   ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
   LABELS cli TIMEOUT 600)
+
+# The capture reader under libFuzzer (clang, ASan, UBSan), briefly: any crash fails the test.
+add_test(NAME capture_fuzz
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_capture_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/capture-fuzz 20)
+set_tests_properties(capture_fuzz PROPERTIES LABELS fuzz TIMEOUT 900)

@@ -1,5 +1,5 @@
-// conescope: the command line. Subcommands: run, export cascades, bench cascades, devices,
-// params. (`gui`, `record`, `replay` and `compare` arrive with their issues.)
+// conescope: the command line. Subcommands: run, export cascades, bench [cascades], record,
+// replay, compare, devices, params.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -8,6 +8,7 @@
 #include "core/params.h"
 #include "core/vk/context.h"
 #include "workbench/bench_command.h"
+#include "workbench/capture_commands.h"
 #include "workbench/run_command.h"
 
 namespace {
@@ -82,6 +83,44 @@ int main(int argc, char** argv) {
     cs::add_session_flags(*bench_cascades, bench.session);
     bench_cascades->add_option("--json", bench.json, "also write the results as JSON to this file");
 
+    cs::RecordOptions record;
+    record.session.out = "";
+    CLI::App* record_cmd = app.add_subcommand("record", "render frames headless and record their inputs and outputs to a capture file");
+    cs::add_session_flags(*record_cmd, record.session);
+    record_cmd->add_option("-o,--output", record.output, "the capture file to write (refused if it exists, unless --force)")
+        ->required();
+    record_cmd->add_option("--camera-path", record.camera_path, "static, orbit, walk, or a JSON file of per-frame cameras")
+        ->capture_default_str();
+    record_cmd->add_option("--set-at", record.set_at, "change a parameter from a frame on: FRAME:name=value");
+    record_cmd->add_option("--store", record.store, "images to store besides the hashes: final, passes, none")
+        ->delimiter(',')
+        ->capture_default_str();
+    record_cmd->add_option("--cascades", record.cascades, "cascade textures to store (names, or all)")->delimiter(',');
+    record_cmd->add_option("--cascade-frames", record.cascade_frames, "frames that store --cascades (default: the last)")
+        ->delimiter(',');
+    record_cmd->add_option("--tolerance", record.tolerance, "relative RMSE a replay on another device may differ by")
+        ->capture_default_str();
+
+    cs::ReplayOptions replay;
+    CLI::App* replay_cmd = app.add_subcommand("replay", "re-run a capture's recorded inputs; --check compares the outputs");
+    replay_cmd->add_option("capture", replay.capture, "the capture file")->required();
+    replay_cmd->add_option("--out", replay.out, "write final.exr, final.png and replay.json to this directory");
+    replay_cmd->add_flag("--check", replay.check, "compare every output with the recorded one: exit 1 on a difference");
+    replay_cmd->add_option("--from", replay.from, "first frame to check (earlier frames run unchecked to rebuild state)");
+    replay_cmd->add_option("--to", replay.to, "last frame to replay");
+    replay_cmd->add_flag("--update-reference", replay.update_reference,
+                         "re-record the capture's expected outputs from this run (replaces the file)");
+    replay_cmd->add_option("--device", replay.device, "Vulkan device index (see `conescope devices`)");
+    replay_cmd->add_flag("--validate", replay.validate, "enable VK_LAYER_KHRONOS_validation; errors make it exit 1");
+    replay_cmd->add_flag("--force", replay.force, "write into an --out directory that holds other files");
+
+    cs::CompareOptions compare;
+    CLI::App* compare_cmd = app.add_subcommand("compare", "per-pass timing ratios and image differences between two captures");
+    compare_cmd->add_option("a", compare.a, "the capture before the change")->required();
+    compare_cmd->add_option("b", compare.b, "the capture after the change")->required();
+    compare_cmd->add_option("--json", compare.json, "also write the comparison as JSON to this file");
+    compare_cmd->add_flag("--force", compare.force, "overwrite an existing --json file");
+
     app.add_subcommand("devices", "list the Vulkan devices and which one --device N selects");
     app.add_subcommand("params", "list every pipeline parameter with its default, range and meaning");
 
@@ -100,6 +139,9 @@ int main(int argc, char** argv) {
     if (export_cascades->parsed()) return cs::export_cascades_command(export_options);
     if (bench_cascades->parsed()) return cs::bench_cascades_command(bench);
     if (bench_cmd->parsed()) return cs::bench_trace_command(bench_trace);
+    if (record_cmd->parsed()) return cs::record_command(record);
+    if (replay_cmd->parsed()) return cs::replay_command(replay);
+    if (compare_cmd->parsed()) return cs::compare_command(compare);
     if (app.got_subcommand("devices")) return devices_command();
     if (app.got_subcommand("params")) return params_command();
     std::printf("%s", app.help().c_str());

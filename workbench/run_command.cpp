@@ -16,28 +16,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool writes(ImageAccess a) {
-    return a == ImageAccess::StorageWrite || a == ImageAccess::StorageReadWrite || a == ImageAccess::ColorAttachment ||
-           a == ImageAccess::DepthAttachment || a == ImageAccess::TransferDst;
-}
-
 // Every 2D image each pass that ran writes, as DIR/passes/<pass>/<image>.exr (.png for display images).
 // 3D cascade textures are exported with `conescope export cascades` instead.
 Status dump_pass_outputs(PassGraph& graph, const std::string& dir, std::vector<std::string>& written) {
-    for (const auto& pass : graph.passes()) {
-        if (pass.enabled && !pass.enabled()) continue;  // did not run: its images are not this frame's
-        for (const auto& use : pass.images) {
-            if (!writes(use.access) || use.image->desc().type != VK_IMAGE_TYPE_2D) continue;
-            const fs::path pass_dir = fs::path(dir) / "passes" / pass.name;
-            std::error_code ec;
-            fs::create_directories(pass_dir, ec);
-            if (ec) return make_error(pass_dir.string() + ": cannot create directory (" + ec.message() + ")");
-            ImageSnapshot snap = snapshot_image(*use.image);
-            const std::string base = (pass_dir / use.image->name()).string();
-            const std::string file = base + (snap.srgb_encoded ? ".png" : ".exr");
-            if (auto s = snap.srgb_encoded ? write_png(file, snap) : write_exr(file, snap); !s) return s.error();
-            written.push_back(file);
-        }
+    for (const auto& [pass, image] : pass_output_images(graph)) {
+        const fs::path pass_dir = fs::path(dir) / "passes" / pass;
+        std::error_code ec;
+        fs::create_directories(pass_dir, ec);
+        if (ec) return make_error(pass_dir.string() + ": cannot create directory (" + ec.message() + ")");
+        ImageSnapshot snap = snapshot_image(*image);
+        const std::string base = (pass_dir / image->name()).string();
+        const std::string file = base + (snap.srgb_encoded ? ".png" : ".exr");
+        if (auto s = snap.srgb_encoded ? write_png(file, snap) : write_exr(file, snap); !s) return s.error();
+        written.push_back(file);
     }
     return ok_status();
 }

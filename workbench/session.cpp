@@ -21,7 +21,7 @@ void add_session_flags(CLI::App& app, SessionOptions& o) {
     if (!o.out.empty()) app.add_option("--out", o.out, "output directory")->capture_default_str();
     app.add_option("--device", o.device, "Vulkan device index (see `conescope devices`); default: a GPU if any");
     app.add_flag("--validate", o.validate, "enable VK_LAYER_KHRONOS_validation; errors make the command exit 1");
-    app.add_flag("--force", o.force, "write into an output directory that holds other files");
+    app.add_flag("--force", o.force, "write over existing output: an output directory that holds other files, or an existing capture file");
 }
 
 int refuse_existing_file(const std::string& path, const std::string& flag, bool force, const std::string& command) {

@@ -321,4 +321,18 @@ void PassGraph::clear_timings() {
     records_.clear();
 }
 
+std::vector<PassOutputImage> pass_output_images(const PassGraph& graph) {
+    auto writes = [](ImageAccess a) {
+        return a == ImageAccess::StorageWrite || a == ImageAccess::StorageReadWrite || a == ImageAccess::ColorAttachment ||
+               a == ImageAccess::DepthAttachment || a == ImageAccess::TransferDst;
+    };
+    std::vector<PassOutputImage> out;
+    for (const auto& pass : graph.passes()) {
+        if (pass.enabled && !pass.enabled()) continue;
+        for (const auto& use : pass.images)
+            if (writes(use.access) && use.image->desc().type == VK_IMAGE_TYPE_2D) out.push_back({pass.name, use.image});
+    }
+    return out;
+}
+
 }  // namespace cs

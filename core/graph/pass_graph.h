@@ -152,4 +152,13 @@ private:
 // True when `name` is kebab-case: lower-case letters and digits in words joined by single '-'.
 bool is_kebab_case(const std::string& name);
 
+// A 2D image a pass that runs this frame writes (storage, attachment or transfer destination):
+// what `run --dump-passes` writes and captures hash, as "<pass>/<image>".
+struct PassOutputImage {
+    std::string pass;
+    Image* image = nullptr;
+};
+// In pass order; skips disabled passes (their images are not this frame's).
+std::vector<PassOutputImage> pass_output_images(const PassGraph& graph);
+
 }  // namespace cs

@@ -1,0 +1,23 @@
+// The scene a capture embeds: every field of cs::Scene in a little-endian binary blob, so a
+// capture replays the exact scene it recorded even after the scene file changed or moved, and
+// built-in scenes that change between versions are caught by the content hash.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "core/scene/scene.h"
+
+namespace cs {
+
+std::vector<uint8_t> encode_scene(const Scene& scene);
+// Decodes and validates (validate_scene); `label` names the blob's origin in errors.
+Result<Scene> decode_scene(const std::vector<uint8_t>& blob, const std::string& label);
+
+// FNV-1a 64 as 16 hex digits: a content hash for change detection (not cryptographic).
+std::string fnv1a_hex(const void* data, size_t size);
+inline std::string fnv1a_hex(const std::vector<uint8_t>& bytes) { return fnv1a_hex(bytes.data(), bytes.size()); }
+
+}  // namespace cs
