@@ -306,7 +306,7 @@ Result<std::unique_ptr<CaptureWriter>> CaptureWriter::create(const std::string& 
     insert->bind(4, h.device_name).bind(5, h.device_type).bind(6, h.driver).bind(7, h.api_version);
     insert->bind(8, int64_t(h.width)).bind(9, int64_t(h.height)).bind(10, h.frame_seconds);
     insert->bind(11, int64_t(h.frames_planned)).bind(12, h.camera_path).bind(13, h.tolerance_metric).bind(14, h.tolerance);
-    insert->bind(15, h.scene_name).bind(16, h.scene_source).bind(17, fnv1a_hex(h.scene_blob));
+    insert->bind(15, h.scene_name).bind(16, h.scene_source).bind(17, h.scene_hash);
     insert->bind_blob(18, h.scene_blob.data(), h.scene_blob.size()).bind(19, string_map_json(h.params));
     if (auto s = insert->run(); !s) return s.error();
     if (auto s = tx->commit(); !s) return s.error();
@@ -487,8 +487,11 @@ Result<std::unique_ptr<CaptureReader>> CaptureReader::load(SqliteDb db, const st
         if (!(h.tolerance >= 0 && h.tolerance < 1e6)) return damaged("tolerance is out of range");
         h.scene_name = q->column_text(15), h.scene_source = q->column_text(16), h.scene_hash = q->column_text(17);
         h.scene_blob = q->column_blob(18);
-        if (fnv1a_hex(h.scene_blob) != h.scene_hash)
+        if (!is_hex16(h.scene_hash)) return damaged("scene_hash '" + h.scene_hash + "' is not 16 hex digits");
+        if (!h.scene_blob.empty() && fnv1a_hex(h.scene_blob) != h.scene_hash)
             return damaged("the embedded scene's hash " + fnv1a_hex(h.scene_blob) + " is not the recorded " + h.scene_hash);
+        if (h.scene_blob.empty() && h.scene_source != "builtin:demo" && h.scene_source != "builtin:cornell")
+            return damaged("no embedded scene, and scene_source '" + h.scene_source + "' is not a built-in scene");
         h.params = json_string_map(q->column_text(19), "params_json");
         auto more = q->step();
         if (!more) return damaged(more.error().message.substr(label.size() + 2));
@@ -594,7 +597,16 @@ Result<std::unique_ptr<CaptureReader>> CaptureReader::load(SqliteDb db, const st
     return r;
 }
 
-Result<Scene> CaptureReader::scene() const { return decode_scene(header_.scene_blob, label_); }
+Result<Scene> CaptureReader::scene() const {
+    if (!header_.scene_blob.empty()) return decode_scene(header_.scene_blob, label_);
+    // A built-in scene by reference: this build's must be the one recorded, bit for bit.
+    Scene scene = header_.scene_source == "builtin:demo" ? make_demo_scene() : make_cornell_scene();
+    const std::string now = fnv1a_hex(encode_scene(scene));
+    if (now != header_.scene_hash)
+        return make_error(label_ + ": the built-in scene '" + scene.name + "' has changed since this capture was recorded (hash " +
+                          header_.scene_hash + ", now " + now + "); re-record it (or record with --embed-scene)");
+    return scene;
+}
 
 namespace {
 

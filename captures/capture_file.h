@@ -46,8 +46,10 @@ struct CaptureHeader {
     std::string tolerance_metric = "relative-rmse";
     double tolerance = 0.02;
     std::string scene_name, scene_source;  // source: "builtin:demo" or the file's path
-    std::string scene_hash;                // fnv1a_hex(scene_blob)
-    std::vector<uint8_t> scene_blob;       // encode_scene()
+    std::string scene_hash;                // fnv1a_hex(encode_scene(scene))
+    // encode_scene(scene); empty for a built-in scene recorded by reference (its hash then
+    // checks that this build's built-in scene is the recorded one).
+    std::vector<uint8_t> scene_blob;
     std::map<std::string, std::string> params;  // every parameter's value at frame 0
 };
 
@@ -129,7 +131,8 @@ public:
     uint32_t frame_count() const { return uint32_t(frames_.size()); }
     const CaptureFrame& frame(uint32_t i) const { return frames_[i]; }
     const std::vector<CaptureFrame>& frames() const { return frames_; }
-    // The embedded scene, decoded and validated.
+    // The recorded scene: the embedded one, decoded and validated, or the built-in one it
+    // names if its hash still matches.
     Result<Scene> scene() const;
 
     // Stored images and volumes of a frame, read on demand (they can be large).

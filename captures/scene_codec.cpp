@@ -36,6 +36,7 @@ struct Reader {
     bool failed = false;
     bool raw(void* p, size_t n) {
         if (failed || n > in.size() - at) return !(failed = true);
+        if (n == 0) return true;  // p may be an empty vector's null data(): memcpy must not see it
         std::memcpy(p, in.data() + at, n);
         at += n;
         return true;

@@ -39,6 +39,22 @@ set_tests_properties(cli_tests PROPERTIES
   ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
   LABELS cli TIMEOUT 600)
 
+add_test(NAME capture_cli_tests
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v capture_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(capture_cli_tests PROPERTIES
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LABELS cli TIMEOUT 900)
+
+# The committed sample captures (captures/samples/), replayed with --check and validation on:
+# any changed output fails. After an intended change: make update-capture-references.
+file(GLOB CAPTURE_SAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/captures/samples/*.capture)
+foreach(sample ${CAPTURE_SAMPLES})
+  get_filename_component(sample_name ${sample} NAME_WE)
+  add_test(NAME capture_sample_${sample_name} COMMAND conescope replay ${sample} --check --validate)
+  set_tests_properties(capture_sample_${sample_name} PROPERTIES LABELS "capture;gpu" TIMEOUT 600)
+endforeach()
+
 # The capture reader under libFuzzer (clang, ASan, UBSan), briefly: any crash fails the test.
 add_test(NAME capture_fuzz
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_capture_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/capture-fuzz 20)

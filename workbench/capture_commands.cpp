@@ -264,9 +264,14 @@ int record_command(const RecordOptions& o) {
     header.camera_path = o.camera_path;
     header.tolerance = o.tolerance;
     header.scene_name = session.scene.name;
-    header.scene_source = (o.session.scene == "demo" || o.session.scene == "cornell") ? "builtin:" + o.session.scene
-                                                                                     : fs::absolute(o.session.scene).string();
-    header.scene_blob = encode_scene(session.scene);
+    const bool builtin = o.session.scene == "demo" || o.session.scene == "cornell";
+    header.scene_source = builtin ? "builtin:" + o.session.scene : fs::absolute(o.session.scene).string();
+    {
+        std::vector<uint8_t> blob = encode_scene(session.scene);
+        header.scene_hash = fnv1a_hex(blob);
+        // A scene file is always embedded (files change and move); a built-in scene is named.
+        if (!builtin || o.embed_scene) header.scene_blob = std::move(blob);
+    }
     for (const auto& name : session.params.names()) header.params[name] = session.params.value_text(name);
 
     const bool store_final = std::find(o.store.begin(), o.store.end(), "final") != o.store.end();
@@ -544,6 +549,8 @@ int compare_command(const CompareOptions& o) {
     if (!b_result) return fail(cmd, b_result.error().message);
     const CaptureReader &a = **a_result, &b = **b_result;
     const CaptureHeader &ha = a.header(), &hb = b.header();
+    for (const CaptureReader* c : {&a, &b})
+        if (auto scene = c->scene(); !scene) return fail(cmd, scene.error().message);
     if (ha.scene_hash != hb.scene_hash)
         return fail(cmd, "not captures of the same inputs: the scenes differ (" + o.a + ": " + ha.scene_name + " " + ha.scene_hash +
                              ", " + o.b + ": " + hb.scene_name + " " + hb.scene_hash + ")");

@@ -24,6 +24,7 @@ struct RecordOptions {
     std::vector<std::string> cascades;        // cascade textures to store, or "all"
     std::vector<int> cascade_frames;          // frames that store them (default: the last)
     double tolerance = 0.02;                  // relative RMSE allowed on another device
+    bool embed_scene = false;                 // embed a built-in scene too (files always are)
 };
 
 struct ReplayOptions {

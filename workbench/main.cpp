@@ -101,6 +101,9 @@ int main(int argc, char** argv) {
     record_cmd->add_option("--tolerance", record.tolerance, "relative RMSE a replay on another device may differ by")
         ->capture_default_str();
 
+    record_cmd->add_flag("--embed-scene", record.embed_scene,
+                         "embed a built-in scene in the capture (scene files always are; built-ins are named and hashed)");
+
     cs::ReplayOptions replay;
     CLI::App* replay_cmd = app.add_subcommand("replay", "re-run a capture's recorded inputs; --check compares the outputs");
     replay_cmd->add_option("capture", replay.capture, "the capture file")->required();

@@ -43,6 +43,7 @@ CaptureHeader test_header() {
     h.camera_path = "static";
     h.scene_name = "cornell", h.scene_source = "builtin:cornell";
     h.scene_blob = encode_scene(make_cornell_scene());
+    h.scene_hash = fnv1a_hex(h.scene_blob);
     h.params = {{"trace.scale", "2"}, {"view.shading", "cone-traced"}};
     return h;
 }
@@ -241,6 +242,27 @@ TEST(CaptureFile, KilledMidFrameStillReadsItsCompleteFrames) {
     r = Error{};  // close it
     EXPECT_EQ(file_bytes(path), db_before);
     EXPECT_EQ(file_bytes(path + "-journal"), journal_before);
+}
+
+TEST(CaptureFile, BuiltInSceneByReferenceMustStillHashTheSame) {
+    TempDir dir;
+    for (const bool changed : {false, true}) {
+        const std::string path = (dir.path / (changed ? "changed.capture" : "same.capture")).string();
+        CaptureHeader h = test_header();
+        h.scene_blob.clear();  // named, not embedded
+        h.scene_hash = changed ? "0123456789abcdef" : fnv1a_hex(encode_scene(make_cornell_scene()));
+        {
+            auto writer = CaptureWriter::create(path, h);
+            ASSERT_TRUE(writer.ok());
+        }
+        auto r = CaptureReader::open(path);
+        ASSERT_TRUE(r.ok()) << r.error().message;
+        auto scene = (*r)->scene();
+        EXPECT_EQ(scene.ok(), !changed);
+        if (changed) {
+            EXPECT_NE(scene.error().message.find("has changed since this capture was recorded"), std::string::npos);
+        }
+    }
 }
 
 TEST(CaptureFile, RefusesWhatIsNotACapture) {
