@@ -5,7 +5,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 RUN_ARGS ?= --scene demo --out out/demo
 
-.PHONY: run test build deps configure clean
+.PHONY: run test build deps configure clean update-capture-references
 
 deps:
 	@bash .ci/install-deps
@@ -27,3 +27,8 @@ test: build
 
 clean:
 	rm -rf $(BUILD_DIR)
+
+# Re-records the expected outputs of the sample captures the tests replay, after a change
+# that alters them on purpose (never run by `make test`).
+update-capture-references: build
+	for f in captures/samples/*.capture; do $(BUILD_DIR)/conescope replay $$f --update-reference || exit 1; done

@@ -15,6 +15,11 @@ void ParamRegistry::declare(ParamSpec spec) {
     specs_[spec.name] = std::move(spec);
 }
 
+void ParamRegistry::mark_live(const std::string& name) {
+    CS_CHECK(specs_.count(name), ("mark_live of an undeclared parameter: " + name).c_str());
+    specs_[name].live = true;
+}
+
 void ParamRegistry::declare_float(const std::string& name, double def, double min, double max,
                                   const std::string& description) {
     ParamSpec s{name, ParamType::Float, description, def, min, max, {}, {}};

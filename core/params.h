@@ -21,6 +21,9 @@ struct ParamSpec {
     double min = -1e30, max = 1e30;  // inclusive range for Float and Int
     std::vector<std::string> choices;  // Choice: the accepted words
     std::string default_choice;
+    // Read every frame: a change shows on the next frame. Any other parameter sizes or builds
+    // something when a renderer is created, so changing it means a new renderer.
+    bool live = false;
 };
 
 class ParamRegistry {
@@ -30,6 +33,9 @@ public:
     void declare_bool(const std::string& name, bool def, const std::string& description);
     void declare_choice(const std::string& name, const std::string& def, std::vector<std::string> choices,
                         const std::string& description);
+
+    // Marks a declared parameter as live (see ParamSpec::live).
+    void mark_live(const std::string& name);
 
     // Parses and checks `text` for parameter `name`. The error names the parameter and says
     // what is accepted, e.g. "tonemap.exposure: 'abc' is not a number".

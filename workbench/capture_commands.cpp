@@ -41,14 +41,33 @@ struct RenderedFrame {
     std::map<std::string, ImageSnapshot> images;  // by output name
 };
 
-// Renders frame `inputs.frame` with its camera and parameter changes, waits for it, and reads
-// back its timings and outputs. The frame is rendered alone (no other frame in flight) so
-// every readback is this frame's and the result does not depend on the device's speed.
-Result<RenderedFrame> render_frame_for_capture(Renderer& renderer, ParamRegistry& params, const CaptureFrame& inputs,
-                                               bool hash_pass_outputs) {
-    for (const auto& [name, value] : inputs.param_changes)
+// Applies a frame's parameter changes. True when one of them is not live (it takes effect only
+// in a new renderer): recording and replay then both start a new renderer before the frame, as
+// the GUI does, so a capture means the same thing wherever it came from.
+Result<bool> apply_param_changes(ParamRegistry& params, const CaptureFrame& inputs) {
+    bool rebuild = false;
+    for (const auto& [name, value] : inputs.param_changes) {
+        const std::string before = params.has(name) ? params.value_text(name) : "";
         if (auto s = params.set(name, value); !s)
             return make_error("frame " + std::to_string(inputs.frame) + ": " + s.error().message);
+        if (!params.spec(name).live && params.value_text(name) != before) rebuild = true;
+    }
+    return rebuild;
+}
+
+// A renderer and the capture frame its first frame was (renderers count their own frames).
+struct CaptureRenderer {
+    std::unique_ptr<Renderer> renderer;
+    uint32_t first_frame = 0;
+};
+
+// Renders frame `inputs.frame` with its camera (its parameter changes are applied already),
+// waits for it, and reads back its timings and outputs. The frame is rendered alone (no other
+// frame in flight) so every readback is this frame's and the result does not depend on the
+// device's speed.
+Result<RenderedFrame> render_frame_for_capture(CaptureRenderer& cr, const CaptureFrame& inputs, bool hash_pass_outputs) {
+    Renderer& renderer = *cr.renderer;
+    const uint32_t local_frame = inputs.frame - cr.first_frame;
     renderer.camera() = inputs.camera;
     const auto start = std::chrono::steady_clock::now();
     renderer.render_frame(inputs.t_seconds);
@@ -74,12 +93,12 @@ Result<RenderedFrame> render_frame_for_capture(Renderer& renderer, ParamRegistry
         f.objects.push_back({m.name, "mesh", std::move(values)});
     }
     const auto& levels = renderer.cascade_levels_per_frame();
-    if (inputs.frame < levels.size()) f.cascade_levels = levels[inputs.frame];
+    if (local_frame < levels.size()) f.cascade_levels = levels[local_frame];
     const auto& fails = renderer.fail_counts_per_frame();
-    if (inputs.frame < fails.size()) f.fail_pixels = fails[inputs.frame];
+    if (local_frame < fails.size()) f.fail_pixels = fails[local_frame];
 
     const PassGraph& graph = renderer.graph();
-    if (graph.frame_records().empty() || graph.frame_records().back().frame != inputs.frame)
+    if (graph.frame_records().empty() || graph.frame_records().back().frame != local_frame)
         return make_error("frame " + std::to_string(inputs.frame) + ": its GPU timings did not arrive");
     for (const PassEvent& e : graph.frame_records().back().events)
         f.timings.push_back({graph.passes()[e.pass].name, std::max(0.0, (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6),
@@ -280,10 +299,16 @@ int record_command(const RecordOptions& o) {
     if (!o.cascades.empty() && cascade_frames.empty()) cascade_frames.insert(o.session.frames - 1);
 
     {
-        Renderer renderer(ctx, session.scene, session.params, session.size.width, session.size.height);
+        CaptureRenderer cr;
+        auto new_renderer = [&](uint32_t first_frame) {
+            cr.renderer.reset();  // one renderer's GPU memory at a time
+            cr.renderer = std::make_unique<Renderer>(ctx, session.scene, session.params, session.size.width, session.size.height);
+            cr.first_frame = first_frame;
+        };
+        new_renderer(0);
         if (!o.cascades.empty()) {
             if (int code = require_cascades(session, cmd, "no cascade textures to store")) return code;
-            const auto known = cascade_texture_names(renderer);
+            const auto known = cascade_texture_names(*cr.renderer);
             for (const auto& name : o.cascades)
                 if (name != "all" && std::find(known.begin(), known.end(), name) == known.end()) {
                     std::string list;
@@ -305,14 +330,20 @@ int record_command(const RecordOptions& o) {
             inputs.camera = (*cameras)[size_t(f)];
             for (const auto& c : changes)
                 if (c.frame == f) inputs.param_changes[c.name] = c.value;
-            auto rendered = render_frame_for_capture(renderer, session.params, inputs, true);
+            auto rebuild = apply_param_changes(session.params, inputs);
+            if (!rebuild) return fail(cmd, rebuild.error().message);
+            if (*rebuild) {
+                std::printf("  frame %d: a parameter that is not live changed: new renderer\n", f);
+                new_renderer(uint32_t(f));
+            }
+            auto rendered = render_frame_for_capture(cr, inputs, true);
             if (!rendered) return fail(cmd, rendered.error().message);
             std::vector<ImageSnapshot> images;
             for (auto& [name, image] : rendered->images)
                 if ((store_final && name == "final") || (store_passes && name.rfind("pass/", 0) == 0)) images.push_back(image);
             std::vector<CaptureVolume> volumes;
             if (cascade_frames.count(f)) {
-                auto v = cascade_volumes(renderer, o.cascades);
+                auto v = cascade_volumes(*cr.renderer, o.cascades);
                 if (!v) return fail(cmd, v.error().message);
                 volumes = std::move(*v);
             }
@@ -443,10 +474,17 @@ int replay_command(const ReplayOptions& o) {
         updater = std::move(*w);
     }
     {
-        Renderer renderer(ctx, *scene, params, h.width, h.height);
+        CaptureRenderer cr;
         for (int f = 0; f <= to; ++f) {
             const CaptureFrame& recorded = capture.frame(uint32_t(f));
-            auto rendered = render_frame_for_capture(renderer, params, recorded, true);
+            auto rebuild = apply_param_changes(params, recorded);
+            if (!rebuild) return fail(cmd, o.capture + ": " + rebuild.error().message);
+            if (*rebuild || !cr.renderer) {
+                cr.renderer.reset();
+                cr.renderer = std::make_unique<Renderer>(ctx, *scene, params, h.width, h.height);
+                cr.first_frame = uint32_t(f);
+            }
+            auto rendered = render_frame_for_capture(cr, recorded, true);
             if (!rendered) return fail(cmd, o.capture + ": " + rendered.error().message);
             if (f < from) continue;
             recorded_frames.push_back(recorded);
@@ -460,7 +498,7 @@ int replay_command(const ReplayOptions& o) {
                     if (auto it = rendered->images.find(name); it != rendered->images.end()) images.push_back(it->second);
                 auto volume_names = capture.volume_names(uint32_t(f));
                 if (!volume_names) return fail(cmd, volume_names.error().message);
-                auto volumes = cascade_volumes(renderer, *volume_names);
+                auto volumes = cascade_volumes(*cr.renderer, *volume_names);
                 if (!volumes) return fail(cmd, volumes.error().message);
                 if (auto s = updater->write_frame(rendered->frame, images, *volumes); !s) return fail(cmd, s.error().message);
             }

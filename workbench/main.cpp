@@ -38,8 +38,8 @@ int params_command() {
         } else {
             range = "[" + std::to_string(spec.min) + ", " + std::to_string(spec.max) + "]";
         }
-        std::printf("%-24s default %-8s %s\n    %s\n", name.c_str(), params.value_text(name).c_str(), range.c_str(),
-                    spec.description.c_str());
+        std::printf("%-24s default %-8s %s%s\n    %s\n", name.c_str(), params.value_text(name).c_str(), range.c_str(),
+                    spec.live ? "  (live)" : "", spec.description.c_str());
     }
     return 0;
 }

@@ -18,7 +18,7 @@ void declare_cascade_params(ParamRegistry& p) {
     p.declare_float("cascades.far_split", 4.0, 1.0, 32.0,
                     "distance, in voxels of the level, where the far-cone texture takes over (P14, P18)");
     p.declare_bool("cascades.paused", false,
-                   "skip every cascade-update pass; the cascades keep their state (benchmarks, inspection); live");
+                   "skip every cascade-update pass; the cascades keep their state (benchmarks, inspection)");
     p.declare_bool("cascades.debug_freeze_light", false,
                    "DEBUG: skip cascade-light, -propagate, -precombine and -far (scrolling and voxelization "
                    "still run), to inspect what scrolling alone does");

@@ -18,8 +18,14 @@ void Renderer::declare_params(ParamRegistry& params) {
     ScreenDiffuse::declare_params(params);
     params.declare_choice("view.shading", "cone-traced", {"cone-traced", "preview-direct"},
                           "final image: cone-traced diffuse (P17), or the preview-direct debug view "
-                          "(unshadowed direct light only); live");
+                          "(unshadowed direct light only)");
     TonemapPass::declare_params(params);
+    // The parameters render_frame and the passes' record functions read every frame; the rest
+    // size images, build pipelines or place the cascades when the renderer is created.
+    for (const char* name : {"cascades.paused", "cascades.debug_freeze_light", "trace.bias", "trace.precombined",
+                             "trace.near_far", "trace.upscale_depth_tolerance", "trace.upscale_normal_tolerance",
+                             "view.shading", "tonemap.exposure", "tonemap.operator"})
+        params.mark_live(name);
 }
 
 Renderer::Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params, uint32_t width, uint32_t height)

@@ -82,6 +82,12 @@ class RecordAndReplay(unittest.TestCase):
         passes = [p for (p,) in query(self.capture, "SELECT pass FROM pass_timing WHERE frame = 0 ORDER BY pass_index")]
         self.assertEqual(passes[-1], "tonemap")
         self.assertIn("screen-trace", passes)
+        self.assertIn("upscale", passes)
+        # trace.scale is not live: the recording starts a new renderer for frame 2, with no upscale.
+        self.assertIn("frame 2: a parameter that is not live changed: new renderer", self.record.stdout)
+        later = [p for (p,) in query(self.capture, "SELECT pass FROM pass_timing WHERE frame = 2")]
+        self.assertNotIn("upscale", later)
+        self.assertIn("screen-trace", later)
         names = [n for (n,) in query(self.capture, "SELECT name FROM output WHERE frame = 3")]
         self.assertIn("final", names)
         self.assertIn("final-ldr", names)
