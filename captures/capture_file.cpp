@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
-#include <set>
 
 #include "captures/scene_codec.h"
 
@@ -500,99 +499,91 @@ Result<std::unique_ptr<CaptureReader>> CaptureReader::load(SqliteDb db, const st
         return damaged(std::string("capture table: ") + e.what());
     }
 
-    std::set<uint32_t> frame_numbers;
-    {
-        auto q = db.prepare("SELECT frame, t_seconds, camera_json, param_changes_json, objects_json, cascade_levels_json,"
-                            " fail_pixels, cpu_frame_ms FROM frame ORDER BY frame");
+    // Runs `sql`, calling `row` for each row; the first error (SQLite's, as damage, or the
+    // row's own) ends it.
+    auto rows = [&](const char* sql, auto&& row) -> Status {
+        auto q = db.prepare(sql);
         if (!q) return damaged(q.error().message.substr(label.size() + 2));
         for (;;) {
-            auto row = q->step();
-            if (!row) return damaged(row.error().message.substr(label.size() + 2));
-            if (!*row) break;
-            const int64_t n = q->column_int(0);
-            if (n != int64_t(r->frames_.size()))
-                return damaged("frame " + std::to_string(r->frames_.size()) + " is missing (next is " + std::to_string(n) + ")");
-            if (n >= kCaptureMaxFrames) return damaged("too many frames");
-            CaptureFrame f;
-            f.frame = uint32_t(n);
-            try {
-                f.t_seconds = q->column_double(1);
-                if (!std::isfinite(f.t_seconds) || f.t_seconds < 0) throw std::runtime_error("t_seconds is not a time");
-                f.camera = json_camera(json::parse(q->column_text(2)));
-                f.param_changes = json_string_map(q->column_text(3), "param_changes_json");
-                const json objects = json::parse(q->column_text(4));
-                if (!objects.is_array()) throw std::runtime_error("objects_json must be an array");
-                for (const auto& o : objects)
-                    f.objects.push_back({o.at("name").get<std::string>(), o.at("kind").get<std::string>(),
-                                         o.at("values").get<std::vector<float>>()});
-                f.cascade_levels = json::parse(q->column_text(5)).get<std::vector<int>>();
-                const int64_t fail = q->column_int(6);
-                if (fail < 0 || fail > int64_t(h.width) * h.height) throw std::runtime_error("fail_pixels is out of range");
-                f.fail_pixels = uint32_t(fail);
-                f.cpu_frame_ms = q->column_double(7);
-            } catch (const std::exception& e) {
-                return damaged("frame " + std::to_string(n) + ": " + e.what());
-            }
-            r->frames_.push_back(std::move(f));
-            frame_numbers.insert(uint32_t(n));
+            auto more = q->step();
+            if (!more) return damaged(more.error().message.substr(label.size() + 2));
+            if (!*more) return ok_status();
+            if (Status st = row(*q); !st) return st;
         }
-    }
+    };
+    Status st = rows("SELECT frame, t_seconds, camera_json, param_changes_json, objects_json, cascade_levels_json,"
+                     " fail_pixels, cpu_frame_ms FROM frame ORDER BY frame",
+                     [&](SqliteStatement& q) -> Status {
+        const int64_t n = q.column_int(0);
+        if (n != int64_t(r->frames_.size()))
+            return damaged("frame " + std::to_string(r->frames_.size()) + " is missing (next is " + std::to_string(n) + ")");
+        if (n >= kCaptureMaxFrames) return damaged("too many frames");
+        CaptureFrame f;
+        f.frame = uint32_t(n);
+        try {
+            f.t_seconds = q.column_double(1);
+            if (!std::isfinite(f.t_seconds) || f.t_seconds < 0) throw std::runtime_error("t_seconds is not a time");
+            f.camera = json_camera(json::parse(q.column_text(2)));
+            f.param_changes = json_string_map(q.column_text(3), "param_changes_json");
+            const json objects = json::parse(q.column_text(4));
+            if (!objects.is_array()) throw std::runtime_error("objects_json must be an array");
+            for (const auto& o : objects)
+                f.objects.push_back({o.at("name").get<std::string>(), o.at("kind").get<std::string>(),
+                                     o.at("values").get<std::vector<float>>()});
+            f.cascade_levels = json::parse(q.column_text(5)).get<std::vector<int>>();
+            const int64_t fail = q.column_int(6);
+            if (fail < 0 || fail > int64_t(h.width) * h.height) throw std::runtime_error("fail_pixels is out of range");
+            f.fail_pixels = uint32_t(fail);
+            f.cpu_frame_ms = q.column_double(7);
+        } catch (const std::exception& e) {
+            return damaged("frame " + std::to_string(n) + ": " + e.what());
+        }
+        r->frames_.push_back(std::move(f));
+        return ok_status();
+    });
+    if (!st) return st.error();
     auto frame_of = [&](int64_t n) -> CaptureFrame* {
         return n >= 0 && n < int64_t(r->frames_.size()) ? &r->frames_[size_t(n)] : nullptr;
     };
-    {
-        auto q = db.prepare("SELECT frame, pass, gpu_ms, cpu_ms FROM pass_timing ORDER BY frame, pass_index");
-        if (!q) return damaged(q.error().message.substr(label.size() + 2));
-        for (;;) {
-            auto row = q->step();
-            if (!row) return damaged(row.error().message.substr(label.size() + 2));
-            if (!*row) break;
-            CaptureFrame* f = frame_of(q->column_int(0));
-            if (!f) return damaged("pass_timing names frame " + std::to_string(q->column_int(0)) + ", which is not in the capture");
-            CapturePassTiming t{q->column_text(1), q->column_double(2), q->column_double(3)};
-            if (!(std::isfinite(t.gpu_ms) && std::isfinite(t.cpu_ms) && t.gpu_ms >= 0 && t.cpu_ms >= 0))
-                return damaged("frame " + std::to_string(f->frame) + " pass " + t.pass + ": timing is not a duration");
-            f->timings.push_back(std::move(t));
-        }
-    }
-    {
-        auto q = db.prepare("SELECT frame, name, width, height, channels, hash FROM output ORDER BY frame, name");
-        if (!q) return damaged(q.error().message.substr(label.size() + 2));
-        for (;;) {
-            auto row = q->step();
-            if (!row) return damaged(row.error().message.substr(label.size() + 2));
-            if (!*row) break;
-            CaptureFrame* f = frame_of(q->column_int(0));
-            if (!f) return damaged("output names frame " + std::to_string(q->column_int(0)) + ", which is not in the capture");
-            const int64_t w = q->column_int(2), ht = q->column_int(3), c = q->column_int(4);
-            CaptureOutput o{q->column_text(1), uint32_t(w), uint32_t(ht), uint32_t(c), q->column_text(5)};
-            if (w < 1 || ht < 1 || w > kCaptureMaxImageSide || ht > kCaptureMaxImageSide || c < 1 || c > 4 || !is_hex16(o.hash))
-                return damaged("frame " + std::to_string(f->frame) + " output " + o.name + ": bad size or hash");
-            f->outputs.push_back(std::move(o));
-        }
-    }
+    st = rows("SELECT frame, pass, gpu_ms, cpu_ms FROM pass_timing ORDER BY frame, pass_index", [&](SqliteStatement& q) -> Status {
+        CaptureFrame* f = frame_of(q.column_int(0));
+        if (!f) return damaged("pass_timing names frame " + std::to_string(q.column_int(0)) + ", which is not in the capture");
+        CapturePassTiming t{q.column_text(1), q.column_double(2), q.column_double(3)};
+        if (!(std::isfinite(t.gpu_ms) && std::isfinite(t.cpu_ms) && t.gpu_ms >= 0 && t.cpu_ms >= 0))
+            return damaged("frame " + std::to_string(f->frame) + " pass " + t.pass + ": timing is not a duration");
+        f->timings.push_back(std::move(t));
+        return ok_status();
+    });
+    if (!st) return st.error();
+    st = rows("SELECT frame, name, width, height, channels, hash FROM output ORDER BY frame, name", [&](SqliteStatement& q) -> Status {
+        CaptureFrame* f = frame_of(q.column_int(0));
+        if (!f) return damaged("output names frame " + std::to_string(q.column_int(0)) + ", which is not in the capture");
+        const int64_t w = q.column_int(2), ht = q.column_int(3), c = q.column_int(4);
+        CaptureOutput o{q.column_text(1), uint32_t(w), uint32_t(ht), uint32_t(c), q.column_text(5)};
+        if (w < 1 || ht < 1 || w > kCaptureMaxImageSide || ht > kCaptureMaxImageSide || c < 1 || c > 4 || !is_hex16(o.hash))
+            return damaged("frame " + std::to_string(f->frame) + " output " + o.name + ": bad size or hash");
+        f->outputs.push_back(std::move(o));
+        return ok_status();
+    });
+    if (!st) return st.error();
     // Stored images and volumes: their declared sizes against their data, without reading the
     // data, so a damaged row is refused on open rather than in the middle of a replay.
-    {
-        auto q = db.prepare("SELECT frame, name, encoding, width, height, 1, channels, length(data) FROM image UNION ALL "
-                            "SELECT frame, texture, encoding, width, height, depth, channels, length(data) FROM volume");
-        if (!q) return damaged(q.error().message.substr(label.size() + 2));
-        for (;;) {
-            auto row = q->step();
-            if (!row) return damaged(row.error().message.substr(label.size() + 2));
-            if (!*row) break;
-            const std::string what = "frame " + std::to_string(q->column_int(0)) + " stored " + q->column_text(1) + ": ";
-            if (!frame_of(q->column_int(0))) return damaged(what + "its frame is not in the capture");
-            const std::string encoding = q->column_text(2);
-            const int64_t w = q->column_int(3), ht = q->column_int(4), d = q->column_int(5), c = q->column_int(6);
-            if (encoding_bytes(encoding) == 0) return damaged(what + "unknown encoding '" + encoding + "'");
-            if (w < 1 || ht < 1 || d < 1 || w > kCaptureMaxImageSide || ht > kCaptureMaxImageSide || d > 4096 || c < 1 || c > 4)
-                return damaged(what + "size out of range");
-            const uint64_t expected = uint64_t(w) * uint64_t(ht) * uint64_t(d) * uint64_t(c) * encoding_bytes(encoding);
-            if (uint64_t(q->column_int(7)) != expected)
-                return damaged(what + std::to_string(q->column_int(7)) + " bytes of data, its size needs " + std::to_string(expected));
-        }
-    }
+    st = rows("SELECT frame, name, encoding, width, height, 1, channels, length(data) FROM image UNION ALL "
+              "SELECT frame, texture, encoding, width, height, depth, channels, length(data) FROM volume",
+              [&](SqliteStatement& q) -> Status {
+        const std::string what = "frame " + std::to_string(q.column_int(0)) + " stored " + q.column_text(1) + ": ";
+        if (!frame_of(q.column_int(0))) return damaged(what + "its frame is not in the capture");
+        const std::string encoding = q.column_text(2);
+        const int64_t w = q.column_int(3), ht = q.column_int(4), d = q.column_int(5), c = q.column_int(6);
+        if (encoding_bytes(encoding) == 0) return damaged(what + "unknown encoding '" + encoding + "'");
+        if (w < 1 || ht < 1 || d < 1 || w > kCaptureMaxImageSide || ht > kCaptureMaxImageSide || d > 4096 || c < 1 || c > 4)
+            return damaged(what + "size out of range");
+        const uint64_t expected = uint64_t(w) * uint64_t(ht) * uint64_t(d) * uint64_t(c) * encoding_bytes(encoding);
+        if (uint64_t(q.column_int(7)) != expected)
+            return damaged(what + std::to_string(q.column_int(7)) + " bytes of data, its size needs " + std::to_string(expected));
+        return ok_status();
+    });
+    if (!st) return st.error();
     r->db_ = std::move(db);
     return r;
 }

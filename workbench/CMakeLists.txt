@@ -7,6 +7,7 @@ add_library(cs_workbench STATIC
   bench_command.cpp
   camera_path.cpp
   capture_commands.cpp
+  capture_session.cpp
 )
 target_include_directories(cs_workbench PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(cs_workbench PRIVATE ${CS_WARNINGS})

@@ -3,7 +3,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,17 +10,12 @@
 #include <set>
 
 #include "captures/capture_file.h"
-#include "captures/scene_codec.h"
-#include "core/cascades/cascades.h"
 #include "core/frame/renderer.h"
 #include "core/graph/timing.h"
 #include "core/output/image_writer.h"
 #include "workbench/camera_path.h"
+#include "workbench/capture_session.h"
 #include "workbench/output_dir.h"
-
-#ifndef CONESCOPE_VERSION
-#define CONESCOPE_VERSION "unknown"
-#endif
 
 namespace cs {
 
@@ -33,124 +27,6 @@ namespace {
 int fail(const std::string& command, const std::string& message, int code = 2) {
     std::fprintf(stderr, "conescope %s: %s\n", command.c_str(), message.c_str());
     return code;
-}
-
-// What one rendered frame gave: the capture row and the images behind its output hashes.
-struct RenderedFrame {
-    CaptureFrame frame;
-    std::map<std::string, ImageSnapshot> images;  // by output name
-};
-
-// Applies a frame's parameter changes. True when one of them is not live (it takes effect only
-// in a new renderer): recording and replay then both start a new renderer before the frame, as
-// the GUI does, so a capture means the same thing wherever it came from.
-Result<bool> apply_param_changes(ParamRegistry& params, const CaptureFrame& inputs) {
-    bool rebuild = false;
-    for (const auto& [name, value] : inputs.param_changes) {
-        const std::string before = params.has(name) ? params.value_text(name) : "";
-        if (auto s = params.set(name, value); !s)
-            return make_error("frame " + std::to_string(inputs.frame) + ": " + s.error().message);
-        if (!params.spec(name).live && params.value_text(name) != before) rebuild = true;
-    }
-    return rebuild;
-}
-
-// A renderer and the capture frame its first frame was (renderers count their own frames).
-struct CaptureRenderer {
-    std::unique_ptr<Renderer> renderer;
-    uint32_t first_frame = 0;
-};
-
-// Renders frame `inputs.frame` with its camera (its parameter changes are applied already),
-// waits for it, and reads back its timings and outputs. The frame is rendered alone (no other
-// frame in flight) so every readback is this frame's and the result does not depend on the
-// device's speed.
-Result<RenderedFrame> render_frame_for_capture(CaptureRenderer& cr, const CaptureFrame& inputs, bool hash_pass_outputs) {
-    Renderer& renderer = *cr.renderer;
-    const uint32_t local_frame = inputs.frame - cr.first_frame;
-    renderer.camera() = inputs.camera;
-    const auto start = std::chrono::steady_clock::now();
-    renderer.render_frame(inputs.t_seconds);
-    renderer.finish();
-    RenderedFrame out;
-    CaptureFrame& f = out.frame;
-    f.frame = inputs.frame;
-    f.t_seconds = inputs.t_seconds;
-    f.camera = inputs.camera;
-    f.param_changes = inputs.param_changes;
-    f.cpu_frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-
-    const Scene& scene = renderer.scene();
-    for (const auto& c : scene.capsules) {
-        glm::vec3 a, b;
-        c.endpoints_at(inputs.t_seconds, a, b);
-        f.objects.push_back({c.name, "capsule", {a.x, a.y, a.z, b.x, b.y, b.z}});
-    }
-    for (const auto& m : scene.meshes) {
-        if (!m.dynamic) continue;
-        const glm::mat4 t = m.path.transform_at(inputs.t_seconds);
-        std::vector<float> values(&t[0][0], &t[0][0] + 16);
-        f.objects.push_back({m.name, "mesh", std::move(values)});
-    }
-    const auto& levels = renderer.cascade_levels_per_frame();
-    if (local_frame < levels.size()) f.cascade_levels = levels[local_frame];
-    const auto& fails = renderer.fail_counts_per_frame();
-    if (local_frame < fails.size()) f.fail_pixels = fails[local_frame];
-
-    const PassGraph& graph = renderer.graph();
-    if (graph.frame_records().empty() || graph.frame_records().back().frame != local_frame)
-        return make_error("frame " + std::to_string(inputs.frame) + ": its GPU timings did not arrive");
-    for (const PassEvent& e : graph.frame_records().back().events)
-        f.timings.push_back({graph.passes()[e.pass].name, std::max(0.0, (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6),
-                             (e.cpu_end_ns - e.cpu_begin_ns) * 1e-6});
-
-    auto add_output = [&](const std::string& name, ImageSnapshot image) {
-        f.outputs.push_back({name, image.width, image.height, image.channels, image_hash(image)});
-        image.name = name;
-        out.images.emplace(name, std::move(image));
-    };
-    add_output("final", snapshot_image(renderer.radiance()));
-    add_output("final-ldr", snapshot_image(renderer.ldr()));
-    if (hash_pass_outputs) {
-        std::map<Image*, ImageSnapshot> read;  // an image several passes write is read back once
-        for (const auto& [pass, image] : pass_output_images(renderer.graph())) {
-            auto it = read.find(image);
-            if (it == read.end()) it = read.emplace(image, snapshot_image(*image)).first;
-            add_output("pass/" + pass + "/" + image->name(), it->second);
-        }
-    }
-    std::sort(f.outputs.begin(), f.outputs.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
-    return out;
-}
-
-// The cascade textures `names` ("all": every one) as stored volumes, with each level's placement.
-Result<std::vector<CaptureVolume>> cascade_volumes(Renderer& renderer, const std::vector<std::string>& names) {
-    std::vector<CaptureVolume> volumes;
-    Cascades* cascades = renderer.cascades();
-    if (!cascades || names.empty()) return volumes;
-    const auto& constants = cascades->constants();
-    ordered_json levels = ordered_json::array();
-    for (int l = 0; l < cascades->config().count; ++l) {
-        const glm::vec4 ov = constants.levels[l].origin_voxel;
-        levels.push_back({{"level", l},
-                          {"origin", {ov.x, ov.y, ov.z}},
-                          {"voxel_size", ov.w},
-                          {"resolution", cascades->config().resolution},
-                          {"filled", cascades->levels()[size_t(l)].filled}});
-    }
-    const bool all = std::find(names.begin(), names.end(), "all") != names.end();
-    for (auto& [name, image] : cascades->textures().inspectable()) {
-        if (!all && std::find(names.begin(), names.end(), name) == names.end()) continue;
-        volumes.push_back({name, snapshot_volume(*image), levels.dump()});
-    }
-    return volumes;
-}
-
-std::vector<std::string> cascade_texture_names(Renderer& renderer) {
-    std::vector<std::string> names;
-    if (renderer.cascades())
-        for (auto& [name, image] : renderer.cascades()->textures().inspectable()) names.push_back(name);
-    return names;
 }
 
 // "FRAME:name=value" -> (frame, name, value).
@@ -272,26 +148,12 @@ int record_command(const RecordOptions& o) {
     if (!cameras) return fail(cmd, cameras.error().message);
     Context& ctx = *session.ctx;
 
-    CaptureHeader header;
-    header.conescope_version = CONESCOPE_VERSION;
-    header.created_utc = utc_now_iso8601();
-    const DeviceInfo& d = ctx.info();
-    header.device_name = d.name, header.device_type = d.type, header.driver = d.driver, header.api_version = d.api_version;
-    header.width = session.size.width, header.height = session.size.height;
-    header.frame_seconds = kFrameSeconds;
-    header.frames_planned = uint32_t(o.session.frames);
-    header.camera_path = o.camera_path;
-    header.tolerance = o.tolerance;
-    header.scene_name = session.scene.name;
+    // A scene file is always embedded (files change and move); a built-in scene is named.
     const bool builtin = o.session.scene == "demo" || o.session.scene == "cornell";
-    header.scene_source = builtin ? "builtin:" + o.session.scene : fs::absolute(o.session.scene).string();
-    {
-        std::vector<uint8_t> blob = encode_scene(session.scene);
-        header.scene_hash = fnv1a_hex(blob);
-        // A scene file is always embedded (files change and move); a built-in scene is named.
-        if (!builtin || o.embed_scene) header.scene_blob = std::move(blob);
-    }
-    for (const auto& name : session.params.names()) header.params[name] = session.params.value_text(name);
+    const CaptureHeader header = make_capture_header(
+        ctx, session.scene, builtin ? "builtin:" + o.session.scene : fs::absolute(o.session.scene).string(),
+        !builtin || o.embed_scene, session.params, session.size.width, session.size.height, uint32_t(o.session.frames),
+        o.camera_path, o.tolerance);
 
     const bool store_final = std::find(o.store.begin(), o.store.end(), "final") != o.store.end();
     const bool store_passes = std::find(o.store.begin(), o.store.end(), "passes") != o.store.end();
@@ -465,7 +327,7 @@ int replay_command(const ReplayOptions& o) {
         fs::remove(update_tmp, ec);
         fs::remove(update_tmp + "-journal", ec);
         CaptureHeader updated = h;
-        updated.conescope_version = CONESCOPE_VERSION;
+        updated.conescope_version = conescope_version();
         updated.created_utc = utc_now_iso8601();
         const DeviceInfo& d = ctx.info();
         updated.device_name = d.name, updated.device_type = d.type, updated.driver = d.driver, updated.api_version = d.api_version;
