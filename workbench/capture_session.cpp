@@ -59,9 +59,9 @@ Result<bool> apply_param_changes(ParamRegistry& params, const CaptureFrame& inpu
     return rebuild;
 }
 
-Result<RenderedFrame> render_frame_for_capture(CaptureRenderer& cr, const CaptureFrame& inputs, bool hash_pass_outputs) {
-    Renderer& renderer = *cr.renderer;
-    const uint32_t local_frame = inputs.frame - cr.first_frame;
+Result<RenderedFrame> render_frame_for_capture(Renderer& renderer, uint32_t renderer_first_frame, const CaptureFrame& inputs,
+                                               bool hash_pass_outputs) {
+    const uint32_t local_frame = inputs.frame - renderer_first_frame;
     renderer.camera() = inputs.camera;
     const auto start = std::chrono::steady_clock::now();
     renderer.render_frame(inputs.t_seconds);

@@ -52,7 +52,12 @@ struct CaptureRenderer {
 // with `hash_pass_outputs`, every pass's 2D outputs. The frame is rendered alone (no other
 // frame in flight), so every readback is this frame's and the result does not depend on the
 // device's speed.
-Result<RenderedFrame> render_frame_for_capture(CaptureRenderer& cr, const CaptureFrame& inputs, bool hash_pass_outputs);
+// `renderer_first_frame` is the capture frame the renderer's own frame 0 was.
+Result<RenderedFrame> render_frame_for_capture(Renderer& renderer, uint32_t renderer_first_frame, const CaptureFrame& inputs,
+                                               bool hash_pass_outputs);
+inline Result<RenderedFrame> render_frame_for_capture(CaptureRenderer& cr, const CaptureFrame& inputs, bool hash_pass_outputs) {
+    return render_frame_for_capture(*cr.renderer, cr.first_frame, inputs, hash_pass_outputs);
+}
 
 // The cascade textures `names` ("all": every one) of the renderer's latest frame as stored
 // volumes, with each level's placement.
