@@ -34,6 +34,19 @@ find_package(TinyGLTF CONFIG REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
+# The workbench GUI (views/, workbench/gui/): GLFW window, OpenGL 3 Dear ImGui, VTK views.
+# Without COMPONENTS find_package(VTK) looks for Qt and fails on Debian 12.
+find_package(glfw3 3.3 CONFIG REQUIRED)
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(OpenGL REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui>=1.86)
+# Debian ships the ImGui backends as sources only; they are compiled from there (workbench/).
+set(IMGUI_BACKENDS_DIR /usr/share/doc/libimgui-dev/examples/backends CACHE PATH "Dear ImGui backend sources")
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonColor FiltersCore FiltersSources FiltersGeneral ImagingCore
+  RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType RenderingVolume
+  RenderingVolumeOpenGL2 InteractionStyle)
+
 include(cmake/Shaders.cmake)
 
 add_subdirectory(shaders)

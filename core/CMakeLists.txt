@@ -7,6 +7,7 @@ add_library(cs_core STATIC
   cascades/cascade_config.cpp
   cascades/cascades.cpp
   cascades/cascade_export.cpp
+  cascades/cone_footprint.cpp
   vk/context.cpp
   vk/resources.cpp
   vk/shader_compiler.cpp

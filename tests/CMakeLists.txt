@@ -28,6 +28,14 @@ target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
+# The workbench's views without rendering (no X server needed): VTK data built from snapshots,
+# and the CPU cone re-evaluation the cone view draws.
+add_executable(views_tests views/views_test.cpp)
+target_compile_options(views_tests PRIVATE ${CS_WARNINGS})
+target_link_libraries(views_tests PRIVATE cs_views GTest::gtest_main)
+vtk_module_autoinit(TARGETS views_tests MODULES ${VTK_LIBRARIES})
+gtest_discover_tests(views_tests PROPERTIES LABELS views)
+
 # CLI tests drive the real executable.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_tests

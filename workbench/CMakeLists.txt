@@ -1,4 +1,4 @@
-# workbench/: the `conescope` executable. Ties core (and later views/, captures/) together.
+# workbench/: the `conescope` executable. Ties core, views/ (and later captures/) together.
 add_library(cs_workbench STATIC
   cli_values.cpp
   output_dir.cpp
@@ -10,7 +10,27 @@ target_include_directories(cs_workbench PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(cs_workbench PRIVATE ${CS_WARNINGS})
 target_link_libraries(cs_workbench PUBLIC cs_core PRIVATE CLI11::CLI11)
 
+# The ImGui backends, compiled from Debian's sources (not copied into the project). Their
+# own code is not held to the project's warning flags.
+add_library(cs_imgui_backends STATIC
+  ${IMGUI_BACKENDS_DIR}/imgui_impl_glfw.cpp
+  ${IMGUI_BACKENDS_DIR}/imgui_impl_opengl3.cpp
+)
+target_include_directories(cs_imgui_backends PUBLIC /usr/include/imgui/backends)
+target_link_libraries(cs_imgui_backends PUBLIC PkgConfig::IMGUI glfw OpenGL::GL ${CMAKE_DL_LIBS})
+
+# The workbench GUI: `conescope gui` (workbench/gui/).
+add_library(cs_gui STATIC
+  gui/gui_command.cpp
+  gui/render_worker.cpp
+  gui/panels.cpp
+  gui/views_panel.cpp
+)
+target_compile_options(cs_gui PRIVATE ${CS_WARNINGS})
+target_link_libraries(cs_gui PUBLIC cs_workbench cs_views PRIVATE cs_imgui_backends CLI11::CLI11 Threads::Threads)
+
 add_executable(conescope main.cpp)
 set_target_properties(conescope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(conescope PRIVATE ${CS_WARNINGS})
-target_link_libraries(conescope PRIVATE cs_workbench CLI11::CLI11)
+target_link_libraries(conescope PRIVATE cs_workbench cs_gui CLI11::CLI11)
+vtk_module_autoinit(TARGETS conescope MODULES ${VTK_LIBRARIES})

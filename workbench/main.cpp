@@ -1,5 +1,6 @@
-// conescope: the command line. Subcommands: run, export cascades, bench cascades, devices,
-// params. (`gui`, `record`, `replay` and `compare` arrive with their issues.)
+// conescope: the command line. Subcommands: gui (also what `conescope` alone opens), run,
+// export cascades, bench cascades, devices, params. (`record`, `replay` and `compare` arrive
+// with their issues.)
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include "core/params.h"
 #include "core/vk/context.h"
 #include "workbench/bench_command.h"
+#include "workbench/gui/gui_command.h"
 #include "workbench/run_command.h"
 
 namespace {
@@ -49,6 +51,11 @@ int main(int argc, char** argv) {
     CLI::App app{"ConeScope: a workbench for cascaded voxel cone tracing GI (The Tomorrow Children, Q-Games)",
                  "conescope"};
     app.require_subcommand(0, 1);
+
+    cs::GuiOptions gui;
+    CLI::App* gui_cmd = app.add_subcommand(
+        "gui", "open the workbench window (the default with no command); --frames N --screenshot F: scripted run");
+    cs::add_gui_flags(*gui_cmd, gui);
 
     cs::RunOptions run;
     CLI::App* run_cmd = app.add_subcommand("run", "render frames of a scene headless and write images and timings");
@@ -96,6 +103,8 @@ int main(int argc, char** argv) {
                      e.what());
         return 2;
     }
+    // No command: the workbench on the demo scene.
+    if (gui_cmd->parsed() || argc == 1) return cs::gui_command(gui, gui_cmd);
     if (run_cmd->parsed()) return cs::run_command(run);
     if (export_cascades->parsed()) return cs::export_cascades_command(export_options);
     if (bench_cascades->parsed()) return cs::bench_cascades_command(bench);

@@ -27,18 +27,15 @@ int components_of(const std::string& name) {
 
 }  // namespace
 
-Status export_scene_mesh(const Scene& scene, double time_s, const std::string& path) {
-    std::vector<glm::vec3> points;
-    std::vector<uint32_t> triangles;
-    VtkArray albedo{"albedo", 3, {}};
+SceneTriangles scene_triangles(const Scene& scene, double time_s) {
+    SceneTriangles out;
     auto add = [&](const Mesh& mesh, const glm::mat4& transform, const glm::vec3* override_albedo) {
-        const uint32_t base = uint32_t(points.size());
-        for (const auto& v : mesh.vertices) points.push_back(glm::vec3(transform * glm::vec4(v.position, 1.0f)));
+        const uint32_t base = uint32_t(out.points.size());
+        for (const auto& v : mesh.vertices) out.points.push_back(glm::vec3(transform * glm::vec4(v.position, 1.0f)));
         for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-            for (int k = 0; k < 3; ++k) triangles.push_back(base + mesh.indices[t + size_t(k)]);
-            const glm::vec3 a = override_albedo ? *override_albedo
-                                                : scene.materials[mesh.vertices[mesh.indices[t]].material].albedo;
-            albedo.values.insert(albedo.values.end(), {a.r, a.g, a.b});
+            for (int k = 0; k < 3; ++k) out.triangles.push_back(base + mesh.indices[t + size_t(k)]);
+            out.albedo.push_back(override_albedo ? *override_albedo
+                                                 : scene.materials[mesh.vertices[mesh.indices[t]].material].albedo);
         }
     };
     for (const auto& mesh : scene.meshes)
@@ -48,7 +45,15 @@ Status export_scene_mesh(const Scene& scene, double time_s, const std::string& p
         const glm::mat4 transform = glm::translate(glm::mat4(1.0f), capsule.base) * capsule.path.transform_at(time_s);
         add(mesh, transform, &capsule.albedo);
     }
-    return write_vtp(path, points, triangles, {albedo});
+    return out;
+}
+
+Status export_scene_mesh(const Scene& scene, double time_s, const std::string& path) {
+    const SceneTriangles mesh = scene_triangles(scene, time_s);
+    VtkArray albedo{"albedo", 3, {}};
+    albedo.values.reserve(mesh.albedo.size() * 3);
+    for (const glm::vec3& a : mesh.albedo) albedo.values.insert(albedo.values.end(), {a.r, a.g, a.b});
+    return write_vtp(path, mesh.points, mesh.triangles, {albedo});
 }
 
 Status export_cascades(Cascades& cascades, const Scene& scene, double time_s, const std::string& dir,

@@ -5,6 +5,9 @@
 // cascades.json, naming every file with its level, origin and spacing.
 #pragma once
 
+#include <glm/glm.hpp>
+
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,6 +22,15 @@ class Cascades;
 // direct, bounce, bounce-bounce, precombined, far). `time_s` places the dynamic meshes.
 Status export_cascades(Cascades& cascades, const Scene& scene, double time_s, const std::string& dir,
                        const std::vector<std::string>& only, std::vector<std::string>& written);
+
+// The scene's triangles at time t (dynamic meshes and capsules placed by their paths), world
+// space, with each triangle's albedo: what the .vtp export and the workbench's views draw.
+struct SceneTriangles {
+    std::vector<glm::vec3> points;
+    std::vector<uint32_t> triangles;  // 3 point indices each
+    std::vector<glm::vec3> albedo;    // one per triangle
+};
+SceneTriangles scene_triangles(const Scene& scene, double time_s);
 
 // The scene's triangles at time t (dynamic meshes and capsules placed by their paths) with
 // per-triangle albedo, as .vtp.

@@ -52,7 +52,25 @@ float srgb_encode(float c) {
     return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
+uint8_t display_byte(float v, bool srgb_encoded, bool alpha) {
+    if (!srgb_encoded && !alpha) v = srgb_encode(v);
+    return uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+}
+
 }  // namespace
+
+std::vector<uint8_t> display_rgba8(const ImageSnapshot& image) {
+    const size_t n = size_t(image.width) * image.height;
+    std::vector<uint8_t> out(n * 4, 255);
+    const uint32_t ch = image.channels;
+    for (size_t i = 0; i < n && ch > 0; ++i)
+        for (uint32_t c = 0; c < 4; ++c) {
+            if (c == 3 && ch < 4) break;
+            const uint32_t from = ch == 1 ? 0 : std::min(c, ch - 1);
+            out[i * 4 + c] = display_byte(image.pixels[i * ch + from], image.srgb_encoded, c == 3);
+        }
+    return out;
+}
 
 Status write_exr(const std::string& path, const ImageSnapshot& image) {
     OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels), OIIO::TypeDesc::FLOAT);
@@ -65,9 +83,7 @@ Status write_png(const std::string& path, const ImageSnapshot& image) {
     std::vector<uint8_t> bytes(image.pixels.size());
     for (size_t i = 0; i < bytes.size(); ++i) {
         const bool alpha = image.channels == 4 && i % 4 == 3;
-        float v = image.pixels[i];
-        if (!image.srgb_encoded && !alpha) v = srgb_encode(v);
-        bytes[i] = uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+        bytes[i] = display_byte(image.pixels[i], image.srgb_encoded, alpha);
     }
     OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels), OIIO::TypeDesc::UINT8);
     return write_with_oiio(path, spec, bytes.data());

@@ -1,0 +1,269 @@
+// The workbench's views without rendering (no X server): the data each view builds from core's
+// snapshots, and the CPU cone re-evaluation the cone view draws.
+#include <gtest/gtest.h>
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+
+#include "core/cascades/cascade_config.h"
+#include "core/cascades/cone_footprint.h"
+#include "views/cascade_view.h"
+#include "views/cone_view.h"
+
+namespace cs::test {
+namespace {
+
+constexpr int kR = 8;
+
+// Two levels of a 6-face texture whose texel (x, y, z) holds (x, y, z, 1) / 100: every value says
+// where it came from.
+CascadeVolume test_volume() {
+    CascadeVolume v;
+    v.texture = "albedo";
+    v.resolution = kR;
+    v.slots = 6;
+    v.levels = {{glm::vec3(-1.6f, -1.6f, -1.6f), 0.4f, true}, {glm::vec3(-4.0f, -2.4f, -3.2f), 0.8f, true}};
+    v.volume.width = 6 * kR;
+    v.volume.height = 2 * kR;
+    v.volume.depth = kR;
+    v.volume.channels = 4;
+    v.volume.texels.resize(size_t(v.volume.width) * v.volume.height * v.volume.depth * 4);
+    for (uint32_t z = 0; z < v.volume.depth; ++z)
+        for (uint32_t y = 0; y < v.volume.height; ++y)
+            for (uint32_t x = 0; x < v.volume.width; ++x) {
+                float* t = &v.volume.texels[((size_t(z) * v.volume.height + y) * v.volume.width + x) * 4];
+                t[0] = float(x) / 100.0f;
+                t[1] = float(y) / 100.0f;
+                t[2] = float(z) / 100.0f;
+                t[3] = 0.01f;
+            }
+    return v;
+}
+
+TEST(CascadeView, LevelImageHasTheLevelsWorldBounds) {
+    const CascadeVolume v = test_volume();
+    for (int level = 0; level < 2; ++level) {
+        vtkSmartPointer<vtkImageData> image = make_level_image(v, level, 2, VoxelComponent::R);
+        const CascadeLevelBounds& b = v.levels[size_t(level)];
+        double origin[3], spacing[3], bounds[6];
+        int extent[6];
+        image->GetOrigin(origin);
+        image->GetSpacing(spacing);
+        image->GetExtent(extent);
+        image->GetBounds(bounds);
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_FLOAT_EQ(float(origin[a]), b.min[a]) << "level " << level << " axis " << a;
+            EXPECT_FLOAT_EQ(float(spacing[a]), b.voxel);
+            EXPECT_EQ(extent[2 * a], 0);
+            EXPECT_EQ(extent[2 * a + 1], kR);  // points 0..R: R cells, one per voxel
+            EXPECT_FLOAT_EQ(float(bounds[2 * a]), b.min[a]);
+            EXPECT_NEAR(bounds[2 * a + 1], b.min[a] + b.voxel * kR, 1e-5);
+        }
+        EXPECT_EQ(image->GetNumberOfCells(), kR * kR * kR);
+    }
+}
+
+TEST(CascadeView, LevelImageCellsHoldTheirVoxelsValues) {
+    const CascadeVolume v = test_volume();
+    const int level = 1, face = 3;
+    vtkSmartPointer<vtkImageData> image = make_level_image(v, level, face, VoxelComponent::R);
+    vtkDataArray* values = image->GetCellData()->GetScalars();
+    ASSERT_NE(values, nullptr);
+    for (int k : {0, 5})
+        for (int j : {0, 7})
+            for (int i : {1, 6}) {
+                int ijk[3] = {i, j, k};
+                const vtkIdType cell = image->ComputeCellId(ijk);
+                // Texel x = face * R + i (cascade_types.h packing); the test texture's r is x / 100.
+                EXPECT_FLOAT_EQ(float(values->GetTuple1(cell)), float(face * kR + i) / 100.0f);
+            }
+    // The component: g is the texel's y = level * R + j.
+    vtkSmartPointer<vtkImageData> g = make_level_image(v, level, face, VoxelComponent::G);
+    int ijk[3] = {2, 4, 6};
+    EXPECT_FLOAT_EQ(float(g->GetCellData()->GetScalars()->GetTuple1(g->ComputeCellId(ijk))), float(level * kR + 4) / 100.0f);
+}
+
+TEST(CascadeView, PickedPointsMapToTheirVoxelAndValues) {
+    const CascadeVolume v = test_volume();
+    const CascadeLevelBounds& b = v.levels[1];
+    const glm::ivec3 voxel(3, 0, 7);
+    const glm::vec3 centre = b.min + (glm::vec3(voxel) + 0.5f) * b.voxel;
+    auto found = voxel_at(b, kR, centre);
+    ASSERT_TRUE(found.has_value());
+    EXPECT_EQ(*found, voxel);
+    EXPECT_FALSE(voxel_at(b, kR, b.min - glm::vec3(0.01f)).has_value());
+    EXPECT_FALSE(voxel_at(b, kR, b.min + glm::vec3(b.voxel * kR + 0.01f)).has_value());
+    const auto values = voxel_values(v, 1, voxel);
+    ASSERT_EQ(values.size(), 6u);
+    for (int face = 0; face < 6; ++face) {
+        EXPECT_FLOAT_EQ(values[size_t(face)].r, float(face * kR + voxel.x) / 100.0f);
+        EXPECT_FLOAT_EQ(values[size_t(face)].g, float(1 * kR + voxel.y) / 100.0f);
+        EXPECT_FLOAT_EQ(values[size_t(face)].b, float(voxel.z) / 100.0f);
+    }
+}
+
+// Placement as Cascades::prepare_frame sets it: level l centred on `camera`, voxel 0.4 * 2^l,
+// the 16 directions of P15 with the half aperture whose cones tile the sphere (cos = 7/8).
+CascadePlacement test_placement(const glm::vec3& camera) {
+    CascadeConfig config;
+    CascadePlacement pl;
+    pl.count = config.count;
+    pl.resolution = config.resolution;
+    for (int l = 0; l < config.count; ++l) {
+        pl.voxel[size_t(l)] = config.level_voxel_size(l);
+        pl.origin[size_t(l)] = glm::vec3(level_min_index(config, l, camera)) * pl.voxel[size_t(l)];
+        pl.filled[size_t(l)] = true;
+    }
+    for (int i = 0; i < kCascadeDirections; ++i) pl.directions[size_t(i)] = cascade_directions()[size_t(i)];
+    pl.tan_half = std::sqrt(1.0f - 0.875f * 0.875f) / 0.875f;
+    pl.split_voxels = config.far_split_voxels;
+    pl.max_distance_m = 2.0f * config.level_extent(config.count - 1);
+    pl.inv_log2_ratio = 1.0f / std::log2(config.ratio);
+    return pl;
+}
+
+TEST(ConeView, GeometryMatchesThe16DirectionsAndApertures) {
+    const CascadePlacement pl = test_placement(glm::vec3(0.0f));
+    const glm::vec3 normal = glm::normalize(glm::vec3(0.3f, 1.0f, -0.2f));
+    const PixelCones cones = trace_cones(pl, {}, glm::vec3(0.1f, 0.2f, 0.3f), normal, nullptr, nullptr, glm::vec3(0));
+    ASSERT_TRUE(cones.hit);
+    const std::vector<ConeGlyph> glyphs = cone_glyphs(cones);
+    ASSERT_EQ(glyphs.size(), 16u);
+    int traced = 0;
+    for (int i = 0; i < 16; ++i) {
+        const ConeGlyph& g = glyphs[size_t(i)];
+        EXPECT_EQ(g.direction, i);
+        EXPECT_NEAR(glm::distance(g.axis, cascade_directions()[size_t(i)]), 0.0f, 1e-6f);
+        EXPECT_NEAR(glm::distance(g.apex, cones.origin), 0.0f, 1e-6f);
+        ASSERT_GT(g.length, 0.0f);
+        // Aperture: radius / length is tan(half angle), and the cone's solid angle is 4 pi / 16.
+        EXPECT_NEAR(g.radius / g.length, pl.tan_half, 1e-5f);
+        const double half = std::atan(double(g.radius) / g.length);
+        EXPECT_NEAR(2.0 * M_PI * (1.0 - std::cos(half)), 4.0 * M_PI / 16.0, 1e-4);
+        // Traced exactly when the cone faces the normal's side (the screen trace's cosine weight).
+        EXPECT_EQ(g.traced, glm::dot(cascade_directions()[size_t(i)], normal) > 0.0f) << i;
+        traced += g.traced;
+    }
+    EXPECT_GT(traced, 4);
+    EXPECT_LT(traced, 12);
+}
+
+TEST(ConeView, SamplesFollowTheConeStepRules) {
+    const CascadePlacement pl = test_placement(glm::vec3(0.0f));
+    const glm::vec3 p(0.05f, -0.1f, 0.2f), n(0, 1, 0);
+    ConeTraceSettings settings;
+    settings.bias_voxels = 0.5f;
+    const PixelCones cones = trace_cones(pl, settings, p, n, nullptr, nullptr, glm::vec3(0));
+    EXPECT_EQ(cones.start_level, 0);  // the camera's own level holds p with room
+    EXPECT_NEAR(glm::distance(cones.origin, p + n * 0.5f * pl.voxel[0]), 0.0f, 1e-6f);
+    size_t near_total = 0;
+    for (const ConeFootprint& c : cones.cones) {
+        if (c.weight <= 0.0f) {
+            EXPECT_TRUE(c.samples.empty());
+            continue;
+        }
+        ASSERT_FALSE(c.samples.empty());
+        EXPECT_FLOAT_EQ(c.samples.front().distance, pl.voxel[0]);  // first sample one voxel out
+        EXPECT_FLOAT_EQ(c.split_distance, pl.split_voxels * pl.voxel[0]);
+        float previous = 0.0f;
+        int previous_level = 0;
+        for (const ConeSample& s : c.samples) {
+            EXPECT_NEAR(glm::distance(s.position, cones.origin + c.axis * s.distance), 0.0f, 1e-4f);
+            EXPECT_FLOAT_EQ(s.diameter, std::max(2.0f * s.distance * pl.tan_half, pl.voxel[0]));
+            EXPECT_GE(s.level, previous_level);  // footprints only grow
+            EXPECT_EQ(s.far, s.distance >= c.split_distance);
+            if (previous > 0.0f) {
+                EXPECT_GT(s.distance, previous);
+            }
+            previous = s.distance;
+            previous_level = s.level;
+            near_total += !s.far;
+        }
+    }
+    vtkSmartPointer<vtkPolyData> near = make_cone_samples(cones, false);
+    EXPECT_EQ(size_t(near->GetNumberOfPoints()), near_total);
+    ASSERT_NE(near->GetPointData()->GetArray("diameter"), nullptr);
+    ASSERT_NE(near->GetPointData()->GetArray("level"), nullptr);
+    vtkSmartPointer<vtkPolyData> all = make_cone_samples(cones, true);
+    EXPECT_GT(all->GetNumberOfPoints(), near->GetNumberOfPoints());
+}
+
+TEST(ConeView, PickingAPixelSelectsThatPixelsCones) {
+    const glm::vec3 eye(0.0f, 2.0f, 6.0f);
+    const CascadePlacement pl = test_placement(eye);
+    // The camera as Renderer::frame_constants builds it.
+    const uint32_t w = 16, h = 9;
+    glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(60.0f), float(w) / float(h), 0.1f, 1000.0f);
+    proj[1][1] *= -1.0f;
+    const glm::mat4 view_proj = proj * glm::lookAt(eye, glm::vec3(0.0f), glm::vec3(0, 1, 0));
+    const glm::mat4 inv_view_proj = glm::inverse(view_proj);
+    ImageSnapshot depth{"depth", w, h, 1, false, std::vector<float>(w * h, 1.0f)};
+    ImageSnapshot normal{"normal", w, h, 4, false, std::vector<float>(w * h * 4, 0.0f)};
+    auto put = [&](uint32_t x, uint32_t y, float d, glm::vec3 n) {
+        depth.pixels[y * w + x] = d;
+        for (int c = 0; c < 3; ++c) normal.pixels[(y * w + x) * 4 + uint32_t(c)] = n[c];
+        normal.pixels[(y * w + x) * 4 + 3] = 1.0f;
+    };
+    put(5, 3, 0.995f, glm::vec3(0, 1, 0));
+    put(11, 6, 0.990f, glm::normalize(glm::vec3(1, 1, 0)));
+
+    const PixelCones a = pick_pixel_cones(pl, {}, depth, normal, inv_view_proj, 5, 3, nullptr, nullptr, glm::vec3(0));
+    ASSERT_TRUE(a.hit);
+    EXPECT_EQ(a.x, 5u);
+    EXPECT_EQ(a.y, 3u);
+    // The surface point projects back onto the picked pixel's centre at its depth.
+    const glm::vec4 clip = view_proj * glm::vec4(a.position, 1.0f);
+    const glm::vec3 ndc = glm::vec3(clip) / clip.w;
+    EXPECT_NEAR((ndc.x * 0.5f + 0.5f) * w, 5.5f, 1e-2f);
+    EXPECT_NEAR((ndc.y * 0.5f + 0.5f) * h, 3.5f, 1e-2f);
+    EXPECT_NEAR(ndc.z, 0.995f, 1e-4f);
+    EXPECT_NEAR(glm::distance(a.normal, glm::vec3(0, 1, 0)), 0.0f, 1e-6f);
+    // Its cones start off that surface point and the traced ones are those facing its normal.
+    EXPECT_NEAR(glm::distance(a.origin, a.position + a.normal * 0.5f * pl.voxel[size_t(a.start_level)]), 0.0f, 1e-4f);
+    for (const ConeFootprint& c : a.cones) EXPECT_EQ(c.weight > 0.0f, c.axis.y > 0.0f);
+
+    const PixelCones b = pick_pixel_cones(pl, {}, depth, normal, inv_view_proj, 11, 6, nullptr, nullptr, glm::vec3(0));
+    ASSERT_TRUE(b.hit);
+    EXPECT_GT(glm::distance(a.position, b.position), 0.1f);
+    for (const ConeFootprint& c : b.cones) EXPECT_EQ(c.weight > 0.0f, glm::dot(c.axis, b.normal) > 0.0f);
+
+    EXPECT_FALSE(pick_pixel_cones(pl, {}, depth, normal, inv_view_proj, 0, 0, nullptr, nullptr, glm::vec3(0)).hit)
+        << "sky pixel";
+    EXPECT_FALSE(pick_pixel_cones(pl, {}, depth, normal, inv_view_proj, w, 0, nullptr, nullptr, glm::vec3(0)).hit)
+        << "outside the image";
+}
+
+TEST(ConeFootprint, StartLevelIsTheFinestLevelWithRoom) {
+    const CascadePlacement pl = test_placement(glm::vec3(0.0f));
+    EXPECT_EQ(start_level_for(pl, glm::vec3(0.0f)), 0);
+    // Level 0 spans 12.8 m around the camera; 7 m out needs level 1 (25.6 m).
+    EXPECT_EQ(start_level_for(pl, glm::vec3(7.0f, 0.0f, 0.0f)), 1);
+    // Within 2 voxels of level 0's border counts as outside (the near part needs room).
+    const float edge = pl.level_max(0).x - 1.5f * pl.voxel[0];
+    EXPECT_EQ(start_level_for(pl, glm::vec3(edge, 0.0f, 0.0f)), 1);
+    CascadePlacement unfilled = pl;
+    unfilled.filled[0] = false;
+    EXPECT_EQ(start_level_for(unfilled, glm::vec3(0.0f)), 1);
+}
+
+TEST(ConeFootprint, TrilinearSampleMatchesTexelCentres) {
+    const CascadeVolume v = test_volume();
+    // At a texel centre the sample is that texel.
+    const glm::vec4 t = sample_cascade(v.volume, kR, 2, 1, glm::vec3(3.5f, 4.5f, 5.5f));
+    EXPECT_NEAR(t.r, float(2 * kR + 3) / 100.0f, 1e-6f);
+    EXPECT_NEAR(t.g, float(kR + 4) / 100.0f, 1e-6f);
+    EXPECT_NEAR(t.b, 5.0f / 100.0f, 1e-6f);
+    // Halfway between two texels, their mean; clamped half a texel inside the tile.
+    EXPECT_NEAR(sample_cascade(v.volume, kR, 2, 1, glm::vec3(4.0f, 4.5f, 5.5f)).r, float(2 * kR + 3.5f) / 100.0f, 1e-6f);
+    EXPECT_NEAR(sample_cascade(v.volume, kR, 2, 1, glm::vec3(-3.0f, 4.5f, 5.5f)).r, float(2 * kR) / 100.0f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace cs::test

@@ -1,0 +1,272 @@
+#include "views/cascade_view.h"
+
+#include <vtkActor.h>
+#include <vtkCellData.h>
+#include <vtkCellDataToPointData.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDataSetMapper.h>
+#include <vtkExtractVOI.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkOutlineSource.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkSmartVolumeMapper.h>
+#include <vtkTextProperty.h>
+#include <vtkThreshold.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace cs {
+
+namespace {
+
+float component_of(const glm::vec4& v, VoxelComponent c) {
+    switch (c) {
+        case VoxelComponent::Luminance: return 0.2126f * v.r + 0.7152f * v.g + 0.0722f * v.b;
+        case VoxelComponent::R: return v.r;
+        case VoxelComponent::G: return v.g;
+        case VoxelComponent::B: return v.b;
+        case VoxelComponent::A: return v.a;
+    }
+    return 0.0f;
+}
+
+// Colour maps as a few control points (matplotlib's viridis and inferno, sampled).
+vtkSmartPointer<vtkColorTransferFunction> colour_map(const std::string& name, double max) {
+    auto f = vtkSmartPointer<vtkColorTransferFunction>::New();
+    static const double viridis[5][3] = {{0.267, 0.005, 0.329}, {0.229, 0.322, 0.546}, {0.128, 0.567, 0.551},
+                                         {0.369, 0.789, 0.383}, {0.993, 0.906, 0.144}};
+    static const double inferno[5][3] = {{0.001, 0.000, 0.014}, {0.341, 0.062, 0.429}, {0.735, 0.216, 0.330},
+                                         {0.978, 0.557, 0.035}, {0.988, 0.998, 0.645}};
+    static const double grey[5][3] = {{0, 0, 0}, {0.25, 0.25, 0.25}, {0.5, 0.5, 0.5}, {0.75, 0.75, 0.75}, {1, 1, 1}};
+    const auto* points = name == "inferno" ? inferno : name == "grey" ? grey : viridis;
+    for (int i = 0; i < 5; ++i) f->AddRGBPoint(max * i / 4.0, points[i][0], points[i][1], points[i][2]);
+    return f;
+}
+
+}  // namespace
+
+const char* voxel_component_name(VoxelComponent c) {
+    switch (c) {
+        case VoxelComponent::Luminance: return "luminance";
+        case VoxelComponent::R: return "r";
+        case VoxelComponent::G: return "g";
+        case VoxelComponent::B: return "b";
+        case VoxelComponent::A: return "a";
+    }
+    return "?";
+}
+
+vtkSmartPointer<vtkImageData> make_level_image(const CascadeVolume& v, int level, int slot, VoxelComponent component) {
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    const int r = v.resolution;
+    if (level < 0 || level >= v.level_count() || slot < 0 || slot >= v.slots || r <= 0) return image;
+    const CascadeLevelBounds& b = v.levels[size_t(level)];
+    image->SetOrigin(b.min.x, b.min.y, b.min.z);
+    image->SetSpacing(b.voxel, b.voxel, b.voxel);
+    image->SetExtent(0, r, 0, r, 0, r);  // points; the r^3 cells are the voxels
+    vtkNew<vtkFloatArray> values;
+    values->SetName("value");
+    values->SetNumberOfTuples(vtkIdType(r) * r * r);
+    const bool has_data = v.volume.width >= uint32_t(v.slots * r) && v.volume.height >= uint32_t(v.level_count() * r) &&
+                          v.volume.depth >= uint32_t(r) && v.volume.channels > 0;
+    for (int k = 0; k < r; ++k)
+        for (int j = 0; j < r; ++j)
+            for (int i = 0; i < r; ++i) {
+                float value = 0.0f;
+                if (has_data) {
+                    glm::vec4 t(0.0f);
+                    for (uint32_t c = 0; c < std::min<uint32_t>(v.volume.channels, 4); ++c)
+                        t[int(c)] = v.volume.at(uint32_t(slot * r + i), uint32_t(level * r + j), uint32_t(k), c);
+                    // One-channel textures (occlusion's .r) read the same whatever the component.
+                    value = v.volume.channels == 1 ? t.r : component_of(t, component);
+                }
+                values->SetValue((vtkIdType(k) * r + j) * r + i, value);  // VTK cell order: x fastest
+            }
+    image->GetCellData()->SetScalars(values);
+    return image;
+}
+
+std::optional<glm::ivec3> voxel_at(const CascadeLevelBounds& level, int resolution, const glm::vec3& p) {
+    const glm::vec3 c = (p - level.min) / level.voxel;
+    const glm::ivec3 v = glm::ivec3(glm::floor(c));
+    if (glm::any(glm::lessThan(v, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(v, glm::ivec3(resolution))))
+        return std::nullopt;
+    return v;
+}
+
+std::vector<glm::vec4> voxel_values(const CascadeVolume& v, int level, const glm::ivec3& voxel) {
+    std::vector<glm::vec4> out;
+    const int r = v.resolution;
+    if (level < 0 || level >= v.level_count() || glm::any(glm::lessThan(voxel, glm::ivec3(0))) ||
+        glm::any(glm::greaterThanEqual(voxel, glm::ivec3(r))) || v.volume.width < uint32_t(v.slots * r))
+        return out;
+    for (int s = 0; s < v.slots; ++s) {
+        glm::vec4 t(0.0f);
+        for (uint32_t c = 0; c < std::min<uint32_t>(v.volume.channels, 4); ++c)
+            t[int(c)] = v.volume.at(uint32_t(s * r + voxel.x), uint32_t(level * r + voxel.y), uint32_t(voxel.z), c);
+        out.push_back(t);
+    }
+    return out;
+}
+
+CascadeView::CascadeView() {
+    legend_ = vtkSmartPointer<vtkScalarBarActor>::New();
+    legend_->SetNumberOfLabels(5);
+    legend_->SetMaximumWidthInPixels(70);
+    legend_->SetPosition(0.88, 0.08);
+    legend_->SetWidth(0.1);
+    legend_->SetHeight(0.8);
+    legend_->GetLabelTextProperty()->SetFontSize(11);
+    legend_->GetTitleTextProperty()->SetFontSize(12);
+    renderer()->AddViewProp(legend_);
+}
+
+CascadeView::~CascadeView() = default;
+
+void CascadeView::set_volume(std::shared_ptr<const CascadeVolume> volume) {
+    volume_ = std::move(volume);
+    if (volume_) {
+        settings_.level = std::clamp(settings_.level, 0, std::max(volume_->level_count() - 1, 0));
+        settings_.slot = std::clamp(settings_.slot, 0, volume_->slots - 1);
+    }
+    rebuild();
+}
+
+void CascadeView::set_settings(const CascadeViewSettings& settings) {
+    settings_ = settings;
+    rebuild();
+}
+
+void CascadeView::reset_camera() {
+    View::reset_camera();
+    if (!volume_ || settings_.level >= volume_->level_count()) return;
+    // Frame the chosen level, not the whole top-level box.
+    const CascadeLevelBounds& b = volume_->levels[size_t(settings_.level)];
+    const double extent = b.voxel * volume_->resolution;
+    renderer()->ResetCamera(b.min.x, b.min.x + extent, b.min.y, b.min.y + extent, b.min.z, b.min.z + extent);
+}
+
+void CascadeView::rebuild() {
+    vtkRenderer* ren = renderer();
+    if (cubes_) ren->RemoveActor(cubes_);
+    if (volume_prop_) ren->RemoveVolume(volume_prop_);
+    for (auto& a : bounds_) ren->RemoveActor(a);
+    bounds_.clear();
+    cubes_ = nullptr;
+    volume_prop_ = nullptr;
+    show_scene_mesh(settings_.show_mesh);
+    if (!volume_ || volume_->level_count() == 0) return;
+    const CascadeViewSettings& s = settings_;
+
+    vtkSmartPointer<vtkImageData> image = make_level_image(*volume_, s.level, s.slot, s.component);
+    double range[2];
+    image->GetCellData()->GetScalars()->GetRange(range);
+    value_max_ = std::max(range[1], 1e-6);
+    auto colours = colour_map(s.colour_map, value_max_);
+    legend_->SetLookupTable(colours);
+    legend_->SetTitle((volume_->texture + "\n" + voxel_component_name(s.component)).c_str());
+
+    vtkSmartPointer<vtkAlgorithm> source;
+    vtkNew<vtkExtractVOI> slab;
+    if (s.slice) {
+        int voi[6] = {0, volume_->resolution, 0, volume_->resolution, 0, volume_->resolution};
+        const int k = std::clamp(s.slice_index, 0, volume_->resolution - 1);
+        voi[s.slice_axis * 2] = k;
+        voi[s.slice_axis * 2 + 1] = k + 1;
+        slab->SetInputData(image);
+        slab->SetVOI(voi);
+    }
+    if (s.as_volume) {
+        vtkNew<vtkCellDataToPointData> to_points;
+        if (s.slice) to_points->SetInputConnection(slab->GetOutputPort());
+        else to_points->SetInputData(image);
+        vtkNew<vtkSmartVolumeMapper> mapper;
+        mapper->SetInputConnection(to_points->GetOutputPort());
+        vtkNew<vtkPiecewiseFunction> opacity;
+        opacity->AddPoint(0.0, 0.0);
+        opacity->AddPoint(std::min<double>(s.threshold, value_max_ * 0.999), 0.0);
+        opacity->AddPoint(value_max_, 0.8);
+        vtkNew<vtkVolumeProperty> property;
+        property->SetColor(colours);
+        property->SetScalarOpacity(opacity);
+        property->SetInterpolationTypeToLinear();
+        volume_prop_ = vtkSmartPointer<vtkVolume>::New();
+        volume_prop_->SetMapper(mapper);
+        volume_prop_->SetProperty(property);
+        ren->AddVolume(volume_prop_);
+    } else {
+        vtkNew<vtkThreshold> threshold;
+        if (s.slice) threshold->SetInputConnection(slab->GetOutputPort());
+        else threshold->SetInputData(image);
+        threshold->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "value");
+        threshold->SetThresholdFunction(vtkThreshold::THRESHOLD_BETWEEN);
+        threshold->SetLowerThreshold(std::nextafter(double(s.threshold), 1e30));
+        threshold->SetUpperThreshold(1e30);
+        vtkNew<vtkDataSetMapper> mapper;
+        mapper->SetInputConnection(threshold->GetOutputPort());
+        mapper->SetLookupTable(colours);
+        mapper->SetScalarModeToUseCellData();
+        mapper->SetScalarRange(0.0, value_max_);
+        cubes_ = vtkSmartPointer<vtkActor>::New();
+        cubes_->SetMapper(mapper);
+        cubes_->GetProperty()->EdgeVisibilityOn();  // voxel edges: count voxels, see their size
+        cubes_->GetProperty()->SetEdgeColor(0.1, 0.1, 0.1);
+        ren->AddActor(cubes_);
+    }
+
+    if (s.show_bounds) {
+        for (int l = 0; l < volume_->level_count(); ++l) {
+            const CascadeLevelBounds& b = volume_->levels[size_t(l)];
+            if (!b.filled) continue;
+            const double e = b.voxel * volume_->resolution;
+            vtkNew<vtkOutlineSource> outline;
+            outline->SetBounds(b.min.x, b.min.x + e, b.min.y, b.min.y + e, b.min.z, b.min.z + e);
+            vtkNew<vtkPolyDataMapper> mapper;
+            mapper->SetInputConnection(outline->GetOutputPort());
+            auto actor = vtkSmartPointer<vtkActor>::New();
+            actor->SetMapper(mapper);
+            actor->PickableOff();
+            const bool updated = std::find(volume_->updated_levels.begin(), volume_->updated_levels.end(), l) !=
+                                 volume_->updated_levels.end();
+            double rgb[3] = {1, 1, 1};
+            if (!updated) level_colour(l, rgb);
+            actor->GetProperty()->SetColor(rgb);
+            actor->GetProperty()->SetLineWidth(updated ? 4.0f : (l == s.level ? 2.5f : 1.0f));
+            ren->AddActor(actor);
+            bounds_.push_back(actor);
+        }
+    }
+    if (!camera_set_) {
+        reset_camera();
+        camera_set_ = true;
+    }
+    ren->ResetCameraClippingRange();
+}
+
+std::optional<PickedVoxel> CascadeView::pick(int x, int y) {
+    if (!volume_ || settings_.as_volume) return std::nullopt;  // volumes have no surface to pick
+    double world[3], normal[3];
+    if (!pick_world(x, y, world, normal)) return std::nullopt;
+    const CascadeLevelBounds& b = volume_->levels[size_t(settings_.level)];
+    // The pick lands on a cube's face: step a tenth of a voxel into the cube.
+    const glm::vec3 inside = glm::vec3(world[0], world[1], world[2]) - 0.1f * b.voxel * glm::vec3(normal[0], normal[1], normal[2]);
+    auto v = voxel_at(b, volume_->resolution, inside);
+    if (!v) return std::nullopt;
+    PickedVoxel p;
+    p.level = settings_.level;
+    p.voxel = *v;
+    p.centre = b.min + (glm::vec3(*v) + 0.5f) * b.voxel;
+    p.values = voxel_values(*volume_, settings_.level, *v);
+    return p;
+}
+
+}  // namespace cs

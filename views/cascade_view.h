@@ -1,0 +1,114 @@
+// The cascades view: the voxels of one level of one cascade texture, one face (attribute and
+// light textures) or direction (pre-combined, far), as cubes or as a volume, above an opacity
+// threshold, coloured through a colour map with its legend; optionally one slice plane; the
+// bounds of every level as nested boxes (the levels the snapshot's frame updated drawn white:
+// the flash of the updated level); the scene mesh for context; pick a voxel to read it.
+//
+// Input is a CascadeVolume: a CPU snapshot of one texture plus the placement of its levels,
+// which a live renderer or (later) a capture's stored snapshot can provide alike.
+#pragma once
+
+#include <vtkSmartPointer.h>
+
+#include <glm/glm.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/snapshot.h"
+#include "views/view.h"
+
+class vtkImageData;
+class vtkActor;
+class vtkVolume;
+class vtkScalarBarActor;
+class vtkAssembly;
+
+namespace cs {
+
+struct CascadeLevelBounds {
+    glm::vec3 min{0.0f};  // world min corner, m
+    float voxel = 1.0f;   // voxel edge, m
+    bool filled = false;
+};
+
+struct CascadeVolume {
+    std::string texture;   // "albedo", "occlusion", ..., "precombined", "far"
+    VolumeSnapshot volume;  // packed as in shaders/shared/cascade_types.h
+    int resolution = 0;
+    int slots = 6;         // 6 faces, or 16 directions
+    std::vector<CascadeLevelBounds> levels;
+    std::vector<int> updated_levels;  // levels the snapshot's frame updated
+    uint64_t frame = 0;
+
+    int level_count() const { return int(levels.size()); }
+};
+
+// What a voxel's colour shows.
+enum class VoxelComponent { Luminance, R, G, B, A };
+const char* voxel_component_name(VoxelComponent c);
+
+// The level's voxels as VTK image data: one cell per voxel, origin the level's world min
+// corner, spacing its voxel size, point extent 0..R on each axis, so its bounds are the
+// level's world bounds; cell scalars "value" (the chosen component of slot `slot`).
+vtkSmartPointer<vtkImageData> make_level_image(const CascadeVolume& volume, int level, int slot,
+                                               VoxelComponent component);
+
+// Voxel of `level` holding world point p, or nothing outside the level.
+std::optional<glm::ivec3> voxel_at(const CascadeLevelBounds& level, int resolution, const glm::vec3& p);
+// Every slot's RGBA at voxel v of `level`.
+std::vector<glm::vec4> voxel_values(const CascadeVolume& volume, int level, const glm::ivec3& v);
+
+struct CascadeViewSettings {
+    int level = 0;
+    int slot = 0;
+    VoxelComponent component = VoxelComponent::Luminance;
+    bool as_volume = false;       // false: cubes
+    float threshold = 0.02f;      // voxels at or below are not drawn (cubes) / transparent (volume)
+    std::string colour_map = "viridis";  // viridis | inferno | grey
+    bool slice = false;           // only one slab of voxels
+    int slice_axis = 2;           // 0 x, 1 y, 2 z
+    int slice_index = 16;
+    bool show_bounds = true;
+    bool show_mesh = true;
+};
+
+struct PickedVoxel {
+    int level = 0;
+    glm::ivec3 voxel{0};
+    glm::vec3 centre{0.0f};
+    std::vector<glm::vec4> values;  // per slot
+};
+
+class CascadeView : public View {
+public:
+    CascadeView();
+    ~CascadeView() override;
+    const char* name() const override { return "cascades"; }
+
+    void set_volume(std::shared_ptr<const CascadeVolume> volume);
+    const CascadeVolume* volume() const { return volume_.get(); }
+    // Rebuilds the pipeline for new settings (cheap when only the threshold changes).
+    void set_settings(const CascadeViewSettings& settings);
+    const CascadeViewSettings& settings() const { return settings_; }
+    void reset_camera() override;
+    // Voxel under pixel (x, y) of the last render, top-left origin.
+    std::optional<PickedVoxel> pick(int x, int y);
+    // Range of the shown values (for the legend), after the last rebuild.
+    double value_max() const { return value_max_; }
+
+private:
+    void rebuild();
+    std::shared_ptr<const CascadeVolume> volume_;
+    CascadeViewSettings settings_;
+    vtkSmartPointer<vtkActor> cubes_;
+    vtkSmartPointer<vtkVolume> volume_prop_;
+    vtkSmartPointer<vtkScalarBarActor> legend_;
+    std::vector<vtkSmartPointer<vtkActor>> bounds_;
+    double value_max_ = 1.0;
+    bool camera_set_ = false;
+};
+
+}  // namespace cs

@@ -1,0 +1,33 @@
+// `conescope gui`: the workbench window (panels: Viewport, Timings, Parameters, Memory, and the
+// 3D views Cascades and Cones). With --frames N it is a scripted run: N GI frames, then the
+// views are filled, a PNG of the whole window (--screenshot) and a layout sidecar are written
+// and it exits; this is what the tests and the README's screenshot use.
+#pragma once
+
+#include <string>
+
+#include "workbench/session.h"
+
+namespace CLI {
+class App;
+}
+
+namespace cs {
+
+struct GuiOptions {
+    SessionOptions session;  // --scene, --size (render size), --set, --device, --validate, --force
+    bool scripted = false;   // --frames given
+    std::string screenshot;  // PNG of the window after a scripted run; "" none
+    std::string view = "final";  // a viewport view (see viewport_views()) or a 3D view: cascades, cones
+    std::string texture = "albedo";  // the cascade texture the cascades view opens on
+};
+
+// Adds the gui flags; `cmd` must be the gui subcommand.
+void add_gui_flags(CLI::App& cmd, GuiOptions& options);
+// Runs the GUI. Exit codes: 0 done, 1 no display / no device / validation errors, 2 bad input.
+int gui_command(GuiOptions options, const CLI::App* cmd);
+
+// The layout sidecar of a screenshot: "shot.png" -> "shot.layout.json".
+std::string layout_path_for(const std::string& screenshot);
+
+}  // namespace cs

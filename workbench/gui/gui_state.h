@@ -1,0 +1,77 @@
+// What the workbench window keeps between frames, shared by its panels (workbench/gui/*.cpp).
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/graph/timing.h"
+#include "views/cascade_view.h"
+#include "views/cone_view.h"
+#include "workbench/gui/render_worker.h"
+
+namespace cs {
+
+// A window rect as drawn (screen pixels, top-left origin): the layout sidecar and tests read them.
+struct PanelRect {
+    float x = 0, y = 0, w = 0, h = 0;
+};
+
+struct GuiState {
+    RenderWorker* worker = nullptr;
+    WorkerControls controls;       // what the GUI wants; handed to the worker when changed
+    bool controls_dirty = false;
+    std::shared_ptr<const FrameReport> report;  // latest frame shown
+
+    // Viewport
+    unsigned viewport_texture = 0;
+    int selected_pass = -1;        // for the history plot; -1: the whole GI frame
+    std::map<std::string, PanelRect> rects;  // panel and image rects of this frame
+
+    // 3D views
+    std::string view_tab = "cascades";
+    bool select_tab = true;        // force the tab once (from --view or a pick)
+    CascadeView cascade_view;
+    ConeView cone_view;
+    CascadeViewSettings cascade_settings;
+    std::string cascade_texture = "albedo";
+    bool cascade_live = false;     // re-snapshot the cascades every second
+    double cascade_requested_at = -1e9;
+    std::shared_ptr<const CascadeVolume> shown_volume;
+    std::shared_ptr<const ConePick> shown_pick;
+    std::string picked_voxel_text;
+    unsigned view_texture = 0;
+    int view_width = 0, view_height = 0;
+    bool view_dirty = true;
+    std::vector<uint8_t> view_pixels;
+    bool show_far = false;
+    int highlight_cone = -1;
+
+    std::function<void()> make_gl_current;  // VTK renders make their own context current
+    double view_render_ms = 0.0;            // last 3D view render, for the UI's own numbers
+
+    // UI frame time
+    TimingHistory ui_ms{240};
+    double last_ui_ms = 0.0;
+    std::string error;             // shown in red in the viewport
+};
+
+void draw_viewport_panel(GuiState& s);
+void draw_timings_panel(GuiState& s);
+void draw_parameters_panel(GuiState& s);
+void draw_memory_panel(GuiState& s);
+void draw_views_panel(GuiState& s);
+
+// Uploads RGBA8 pixels (top row first) into `texture`, creating it on first use. `nearest`:
+// magnify without filtering, so the render's own pixels show.
+void upload_rgba_texture(unsigned& texture, int width, int height, const uint8_t* rgba, bool nearest);
+
+// Fixed layout of the 1280x800 window (no docking in ImGui 1.86): name -> rect.
+const std::map<std::string, PanelRect>& panel_layout();
+inline constexpr int kWindowWidth = 1280, kWindowHeight = 800;
+
+}  // namespace cs

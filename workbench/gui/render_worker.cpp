@@ -1,0 +1,329 @@
+#include "workbench/gui/render_worker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/cascades/cascades.h"
+#include "core/frame/renderer.h"
+#include "core/output/image_writer.h"
+#include "core/passes/screen_diffuse.h"
+#include "core/snapshot.h"
+#include "views/view.h"
+#include "workbench/session.h"
+
+namespace cs {
+
+const std::vector<ViewportView>& viewport_views() {
+    static const std::vector<ViewportView> views = {
+        {"final", "tonemapped final image (pass tonemap)"},
+        {"albedo", "G-buffer diffuse reflectance"},
+        {"normal", "G-buffer world normal, xyz * 0.5 + 0.5"},
+        {"depth", "G-buffer view distance, near bright, log scale"},
+        {"emission", "G-buffer emitted radiance"},
+        {"direct", "unshadowed direct light only: the final image with view.shading=preview-direct"},
+        {"irradiance", "cone-traced irradiance (16 cones + sun), upscaled to full resolution"},
+        {"irradiance-low", "screen-trace output at 1/trace.scale resolution"},
+        {"fail-mask", "upscale fail cases, traced again at full resolution (pass fail-trace)"},
+        {"start-level", "the cascade level each pixel's cones start in (P17), level colours"},
+    };
+    return views;
+}
+
+bool is_viewport_view(const std::string& name) {
+    for (const auto& v : viewport_views())
+        if (name == v.name) return true;
+    return false;
+}
+
+const std::vector<std::string>& RenderWorker::live_params() {
+    // Read by Renderer::render_frame / the screen passes each frame (see their declarations).
+    static const std::vector<std::string> live = {
+        "cascades.paused", "cascades.debug_freeze_light", "trace.bias", "trace.precombined", "trace.near_far",
+        "trace.upscale_depth_tolerance", "trace.upscale_normal_tolerance", "view.shading", "tonemap.exposure",
+        "tonemap.operator"};
+    return live;
+}
+
+namespace {
+
+bool needs_rebuild(const ParamRegistry& now, const ParamRegistry& next) {
+    const auto& live = RenderWorker::live_params();
+    for (const auto& name : next.names()) {
+        if (std::find(live.begin(), live.end(), name) != live.end()) continue;
+        if (now.value_text(name) != next.value_text(name)) return true;
+    }
+    return false;
+}
+
+std::vector<uint8_t> normal_rgba(const ImageSnapshot& n) {
+    std::vector<uint8_t> out(size_t(n.width) * n.height * 4, 255);
+    for (size_t i = 0; i < size_t(n.width) * n.height; ++i) {
+        const bool geometry = n.pixels[i * 4 + 3] != 0.0f;
+        for (int c = 0; c < 3; ++c)
+            out[i * 4 + size_t(c)] = geometry ? uint8_t(std::clamp(n.pixels[i * 4 + size_t(c)] * 0.5f + 0.5f, 0.0f, 1.0f) * 255.0f) : 0;
+    }
+    return out;
+}
+
+std::vector<uint8_t> depth_rgba(const ImageSnapshot& d, const Camera& camera) {
+    std::vector<uint8_t> out(size_t(d.width) * d.height * 4, 255);
+    const float n = camera.near_m, f = camera.far_m;
+    for (size_t i = 0; i < size_t(d.width) * d.height; ++i) {
+        const float z = d.pixels[i];
+        uint8_t v = 0;
+        if (z < 1.0f) {
+            const float distance = f * n / (f - z * (f - n));  // inverse of perspectiveRH_ZO's depth
+            v = uint8_t(std::clamp(1.0f - std::log2(1.0f + distance) / std::log2(1.0f + f), 0.0f, 1.0f) * 255.0f);
+        }
+        out[i * 4] = out[i * 4 + 1] = out[i * 4 + 2] = v;
+    }
+    return out;
+}
+
+std::vector<uint8_t> start_level_rgba(const ImageSnapshot& depth, const ImageSnapshot& normal,
+                                      const glm::mat4& inv_view_proj, const CascadePlacement& placement) {
+    std::vector<uint8_t> out(size_t(depth.width) * depth.height * 4, 255);
+    for (uint32_t y = 0; y < depth.height; ++y)
+        for (uint32_t x = 0; x < depth.width; ++x) {
+            const size_t i = size_t(y) * depth.width + x;
+            double rgb[3] = {0, 0, 0};
+            if (normal.pixels[i * 4 + 3] != 0.0f) {
+                const glm::vec3 p = world_position_of_pixel(inv_view_proj, x, y, depth.width, depth.height, depth.pixels[i]);
+                const int level = start_level_for(placement, p);
+                if (level >= 0) level_colour(level, rgb);
+            }
+            for (int c = 0; c < 3; ++c) out[i * 4 + size_t(c)] = uint8_t(rgb[c] * 255.0);
+        }
+    return out;
+}
+
+}  // namespace
+
+RenderWorker::RenderWorker(std::unique_ptr<Context> ctx, Scene scene, const WorkerControls& initial)
+    : ctx_(std::move(ctx)), scene_(std::move(scene)), pending_(initial) {
+    thread_ = std::thread([this] { run(); });
+}
+
+RenderWorker::~RenderWorker() {
+    {
+        std::lock_guard lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+}
+
+void RenderWorker::set_controls(const WorkerControls& controls) {
+    {
+        std::lock_guard lock(mutex_);
+        pending_ = controls;
+        ++pending_generation_;
+    }
+    wake_.notify_all();
+}
+
+void RenderWorker::step() {
+    {
+        std::lock_guard lock(mutex_);
+        ++steps_;
+    }
+    wake_.notify_all();
+}
+
+std::shared_ptr<const FrameReport> RenderWorker::latest() const {
+    std::lock_guard lock(mutex_);
+    return latest_;
+}
+
+void RenderWorker::request_cascade_volume(const std::string& texture) {
+    {
+        std::lock_guard lock(mutex_);
+        volume_request_ = texture;
+    }
+    wake_.notify_all();
+}
+
+std::shared_ptr<const CascadeVolume> RenderWorker::cascade_volume() const {
+    std::lock_guard lock(mutex_);
+    return volume_;
+}
+
+void RenderWorker::request_pick(uint32_t x, uint32_t y) {
+    {
+        std::lock_guard lock(mutex_);
+        pick_request_ = std::make_pair(x, y);
+    }
+    wake_.notify_all();
+}
+
+std::shared_ptr<const ConePick> RenderWorker::pick() const {
+    std::lock_guard lock(mutex_);
+    return pick_;
+}
+
+std::string RenderWorker::error() const {
+    std::lock_guard lock(mutex_);
+    return error_;
+}
+
+void RenderWorker::run() {
+    // The renderer keeps a reference to `params`: it lives as long as the loop.
+    ParamRegistry params;
+    WorkerControls controls;
+    uint64_t applied_generation = 0;
+    std::unique_ptr<Renderer> renderer;
+    double time_s = 0.0;
+    uint64_t frames_total = 0;
+    auto set_error = [&](const std::string& e) {
+        std::lock_guard lock(mutex_);
+        error_ = e;
+    };
+
+    for (;;) {
+        bool render = false;
+        bool refresh = false;  // controls changed: show them even while paused
+        std::optional<std::string> volume_request;
+        std::optional<std::pair<uint32_t, uint32_t>> pick_request;
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait_for(lock, std::chrono::milliseconds(50), [&] {
+                const bool more = pending_.max_frames == 0 || frames_total < pending_.max_frames;
+                return stop_ || pending_generation_ != applied_generation || (more && (!pending_.paused || steps_ > 0)) ||
+                       volume_request_ || pick_request_;
+            });
+            if (stop_) break;
+            if (pending_generation_ != applied_generation) {
+                const bool rebuild = !renderer || pending_.width != controls.width ||
+                                     pending_.height != controls.height || needs_rebuild(params, pending_.params);
+                controls = pending_;
+                refresh = true;
+                applied_generation = pending_generation_;
+                if (rebuild && renderer) {
+                    renderer.reset();  // its destructor waits for the device
+                }
+                params = controls.params;
+                // "direct" is the final image of the preview-direct debug shading.
+                if (controls.view == "direct") (void)params.set("view.shading", "preview-direct");
+            }
+            render = (!controls.paused || steps_ > 0) && (controls.max_frames == 0 || frames_total < controls.max_frames);
+            if (steps_ > 0 && controls.paused) --steps_;
+            volume_request = volume_request_;
+            volume_request_.reset();
+            pick_request = pick_request_;
+            pick_request_.reset();
+        }
+        if (!renderer) {
+            renderer = std::make_unique<Renderer>(*ctx_, scene_, params, controls.width, controls.height);
+            time_s = 0.0;
+            render = true;  // a new renderer has no frame to show
+        }
+        renderer->camera() = controls.camera;
+
+        if (render || refresh) {
+            const auto begin = std::chrono::steady_clock::now();
+            if (render) {
+                renderer->render_frame(time_s);
+                renderer->finish();  // the readback below needs the frame done
+                ++frames_total;
+                time_s += kFrameSeconds;
+            }
+            auto report = std::make_shared<FrameReport>();
+            report->frame = renderer->graph().frames_submitted();
+            report->frames_total = frames_total;
+            report->scene_time_s = time_s - kFrameSeconds;
+            report->width = renderer->width();
+            report->height = renderer->height();
+            report->view = controls.view;
+            const std::string& v = controls.view;
+            ScreenDiffuse* sd = renderer->screen_diffuse();
+            if (v == "albedo") report->rgba = display_rgba8(snapshot_image(renderer->gbuffer().albedo));
+            else if (v == "emission") report->rgba = display_rgba8(snapshot_image(renderer->gbuffer().emission));
+            else if (v == "normal") report->rgba = normal_rgba(snapshot_image(renderer->gbuffer().normal));
+            else if (v == "depth") report->rgba = depth_rgba(snapshot_image(renderer->gbuffer().depth), controls.camera);
+            else if (v == "irradiance" && sd) report->rgba = display_rgba8(snapshot_image(sd->irradiance()));
+            else if (v == "fail-mask" && sd) report->rgba = display_rgba8(snapshot_image(sd->fail_mask()));
+            else if (v == "start-level" && renderer->cascades())
+                report->rgba = start_level_rgba(snapshot_image(renderer->gbuffer().depth),
+                                                snapshot_image(renderer->gbuffer().normal),
+                                                renderer->frame_constants(time_s, 0).inv_view_proj,
+                                                CascadePlacement::from(renderer->cascades()->constants()));
+            if (v == "irradiance-low" && sd) {
+                ImageSnapshot low = snapshot_image(sd->low_irradiance());
+                report->rgba = display_rgba8(low);
+                report->width = low.width;
+                report->height = low.height;
+            }
+            if (report->rgba.empty()) {  // final, direct, or a view this configuration lacks
+                if (v != "final" && v != "direct") set_error("view " + v + ": needs the cascades (cascades.enabled=true)");
+                report->rgba = display_rgba8(snapshot_image(renderer->ldr()));
+            }
+            PassGraph& graph = renderer->graph();
+            for (uint32_t i = 0; i < graph.passes().size(); ++i) {
+                PassTiming t;
+                t.name = graph.passes()[i].name;
+                t.group = graph.passes()[i].group;
+                t.gpu = graph.gpu_ms(i).stats();
+                t.cpu = graph.cpu_ms(i).stats();
+                std::vector<double> h = graph.gpu_ms(i).ordered();
+                const size_t keep = std::min<size_t>(h.size(), 120);
+                t.gpu_history.assign(h.end() - long(keep), h.end());
+                report->passes.push_back(std::move(t));
+            }
+            report->memory = ctx_->memory().snapshot();
+            report->memory_total = ctx_->memory().total();
+            if (renderer->cascades()) report->updated_levels = renderer->cascades()->updated_levels();
+            report->validation_errors = ctx_->validation_error_count();
+            report->worker_ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+            std::lock_guard lock(mutex_);
+            latest_ = std::move(report);
+        }
+
+        Cascades* cascades = renderer->cascades();
+        if (volume_request) {
+            if (!cascades) {
+                set_error("cascades view: the cascades are off (cascades.enabled=false)");
+            } else {
+                auto volume = std::make_shared<CascadeVolume>();
+                for (auto& [name, image] : cascades->textures().inspectable())
+                    if (name == *volume_request) {
+                        volume->texture = name;
+                        volume->volume = snapshot_volume(*image);
+                    }
+                const gpu::CascadeConstants& c = cascades->constants();
+                volume->resolution = cascades->config().resolution;
+                volume->slots = volume->resolution > 0 ? int(volume->volume.width) / volume->resolution : 0;
+                for (int l = 0; l < cascades->config().count; ++l)
+                    volume->levels.push_back({glm::vec3(c.levels[l].origin_voxel), c.levels[l].origin_voxel.w,
+                                              cascades->levels()[size_t(l)].filled});
+                volume->updated_levels = cascades->updated_levels();
+                volume->frame = renderer->graph().frames_submitted();
+                std::lock_guard lock(mutex_);
+                volume_ = std::move(volume);
+            }
+        }
+        if (pick_request) {
+            if (!cascades) {
+                set_error("cone view: the cascades are off (cascades.enabled=false)");
+            } else {
+                auto pick = std::make_shared<ConePick>();
+                pick->placement = CascadePlacement::from(cascades->constants());
+                const VolumeSnapshot precombined = snapshot_volume(cascades->textures().precombined);
+                const VolumeSnapshot far = snapshot_volume(cascades->textures().far);
+                ConeTraceSettings settings;
+                settings.bias_voxels = float(params.get_float("trace.bias"));
+                settings.near_far = params.get_bool("trace.near_far");
+                pick->cones = pick_pixel_cones(pick->placement, settings, snapshot_image(renderer->gbuffer().depth),
+                                               snapshot_image(renderer->gbuffer().normal),
+                                               renderer->frame_constants(time_s, 0).inv_view_proj, pick_request->first,
+                                               pick_request->second, &precombined, &far, scene_.sky.radiance);
+                std::lock_guard lock(mutex_);
+                pick_ = std::move(pick);
+            }
+        }
+    }
+    renderer.reset();
+}
+
+}  // namespace cs

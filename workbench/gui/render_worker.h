@@ -1,0 +1,123 @@
+// The GI frame on a worker thread, so the GUI keeps drawing while lavapipe spends 75+ ms on a
+// frame and hundreds of ms on a cascade update. The worker owns every Vulkan object (Context,
+// Renderer); the GUI hands it controls (parameters, camera, pause, size, debug view) under a
+// mutex and gets back CPU data only: display pixels, timings, memory, cascade and cone
+// snapshots. Parameters are copied whole at the start of a frame, so a frame never sees half
+// an edit.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/cascades/cone_footprint.h"
+#include "core/graph/timing.h"
+#include "core/params.h"
+#include "core/scene/scene.h"
+#include "core/vk/context.h"
+#include "views/cascade_view.h"
+
+namespace cs {
+
+// Viewport debug views, by stable name (--view and the viewport's combo key on them).
+struct ViewportView {
+    const char* name;
+    const char* description;
+};
+const std::vector<ViewportView>& viewport_views();
+bool is_viewport_view(const std::string& name);
+
+struct PassTiming {
+    std::string name;
+    BudgetGroup group = BudgetGroup::Other;
+    TimingStats gpu, cpu;           // ms over the kept history
+    std::vector<float> gpu_history;  // ms, oldest first (last 120 frames)
+};
+
+// What one finished GI frame hands the GUI.
+struct FrameReport {
+    uint64_t frame = 0;          // frames rendered by this renderer
+    uint64_t frames_total = 0;   // frames rendered by the worker since it started
+    double scene_time_s = 0.0;
+    double worker_ms = 0.0;      // wall time of the frame on the worker, readback included
+    uint32_t width = 0, height = 0;
+    std::string view;
+    std::vector<uint8_t> rgba;   // the view's display pixels, top row first
+    std::vector<PassTiming> passes;
+    std::map<std::string, uint64_t> memory;
+    uint64_t memory_total = 0;
+    std::vector<int> updated_levels;
+    uint32_t validation_errors = 0;
+};
+
+struct WorkerControls {
+    ParamRegistry params;
+    Camera camera;
+    bool paused = false;
+    uint32_t width = 320, height = 180;
+    std::string view = "final";
+    uint64_t max_frames = 0;  // the worker stops rendering after this many frames (0: never); scripted runs
+};
+
+// A cone pick's result with the placement it was traced in.
+struct ConePick {
+    PixelCones cones;
+    CascadePlacement placement;
+};
+
+class RenderWorker {
+public:
+    // Takes the opened session's device and scene; starts the thread.
+    RenderWorker(std::unique_ptr<Context> ctx, Scene scene, const WorkerControls& initial);
+    ~RenderWorker();  // stops the thread and waits for the device
+
+    // GUI side. Controls apply from the next frame on; a change of a parameter that sizes
+    // resources (not in live_params()) or of the size rebuilds the renderer.
+    void set_controls(const WorkerControls& controls);
+    void step();  // one frame while paused
+    // The latest finished frame (null before the first).
+    std::shared_ptr<const FrameReport> latest() const;
+    // Asks for a snapshot of one cascade texture (by CascadeTextures::inspectable() name);
+    // cascade_volume() gives it once taken.
+    void request_cascade_volume(const std::string& texture);
+    std::shared_ptr<const CascadeVolume> cascade_volume() const;
+    // Asks for the cones of pixel (x, y) of the render (full resolution).
+    void request_pick(uint32_t x, uint32_t y);
+    std::shared_ptr<const ConePick> pick() const;
+    // A rebuild that failed, or other trouble worth showing ("" when none).
+    std::string error() const;
+    const Scene& scene() const { return scene_; }
+    std::string device_name() const { return ctx_->info().name; }
+
+    // Parameters the renderer reads every frame; any other change needs a new renderer.
+    static const std::vector<std::string>& live_params();
+
+private:
+    void run();
+    Context* ctx() { return ctx_.get(); }
+
+    std::unique_ptr<Context> ctx_;
+    Scene scene_;
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    WorkerControls pending_;
+    uint64_t pending_generation_ = 1;
+    int steps_ = 0;
+    bool stop_ = false;
+    std::shared_ptr<const FrameReport> latest_;
+    std::optional<std::string> volume_request_;
+    std::shared_ptr<const CascadeVolume> volume_;
+    std::optional<std::pair<uint32_t, uint32_t>> pick_request_;
+    std::shared_ptr<const ConePick> pick_;
+    std::string error_;
+    std::thread thread_;
+};
+
+}  // namespace cs
