@@ -1,9 +1,12 @@
 # ConeScope quick start (see README.md):
-#   make run    installs what is missing, builds, renders the built-in demo scene
+#   make run    installs what is missing, builds, opens the workbench GUI on the demo scene;
+#               with no display (DISPLAY unset, or the window cannot open) it renders the demo
+#               scene headless instead (conescope run $(RUN_ARGS))
 #   make test   installs what is missing, builds, runs the whole test suite
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 RUN_ARGS ?= --scene demo --out out/demo
+GUI_ARGS ?= --scene demo
 
 .PHONY: run test build deps configure clean
 
@@ -19,8 +22,12 @@ configure: $(BUILD_DIR)/CMakeCache.txt
 build: deps configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# `conescope gui` exits 1 when it cannot open a window; that, or no DISPLAY, falls back to `run`.
 run: build
-	$(BUILD_DIR)/conescope run $(RUN_ARGS)
+	@if [ -n "$$DISPLAY" ] && $(BUILD_DIR)/conescope gui $(GUI_ARGS); then :; else \
+	  echo "make run: no window (DISPLAY='$$DISPLAY'); rendering headless: conescope run $(RUN_ARGS)"; \
+	  echo "make run: for the GUI without a screen: xvfb-run -a $(BUILD_DIR)/conescope gui"; \
+	  $(BUILD_DIR)/conescope run $(RUN_ARGS); fi
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

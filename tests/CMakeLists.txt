@@ -44,3 +44,12 @@ add_test(NAME cli_tests
 set_tests_properties(cli_tests PROPERTIES
   ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
   LABELS cli TIMEOUT 600)
+
+# GUI tests: scripted `conescope gui` runs under xvfb-run (screenshot and layout checks), and its
+# refusals. They share the machine's 2 cores with the other tests, hence RUN_SERIAL.
+add_test(NAME gui_tests
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v gui_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/gui)
+set_tests_properties(gui_tests PROPERTIES
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>"
+  LABELS gui TIMEOUT 600)

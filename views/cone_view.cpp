@@ -176,7 +176,7 @@ void ConeView::rebuild() {
         glyphs->OrientOff();
         double rgb[3];
         level_colour(l, rgb);
-        add(glyphs->GetOutputPort(), rgb, 0.55);
+        add(glyphs->GetOutputPort(), rgb, 1.0);
         // That level's box, for where the cone switched level.
         if (l < placement_.count) {
             vtkNew<vtkOutlineSource> outline;

@@ -1,0 +1,240 @@
+"""GUI tests: drive `conescope gui` (path in $CONESCOPE). The scripted runs need an X server and
+run under `xvfb-run -a`; the bad-input and no-display checks need none. The screenshot is checked
+pixel by pixel: not blank, every panel at its place with its title bar, the viewport showing the
+same image `conescope run` renders, and the 3D view drawn."""
+import json
+import os
+import shutil
+import struct
+import subprocess
+import tempfile
+import unittest
+import zlib
+
+EXE = os.environ["CONESCOPE"]
+RENDER = ["--size", "160x90"]
+# panel_layout() in workbench/gui/panels.cpp: the fixed 1280x800 layout.
+PANELS = {"Viewport": (0, 0, 640, 430), "Timings": (0, 430, 640, 370), "3D views": (640, 0, 640, 470),
+          "Parameters": (640, 470, 340, 330), "Memory": (980, 470, 300, 330)}
+XVFB = shutil.which("xvfb-run")
+
+
+def conescope(*args, env=None, timeout=600):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=timeout, env=env)
+
+
+def under_xvfb(*args):
+    return subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, *args], capture_output=True, text=True,
+                          timeout=600)
+
+
+def read_png(path):
+    """8-bit RGB/RGBA non-interlaced PNG -> (width, height, channels, rows of bytes)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    pos, idat, header = 8, b"", None
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            header = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    width, height, depth, colour, _, _, interlace = header
+    assert depth == 8 and colour in (2, 6) and interlace == 0, header
+    channels = 3 if colour == 2 else 4
+    raw = zlib.decompress(idat)
+    stride = width * channels
+    rows, previous = [], bytearray(stride)
+    for y in range(height):
+        kind = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        if kind == 1:
+            for i in range(channels, stride):
+                line[i] = (line[i] + line[i - channels]) & 255
+        elif kind == 2:
+            for i in range(stride):
+                line[i] = (line[i] + previous[i]) & 255
+        elif kind == 3:
+            for i in range(stride):
+                left = line[i - channels] if i >= channels else 0
+                line[i] = (line[i] + ((left + previous[i]) >> 1)) & 255
+        elif kind == 4:
+            for i in range(stride):
+                a = line[i - channels] if i >= channels else 0
+                b = previous[i]
+                c = previous[i - channels] if i >= channels else 0
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(line)
+        previous = line
+    return width, height, channels, rows
+
+
+def pixel(png, x, y):
+    _, _, ch, rows = png
+    return tuple(rows[y][x * ch:x * ch + 3])
+
+
+def region_stats(png, x0, y0, w, h, step=2):
+    values = [pixel(png, x, y) for y in range(y0, y0 + h, step) for x in range(x0, x0 + w, step)]
+    grey = [sum(v) / 3.0 for v in values]
+    mean = sum(grey) / len(grey)
+    var = sum((g - mean) ** 2 for g in grey) / len(grey)
+    return mean, var ** 0.5, len(set(values))
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class ScriptedScreenshot(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.shot = os.path.join(cls.tmp.name, "shot.png")
+        cls.result = under_xvfb("gui", *RENDER, "--frames", "3", "--screenshot", cls.shot, "--view", "cascades",
+                                "--validate")
+        cls.layout = None
+        cls.png = None
+        if cls.result.returncode == 0:
+            with open(os.path.join(cls.tmp.name, "shot.layout.json")) as f:
+                cls.layout = json.load(f)
+            cls.png = read_png(cls.shot)
+        # The same frames headless: the viewport must show this image.
+        cls.headless_out = os.path.join(cls.tmp.name, "run")
+        cls.headless = conescope("run", *RENDER, "--frames", "3", "--out", cls.headless_out)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def setUp(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stdout + self.result.stderr)
+
+    def test_exits_cleanly_with_validation_on(self):
+        self.assertIn("validation on", self.result.stdout)
+        self.assertNotIn("validation error", self.result.stderr)
+        self.assertEqual(self.layout["validation_errors"], 0)
+        self.assertIn("UI frame", self.result.stdout)
+        self.assertEqual(self.layout["gi_frames"], 3)
+        self.assertEqual(self.layout["render_size"], {"w": 160, "h": 90})
+        self.assertEqual(self.layout["view_tab"], "cascades")
+        leftovers = [n for n in os.listdir(self.tmp.name) if ".tmp-" in n]
+        self.assertEqual(leftovers, [])
+
+    def test_screenshot_is_the_whole_window_and_not_blank(self):
+        width, height, _, _ = self.png
+        self.assertEqual((width, height), (1280, 800))
+        mean, spread, colours = region_stats(self.png, 0, 0, width, height, step=4)
+        self.assertGreater(spread, 10.0)
+        self.assertGreater(colours, 200)
+
+    def test_panels_are_where_they_should_be(self):
+        rects = self.layout["rects"]
+        for name, (x, y, w, h) in PANELS.items():
+            r = rects[name]
+            self.assertEqual((r["x"], r["y"], r["w"], r["h"]), (x, y, w, h), name)
+            # Its title bar: a flat band across the top of the panel (ImGui's dark style), unlike
+            # the panel body below it.
+            band = [pixel(self.png, xx, y + 4) for xx in range(x + 120, x + w - 20, 8)]
+            self.assertLessEqual(len(set(band)), 2, f"{name}: no title bar at y={y + 4}")
+        # Inner rects sit inside their panels.
+        def inside(inner, outer):
+            return (inner["x"] >= outer["x"] and inner["y"] >= outer["y"] and
+                    inner["x"] + inner["w"] <= outer["x"] + outer["w"] + 1 and
+                    inner["y"] + inner["h"] <= outer["y"] + outer["h"] + 1)
+        self.assertTrue(inside(rects["viewport-image"], rects["Viewport"]))
+        self.assertTrue(inside(rects["view-image"], rects["3D views"]))
+        self.assertTrue(inside(rects["timings-plot"], rects["Timings"]))
+        self.assertTrue(inside(rects["memory-total"], rects["Memory"]))
+
+    def test_viewport_shows_the_rendered_image(self):
+        self.assertEqual(self.headless.returncode, 0, self.headless.stderr)
+        final = read_png(os.path.join(self.headless_out, "final.png"))
+        fw, fh = final[0], final[1]
+        r = self.layout["rects"]["viewport-image"]
+        self.assertAlmostEqual(r["w"] / r["h"], fw / fh, delta=0.02)
+        # Sample the centre of every 4th render pixel (drawn magnified, nearest filtering).
+        diffs = []
+        for y in range(1, fh, 4):
+            for x in range(1, fw, 4):
+                sx = int(r["x"] + (x + 0.5) * r["w"] / fw)
+                sy = int(r["y"] + (y + 0.5) * r["h"] / fh)
+                a, b = pixel(self.png, sx, sy), pixel(final, x, y)
+                diffs.append(sum(abs(p - q) for p, q in zip(a, b)) / 3.0)
+        diffs.sort()
+        self.assertLess(sum(diffs) / len(diffs), 4.0, "viewport differs from `conescope run`'s final.png")
+        self.assertLess(diffs[int(len(diffs) * 0.95)], 12.0)
+        _, spread, _ = region_stats(self.png, int(r["x"]), int(r["y"]), int(r["w"]), int(r["h"]))
+        self.assertGreater(spread, 8.0, "viewport image is flat")
+
+    def test_3d_view_is_drawn(self):
+        r = self.layout["rects"]["view-image"]
+        self.assertGreater(r["w"], 300)
+        self.assertGreater(r["h"], 200)
+        _, spread, colours = region_stats(self.png, int(r["x"]), int(r["y"]), int(r["w"]), int(r["h"]))
+        self.assertGreater(colours, 20, "3D view looks empty")
+        self.assertGreater(self.layout["view_render_ms"], 0.0)
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class ConeViewScreenshot(unittest.TestCase):
+    def test_cones_tab_shows_the_centre_pixels_cones(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            shot = os.path.join(tmp, "cones.png")
+            r = under_xvfb("gui", *RENDER, "--frames", "2", "--screenshot", shot, "--view", "cones")
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(tmp, "cones.layout.json")) as f:
+                layout = json.load(f)
+            self.assertEqual(layout["view_tab"], "cones")
+            self.assertTrue(layout["cone_pick"], "the centre pixel should hit the demo scene")
+            png = read_png(shot)
+            v = layout["rects"]["view-image"]
+            _, spread, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
+            self.assertGreater(colours, 20, "cone view looks empty")
+            # The existing screenshot is protected; --force overwrites it.
+            again = under_xvfb("gui", *RENDER, "--frames", "1", "--screenshot", shot)
+            self.assertEqual(again.returncode, 2)
+            self.assertIn("--force", again.stderr)
+
+
+class GuiRefusals(unittest.TestCase):
+    def expect_refused(self, args, fragment):
+        r = conescope("gui", *args)
+        self.assertEqual(r.returncode, 2, f"{args}: {r.stdout} {r.stderr}")
+        self.assertIn(fragment, r.stderr, args)
+
+    def test_bad_flags(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            self.expect_refused(["--view", "nope", "--frames", "1"], "--view nope")
+            self.expect_refused(["--texture", "nope"], "--texture nope")
+            self.expect_refused(["--frames", "0"], "--frames 0")
+            self.expect_refused(["--frames", "1", "--screenshot", os.path.join(tmp, "missing", "s.png")], "does not exist")
+            self.expect_refused(["--frames", "1", "--screenshot", os.path.join(tmp, "s.jpg")], ".png")
+            self.expect_refused(["--screenshot", os.path.join(tmp, "s.png")], "--frames")
+            existing = os.path.join(tmp, "old.png")
+            with open(existing, "w") as f:
+                f.write("keep")
+            self.expect_refused(["--frames", "1", "--screenshot", existing], "--force")
+            with open(existing) as f:
+                self.assertEqual(f.read(), "keep")
+            self.expect_refused(["--size", "tiny"], "--size tiny")
+
+    def test_no_display_says_so(self):
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+        r = conescope("gui", *RENDER, "--frames", "1", env=env)
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("cannot open a window", r.stderr)
+        self.assertIn("xvfb-run", r.stderr)
+        self.assertIn("conescope run", r.stderr)
+
+    def test_help(self):
+        r = conescope("gui", "--help")
+        self.assertEqual(r.returncode, 0)
+        for flag in ("--frames", "--screenshot", "--view", "--texture", "--size"):
+            self.assertIn(flag, r.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main()
