@@ -23,6 +23,7 @@ add_executable(unit_tests
   unit/cli_values_test.cpp
   unit/cascade_config_test.cpp
   unit/vtk_xml_test.cpp
+  unit/shader_watcher_test.cpp
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)

@@ -134,6 +134,18 @@ CascadeView::~CascadeView() = default;
 
 void CascadeView::set_volume(std::shared_ptr<const CascadeVolume> volume) {
     volume_ = std::move(volume);
+    if (volume_ && !level_chosen_) {
+        level_chosen_ = true;
+        for (int l = 0; l < volume_->level_count(); ++l) {
+            vtkSmartPointer<vtkImageData> image = make_level_image(*volume_, l, settings_.slot, settings_.component);
+            double range[2];
+            image->GetCellData()->GetScalars()->GetRange(range);
+            if (range[1] > settings_.threshold) {
+                settings_.level = l;
+                break;
+            }
+        }
+    }
     if (volume_) {
         settings_.level = std::clamp(settings_.level, 0, std::max(volume_->level_count() - 1, 0));
         settings_.slot = std::clamp(settings_.slot, 0, volume_->slots - 1);
@@ -153,6 +165,7 @@ void CascadeView::reset_camera() {
     const CascadeLevelBounds& b = volume_->levels[size_t(settings_.level)];
     const double extent = b.voxel * volume_->resolution;
     renderer()->ResetCamera(b.min.x, b.min.x + extent, b.min.y, b.min.y + extent, b.min.z, b.min.z + extent);
+    orbit(35.0, 30.0);  // oblique: the level's box reads as a box, not as nested squares
 }
 
 void CascadeView::rebuild() {

@@ -88,6 +88,8 @@ public:
     ~CascadeView() override;
     const char* name() const override { return "cascades"; }
 
+    // The first volume also picks the level: the finest with a voxel above the threshold (the
+    // camera's own level is often all air).
     void set_volume(std::shared_ptr<const CascadeVolume> volume);
     const CascadeVolume* volume() const { return volume_.get(); }
     // Rebuilds the pipeline for new settings (cheap when only the threshold changes).
@@ -109,6 +111,7 @@ private:
     std::vector<vtkSmartPointer<vtkActor>> bounds_;
     double value_max_ = 1.0;
     bool camera_set_ = false;
+    bool level_chosen_ = false;  // the first volume picks the level to show
 };
 
 }  // namespace cs

@@ -5,6 +5,7 @@ add_library(cs_workbench STATIC
   run_command.cpp
   session.cpp
   bench_command.cpp
+  shader_watcher.cpp
 )
 target_include_directories(cs_workbench PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(cs_workbench PRIVATE ${CS_WARNINGS})

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <regex>
 #include <sstream>
@@ -80,7 +81,26 @@ std::string format_log(const std::string& log) {
 
 }  // namespace
 
+namespace {
+std::mutex overrides_mutex;
+std::map<std::string, Spirv> overrides;
+}  // namespace
+
+void set_spirv_override(const std::string& shader_file, Spirv code) {
+    std::lock_guard lock(overrides_mutex);
+    overrides[shader_file] = std::move(code);
+}
+
+void clear_spirv_overrides() {
+    std::lock_guard lock(overrides_mutex);
+    overrides.clear();
+}
+
 Result<Spirv> load_spirv(const std::string& shader_file) {
+    {
+        std::lock_guard lock(overrides_mutex);
+        if (auto it = overrides.find(shader_file); it != overrides.end()) return it->second;
+    }
     const std::string path = spirv_dir() + "/" + shader_file + ".spv";
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) return make_error(path + ": compiled shader not found (was the project built? run `make build`)");

@@ -18,8 +18,14 @@ using Spirv = std::vector<uint32_t>;
 std::string shader_source_dir();
 std::string spirv_dir();
 
-// Loads "<spirv_dir>/<file>.spv", e.g. load_spirv("tonemap.comp").
+// Loads "<spirv_dir>/<file>.spv", e.g. load_spirv("tonemap.comp"), unless hot reload has
+// replaced that shader (set_spirv_override): then the replacement.
 Result<Spirv> load_spirv(const std::string& shader_file);
+
+// Hot reload: from now on load_spirv(shader_file) gives `code` (pipelines made afterwards use
+// it; existing pipelines are untouched). Thread-safe.
+void set_spirv_override(const std::string& shader_file, Spirv code);
+void clear_spirv_overrides();
 
 // Compiles a GLSL file (stage from its extension: .vert .frag .comp) for Vulkan 1.3.
 // `path` may be relative to shader_source_dir(). Errors read "<file>:<line>: <message>".

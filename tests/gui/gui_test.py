@@ -199,6 +199,45 @@ class ConeViewScreenshot(unittest.TestCase):
             self.assertIn("--force", again.stderr)
 
 
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class ShaderHotReload(unittest.TestCase):
+    def run_editing(self, shaders, edit, frames="8"):
+        """A scripted run on a copy of shaders/ that applies `edit` once the watcher is up."""
+        tmp = os.path.dirname(shaders)
+        shot = os.path.join(tmp, "shot.png")
+        env = dict(os.environ, CONESCOPE_SHADER_DIR=shaders)
+        proc = subprocess.Popen([XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, "gui", *RENDER, "--frames", frames,
+                                 "--screenshot", shot], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+        for line in proc.stdout:
+            if "hot reload watching" in line:
+                edit()
+                break
+        out, err = proc.communicate(timeout=600)
+        self.assertEqual(proc.returncode, 0, out + err)
+        with open(os.path.join(tmp, "shot.layout.json")) as f:
+            return read_png(shot), json.load(f)
+
+    def test_saved_shader_replaces_the_running_one(self):
+        src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shaders")
+        with tempfile.TemporaryDirectory() as tmp:
+            shaders = os.path.join(tmp, "shaders")
+            shutil.copytree(src, shaders)
+            tonemap = os.path.join(shaders, "tonemap.comp")
+
+            def edit():
+                with open(tonemap) as f:
+                    text = f.read()
+                marker = "imageStore(out_ldr, pixel, vec4(linear_to_srgb(c), 1.0));"
+                self.assertIn(marker, text)
+                with open(tonemap, "w") as f:
+                    f.write(text.replace(marker, "imageStore(out_ldr, pixel, vec4(1.0, 0.0, 1.0, 1.0));"))
+            png, layout = self.run_editing(shaders, edit)
+            r = layout["rects"]["viewport-image"]
+            for fx, fy in ((0.2, 0.2), (0.5, 0.5), (0.8, 0.7)):
+                self.assertEqual(pixel(png, int(r["x"] + fx * r["w"]), int(r["y"] + fy * r["h"])), (255, 0, 255),
+                                 "the edited tonemap (all magenta) should be running")
+
+
 class GuiRefusals(unittest.TestCase):
     def expect_refused(self, args, fragment):
         r = conescope("gui", *args)

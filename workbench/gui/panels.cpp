@@ -167,6 +167,17 @@ void draw_viewport_panel(GuiState& s) {
             ImGui::TextColored(kDim, "| first GI frame on its way...");
         }
         if (!s.error.empty()) ImGui::TextColored(kRed, "%s", s.error.c_str());
+        if (s.worker) {
+            const std::string shader_error = s.worker->shader_error();
+            if (!shader_error.empty()) {
+                ImGui::TextColored(kRed, "shader compile error (the old pipelines keep running):");
+                ImGui::PushTextWrapPos(0.0f);
+                ImGui::TextColored(kRed, "%s", shader_error.c_str());
+                ImGui::PopTextWrapPos();
+            } else if (const std::string status = s.worker->shader_status(); !status.empty()) {
+                ImGui::TextColored(kDim, "%s", status.c_str());
+            }
+        }
 
         if (r && s.viewport_texture) {
             const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -270,12 +281,7 @@ void draw_timings_panel(GuiState& s) {
                 history = r->passes[size_t(s.selected_pass)].gpu_history;
                 label = r->passes[size_t(s.selected_pass)].name + " GPU ms";
             } else {
-                for (const auto& p : r->passes)
-                    if (p.gpu_history.size() == r->passes.front().gpu_history.size())
-                        for (size_t k = 0; k < p.gpu_history.size(); ++k) {
-                            if (history.size() <= k) history.resize(k + 1, 0.0f);
-                            history[k] += p.gpu_history[k];
-                        }
+                history = r->frame_gpu_ms;
             }
             float hmax = 0.0f;
             for (float v : history) hmax = std::max(hmax, v);

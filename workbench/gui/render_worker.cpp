@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "core/cascades/cascades.h"
 #include "core/frame/renderer.h"
@@ -10,7 +11,9 @@
 #include "core/passes/screen_diffuse.h"
 #include "core/snapshot.h"
 #include "views/view.h"
+#include "core/vk/shader_compiler.h"
 #include "workbench/session.h"
+#include "workbench/shader_watcher.h"
 
 namespace cs {
 
@@ -167,6 +170,16 @@ std::string RenderWorker::error() const {
     return error_;
 }
 
+std::string RenderWorker::shader_error() const {
+    std::lock_guard lock(mutex_);
+    return shader_error_;
+}
+
+std::string RenderWorker::shader_status() const {
+    std::lock_guard lock(mutex_);
+    return shader_status_;
+}
+
 void RenderWorker::run() {
     // The renderer keeps a reference to `params`: it lives as long as the loop.
     ParamRegistry params;
@@ -179,6 +192,10 @@ void RenderWorker::run() {
         std::lock_guard lock(mutex_);
         error_ = e;
     };
+    ShaderWatcher shaders(shader_source_dir());
+    std::printf("gui: hot reload watching %s\n", shader_source_dir().c_str());
+    std::fflush(stdout);  // scripted tests wait for this line before editing a shader
+    auto last_shader_poll = std::chrono::steady_clock::now();
 
     for (;;) {
         bool render = false;
@@ -212,6 +229,20 @@ void RenderWorker::run() {
             volume_request_.reset();
             pick_request = pick_request_;
             pick_request_.reset();
+        }
+        // Hot reload: a saved shader that compiles gives a new renderer (its pipelines are made
+        // from the new SPIR-V; the cascades refill); one that does not leaves this one running.
+        if (std::chrono::steady_clock::now() - last_shader_poll > std::chrono::milliseconds(500)) {
+            last_shader_poll = std::chrono::steady_clock::now();
+            if (auto reload = shaders.poll()) {
+                std::lock_guard lock(mutex_);
+                shader_error_ = reload->error;
+                if (reload->error.empty() && !reload->compiled.empty()) {
+                    shader_status_ = "reloaded " + std::to_string(reload->compiled.size()) + " shader(s): " +
+                                     reload->compiled.front() + (reload->compiled.size() > 1 ? ", ..." : "");
+                    renderer.reset();
+                }
+            }
         }
         if (!renderer) {
             renderer = std::make_unique<Renderer>(*ctx_, scene_, params, controls.width, controls.height);
@@ -269,6 +300,12 @@ void RenderWorker::run() {
                 const size_t keep = std::min<size_t>(h.size(), 120);
                 t.gpu_history.assign(h.end() - long(keep), h.end());
                 report->passes.push_back(std::move(t));
+            }
+            const auto& records = graph.frame_records();
+            for (size_t f = records.size() > 120 ? records.size() - 120 : 0; f < records.size(); ++f) {
+                double ns = 0.0;
+                for (const PassEvent& e : records[f].events) ns += e.gpu_end_ns - e.gpu_begin_ns;
+                report->frame_gpu_ms.push_back(float(ns * 1e-6));
             }
             report->memory = ctx_->memory().snapshot();
             report->memory_total = ctx_->memory().total();

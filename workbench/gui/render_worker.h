@@ -51,6 +51,7 @@ struct FrameReport {
     std::string view;
     std::vector<uint8_t> rgba;   // the view's display pixels, top row first
     std::vector<PassTiming> passes;
+    std::vector<float> frame_gpu_ms;  // GPU ms of every pass summed, per frame, oldest first (last 120)
     std::map<std::string, uint64_t> memory;
     uint64_t memory_total = 0;
     std::vector<int> updated_levels;
@@ -93,6 +94,10 @@ public:
     std::shared_ptr<const ConePick> pick() const;
     // A rebuild that failed, or other trouble worth showing ("" when none).
     std::string error() const;
+    // Shader hot reload: the last compile error ("file:line: error: ..."; "" when the last
+    // reload compiled), and what the last successful reload replaced.
+    std::string shader_error() const;
+    std::string shader_status() const;
     const Scene& scene() const { return scene_; }
     std::string device_name() const { return ctx_->info().name; }
 
@@ -117,6 +122,7 @@ private:
     std::optional<std::pair<uint32_t, uint32_t>> pick_request_;
     std::shared_ptr<const ConePick> pick_;
     std::string error_;
+    std::string shader_error_, shader_status_;
     std::thread thread_;
 };
 
