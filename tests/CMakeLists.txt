@@ -11,6 +11,7 @@ add_executable(gpu_tests
   gpu/shader_compiler_test.cpp
   gpu/cascades_test.cpp
   gpu/screen_trace_test.cpp
+  gpu/cone_footprint_test.cpp
 )
 target_compile_options(gpu_tests PRIVATE ${CS_WARNINGS})
 target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
