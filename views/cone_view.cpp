@@ -130,7 +130,7 @@ void ConeView::rebuild() {
         cone->SetCenter(centre.x, centre.y, centre.z);
         cone->SetDirection(-g.axis.x, -g.axis.y, -g.axis.z);
         const double colour[3] = {0.75, 0.8, 0.9};
-        add(cone->GetOutputPort(), colour, !g.traced ? 0.04 : focus ? 0.22 : 0.06);
+        add(cone->GetOutputPort(), colour, !g.traced ? 0.05 : focus ? 0.3 : 0.08);
         if (!g.traced) continue;
         // The near/far split: a ring across the cone where the far-cone texture takes over.
         vtkNew<vtkRegularPolygonSource> ring;
@@ -176,7 +176,7 @@ void ConeView::rebuild() {
         glyphs->OrientOff();
         double rgb[3];
         level_colour(l, rgb);
-        add(glyphs->GetOutputPort(), rgb, 1.0);
+        add(glyphs->GetOutputPort(), rgb, 0.45);  // see the cone axes and rings through them
         // That level's box, for where the cone switched level.
         if (l < placement_.count) {
             vtkNew<vtkOutlineSource> outline;

@@ -248,6 +248,7 @@ class GuiRefusals(unittest.TestCase):
         with tempfile.TemporaryDirectory() as tmp:
             self.expect_refused(["--view", "nope", "--frames", "1"], "--view nope")
             self.expect_refused(["--texture", "nope"], "--texture nope")
+            self.expect_refused(["--cascade-mode", "blobs"], "--cascade-mode blobs")
             self.expect_refused(["--frames", "0"], "--frames 0")
             self.expect_refused(["--frames", "1", "--screenshot", os.path.join(tmp, "missing", "s.png")], "does not exist")
             self.expect_refused(["--frames", "1", "--screenshot", os.path.join(tmp, "s.jpg")], ".png")
@@ -271,7 +272,7 @@ class GuiRefusals(unittest.TestCase):
     def test_help(self):
         r = conescope("gui", "--help")
         self.assertEqual(r.returncode, 0)
-        for flag in ("--frames", "--screenshot", "--view", "--texture", "--size"):
+        for flag in ("--frames", "--screenshot", "--view", "--texture", "--cascade-mode", "--size"):
             self.assertIn(flag, r.stdout)
 
 

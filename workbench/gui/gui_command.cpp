@@ -69,6 +69,7 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
     cmd.add_option("--view", o.view, "viewport view (" + known_views() + "; the last two pick the 3D view tab)")
         ->capture_default_str();
     cmd.add_option("--texture", o.texture, "cascade texture the cascades view shows")->capture_default_str();
+    cmd.add_option("--cascade-mode", o.cascade_mode, "cascades view: cubes or volume")->capture_default_str();
 }
 
 int gui_command(GuiOptions o, const CLI::App* cmd) {
@@ -78,6 +79,8 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
     if (std::find(std::begin(kCascadeTextures), std::end(kCascadeTextures), o.texture) == std::end(kCascadeTextures))
         return bad_input("--texture " + o.texture + ": unknown cascade texture (known: albedo, normal, occlusion, "
                          "emission, input, direct, bounce, bounce-bounce, precombined, far)");
+    if (o.cascade_mode != "cubes" && o.cascade_mode != "volume")
+        return bad_input("--cascade-mode " + o.cascade_mode + ": expected cubes or volume");
     if (!o.screenshot.empty()) {
         if (!o.scripted) return bad_input("--screenshot " + o.screenshot + ": needs --frames N (a scripted run)");
         if (fs::path(o.screenshot).extension() != ".png")
@@ -139,6 +142,8 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
         s.controls.max_frames = o.scripted ? uint64_t(o.session.frames) : 0;
         s.view_tab = o.view == "cones" ? "cones" : "cascades";
         s.cascade_texture = o.texture;
+        s.cascade_settings.as_volume = o.cascade_mode == "volume";
+        s.cascade_view.set_settings(s.cascade_settings);
         const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
         s.cascade_view.set_scene_mesh(mesh);
         s.cone_view.set_scene_mesh(mesh);

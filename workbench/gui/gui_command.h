@@ -20,6 +20,7 @@ struct GuiOptions {
     std::string screenshot;  // PNG of the window after a scripted run; "" none
     std::string view = "final";  // a viewport view (see viewport_views()) or a 3D view: cascades, cones
     std::string texture = "albedo";  // the cascade texture the cascades view opens on
+    std::string cascade_mode = "cubes";  // cubes | volume
 };
 
 // Adds the gui flags; `cmd` must be the gui subcommand.
