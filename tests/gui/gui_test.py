@@ -93,7 +93,7 @@ class ScriptedScreenshot(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.shot = os.path.join(cls.tmp.name, "shot.png")
-        cls.result = under_xvfb("gui", *RENDER, "--frames", "3", "--screenshot", cls.shot, "--view", "cascades",
+        cls.result = under_xvfb("gui", *RENDER, "--frames", "2", "--screenshot", cls.shot, "--view", "cascades",
                                 "--validate")
         cls.layout = None
         cls.png = None
@@ -103,7 +103,7 @@ class ScriptedScreenshot(unittest.TestCase):
             cls.png = read_png(cls.shot)
         # The same frames headless: the viewport must show this image.
         cls.headless_out = os.path.join(cls.tmp.name, "run")
-        cls.headless = conescope("run", *RENDER, "--frames", "3", "--out", cls.headless_out)
+        cls.headless = conescope("run", *RENDER, "--frames", "2", "--out", cls.headless_out)
 
     @classmethod
     def tearDownClass(cls):
@@ -117,7 +117,7 @@ class ScriptedScreenshot(unittest.TestCase):
         self.assertNotIn("validation error", self.result.stderr)
         self.assertEqual(self.layout["validation_errors"], 0)
         self.assertIn("UI frame", self.result.stdout)
-        self.assertEqual(self.layout["gi_frames"], 3)
+        self.assertEqual(self.layout["gi_frames"], 2)
         self.assertEqual(self.layout["render_size"], {"w": 160, "h": 90})
         self.assertEqual(self.layout["view_tab"], "cascades")
         leftovers = [n for n in os.listdir(self.tmp.name) if ".tmp-" in n]
@@ -179,35 +179,16 @@ class ScriptedScreenshot(unittest.TestCase):
 
 
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
-class ConeViewScreenshot(unittest.TestCase):
-    def test_cones_tab_shows_the_centre_pixels_cones(self):
-        with tempfile.TemporaryDirectory() as tmp:
-            shot = os.path.join(tmp, "cones.png")
-            r = under_xvfb("gui", *RENDER, "--frames", "2", "--screenshot", shot, "--view", "cones")
-            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
-            with open(os.path.join(tmp, "cones.layout.json")) as f:
-                layout = json.load(f)
-            self.assertEqual(layout["view_tab"], "cones")
-            self.assertTrue(layout["cone_pick"], "the centre pixel should hit the demo scene")
-            png = read_png(shot)
-            v = layout["rects"]["view-image"]
-            _, spread, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
-            self.assertGreater(colours, 20, "cone view looks empty")
-            # The existing screenshot is protected; --force overwrites it.
-            again = under_xvfb("gui", *RENDER, "--frames", "1", "--screenshot", shot)
-            self.assertEqual(again.returncode, 2)
-            self.assertIn("--force", again.stderr)
+class ShaderHotReloadAndConeView(unittest.TestCase):
+    """One scripted run (to keep the suite short) on the cones tab that also edits a shader."""
 
-
-@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
-class ShaderHotReload(unittest.TestCase):
-    def run_editing(self, shaders, edit, frames="8"):
+    def run_editing(self, shaders, edit, frames="4"):
         """A scripted run on a copy of shaders/ that applies `edit` once the watcher is up."""
         tmp = os.path.dirname(shaders)
         shot = os.path.join(tmp, "shot.png")
         env = dict(os.environ, CONESCOPE_SHADER_DIR=shaders)
         proc = subprocess.Popen([XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, "gui", *RENDER, "--frames", frames,
-                                 "--screenshot", shot], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+                                 "--screenshot", shot, "--view", "cones"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
         for line in proc.stdout:
             if "hot reload watching" in line:
                 edit()
@@ -215,7 +196,12 @@ class ShaderHotReload(unittest.TestCase):
         out, err = proc.communicate(timeout=600)
         self.assertEqual(proc.returncode, 0, out + err)
         with open(os.path.join(tmp, "shot.layout.json")) as f:
-            return read_png(shot), json.load(f)
+            layout = json.load(f)
+        # The existing screenshot is protected; --force would overwrite it.
+        again = under_xvfb("gui", *RENDER, "--frames", "1", "--screenshot", shot)
+        self.assertEqual(again.returncode, 2)
+        self.assertIn("--force", again.stderr)
+        return read_png(shot), layout
 
     def test_saved_shader_replaces_the_running_one(self):
         src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shaders")
@@ -236,6 +222,12 @@ class ShaderHotReload(unittest.TestCase):
             for fx, fy in ((0.2, 0.2), (0.5, 0.5), (0.8, 0.7)):
                 self.assertEqual(pixel(png, int(r["x"] + fx * r["w"]), int(r["y"] + fy * r["h"])), (255, 0, 255),
                                  "the edited tonemap (all magenta) should be running")
+            # The cones tab: the centre pixel's cones were picked and drawn.
+            self.assertEqual(layout["view_tab"], "cones")
+            self.assertTrue(layout["cone_pick"], "the centre pixel should hit the demo scene")
+            v = layout["rects"]["view-image"]
+            _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
+            self.assertGreater(colours, 20, "cone view looks empty")
 
 
 class GuiRefusals(unittest.TestCase):

@@ -28,6 +28,9 @@ const char* kCascadeTextures[] = {"albedo", "normal", "occlusion", "emission", "
                                   "bounce", "bounce-bounce", "precombined", "far"};
 // The UI draws at most this often: on 2 cores a UI spinning flat out takes a core from the GI frame.
 constexpr double kUiFramePeriodMs = 33.0;
+// A scripted run lasts at least this long, so the shader watcher (which polls every 0.5 s) sees
+// a shader saved just after start even when the frames are fast (a GPU): the hot reload test.
+constexpr double kScriptMinimumS = 2.0;
 // A scripted run that has not finished by then has hung.
 constexpr double kScriptTimeoutS = 600.0;
 
@@ -188,7 +191,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
                 } else if (phase == Script::Views) {
                     const bool cascades_on = s.controls.params.get_bool("cascades.enabled");
                     if (!cascades_on || (s.shown_volume && s.shown_pick && !s.view_dirty)) phase = Script::Settle;
-                } else if (phase == Script::Settle && ++settle_frames >= 3) {
+                } else if (phase == Script::Settle && ++settle_frames >= 3 && seconds_since_start() > kScriptMinimumS) {
                     phase = Script::Done;  // this frame is the screenshot
                 }
                 if (seconds_since_start() > kScriptTimeoutS) {
