@@ -15,7 +15,8 @@ add_executable(gpu_tests
 )
 target_compile_options(gpu_tests PRIVATE ${CS_WARNINGS})
 target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gpu_tests PRIVATE cs_core GTest::gtest_main)
+target_link_libraries(gpu_tests PRIVATE cs_core cs_views GTest::gtest_main)
+vtk_module_autoinit(TARGETS gpu_tests MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(gpu_tests PROPERTIES LABELS gpu TIMEOUT 300)
 
 add_executable(unit_tests

@@ -54,6 +54,12 @@ vtkSmartPointer<vtkColorTransferFunction> colour_map(const std::string& name, do
 
 }  // namespace
 
+const std::vector<std::string>& cascade_texture_names() {
+    static const std::vector<std::string> names = {"albedo", "normal", "occlusion", "emission", "input",
+                                                   "direct", "bounce", "bounce-bounce", "precombined", "far"};
+    return names;
+}
+
 const char* voxel_component_name(VoxelComponent c) {
     switch (c) {
         case VoxelComponent::Luminance: return "luminance";

@@ -46,6 +46,10 @@ struct CascadeVolume {
     int level_count() const { return int(levels.size()); }
 };
 
+// The names of CascadeTextures::inspectable(), in its order (the GUI lists them without a
+// device; tests/gpu/cone_footprint_test checks they agree).
+const std::vector<std::string>& cascade_texture_names();
+
 // What a voxel's colour shows.
 enum class VoxelComponent { Luminance, R, G, B, A };
 const char* voxel_component_name(VoxelComponent c);

@@ -11,6 +11,7 @@
 #include "core/scene/scene.h"
 #include "core/snapshot.h"
 #include "gpu/gpu_test.h"
+#include "views/cascade_view.h"
 
 namespace cs::test {
 namespace {
@@ -31,6 +32,11 @@ TEST_F(ConeFootprintGpuTest, CpuConesGiveTheScreenTracesIrradiance) {
     Renderer renderer(ctx(), scene, params, w, h);
     for (int f = 0; f < 3; ++f) renderer.render_frame(f / 30.0);
     renderer.finish();
+
+    // The GUI's list of texture names is the cascades' own.
+    std::vector<std::string> inspectable;
+    for (const auto& [name, image] : renderer.cascades()->textures().inspectable()) inspectable.push_back(name);
+    EXPECT_EQ(inspectable, cascade_texture_names());
 
     const CascadePlacement placement = CascadePlacement::from(renderer.cascades()->constants());
     const VolumeSnapshot precombined = snapshot_volume(renderer.cascades()->textures().precombined);

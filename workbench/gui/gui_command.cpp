@@ -24,8 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kCascadeTextures[] = {"albedo", "normal", "occlusion", "emission", "input", "direct",
-                                  "bounce", "bounce-bounce", "precombined", "far"};
 // The UI draws at most this often: on 2 cores a UI spinning flat out takes a core from the GI frame.
 constexpr double kUiFramePeriodMs = 33.0;
 // A scripted run lasts at least this long, so the shader watcher (which polls every 0.5 s) sees
@@ -79,9 +77,12 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
     o.scripted = cmd && cmd->get_option("--frames")->count() > 0;
     const bool view_3d = o.view == "cascades" || o.view == "cones";
     if (!view_3d && !is_viewport_view(o.view)) return bad_input("--view " + o.view + ": unknown view (known: " + known_views() + ")");
-    if (std::find(std::begin(kCascadeTextures), std::end(kCascadeTextures), o.texture) == std::end(kCascadeTextures))
-        return bad_input("--texture " + o.texture + ": unknown cascade texture (known: albedo, normal, occlusion, "
-                         "emission, input, direct, bounce, bounce-bounce, precombined, far)");
+    const auto& textures = cascade_texture_names();
+    if (std::find(textures.begin(), textures.end(), o.texture) == textures.end()) {
+        std::string known;
+        for (const auto& t : textures) known += (known.empty() ? "" : ", ") + t;
+        return bad_input("--texture " + o.texture + ": unknown cascade texture (known: " + known + ")");
+    }
     if (o.cascade_mode != "cubes" && o.cascade_mode != "volume")
         return bad_input("--cascade-mode " + o.cascade_mode + ": expected cubes or volume");
     if (!o.screenshot.empty()) {

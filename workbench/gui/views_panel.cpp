@@ -11,8 +11,6 @@ namespace cs {
 
 namespace {
 
-const char* kTextures[] = {"albedo", "normal", "occlusion", "emission", "input", "direct",
-                           "bounce", "bounce-bounce", "precombined", "far"};
 const char* kFaces[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
 const ImVec4 kDim(0.6f, 0.6f, 0.6f, 1.0f);
 
@@ -58,8 +56,8 @@ void cascades_tab(GuiState& s) {
     const CascadeVolume* vol = s.shown_volume.get();
     ImGui::SetNextItemWidth(120);
     if (ImGui::BeginCombo("texture", s.cascade_texture.c_str())) {
-        for (const char* t : kTextures)
-            if (ImGui::Selectable(t, s.cascade_texture == t)) {
+        for (const std::string& t : cascade_texture_names())
+            if (ImGui::Selectable(t.c_str(), s.cascade_texture == t)) {
                 s.cascade_texture = t;
                 s.worker->request_cascade_volume(t);
             }
