@@ -180,7 +180,8 @@ class ScriptedScreenshot(unittest.TestCase):
 
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
 class ShaderHotReloadAndConeView(unittest.TestCase):
-    """One scripted run (to keep the suite short) on the cones tab that also edits a shader."""
+    """One scripted run (to keep the suite short) on the cones tab, picking a ground pixel, that
+    also edits a shader."""
 
     def run_editing(self, shaders, edit, frames="4"):
         """A scripted run on a copy of shaders/ that applies `edit` once the watcher is up."""
@@ -188,7 +189,7 @@ class ShaderHotReloadAndConeView(unittest.TestCase):
         shot = os.path.join(tmp, "shot.png")
         env = dict(os.environ, CONESCOPE_SHADER_DIR=shaders)
         proc = subprocess.Popen([XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, "gui", *RENDER, "--frames", frames,
-                                 "--screenshot", shot, "--view", "cones"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+                                 "--screenshot", shot, "--view", "cones", "--pick", "60,70"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
         for line in proc.stdout:
             if "hot reload watching" in line:
                 edit()
@@ -224,7 +225,8 @@ class ShaderHotReloadAndConeView(unittest.TestCase):
                                  "the edited tonemap (all magenta) should be running")
             # The cones tab: the centre pixel's cones were picked and drawn.
             self.assertEqual(layout["view_tab"], "cones")
-            self.assertTrue(layout["cone_pick"], "the centre pixel should hit the demo scene")
+            self.assertTrue(layout["cone_pick"], "pixel 60,70 (the ground) should hit the demo scene")
+            self.assertEqual(layout["cone_pixel"], [60, 70])
             v = layout["rects"]["view-image"]
             _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
             self.assertGreater(colours, 20, "cone view looks empty")
@@ -241,6 +243,8 @@ class GuiRefusals(unittest.TestCase):
             self.expect_refused(["--view", "nope", "--frames", "1"], "--view nope")
             self.expect_refused(["--texture", "nope"], "--texture nope")
             self.expect_refused(["--cascade-mode", "blobs"], "--cascade-mode blobs")
+            self.expect_refused([*RENDER, "--frames", "1", "--pick", "160,10"], "--pick 160,10")
+            self.expect_refused([*RENDER, "--frames", "1", "--pick", "a,b"], "--pick a,b")
             self.expect_refused(["--frames", "0"], "--frames 0")
             self.expect_refused(["--frames", "1", "--screenshot", os.path.join(tmp, "missing", "s.png")], "does not exist")
             self.expect_refused(["--frames", "1", "--screenshot", os.path.join(tmp, "s.jpg")], ".png")

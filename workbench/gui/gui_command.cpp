@@ -71,6 +71,7 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
         ->capture_default_str();
     cmd.add_option("--texture", o.texture, "cascade texture the cascades view shows")->capture_default_str();
     cmd.add_option("--cascade-mode", o.cascade_mode, "cascades view: cubes or volume")->capture_default_str();
+    cmd.add_option("--pick", o.pick, "scripted run: the render pixel X,Y whose cones the cone view shows (default: the centre)");
 }
 
 int gui_command(GuiOptions o, const CLI::App* cmd) {
@@ -100,6 +101,15 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
 
     Session session;
     if (int code = open_session(o.session, "gui", session)) return code;
+    uint32_t pick_x = session.size.width / 2, pick_y = session.size.height / 2;
+    if (!o.pick.empty()) {
+        char rest = 0;
+        if (std::sscanf(o.pick.c_str(), "%u,%u%c", &pick_x, &pick_y, &rest) != 2 || pick_x >= session.size.width ||
+            pick_y >= session.size.height)
+            return bad_input("--pick " + o.pick + ": expected X,Y of a pixel of the " + std::to_string(session.size.width) +
+                             "x" + std::to_string(session.size.height) + " render");
+        if (!o.scripted) return bad_input("--pick " + o.pick + ": needs --frames N (a scripted run)");
+    }
 
     glfwSetErrorCallback(on_glfw_error);
     if (!glfwInit()) {
@@ -187,7 +197,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
                 if (phase == Script::Frames && s.report && s.report->frames_total >= uint64_t(o.session.frames)) {
                     // Fill both 3D views: the cascades' texture and the centre pixel's cones.
                     worker.request_cascade_volume(s.cascade_texture);
-                    worker.request_pick(s.controls.width / 2, s.controls.height / 2);
+                    worker.request_pick(pick_x, pick_y);
                     phase = Script::Views;
                 } else if (phase == Script::Views) {
                     const bool cascades_on = s.controls.params.get_bool("cascades.enabled");
@@ -263,6 +273,12 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
                 layout["ui_ms"] = stats_json(s.ui_ms.stats());
                 layout["view_render_ms"] = s.view_render_ms;
                 layout["cone_pick"] = s.shown_pick && s.shown_pick->cones.hit;
+                if (s.shown_pick) {
+                    const PixelCones& pc = s.shown_pick->cones;
+                    layout["cone_pixel"] = {pc.x, pc.y};
+                    layout["cone_start_level"] = pc.start_level;
+                    layout["cone_origin"] = {pc.origin.x, pc.origin.y, pc.origin.z};
+                }
                 layout["validation_errors"] = s.report ? s.report->validation_errors : 0;
                 glfwSwapBuffers(window);
                 break;

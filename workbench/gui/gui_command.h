@@ -21,6 +21,7 @@ struct GuiOptions {
     std::string view = "final";  // a viewport view (see viewport_views()) or a 3D view: cascades, cones
     std::string texture = "albedo";  // the cascade texture the cascades view opens on
     std::string cascade_mode = "cubes";  // cubes | volume
+    std::string pick;  // "X,Y": the render pixel a scripted run picks for the cone view ("": the centre)
 };
 
 // Adds the gui flags; `cmd` must be the gui subcommand.
