@@ -96,6 +96,17 @@ bool View::pick_world(int x, int y, double world[3], double normal[3]) {
     return true;
 }
 
+bool View::screen_position(const double p[3], int& x, int& y) {
+    if (!window_) return false;
+    renderer_->SetWorldPoint(p[0], p[1], p[2], 1.0);
+    renderer_->WorldToDisplay();
+    double d[3];
+    renderer_->GetDisplayPoint(d);
+    x = int(d[0]);
+    y = height_ - 1 - int(d[1]);  // VTK's display y is bottom-up
+    return d[2] >= 0.0 && d[2] <= 1.0 && x >= 0 && y >= 0 && x < width_ && y < height_;
+}
+
 void level_colour(int level, double rgb[3]) {
     // Distinct hues, level 0 warm to the top level cool (Tableau 10).
     static const double palette[8][3] = {{0.89, 0.10, 0.11}, {1.00, 0.50, 0.00}, {0.99, 0.85, 0.20},

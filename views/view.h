@@ -43,6 +43,10 @@ public:
     void dolly(double factor);
     virtual void reset_camera();
 
+    // Pixel (top-left origin) of the last render where world point p lands; false when it is
+    // behind the camera or outside the image, or before the first render.
+    bool screen_position(const double p[3], int& x, int& y);
+
     // The scene's triangles for context (drawn translucent).
     void set_scene_mesh(const SceneTriangles& mesh);
     void show_scene_mesh(bool show);

@@ -169,6 +169,16 @@ class ScriptedScreenshot(unittest.TestCase):
         _, spread, _ = region_stats(self.png, int(r["x"]), int(r["y"]), int(r["w"]), int(r["h"]))
         self.assertGreater(spread, 8.0, "viewport image is flat")
 
+    def test_clicking_a_voxel_reads_a_drawn_voxel_under_the_click(self):
+        pick = self.layout["voxel_pick"]  # the scripted click at a drawn voxel's centre
+        self.assertIn("voxel", pick, f"the click at {pick['pixel']} found no voxel")
+        luminance = 0.2126 * pick["value"][0] + 0.7152 * pick["value"][1] + 0.0722 * pick["value"][2]
+        self.assertGreater(luminance, pick["threshold"], "picked a voxel that is not drawn")
+        # The picked voxel is under the click: its centre within a voxel's size on screen.
+        dx = pick["picked_centre_pixel"][0] - pick["pixel"][0]
+        dy = pick["picked_centre_pixel"][1] - pick["pixel"][1]
+        self.assertLessEqual((dx * dx + dy * dy) ** 0.5, 1.8 * pick["voxel_pixels"] + 1, pick)
+
     def test_3d_view_is_drawn(self):
         r = self.layout["rects"]["view-image"]
         self.assertGreater(r["w"], 300)

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -272,6 +273,44 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
                 layout["ui_frames"] = ui_frames;
                 layout["ui_ms"] = stats_json(s.ui_ms.stats());
                 layout["view_render_ms"] = s.view_render_ms;
+                // A click on the cascades view, scripted: at the screen position of the first drawn
+                // voxel's centre (the view must have been rendered: it is the tab shown).
+                if (s.view_tab == "cascades" && s.shown_volume && !s.cascade_settings.as_volume) {
+                    const CascadeVolume& v = *s.shown_volume;
+                    const int l = s.cascade_settings.level, r = v.resolution;
+                    for (int i = 0; i < r * r * r; ++i) {
+                        const glm::ivec3 voxel(i % r, (i / r) % r, i / (r * r));
+                        const auto values = voxel_values(v, l, voxel);
+                        if (values.empty()) break;
+                        const glm::vec4& t = values[size_t(s.cascade_settings.slot)];
+                        if (0.2126f * t.r + 0.7152f * t.g + 0.0722f * t.b <= s.cascade_settings.threshold) continue;
+                        const CascadeLevelBounds& b = v.levels[size_t(l)];
+                        const glm::vec3 c = b.min + (glm::vec3(voxel) + 0.5f) * b.voxel;
+                        const double world[3] = {c.x, c.y, c.z};
+                        int px = 0, py = 0;
+                        if (!s.cascade_view.screen_position(world, px, py)) continue;
+                        nlohmann::ordered_json pick = {{"pixel", {px, py}}, {"aimed_at", {voxel.x, voxel.y, voxel.z}}};
+                        if (auto picked = s.cascade_view.pick(px, py)) {
+                            const glm::vec4 value = picked->values[size_t(s.cascade_settings.slot)];
+                            pick["level"] = picked->level;
+                            pick["voxel"] = {picked->voxel.x, picked->voxel.y, picked->voxel.z};
+                            pick["value"] = {value.r, value.g, value.b, value.a};
+                            // Where the picked voxel's centre and its neighbour's land: how far
+                            // the click may be from the centre (a voxel's size on screen).
+                            const double pc[3] = {picked->centre.x, picked->centre.y, picked->centre.z};
+                            const double pn[3] = {picked->centre.x + b.voxel, picked->centre.y, picked->centre.z};
+                            int cx = 0, cy = 0, nx = 0, ny = 0;
+                            s.cascade_view.screen_position(pc, cx, cy);
+                            s.cascade_view.screen_position(pn, nx, ny);
+                            pick["picked_centre_pixel"] = {cx, cy};
+                            pick["voxel_pixels"] = std::hypot(nx - cx, ny - cy);
+                            pick["threshold"] = s.cascade_settings.threshold;
+                        }
+                        layout["voxel_pick"] = pick;
+                        glfwMakeContextCurrent(window);
+                        break;
+                    }
+                }
                 layout["cone_pick"] = s.shown_pick && s.shown_pick->cones.hit;
                 if (s.shown_pick) {
                     const PixelCones& pc = s.shown_pick->cones;
