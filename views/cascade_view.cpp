@@ -178,8 +178,6 @@ void CascadeView::rebuild() {
     vtkRenderer* ren = renderer();
     if (cubes_) ren->RemoveActor(cubes_);
     if (volume_prop_) ren->RemoveVolume(volume_prop_);
-    for (auto& a : bounds_) ren->RemoveActor(a);
-    bounds_.clear();
     cubes_ = nullptr;
     volume_prop_ = nullptr;
     show_scene_mesh(settings_.show_mesh);
@@ -242,33 +240,51 @@ void CascadeView::rebuild() {
         ren->AddActor(cubes_);
     }
 
-    if (s.show_bounds) {
-        for (int l = 0; l < volume_->level_count(); ++l) {
-            const CascadeLevelBounds& b = volume_->levels[size_t(l)];
-            if (!b.filled) continue;
-            const double e = b.voxel * volume_->resolution;
-            vtkNew<vtkOutlineSource> outline;
-            outline->SetBounds(b.min.x, b.min.x + e, b.min.y, b.min.y + e, b.min.z, b.min.z + e);
-            vtkNew<vtkPolyDataMapper> mapper;
-            mapper->SetInputConnection(outline->GetOutputPort());
-            auto actor = vtkSmartPointer<vtkActor>::New();
-            actor->SetMapper(mapper);
-            actor->PickableOff();
-            const bool updated = std::find(volume_->updated_levels.begin(), volume_->updated_levels.end(), l) !=
-                                 volume_->updated_levels.end();
-            double rgb[3] = {1, 1, 1};
-            if (!updated) level_colour(l, rgb);
-            actor->GetProperty()->SetColor(rgb);
-            actor->GetProperty()->SetLineWidth(updated ? 4.0f : (l == s.level ? 2.5f : 1.0f));
-            ren->AddActor(actor);
-            bounds_.push_back(actor);
-        }
-    }
+    rebuild_bounds();
     if (!camera_set_) {
         reset_camera();
         camera_set_ = true;
     }
     ren->ResetCameraClippingRange();
+}
+
+void CascadeView::set_level_bounds(std::vector<CascadeLevelBounds> levels, std::vector<int> updated) {
+    live_levels_ = std::move(levels);
+    live_updated_ = std::move(updated);
+    rebuild_bounds();
+}
+
+void CascadeView::rebuild_bounds() {
+    vtkRenderer* ren = renderer();
+    for (auto& a : bounds_) ren->RemoveActor(a);
+    bounds_.clear();
+    if (!settings_.show_bounds) return;
+    // The latest frame's placement when the GUI hands one in, else the snapshot's.
+    const bool live = !live_levels_.empty();
+    const std::vector<CascadeLevelBounds>* levels = live ? &live_levels_ : volume_ ? &volume_->levels : nullptr;
+    const std::vector<int>* updated = live ? &live_updated_ : volume_ ? &volume_->updated_levels : nullptr;
+    const int r = volume_ ? volume_->resolution : 0;
+    if (!levels || r == 0) return;
+    for (int l = 0; l < int(levels->size()); ++l) {
+        const CascadeLevelBounds& b = (*levels)[size_t(l)];
+        if (!b.filled) continue;
+        const double e = b.voxel * r;
+        vtkNew<vtkOutlineSource> outline;
+        outline->SetBounds(b.min.x, b.min.x + e, b.min.y, b.min.y + e, b.min.z, b.min.z + e);
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetInputConnection(outline->GetOutputPort());
+        auto actor = vtkSmartPointer<vtkActor>::New();
+        actor->SetMapper(mapper);
+        actor->PickableOff();
+        // The level(s) the frame updated flash white and thick.
+        const bool flash = std::find(updated->begin(), updated->end(), l) != updated->end();
+        double rgb[3] = {1, 1, 1};
+        if (!flash) level_colour(l, rgb);
+        actor->GetProperty()->SetColor(rgb);
+        actor->GetProperty()->SetLineWidth(flash ? 4.0f : (l == settings_.level ? 2.5f : 1.0f));
+        ren->AddActor(actor);
+        bounds_.push_back(actor);
+    }
 }
 
 std::optional<PickedVoxel> CascadeView::pick(int x, int y) {

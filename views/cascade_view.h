@@ -96,6 +96,10 @@ public:
     // camera's own level is often all air).
     void set_volume(std::shared_ptr<const CascadeVolume> volume);
     const CascadeVolume* volume() const { return volume_.get(); }
+    // Every frame's placement of the levels and the levels it updated: the boxes follow the
+    // camera and flash on the frame a level updates, between (costly) voxel snapshots. The
+    // resolution is the snapshot's: nothing is drawn before the first set_volume().
+    void set_level_bounds(std::vector<CascadeLevelBounds> levels, std::vector<int> updated);
     // Rebuilds the pipeline for new settings (cheap when only the threshold changes).
     void set_settings(const CascadeViewSettings& settings);
     const CascadeViewSettings& settings() const { return settings_; }
@@ -107,7 +111,10 @@ public:
 
 private:
     void rebuild();
+    void rebuild_bounds();
     std::shared_ptr<const CascadeVolume> volume_;
+    std::vector<CascadeLevelBounds> live_levels_;
+    std::vector<int> live_updated_;
     CascadeViewSettings settings_;
     vtkSmartPointer<vtkActor> cubes_;
     vtkSmartPointer<vtkVolume> volume_prop_;

@@ -182,6 +182,10 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
             if (auto r = worker.latest(); r && r != s.report) {
                 s.report = r;
                 upload_rgba_texture(s.viewport_texture, int(r->width), int(r->height), r->rgba.data(), true);
+                if (!r->level_bounds.empty()) {
+                    s.cascade_view.set_level_bounds(r->level_bounds, r->updated_levels);
+                    if (s.view_tab == "cascades") s.view_dirty = true;
+                }
                 if (!requested_initial_volume && !o.scripted) {
                     worker.request_cascade_volume(s.cascade_texture);
                     requested_initial_volume = true;

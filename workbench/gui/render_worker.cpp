@@ -101,6 +101,14 @@ std::vector<uint8_t> start_level_rgba(const ImageSnapshot& depth, const ImageSna
     return out;
 }
 
+std::vector<CascadeLevelBounds> level_bounds_of(Cascades& cascades) {
+    std::vector<CascadeLevelBounds> out;
+    const gpu::CascadeConstants& c = cascades.constants();
+    for (int l = 0; l < cascades.config().count; ++l)
+        out.push_back({glm::vec3(c.levels[l].origin_voxel), c.levels[l].origin_voxel.w, cascades.levels()[size_t(l)].filled});
+    return out;
+}
+
 }  // namespace
 
 RenderWorker::RenderWorker(std::unique_ptr<Context> ctx, Scene scene, const WorkerControls& initial)
@@ -309,7 +317,10 @@ void RenderWorker::run() {
             }
             report->memory = ctx_->memory().snapshot();
             report->memory_total = ctx_->memory().total();
-            if (renderer->cascades()) report->updated_levels = renderer->cascades()->updated_levels();
+            if (Cascades* c = renderer->cascades()) {
+                report->updated_levels = c->updated_levels();
+                report->level_bounds = level_bounds_of(*c);
+            }
             report->validation_errors = ctx_->validation_error_count();
             report->worker_ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
@@ -328,12 +339,9 @@ void RenderWorker::run() {
                         volume->texture = name;
                         volume->volume = snapshot_volume(*image);
                     }
-                const gpu::CascadeConstants& c = cascades->constants();
                 volume->resolution = cascades->config().resolution;
                 volume->slots = volume->resolution > 0 ? int(volume->volume.width) / volume->resolution : 0;
-                for (int l = 0; l < cascades->config().count; ++l)
-                    volume->levels.push_back({glm::vec3(c.levels[l].origin_voxel), c.levels[l].origin_voxel.w,
-                                              cascades->levels()[size_t(l)].filled});
+                volume->levels = level_bounds_of(*cascades);
                 volume->updated_levels = cascades->updated_levels();
                 volume->frame = renderer->graph().frames_submitted();
                 std::lock_guard lock(mutex_);

@@ -55,6 +55,7 @@ struct FrameReport {
     std::map<std::string, uint64_t> memory;
     uint64_t memory_total = 0;
     std::vector<int> updated_levels;
+    std::vector<CascadeLevelBounds> level_bounds;  // placement of every level after this frame
     uint32_t validation_errors = 0;
 };
 

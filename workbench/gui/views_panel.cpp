@@ -141,10 +141,11 @@ void cascades_tab(GuiState& s) {
         }
         if (s.make_gl_current) s.make_gl_current();
     }
-    ImGui::Text("%s | %s, frame %llu, render %.0f ms, updated level(s):", s.picked_voxel_text.empty() ? "click a voxel to read it"
-                                                                                     : s.picked_voxel_text.c_str(),
-                vol->texture.c_str(), (unsigned long long)vol->frame, s.view_render_ms);
-    for (int l : vol->updated_levels) {
+    ImGui::Text("%s | %s of frame %llu, render %.0f ms | frame %llu updated (white):",
+                s.picked_voxel_text.empty() ? "click a voxel to read it" : s.picked_voxel_text.c_str(),
+                vol->texture.c_str(), (unsigned long long)vol->frame, s.view_render_ms,
+                (unsigned long long)(s.report ? s.report->frames_total : 0));
+    for (int l : s.report ? s.report->updated_levels : vol->updated_levels) {
         ImGui::SameLine();
         ImGui::Text("%d", l);
     }
