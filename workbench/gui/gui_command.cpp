@@ -62,7 +62,7 @@ std::string layout_path_for(const std::string& screenshot) {
 
 void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
     o.session.out = "";  // the GUI writes no output directory
-    o.session.size = "320x180";  // lavapipe renders this in about 75 ms a frame with the cascades
+    o.session.size = "320x180";  // small: on lavapipe the screen passes cost tens of ms here, not hundreds
     add_session_flags(cmd, o.session);
     cmd.get_option("--frames")->description("scripted run: render N GI frames, fill the views, (screenshot,) exit");
     cmd.get_option("--size")->description("render size WIDTHxHEIGHT (the window is 1280x800)");

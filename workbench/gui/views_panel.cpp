@@ -39,8 +39,10 @@ std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size) {
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
         view.orbit(-io.MouseDelta.x * 0.4, io.MouseDelta.y * 0.4);
         s.view_dirty = true;
-    } else if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f).x == 0.0f) {
-        clicked = {int(io.MousePos.x - a.x), int(io.MousePos.y - a.y)};
+    } else if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+        // A release without a drag past 2 px is a click (the drag delta stays 0 below that).
+        const ImVec2 drag = ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f);
+        if (drag.x == 0.0f && drag.y == 0.0f) clicked = {int(io.MousePos.x - a.x), int(io.MousePos.y - a.y)};
     }
     if (io.MouseWheel != 0.0f) {
         view.dolly(io.MouseWheel > 0 ? 1.15 : 1.0 / 1.15);
