@@ -17,6 +17,7 @@ RENDER = ["--size", "160x90"]
 PANELS = {"Viewport": (0, 0, 640, 430), "Timings": (0, 430, 640, 370), "3D views": (640, 0, 640, 470),
           "Parameters": (640, 470, 340, 330), "Memory": (980, 470, 300, 330)}
 XVFB = shutil.which("xvfb-run")
+XDOTOOL = shutil.which("xdotool")
 
 
 def conescope(*args, env=None, timeout=600):
@@ -240,6 +241,63 @@ class ShaderHotReloadAndConeView(unittest.TestCase):
             v = layout["rects"]["view-image"]
             _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
             self.assertGreater(colours, 20, "cone view looks empty")
+
+
+@unittest.skipIf(XVFB is None or XDOTOOL is None, "xvfb-run or xdotool is missing (.ci/install-deps installs both)")
+class MouseAndKeys(unittest.TestCase):
+    """Real input through the X server: a click on the viewport picks that pixel's cones, W flies."""
+
+    def test_click_picks_the_pixels_cones_and_w_flies_forward(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            shot = os.path.join(tmp, "input.png")
+            # The shell prints the virtual display xvfb-run made, so xdotool can reach it.
+            proc = subprocess.Popen(
+                [XVFB, "-a", "-s", "-screen 0 1280x1024x24", "sh", "-c",
+                 'echo "X $DISPLAY $XAUTHORITY"; exec "$0" "$@"', EXE, "gui", *RENDER, "--frames", "5",
+                 "--screenshot", shot], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            env = dict(os.environ)
+            for line in proc.stdout:
+                if line.startswith("X "):
+                    _, env["DISPLAY"], env["XAUTHORITY"] = line.split()
+                if "first frame shown" in line:
+                    break
+
+            def xdo(*args):
+                return subprocess.run([XDOTOOL, *args], env=env, capture_output=True, text=True, timeout=30)
+            window = xdo("search", "--sync", "--name", "ConeScope").stdout.split()[0]
+            xdo("windowfocus", "--sync", window)
+            # Render pixel (60, 70) of 160x90 (the ground) in the viewport image, whose rect the
+            # sidecar reports: window (244, 342).
+            click = (244, 342)
+            xdo("mousemove", "--window", window, str(click[0]), str(click[1]))
+            xdo("click", "1")
+            xdo("keydown", "w")
+            xdo("sleep", "0.6")
+            xdo("keyup", "w")
+            out, err = proc.communicate(timeout=600)
+            self.assertEqual(proc.returncode, 0, out + err)
+            with open(os.path.join(tmp, "input.layout.json")) as f:
+                layout = json.load(f)
+
+        r = layout["rects"]["viewport-image"]
+        expected = [int((click[0] - r["x"]) / r["w"] * 160), int((click[1] - r["y"]) / r["h"] * 90)]
+        self.assertEqual(layout["cone_picked_by"], "click")
+        self.assertEqual(layout["cone_pixel"], expected)
+        self.assertTrue(layout["cone_pick"])
+        self.assertEqual(layout["view_tab"], "cones", "a pick opens the cone view")
+        # W moved the eye towards the target (2 m/s for about 0.6 s), the view direction unchanged.
+        eye, target = layout["camera"]["eye"], layout["camera"]["target"]
+        start, start_target = layout["scene_camera"]["eye"], layout["scene_camera"]["target"]
+        moved = [e - s for e, s in zip(eye, start)]
+        forward = [t - e for t, e in zip(start_target, start)]
+        norm = lambda v: sum(c * c for c in v) ** 0.5
+        self.assertGreater(norm(moved), 0.3, f"the eye did not move: {eye}")
+        self.assertLess(norm(moved), 5.0)
+        cos = sum(m * f for m, f in zip(moved, forward)) / (norm(moved) * norm(forward))
+        self.assertGreater(cos, 0.999, f"the eye moved {moved}, not forward {forward}")
+        new_forward = [t - e for t, e in zip(target, eye)]
+        cos_view = sum(a * b for a, b in zip(new_forward, forward)) / (norm(new_forward) * norm(forward))
+        self.assertGreater(cos_view, 0.9999, "flying forward must not turn the camera")
 
 
 class GuiRefusals(unittest.TestCase):

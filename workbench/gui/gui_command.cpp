@@ -164,6 +164,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
         s.cone_view.set_scene_mesh(mesh);
         s.cone_view.show_scene_mesh(true);
         const std::string device = session.ctx->info().name;
+        const Camera scene_camera = session.scene.camera;
         RenderWorker worker(std::move(session.ctx), session.scene, s.controls);
         s.worker = &worker;
 
@@ -180,6 +181,10 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
             glfwPollEvents();
 
             if (auto r = worker.latest(); r && r != s.report) {
+                if (!s.report) {
+                    std::printf("gui: first frame shown\n");
+                    std::fflush(stdout);  // input tests wait for this line before clicking
+                }
                 s.report = r;
                 upload_rgba_texture(s.viewport_texture, int(r->width), int(r->height), r->rgba.data(), true);
                 if (!r->level_bounds.empty()) {
@@ -200,9 +205,10 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
 
             if (o.scripted) {
                 if (phase == Script::Frames && s.report && s.report->frames_total >= uint64_t(o.session.frames)) {
-                    // Fill both 3D views: the cascades' texture and the centre pixel's cones.
+                    // Fill both 3D views: the cascades' texture and the centre pixel's (or --pick's)
+                    // cones, unless a click in the viewport picked a pixel already.
                     worker.request_cascade_volume(s.cascade_texture);
-                    worker.request_pick(pick_x, pick_y);
+                    if (!s.user_picked) worker.request_pick(pick_x, pick_y);
                     phase = Script::Views;
                 } else if (phase == Script::Views) {
                     const bool cascades_on = s.controls.params.get_bool("cascades.enabled");
@@ -316,6 +322,12 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
                     }
                 }
                 layout["cone_pick"] = s.shown_pick && s.shown_pick->cones.hit;
+                layout["cone_picked_by"] = s.user_picked ? "click" : "script";
+                const Camera& cam = s.controls.camera;
+                layout["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
+                                    {"target", {cam.target.x, cam.target.y, cam.target.z}}};
+                layout["scene_camera"] = {{"eye", {scene_camera.eye.x, scene_camera.eye.y, scene_camera.eye.z}},
+                                          {"target", {scene_camera.target.x, scene_camera.target.y, scene_camera.target.z}}};
                 if (s.shown_pick) {
                     const PixelCones& pc = s.shown_pick->cones;
                     layout["cone_pixel"] = {pc.x, pc.y};

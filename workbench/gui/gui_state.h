@@ -43,6 +43,7 @@ struct GuiState {
     double cascade_requested_at = -1e9;
     std::shared_ptr<const CascadeVolume> shown_volume;
     std::shared_ptr<const ConePick> shown_pick;
+    bool user_picked = false;      // a click in the viewport chose the cone view's pixel
     std::string picked_voxel_text;
     unsigned view_texture = 0;
     int view_width = 0, view_height = 0;

@@ -194,6 +194,7 @@ void draw_viewport_panel(GuiState& s) {
                 const float fx = (m.x - a.x) / size.x, fy = (m.y - a.y) / size.y;
                 s.worker->request_pick(uint32_t(std::clamp(fx, 0.0f, 0.999f) * float(c.width)),
                                        uint32_t(std::clamp(fy, 0.0f, 0.999f) * float(c.height)));
+                s.user_picked = true;
                 s.view_tab = "cones";
                 s.select_tab = true;
             }
