@@ -11,10 +11,12 @@ add_executable(gpu_tests
   gpu/shader_compiler_test.cpp
   gpu/cascades_test.cpp
   gpu/screen_trace_test.cpp
+  gpu/cone_footprint_test.cpp
 )
 target_compile_options(gpu_tests PRIVATE ${CS_WARNINGS})
 target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gpu_tests PRIVATE cs_core GTest::gtest_main)
+target_link_libraries(gpu_tests PRIVATE cs_core cs_views GTest::gtest_main)
+vtk_module_autoinit(TARGETS gpu_tests MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(gpu_tests PROPERTIES LABELS gpu TIMEOUT 300)
 
 add_executable(unit_tests
@@ -25,10 +27,19 @@ add_executable(unit_tests
   unit/vtk_xml_test.cpp
   unit/capture_file_test.cpp
   unit/camera_path_test.cpp
+  unit/shader_watcher_test.cpp
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
+
+# The workbench's views without rendering (no X server needed): VTK data built from snapshots,
+# and the CPU cone re-evaluation the cone view draws.
+add_executable(views_tests views/views_test.cpp)
+target_compile_options(views_tests PRIVATE ${CS_WARNINGS})
+target_link_libraries(views_tests PRIVATE cs_views GTest::gtest_main)
+vtk_module_autoinit(TARGETS views_tests MODULES ${VTK_LIBRARIES})
+gtest_discover_tests(views_tests PROPERTIES LABELS views)
 
 # CLI tests drive the real executable.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -59,3 +70,18 @@ endforeach()
 add_test(NAME capture_fuzz
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_capture_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/capture-fuzz 20)
 set_tests_properties(capture_fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
+
+# GUI tests: scripted `conescope gui` runs under xvfb-run (screenshot and layout checks), and its
+# refusals. They share the machine's 2 cores with the other tests, hence RUN_SERIAL.
+add_test(NAME gui_tests
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v gui_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/gui)
+set_tests_properties(gui_tests PROPERTIES
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>"
+  LABELS gui TIMEOUT 600)
+add_test(NAME gui_capture_tests
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v capture_gui_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/gui)
+set_tests_properties(gui_capture_tests PROPERTIES
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;CONESCOPE_SAMPLES=${CMAKE_SOURCE_DIR}/captures/samples"
+  LABELS gui TIMEOUT 600)

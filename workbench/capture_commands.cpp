@@ -202,7 +202,8 @@ int record_command(const RecordOptions& o) {
             if (!rendered) return fail(cmd, rendered.error().message);
             std::vector<ImageSnapshot> images;
             for (auto& [name, image] : rendered->images)
-                if ((store_final && name == "final") || (store_passes && name.rfind("pass/", 0) == 0)) images.push_back(image);
+                if ((store_final && (name == "final" || name == "final-ldr")) || (store_passes && name.rfind("pass/", 0) == 0))
+                    images.push_back(image);
             std::vector<CaptureVolume> volumes;
             if (cascade_frames.count(f)) {
                 auto v = cascade_volumes(*cr.renderer, o.cascades);

@@ -1,0 +1,344 @@
+"""GUI tests: drive `conescope gui` (path in $CONESCOPE). The scripted runs need an X server and
+run under `xvfb-run -a`; the bad-input and no-display checks need none. The screenshot is checked
+pixel by pixel: not blank, every panel at its place with its title bar, the viewport showing the
+same image `conescope run` renders, and the 3D view drawn."""
+import json
+import os
+import shutil
+import struct
+import subprocess
+import tempfile
+import unittest
+import zlib
+
+EXE = os.environ["CONESCOPE"]
+RENDER = ["--size", "160x90"]
+# panel_layout() in workbench/gui/panels.cpp: the fixed 1280x800 layout.
+PANELS = {"Viewport": (0, 0, 640, 430), "Timings": (0, 430, 640, 370), "3D views": (640, 0, 640, 470),
+          "Parameters": (640, 470, 340, 330), "Memory": (980, 470, 300, 120), "Capture": (980, 590, 300, 210)}
+XVFB = shutil.which("xvfb-run")
+XDOTOOL = shutil.which("xdotool")
+
+
+def conescope(*args, env=None, timeout=600):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=timeout, env=env)
+
+
+def under_xvfb(*args):
+    return subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, *args], capture_output=True, text=True,
+                          timeout=600)
+
+
+def read_png(path):
+    """8-bit RGB/RGBA non-interlaced PNG -> (width, height, channels, rows of bytes)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    pos, idat, header = 8, b"", None
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            header = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    width, height, depth, colour, _, _, interlace = header
+    assert depth == 8 and colour in (2, 6) and interlace == 0, header
+    channels = 3 if colour == 2 else 4
+    raw = zlib.decompress(idat)
+    stride = width * channels
+    rows, previous = [], bytearray(stride)
+    for y in range(height):
+        kind = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        if kind == 1:
+            for i in range(channels, stride):
+                line[i] = (line[i] + line[i - channels]) & 255
+        elif kind == 2:
+            for i in range(stride):
+                line[i] = (line[i] + previous[i]) & 255
+        elif kind == 3:
+            for i in range(stride):
+                left = line[i - channels] if i >= channels else 0
+                line[i] = (line[i] + ((left + previous[i]) >> 1)) & 255
+        elif kind == 4:
+            for i in range(stride):
+                a = line[i - channels] if i >= channels else 0
+                b = previous[i]
+                c = previous[i - channels] if i >= channels else 0
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(line)
+        previous = line
+    return width, height, channels, rows
+
+
+def pixel(png, x, y):
+    _, _, ch, rows = png
+    return tuple(rows[y][x * ch:x * ch + 3])
+
+
+def region_stats(png, x0, y0, w, h, step=2):
+    values = [pixel(png, x, y) for y in range(y0, y0 + h, step) for x in range(x0, x0 + w, step)]
+    grey = [sum(v) / 3.0 for v in values]
+    mean = sum(grey) / len(grey)
+    var = sum((g - mean) ** 2 for g in grey) / len(grey)
+    return mean, var ** 0.5, len(set(values))
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class ScriptedScreenshot(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.shot = os.path.join(cls.tmp.name, "shot.png")
+        cls.result = under_xvfb("gui", *RENDER, "--frames", "2", "--screenshot", cls.shot, "--view", "cascades",
+                                "--validate")
+        cls.layout = None
+        cls.png = None
+        if cls.result.returncode == 0:
+            with open(os.path.join(cls.tmp.name, "shot.layout.json")) as f:
+                cls.layout = json.load(f)
+            cls.png = read_png(cls.shot)
+        # The same frames headless: the viewport must show this image.
+        cls.headless_out = os.path.join(cls.tmp.name, "run")
+        cls.headless = conescope("run", *RENDER, "--frames", "2", "--out", cls.headless_out)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def setUp(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stdout + self.result.stderr)
+
+    def test_exits_cleanly_with_validation_on(self):
+        self.assertIn("validation on", self.result.stdout)
+        self.assertNotIn("validation error", self.result.stderr)
+        self.assertEqual(self.layout["validation_errors"], 0)
+        self.assertIn("UI frame", self.result.stdout)
+        self.assertEqual(self.layout["gi_frames"], 2)
+        self.assertEqual(self.layout["render_size"], {"w": 160, "h": 90})
+        self.assertEqual(self.layout["view_tab"], "cascades")
+        leftovers = [n for n in os.listdir(self.tmp.name) if ".tmp-" in n]
+        self.assertEqual(leftovers, [])
+
+    def test_screenshot_is_the_whole_window_and_not_blank(self):
+        width, height, _, _ = self.png
+        self.assertEqual((width, height), (1280, 800))
+        mean, spread, colours = region_stats(self.png, 0, 0, width, height, step=4)
+        self.assertGreater(spread, 10.0)
+        self.assertGreater(colours, 200)
+
+    def test_panels_are_where_they_should_be(self):
+        rects = self.layout["rects"]
+        for name, (x, y, w, h) in PANELS.items():
+            r = rects[name]
+            self.assertEqual((r["x"], r["y"], r["w"], r["h"]), (x, y, w, h), name)
+            # Its title bar: a flat band across the top of the panel (ImGui's dark style), unlike
+            # the panel body below it.
+            band = [pixel(self.png, xx, y + 4) for xx in range(x + 120, x + w - 20, 8)]
+            self.assertLessEqual(len(set(band)), 2, f"{name}: no title bar at y={y + 4}")
+        # Inner rects sit inside their panels.
+        def inside(inner, outer):
+            return (inner["x"] >= outer["x"] and inner["y"] >= outer["y"] and
+                    inner["x"] + inner["w"] <= outer["x"] + outer["w"] + 1 and
+                    inner["y"] + inner["h"] <= outer["y"] + outer["h"] + 1)
+        self.assertTrue(inside(rects["viewport-image"], rects["Viewport"]))
+        self.assertTrue(inside(rects["view-image"], rects["3D views"]))
+        self.assertTrue(inside(rects["timings-plot"], rects["Timings"]))
+        self.assertTrue(inside(rects["memory-total"], rects["Memory"]))
+
+    def test_viewport_shows_the_rendered_image(self):
+        self.assertEqual(self.headless.returncode, 0, self.headless.stderr)
+        final = read_png(os.path.join(self.headless_out, "final.png"))
+        fw, fh = final[0], final[1]
+        r = self.layout["rects"]["viewport-image"]
+        self.assertAlmostEqual(r["w"] / r["h"], fw / fh, delta=0.02)
+        # Sample the centre of every 4th render pixel (drawn magnified, nearest filtering).
+        diffs = []
+        for y in range(1, fh, 4):
+            for x in range(1, fw, 4):
+                sx = int(r["x"] + (x + 0.5) * r["w"] / fw)
+                sy = int(r["y"] + (y + 0.5) * r["h"] / fh)
+                a, b = pixel(self.png, sx, sy), pixel(final, x, y)
+                diffs.append(sum(abs(p - q) for p, q in zip(a, b)) / 3.0)
+        diffs.sort()
+        self.assertLess(sum(diffs) / len(diffs), 4.0, "viewport differs from `conescope run`'s final.png")
+        self.assertLess(diffs[int(len(diffs) * 0.95)], 12.0)
+        _, spread, _ = region_stats(self.png, int(r["x"]), int(r["y"]), int(r["w"]), int(r["h"]))
+        self.assertGreater(spread, 8.0, "viewport image is flat")
+
+    def test_clicking_a_voxel_reads_a_drawn_voxel_under_the_click(self):
+        pick = self.layout["voxel_pick"]  # the scripted click at a drawn voxel's centre
+        self.assertIn("voxel", pick, f"the click at {pick['pixel']} found no voxel")
+        luminance = 0.2126 * pick["value"][0] + 0.7152 * pick["value"][1] + 0.0722 * pick["value"][2]
+        self.assertGreater(luminance, pick["threshold"], "picked a voxel that is not drawn")
+        # The picked voxel is under the click: its centre within a voxel's size on screen.
+        dx = pick["picked_centre_pixel"][0] - pick["pixel"][0]
+        dy = pick["picked_centre_pixel"][1] - pick["pixel"][1]
+        self.assertLessEqual((dx * dx + dy * dy) ** 0.5, 1.8 * pick["voxel_pixels"] + 1, pick)
+
+    def test_3d_view_is_drawn(self):
+        r = self.layout["rects"]["view-image"]
+        self.assertGreater(r["w"], 300)
+        self.assertGreater(r["h"], 200)
+        _, spread, colours = region_stats(self.png, int(r["x"]), int(r["y"]), int(r["w"]), int(r["h"]))
+        self.assertGreater(colours, 20, "3D view looks empty")
+        self.assertGreater(self.layout["view_render_ms"], 0.0)
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class ShaderHotReloadAndConeView(unittest.TestCase):
+    """One scripted run (to keep the suite short) on the cones tab, picking a ground pixel, that
+    also edits a shader."""
+
+    def run_editing(self, shaders, edit, frames="4"):
+        """A scripted run on a copy of shaders/ that applies `edit` once the watcher is up."""
+        tmp = os.path.dirname(shaders)
+        shot = os.path.join(tmp, "shot.png")
+        env = dict(os.environ, CONESCOPE_SHADER_DIR=shaders)
+        proc = subprocess.Popen([XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, "gui", *RENDER, "--frames", frames,
+                                 "--screenshot", shot, "--view", "cones", "--pick", "60,70"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+        for line in proc.stdout:
+            if "hot reload watching" in line:
+                edit()
+                break
+        out, err = proc.communicate(timeout=600)
+        self.assertEqual(proc.returncode, 0, out + err)
+        with open(os.path.join(tmp, "shot.layout.json")) as f:
+            layout = json.load(f)
+        # The existing screenshot is protected; --force would overwrite it.
+        again = under_xvfb("gui", *RENDER, "--frames", "1", "--screenshot", shot)
+        self.assertEqual(again.returncode, 2)
+        self.assertIn("--force", again.stderr)
+        return read_png(shot), layout
+
+    def test_saved_shader_replaces_the_running_one(self):
+        src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shaders")
+        with tempfile.TemporaryDirectory() as tmp:
+            shaders = os.path.join(tmp, "shaders")
+            shutil.copytree(src, shaders)
+            tonemap = os.path.join(shaders, "tonemap.comp")
+
+            def edit():
+                with open(tonemap) as f:
+                    text = f.read()
+                marker = "imageStore(out_ldr, pixel, vec4(linear_to_srgb(c), 1.0));"
+                self.assertIn(marker, text)
+                with open(tonemap, "w") as f:
+                    f.write(text.replace(marker, "imageStore(out_ldr, pixel, vec4(1.0, 0.0, 1.0, 1.0));"))
+            png, layout = self.run_editing(shaders, edit)
+            r = layout["rects"]["viewport-image"]
+            for fx, fy in ((0.2, 0.2), (0.5, 0.5), (0.8, 0.7)):
+                self.assertEqual(pixel(png, int(r["x"] + fx * r["w"]), int(r["y"] + fy * r["h"])), (255, 0, 255),
+                                 "the edited tonemap (all magenta) should be running")
+            # The cones tab: the centre pixel's cones were picked and drawn.
+            self.assertEqual(layout["view_tab"], "cones")
+            self.assertTrue(layout["cone_pick"], "pixel 60,70 (the ground) should hit the demo scene")
+            self.assertEqual(layout["cone_pixel"], [60, 70])
+            v = layout["rects"]["view-image"]
+            _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
+            self.assertGreater(colours, 20, "cone view looks empty")
+
+
+@unittest.skipIf(XVFB is None or XDOTOOL is None, "xvfb-run or xdotool is missing (.ci/install-deps installs both)")
+class MouseAndKeys(unittest.TestCase):
+    """Real input through the X server: a click on the viewport picks that pixel's cones, W flies."""
+
+    def test_click_picks_the_pixels_cones_and_w_flies_forward(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            shot = os.path.join(tmp, "input.png")
+            # The shell prints the virtual display xvfb-run made, so xdotool can reach it.
+            proc = subprocess.Popen(
+                [XVFB, "-a", "-s", "-screen 0 1280x1024x24", "sh", "-c",
+                 'echo "X $DISPLAY $XAUTHORITY"; exec "$0" "$@"', EXE, "gui", *RENDER, "--frames", "5",
+                 "--screenshot", shot], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            env = dict(os.environ)
+            for line in proc.stdout:
+                if line.startswith("X "):
+                    _, env["DISPLAY"], env["XAUTHORITY"] = line.split()
+                if "first frame shown" in line:
+                    break
+
+            def xdo(*args):
+                return subprocess.run([XDOTOOL, *args], env=env, capture_output=True, text=True, timeout=30)
+            window = xdo("search", "--sync", "--name", "ConeScope").stdout.split()[0]
+            xdo("windowfocus", "--sync", window)
+            # Render pixel (60, 70) of 160x90 (the ground) in the viewport image, whose rect the
+            # sidecar reports: window (244, 342).
+            click = (244, 342)
+            xdo("mousemove", "--window", window, str(click[0]), str(click[1]))
+            xdo("click", "1")
+            xdo("keydown", "w")
+            xdo("sleep", "0.6")
+            xdo("keyup", "w")
+            out, err = proc.communicate(timeout=600)
+            self.assertEqual(proc.returncode, 0, out + err)
+            with open(os.path.join(tmp, "input.layout.json")) as f:
+                layout = json.load(f)
+
+        r = layout["rects"]["viewport-image"]
+        expected = [int((click[0] - r["x"]) / r["w"] * 160), int((click[1] - r["y"]) / r["h"] * 90)]
+        self.assertEqual(layout["cone_picked_by"], "click")
+        self.assertEqual(layout["cone_pixel"], expected)
+        self.assertTrue(layout["cone_pick"])
+        self.assertEqual(layout["view_tab"], "cones", "a pick opens the cone view")
+        # W moved the eye towards the target (2 m/s for about 0.6 s), the view direction unchanged.
+        eye, target = layout["camera"]["eye"], layout["camera"]["target"]
+        start, start_target = layout["scene_camera"]["eye"], layout["scene_camera"]["target"]
+        moved = [e - s for e, s in zip(eye, start)]
+        forward = [t - e for t, e in zip(start_target, start)]
+        norm = lambda v: sum(c * c for c in v) ** 0.5
+        self.assertGreater(norm(moved), 0.3, f"the eye did not move: {eye}")
+        self.assertLess(norm(moved), 5.0)
+        cos = sum(m * f for m, f in zip(moved, forward)) / (norm(moved) * norm(forward))
+        self.assertGreater(cos, 0.999, f"the eye moved {moved}, not forward {forward}")
+        new_forward = [t - e for t, e in zip(target, eye)]
+        cos_view = sum(a * b for a, b in zip(new_forward, forward)) / (norm(new_forward) * norm(forward))
+        self.assertGreater(cos_view, 0.9999, "flying forward must not turn the camera")
+
+
+class GuiRefusals(unittest.TestCase):
+    def expect_refused(self, args, fragment):
+        r = conescope("gui", *args)
+        self.assertEqual(r.returncode, 2, f"{args}: {r.stdout} {r.stderr}")
+        self.assertIn(fragment, r.stderr, args)
+
+    def test_bad_flags(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            self.expect_refused(["--view", "nope", "--frames", "1"], "--view nope")
+            self.expect_refused(["--texture", "nope"], "--texture nope")
+            self.expect_refused(["--cascade-mode", "blobs"], "--cascade-mode blobs")
+            self.expect_refused([*RENDER, "--frames", "1", "--pick", "160,10"], "--pick 160,10")
+            self.expect_refused([*RENDER, "--frames", "1", "--pick", "a,b"], "--pick a,b")
+            self.expect_refused(["--frames", "0"], "--frames 0")
+            self.expect_refused(["--frames", "1", "--screenshot", os.path.join(tmp, "missing", "s.png")], "does not exist")
+            self.expect_refused(["--frames", "1", "--screenshot", os.path.join(tmp, "s.jpg")], ".png")
+            self.expect_refused(["--screenshot", os.path.join(tmp, "s.png")], "--frames")
+            existing = os.path.join(tmp, "old.png")
+            with open(existing, "w") as f:
+                f.write("keep")
+            self.expect_refused(["--frames", "1", "--screenshot", existing], "--force")
+            with open(existing) as f:
+                self.assertEqual(f.read(), "keep")
+            self.expect_refused(["--size", "tiny"], "--size tiny")
+
+    def test_no_display_says_so(self):
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+        r = conescope("gui", *RENDER, "--frames", "1", env=env)
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("cannot open a window", r.stderr)
+        self.assertIn("xvfb-run", r.stderr)
+        self.assertIn("conescope run", r.stderr)
+
+    def test_help(self):
+        r = conescope("gui", "--help")
+        self.assertEqual(r.returncode, 0)
+        for flag in ("--frames", "--screenshot", "--view", "--texture", "--cascade-mode", "--size"):
+            self.assertIn(flag, r.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main()

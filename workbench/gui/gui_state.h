@@ -1,0 +1,102 @@
+// What the workbench window keeps between frames, shared by its panels (workbench/gui/*.cpp).
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <imgui.h>
+
+#include "captures/capture_file.h"
+#include "core/graph/timing.h"
+#include "views/cascade_view.h"
+#include "views/cone_view.h"
+#include "workbench/gui/render_worker.h"
+
+namespace cs {
+
+// A window rect as drawn (screen pixels, top-left origin): the layout sidecar and tests read them.
+struct PanelRect {
+    float x = 0, y = 0, w = 0, h = 0;
+};
+
+struct GuiState {
+    RenderWorker* worker = nullptr;
+    WorkerControls controls;       // what the GUI wants; handed to the worker when changed
+    bool controls_dirty = false;
+    std::shared_ptr<const FrameReport> report;  // latest frame shown
+
+    // Viewport
+    unsigned viewport_texture = 0;
+    int selected_pass = -1;        // for the history plot; -1: the whole GI frame
+    std::map<std::string, PanelRect> rects;  // panel and image rects of this frame
+
+    // 3D views
+    std::string view_tab = "cascades";
+    bool select_tab = true;        // force the tab once (from --view or a pick)
+    CascadeView cascade_view;
+    ConeView cone_view;
+    CascadeViewSettings cascade_settings;
+    std::string cascade_texture = "albedo";
+    bool cascade_live = false;     // re-snapshot the cascades every second
+    double cascade_requested_at = -1e9;
+    std::shared_ptr<const CascadeVolume> shown_volume;
+    std::shared_ptr<const ConePick> shown_pick;
+    bool user_picked = false;      // a click in the viewport chose the cone view's pixel
+    std::string picked_voxel_text;
+    unsigned view_texture = 0;
+    int view_width = 0, view_height = 0;
+    bool view_dirty = true;
+    std::vector<uint8_t> view_pixels;
+    bool show_far = false;
+    int highlight_cone = -1;
+
+    std::function<void()> make_gl_current;  // VTK renders make their own context current
+    double view_render_ms = 0.0;            // last 3D view render, for the UI's own numbers
+
+    // Capture panel: recording through the worker, and an open capture (read-only) whose
+    // stored frames are shown without re-running anything.
+    char record_path[256] = "out/gui.capture";
+    char open_path[256] = "";
+    std::unique_ptr<CaptureReader> capture;
+    std::string capture_message;       // the last open's error, or what the panel did
+    int capture_frame = 0;
+    bool capture_in_viewport = false;  // the viewport shows the capture's stored image
+    unsigned capture_texture = 0;
+    int capture_texture_frame = -1;    // the frame whose stored image the texture holds
+    uint32_t capture_image_w = 0, capture_image_h = 0;
+    std::string capture_volume;        // the stored cascade texture shown in the cascades view ("" none)
+    std::shared_ptr<const CascadeVolume> last_worker_volume;  // so a capture's volume is not replaced by an old live one
+
+    // UI frame time
+    TimingHistory ui_ms{240};
+    double last_ui_ms = 0.0;
+    std::string error;             // shown in red in the viewport
+};
+
+// Begins the ImGui window of panel `name` at its fixed place and records its rect.
+bool begin_panel(GuiState& s, const char* name);
+// Records the last item's rect as `name` (for the layout sidecar and tests).
+void record_item_rect(GuiState& s, const std::string& name);
+ImTextureID as_id(unsigned texture);
+
+void draw_viewport_panel(GuiState& s);
+void draw_capture_panel(GuiState& s);
+void draw_timings_panel(GuiState& s);
+void draw_parameters_panel(GuiState& s);
+void draw_memory_panel(GuiState& s);
+void draw_views_panel(GuiState& s);
+
+// Uploads RGBA8 pixels (top row first) into `texture`, creating it on first use. `nearest`:
+// magnify without filtering, so the render's own pixels show.
+void upload_rgba_texture(unsigned& texture, int width, int height, const uint8_t* rgba, bool nearest);
+
+// Fixed layout of the 1280x800 window (no docking in ImGui 1.86): name -> rect.
+const std::map<std::string, PanelRect>& panel_layout();
+inline constexpr int kWindowWidth = 1280, kWindowHeight = 800;
+
+}  // namespace cs
