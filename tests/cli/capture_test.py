@@ -156,6 +156,7 @@ class RecordAndReplay(unittest.TestCase):
     def test_another_device_compares_stored_images_by_the_metric(self):
         path = self.copy("other-device.capture")
         edit(path, "UPDATE capture SET device_name = 'Some GPU', driver = 'other driver'")
+        edit(path, "DELETE FROM image WHERE name = 'final-ldr'")  # leaves final-ldr a hash only
         out = os.path.join(self.tmp.name, "other")
         r = conescope("replay", path, "--check", "--out", out)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
@@ -166,7 +167,8 @@ class RecordAndReplay(unittest.TestCase):
         by_metric = [o for o in outputs if o["compared"] == "relative-rmse"]
         self.assertTrue(by_metric)
         self.assertTrue(all(o["relative_rmse"] == 0.0 for o in by_metric))  # the same device really
-        self.assertTrue(any(o["compared"] == "no" for o in outputs))  # final-ldr: hash only, not comparable
+        self.assertTrue(all(o["compared"] == "no" for o in outputs if o["name"] == "final-ldr"))  # not comparable
+        self.assertEqual(rep["outputs_not_compared"], 4)
         # A stored image off by more than the tolerance fails.
         edit(path, "UPDATE capture SET tolerance = 0.001")
         edit(path, "UPDATE image SET data = zeroblob(length(data)) WHERE frame = 3 AND name = 'final'")
