@@ -25,8 +25,8 @@ const std::vector<ViewportView>& viewport_views() {
         {"depth", "G-buffer view distance, near bright, log scale"},
         {"emission", "G-buffer emitted radiance"},
         {"direct", "unshadowed direct light only: the final image with view.shading=preview-direct"},
-        {"irradiance", "cone-traced irradiance (16 cones + sun), upscaled to full resolution"},
-        {"irradiance-low", "screen-trace output at 1/trace.scale resolution"},
+        {"irradiance", "cone-traced irradiance (16 cones + sun), upscaled to full resolution; auto-exposed"},
+        {"irradiance-low", "screen-trace output at 1/trace.scale resolution; auto-exposed"},
         {"fail-mask", "upscale fail cases, traced again at full resolution (pass fail-trace)"},
         {"start-level", "the cascade level each pixel's cones start in (P17), level colours"},
     };
@@ -57,6 +57,23 @@ bool needs_rebuild(const ParamRegistry& now, const ParamRegistry& next) {
         if (now.value_text(name) != next.value_text(name)) return true;
     }
     return false;
+}
+
+// Irradiance is W/m^2, far above display range under a sun: scale so the 95th percentile of the
+// luminance of pixels with geometry (alpha 1) shows at 0.8.
+std::vector<uint8_t> auto_exposed_rgba(ImageSnapshot image) {
+    std::vector<float> luminance;
+    for (size_t i = 0; i + 3 < image.pixels.size(); i += 4)
+        if (image.pixels[i + 3] > 0.0f)
+            luminance.push_back(0.2126f * image.pixels[i] + 0.7152f * image.pixels[i + 1] + 0.0722f * image.pixels[i + 2]);
+    if (!luminance.empty()) {
+        auto p95 = luminance.begin() + long(luminance.size() * 95 / 100);
+        std::nth_element(luminance.begin(), p95, luminance.end());
+        const float scale = *p95 > 0.0f ? 0.8f / *p95 : 1.0f;
+        for (size_t i = 0; i + 3 < image.pixels.size(); i += 4)
+            for (size_t c = 0; c < 3; ++c) image.pixels[i + c] *= scale;
+    }
+    return display_rgba8(image);
 }
 
 std::vector<uint8_t> normal_rgba(const ImageSnapshot& n) {
@@ -280,7 +297,7 @@ void RenderWorker::run() {
             else if (v == "emission") report->rgba = display_rgba8(snapshot_image(renderer->gbuffer().emission));
             else if (v == "normal") report->rgba = normal_rgba(snapshot_image(renderer->gbuffer().normal));
             else if (v == "depth") report->rgba = depth_rgba(snapshot_image(renderer->gbuffer().depth), controls.camera);
-            else if (v == "irradiance" && sd) report->rgba = display_rgba8(snapshot_image(sd->irradiance()));
+            else if (v == "irradiance" && sd) report->rgba = auto_exposed_rgba(snapshot_image(sd->irradiance()));
             else if (v == "fail-mask" && sd) report->rgba = display_rgba8(snapshot_image(sd->fail_mask()));
             else if (v == "start-level" && renderer->cascades())
                 report->rgba = start_level_rgba(snapshot_image(renderer->gbuffer().depth),
@@ -289,7 +306,7 @@ void RenderWorker::run() {
                                                 CascadePlacement::from(renderer->cascades()->constants()));
             if (v == "irradiance-low" && sd) {
                 ImageSnapshot low = snapshot_image(sd->low_irradiance());
-                report->rgba = display_rgba8(low);
+                report->rgba = auto_exposed_rgba(low);
                 report->width = low.width;
                 report->height = low.height;
             }
