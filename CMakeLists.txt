@@ -42,6 +42,12 @@ find_package(OpenGL REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui>=1.86)
 # Debian ships the ImGui backends as sources only; they are compiled from there (workbench/).
 set(IMGUI_BACKENDS_DIR /usr/share/doc/libimgui-dev/examples/backends CACHE PATH "Dear ImGui backend sources")
+if(NOT EXISTS ${IMGUI_BACKENDS_DIR}/imgui_impl_glfw.cpp OR NOT EXISTS ${IMGUI_BACKENDS_DIR}/imgui_impl_opengl3.cpp)
+  # Slim images drop /usr/share/doc (dpkg path-exclude): the package is there, its sources not.
+  message(FATAL_ERROR "Dear ImGui backend sources not found in ${IMGUI_BACKENDS_DIR} (imgui_impl_glfw.cpp, "
+    "imgui_impl_opengl3.cpp). Reinstall libimgui-dev where dpkg keeps /usr/share/doc, or pass "
+    "-DIMGUI_BACKENDS_DIR=<folder with the 1.86 backend sources>.")
+endif()
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonColor FiltersCore FiltersSources FiltersGeneral ImagingCore
   RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType RenderingVolume
