@@ -171,6 +171,12 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
         auto state = std::make_unique<GuiState>();
         GuiState& s = *state;
         s.make_gl_current = [window] { glfwMakeContextCurrent(window); };
+        {
+            // Record's default file: out/gui-<UTC time>.capture, a new name each session.
+            std::string stamp = utc_now_iso8601();
+            stamp.erase(std::remove(stamp.begin(), stamp.end(), ':'), stamp.end());
+            std::snprintf(s.record_path, sizeof s.record_path, "out/gui-%s.capture", stamp.c_str());
+        }
         s.controls.params = session.params;
         s.controls.camera = session.scene.camera;
         s.controls.width = session.size.width;

@@ -60,7 +60,7 @@ struct GuiState {
 
     // Capture panel: recording through the worker, and an open capture (read-only) whose
     // stored frames are shown without re-running anything.
-    char record_path[256] = "out/gui.capture";
+    char record_path[256] = "";  // set to out/gui-<UTC time>.capture when the window opens
     char open_path[256] = "";
     std::unique_ptr<CaptureReader> capture;
     std::string capture_message;       // the last open's error, or what the panel did

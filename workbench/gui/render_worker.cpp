@@ -316,6 +316,9 @@ void RenderWorker::run() {
                 std::lock_guard lock(mutex_);
                 recording_ = {false, *record_request, 0, *record_request + ": file exists; choose another name"};
             } else {
+                // The default path is under out/; make the folder rather than refuse the click.
+                if (const auto dir = std::filesystem::path(*record_request).parent_path(); !dir.empty())
+                    std::filesystem::create_directories(dir, ec);
                 const bool builtin = scene_source_.rfind("builtin:", 0) == 0;
                 auto writer = CaptureWriter::create(
                     *record_request, make_capture_header(*ctx_, scene_, scene_source_, !builtin, params, controls.width,
