@@ -210,12 +210,14 @@ int record_command(const RecordOptions& o) {
                 if (!v) return fail(cmd, v.error().message);
                 volumes = std::move(*v);
             }
-            if (auto s = writer.value()->write_frame(rendered->frame, images, volumes); !s) return fail(cmd, s.error().message);
+            // A write that fails now (a full disk) is trouble on the way, not bad input: exit 1;
+            // the frames before it are in the file.
+            if (auto s = writer.value()->write_frame(rendered->frame, images, volumes); !s) return fail(cmd, s.error().message, 1);
             std::printf("  frame %d: %.1f ms, %zu outputs hashed, %zu images and %zu volumes stored\n", f,
                         rendered->frame.cpu_frame_ms, rendered->frame.outputs.size(), images.size(), volumes.size());
             std::fflush(stdout);
         }
-        if (auto s = writer.value()->finish(utc_now_iso8601()); !s) return fail(cmd, s.error().message);
+        if (auto s = writer.value()->finish(utc_now_iso8601()); !s) return fail(cmd, s.error().message, 1);
     }
     std::printf("wrote %s (%ju bytes)\n", o.output.c_str(), uintmax_t(fs::file_size(o.output, ec)));
     if (ctx.validation_error_count() > 0)
