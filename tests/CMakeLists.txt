@@ -54,7 +54,7 @@ add_test(NAME capture_cli_tests
   COMMAND ${Python3_EXECUTABLE} -m unittest -v capture_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(capture_cli_tests PROPERTIES
-  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;CONESCOPE_SAMPLES=${CMAKE_SOURCE_DIR}/captures/samples"
   LABELS cli TIMEOUT 900)
 
 # The committed sample captures (captures/samples/), replayed with --check and validation on:

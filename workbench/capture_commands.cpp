@@ -272,6 +272,25 @@ Result<OutputCheck> check_output(const CaptureReader& capture, uint32_t frame, c
     return c;
 }
 
+// "" when every capsule and moving object is where it was recorded (within 1e-5 m), else what differs.
+std::string objects_difference(const std::vector<CaptureObject>& recorded, const std::vector<CaptureObject>& now) {
+    if (recorded.size() != now.size())
+        return std::to_string(now.size()) + " capsules and moving objects, the capture has " + std::to_string(recorded.size());
+    for (size_t i = 0; i < recorded.size(); ++i) {
+        const CaptureObject &a = recorded[i], &b = now[i];
+        if (a.name != b.name || a.kind != b.kind || a.values.size() != b.values.size())
+            return "object " + std::to_string(i) + " is " + b.kind + " '" + b.name + "', the capture has " + a.kind + " '" + a.name + "'";
+        double worst = 0;
+        for (size_t k = 0; k < a.values.size(); ++k) worst = std::max(worst, double(std::abs(a.values[k] - b.values[k])));
+        if (worst > 1e-5) {
+            char text[64];
+            std::snprintf(text, sizeof text, " is off by up to %.4g m", worst);
+            return b.kind + " '" + b.name + "'" + text;
+        }
+    }
+    return "";
+}
+
 }  // namespace
 
 int replay_command(const ReplayOptions& o) {
@@ -388,7 +407,17 @@ int replay_command(const ReplayOptions& o) {
                                    {"relative_rmse", c.relative_rmse >= 0 ? ordered_json(c.relative_rmse) : ordered_json(nullptr)},
                                    {"note", c.note}});
             }
-            report_frames.push_back({{"frame", f}, {"cpu_frame_ms", rendered->frame.cpu_frame_ms}, {"outputs", outputs}});
+            // The moving objects are a function of the scene and t: the same positions, or the
+            // scene's animation has changed since the recording.
+            const std::string objects = objects_difference(recorded.objects, rendered->frame.objects);
+            if (!objects.empty()) {
+                ++mismatches;
+                if (o.check) std::printf("  MISMATCH frame %d objects: %s\n", f, objects.c_str());
+            }
+            report_frames.push_back({{"frame", f},
+                                     {"cpu_frame_ms", rendered->frame.cpu_frame_ms},
+                                     {"objects_match", objects.empty()},
+                                     {"outputs", outputs}});
             std::printf("  frame %d: %.1f ms\n", f, rendered->frame.cpu_frame_ms);
             std::fflush(stdout);
             if (!o.out.empty() && f == to) {

@@ -15,6 +15,7 @@ import unittest
 EXE = os.environ["CONESCOPE"]
 DATA = os.environ["CONESCOPE_TEST_DATA"]
 DAMAGED = os.path.join(DATA, "captures", "damaged")
+SAMPLES = os.environ["CONESCOPE_SAMPLES"]
 # Small, coarse cascades (16^3 voxels of 8 cm, 3 levels) keep a frame near 50 ms on lavapipe and
 # still hold the whole box, so every pass has something to show.
 FAST = ["--scene", "cornell", "--size", "64x36", "--set", "cascades.resolution=16", "--set", "cascades.count=3",
@@ -220,6 +221,20 @@ class RecordAndReplay(unittest.TestCase):
         d = conescope("compare", self.capture, other)
         self.assertEqual(d.returncode, 2)
         self.assertIn("not captures of the same inputs: the scenes differ", d.stderr)
+
+    def test_moved_objects_fail_the_check(self):
+        # The demo sample has walking capsules and moving meshes; its recorded positions are checked.
+        path = os.path.join(self.tmp.name, "moved.capture")
+        shutil.copyfile(os.path.join(SAMPLES, "demo-orbit.capture"), path)
+        objects = json.loads(query(path, "SELECT objects_json FROM frame WHERE frame = 1")[0][0])
+        self.assertTrue(any(o["kind"] == "capsule" for o in objects))
+        self.assertTrue(any(o["kind"] == "mesh" and len(o["values"]) == 16 for o in objects))
+        capsule = next(o for o in objects if o["kind"] == "capsule")
+        capsule["values"][0] += 0.5
+        edit(path, "UPDATE frame SET objects_json = ? WHERE frame = 1", json.dumps(objects))
+        r = conescope("replay", path, "--check", "--to", "1")
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("MISMATCH frame 1 objects: capsule '%s' is off by up to 0.5 m" % capsule["name"], r.stdout)
 
     def test_bad_replay_flags(self):
         for args, fragment in [
