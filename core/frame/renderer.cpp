@@ -23,7 +23,7 @@ void Renderer::declare_params(ParamRegistry& params) {
     // The parameters render_frame and the passes' record functions read every frame; the rest
     // size images, build pipelines or place the cascades when the renderer is created.
     for (const char* name : {"cascades.paused", "cascades.debug_freeze_light", "trace.bias", "trace.precombined",
-                             "trace.near_far", "trace.upscale_depth_tolerance", "trace.upscale_normal_tolerance",
+                             "trace.near_far", "trace.debug_light", "trace.upscale_depth_tolerance", "trace.upscale_normal_tolerance",
                              "view.shading", "tonemap.exposure", "tonemap.operator"})
         params.mark_live(name);
 }

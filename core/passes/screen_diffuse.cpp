@@ -30,6 +30,10 @@ void ScreenDiffuse::declare_params(ParamRegistry& p) {
     p.declare_float("trace.bias", 0.5, 0.0, 4.0, "cones start this many voxels off the surface (P25)");
     p.declare_bool("trace.precombined", true, "sample the pre-combined directions (P13); false: blend 3 faces a step");
     p.declare_bool("trace.near_far", true, "near cone + far-cone texture (P18); false: full-length cones");
+    p.declare_choice("trace.debug_light", "bounce-bounce", {"bounce-bounce", "direct", "bounce"},
+                     "DEBUG: the light texture the cones gather (P9): bounce-bounce (the pipeline: every bounce), "
+                     "direct (the first bounce at the pixel alone) or bounce (the second alone); other than "
+                     "bounce-bounce it takes the 3-face, full-length cone path and leaves out the sun and the sky");
     p.declare_float("trace.upscale_depth_tolerance", 0.05, 0.0, 1.0,
                     "upscale: a low-resolution sample counts if its view depth is within this fraction");
     p.declare_float("trace.upscale_normal_tolerance", 0.9, -1.0, 1.0,
@@ -69,6 +73,12 @@ ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades
 
 ScreenDiffuse::~ScreenDiffuse() = default;
 
+Image& ScreenDiffuse::gathered_light() {
+    CascadeTextures& t = cascades_.textures();
+    const std::string& which = params_.get_choice("trace.debug_light");
+    return which == "direct" ? t.direct : which == "bounce" ? t.bounce : t.bounce_bounce;
+}
+
 uint32_t ScreenDiffuse::fail_count(uint32_t slot) const {
     uint32_t count;
     std::memcpy(&count, fail_count_readback_[slot].mapped(), 4);
@@ -77,8 +87,12 @@ uint32_t ScreenDiffuse::fail_count(uint32_t slot) const {
 
 gpu::TracePush ScreenDiffuse::trace_push(uint32_t width, uint32_t height) const {
     uint32_t flags = 0;
-    if (params_.get_bool("trace.precombined")) flags |= TRACE_PRECOMBINED;
-    if (params_.get_bool("trace.near_far")) flags |= TRACE_NEAR_FAR;
+    // The pre-combined and far-cone textures hold Bounce-Bounce only: a debug light takes the
+    // 3-face path over the whole cone, which reads the light texture bound in their place.
+    const bool debug_light = params_.get_choice("trace.debug_light") != "bounce-bounce";
+    if (params_.get_bool("trace.precombined") && !debug_light) flags |= TRACE_PRECOMBINED;
+    if (params_.get_bool("trace.near_far") && !debug_light) flags |= TRACE_NEAR_FAR;
+    if (debug_light) flags |= TRACE_BOUNCE_ONLY;
     gpu::TracePush p;
     p.size = glm::uvec4(width, height, scale_, flags);
     p.params = glm::vec4(float(params_.get_float("trace.bias")), cascades_.config().far_split_voxels,
@@ -98,12 +112,15 @@ void ScreenDiffuse::add_passes(PassGraph& graph, std::function<bool()> enabled) 
             .sampled_image(gbuffer_.normal, nearest_)
             .sampled_image(t.precombined, linear_)
             .sampled_image(t.far, linear_)
-            .sampled_image(t.bounce_bounce, linear_)
+            .sampled_image(gathered_light(), linear_)
             .sampled_image(t.occlusion, linear_);
     };
+    // Direct and Bounce are read only by the trace.debug_light views; declared always, so the
+    // graph orders them whichever the frame binds.
     const std::vector<ImageUse> screen_inputs = {{&gbuffer_.depth, IA::Sampled},     {&gbuffer_.normal, IA::Sampled},
                                                  {&t.precombined, IA::Sampled},      {&t.far, IA::Sampled},
-                                                 {&t.bounce_bounce, IA::Sampled},    {&t.occlusion, IA::Sampled}};
+                                                 {&t.bounce_bounce, IA::Sampled},    {&t.occlusion, IA::Sampled},
+                                                 {&t.direct, IA::Sampled},           {&t.bounce, IA::Sampled}};
     const bool upscaling = scale_ > 1;
 
     PassDesc trace{"screen-trace", BudgetGroup::ScreenTrace, "P17 P18 P25", PassKind::Compute, screen_inputs, {}, {}, enabled};

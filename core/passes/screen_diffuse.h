@@ -42,6 +42,8 @@ public:
 
 private:
     gpu::TracePush trace_push(uint32_t width, uint32_t height) const;
+    // The light texture the cones gather: Bounce-Bounce, or Direct / Bounce (trace.debug_light).
+    Image& gathered_light();
 
     Context& ctx_;
     const ParamRegistry& params_;

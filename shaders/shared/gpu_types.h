@@ -47,6 +47,7 @@ CS_GPU_END
 
 #define TRACE_PRECOMBINED 1u
 #define TRACE_NEAR_FAR 2u
+#define TRACE_BOUNCE_ONLY 4u  // trace.debug_light: the gathered bounce alone, without the sun's and the sky's direct light
 
 #define TONEMAP_ACES 0u
 #define TONEMAP_REINHARD 1u

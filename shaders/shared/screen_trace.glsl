@@ -28,7 +28,7 @@ vec3 cone_radiance(vec3 origin, int dir, int l, uint flags, float split_voxels) 
     }
     vec4 full = (flags & TRACE_PRECOMBINED) != 0u ? trace_precombined(origin, dir, tan_half, l, start, end, escaped)
                                                   : trace_faces(origin, cascade.directions[dir].xyz, tan_half, l, start, end, escaped);
-    if (escaped) full.rgb += (1.0 - full.a) * cascade.sky_radiance.rgb;
+    if (escaped && (flags & TRACE_BOUNCE_ONLY) == 0u) full.rgb += (1.0 - full.a) * cascade.sky_radiance.rgb;
     return full.rgb;
 }
 
@@ -49,7 +49,7 @@ vec3 irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_voxels,
     // The sun: one narrow cone (about 6 degrees across) through the anisotropic occlusion
     // alone (the 16 wide cones would smear it over a quarter of the sky): E_sun * visibility * cos.
     float ndl = dot(n, cascade.sun_direction.xyz);
-    if (cascade.sun_direction.w > 0.0 && ndl > 0.0) {
+    if (cascade.sun_direction.w > 0.0 && ndl > 0.0 && (flags & TRACE_BOUNCE_ONLY) == 0u) {
         float visibility = trace_transmittance(origin, cascade.sun_direction.xyz, 0.05, l, level_voxel(l), cascade.cone.w);
         e += cascade.sun_irradiance.rgb * visibility * ndl;
     }

@@ -1,5 +1,6 @@
 // Phase B: per-pixel diffuse by cone tracing (P17, P18, P25), read back and checked.
 #include <cmath>
+#include <map>
 
 #include "core/frame/renderer.h"
 #include "core/passes/screen_diffuse.h"
@@ -133,6 +134,45 @@ TEST_F(ScreenTraceTest, DemoOptimizedMatchesReference) {
     const double e = optimized_vs_reference(*this, make_demo_scene(), {"cascades.count=4"}, 2);
     std::printf("demo 160x90: relative RMSE optimized vs reference = %.4f\n", e);
     EXPECT_LT(e, 0.05);  // measured 2.9%
+}
+
+// The per-bounce debug views (trace.debug_light): on one frozen cascade state, the irradiance
+// the cones gather from Direct Light (the first bounce at the pixel) and from Bounce Light (the
+// second) are each positive, the second is weaker than the first (albedo < 1), and what they
+// gather from Bounce-Bounce (direct + 1st + 2nd bounce + the boost, P9/P11, and the emitters'
+// own light) is at least their sum, since a cone trace is linear in the light it gathers.
+// Measured: 0.0095, 0.0016 and 0.0497 W/m^2 (mostly the ceiling light seen through the cones).
+TEST_F(ScreenTraceTest, EachBounceViewGathersItsOwnLight) {
+    auto r = render(make_cornell_scene(), {"cascades.count=4", "cascades.schedule=all", "trace.scale=1"}, 8);
+    ASSERT_TRUE(params_->set("cascades.paused", "true").ok());  // the same cascades for every view
+    std::map<std::string, double> mean;
+    for (const char* light : {"direct", "bounce", "bounce-bounce"}) {
+        ASSERT_TRUE(params_->set("trace.debug_light", light).ok());
+        if (std::string(light) == "bounce-bounce") {  // the same 3-face full-length path as the others
+            ASSERT_TRUE(params_->set("trace.precombined", "false").ok());
+            ASSERT_TRUE(params_->set("trace.near_far", "false").ok());
+        }
+        r->render_frame(8 / 30.0);
+        r->finish();
+        const ImageSnapshot e = snapshot_image(r->screen_diffuse()->irradiance());
+        const ImageSnapshot depth = snapshot_image(r->gbuffer().depth);
+        double sum = 0;
+        size_t n = 0;
+        for (uint32_t y = 0; y < e.height; ++y)
+            for (uint32_t x = 0; x < e.width; ++x) {
+                if (depth.at(x, y, 0) >= 1.0f) continue;  // sky
+                sum += (e.at(x, y, 0) + e.at(x, y, 1) + e.at(x, y, 2)) / 3.0;
+                ++n;
+            }
+        ASSERT_GT(n, 1000u);
+        mean[light] = sum / double(n);
+    }
+    std::printf("cornell mean irradiance gathered: direct %.4f, bounce %.4f, bounce-bounce %.4f\n", mean["direct"],
+                mean["bounce"], mean["bounce-bounce"]);
+    EXPECT_GT(mean["direct"], 0.0);
+    EXPECT_GT(mean["bounce"], 0.0);
+    EXPECT_LT(mean["bounce"], mean["direct"]);
+    EXPECT_GE(mean["bounce-bounce"], 0.99 * (mean["direct"] + mean["bounce"]));
 }
 
 }  // namespace

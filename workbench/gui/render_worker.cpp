@@ -29,6 +29,10 @@ const std::vector<ViewportView>& viewport_views() {
         {"direct", "unshadowed direct light only: the final image with view.shading=preview-direct"},
         {"irradiance", "cone-traced irradiance (16 cones + sun), upscaled to full resolution; auto-exposed"},
         {"irradiance-low", "screen-trace output at 1/trace.scale resolution; auto-exposed"},
+        {"bounce-1", "the first bounce alone: irradiance the cones gather from Direct Light (trace.debug_light=direct, "
+                     "no sun or sky); auto-exposed"},
+        {"bounce-2", "the second bounce alone: irradiance the cones gather from Bounce Light (trace.debug_light=bounce); "
+                     "auto-exposed"},
         {"fail-mask", "upscale fail cases, traced again at full resolution (pass fail-trace)"},
         {"start-level", "the cascade level each pixel's cones start in (P17), level colours"},
     };
@@ -279,6 +283,9 @@ void RenderWorker::run() {
                 params = controls.params;
                 // "direct" is the final image of the preview-direct debug shading.
                 if (controls.view == "direct") (void)params.set("view.shading", "preview-direct");
+                // The bounce views are the irradiance gathered from one light texture (trace.debug_light).
+                if (controls.view == "bounce-1") (void)params.set("trace.debug_light", "direct");
+                if (controls.view == "bounce-2") (void)params.set("trace.debug_light", "bounce");
             }
             render = (!controls.paused || steps_ > 0) && (controls.max_frames == 0 || frames_total < controls.max_frames);
             if (steps_ > 0 && controls.paused) --steps_;
@@ -388,7 +395,8 @@ void RenderWorker::run() {
             else if (v == "emission") report->rgba = display_rgba8(snapshot_image(renderer->gbuffer().emission));
             else if (v == "normal") report->rgba = normal_rgba(snapshot_image(renderer->gbuffer().normal));
             else if (v == "depth") report->rgba = depth_rgba(snapshot_image(renderer->gbuffer().depth), controls.camera);
-            else if (v == "irradiance" && sd) report->rgba = auto_exposed_rgba(snapshot_image(sd->irradiance()));
+            else if ((v == "irradiance" || v == "bounce-1" || v == "bounce-2") && sd)
+                report->rgba = auto_exposed_rgba(snapshot_image(sd->irradiance()));
             else if (v == "fail-mask" && sd) report->rgba = display_rgba8(snapshot_image(sd->fail_mask()));
             else if (v == "start-level" && renderer->cascades())
                 report->rgba = start_level_rgba(snapshot_image(renderer->gbuffer().depth),
