@@ -90,9 +90,10 @@ int open_session(const SessionOptions& o, const std::string& command, Session& s
     const DeviceInfo& d = session.ctx->info();
     std::printf("device %u: %s (%s), driver %s, Vulkan %s%s\n", d.index, d.name.c_str(), d.type.c_str(),
                 d.driver.c_str(), d.api_version.c_str(), o.validate ? ", validation on" : "");
-    std::printf("scene %s: %zu triangles, %zu capsules, %zu point lights; %d frames at %ux%u\n",
-                session.scene.name.c_str(), session.scene.triangle_count(), session.scene.capsules.size(),
-                session.scene.point_lights.size(), o.frames, size->width, size->height);
+    const std::string frames = o.frame_count_used ? std::to_string(o.frames) + " frames at " : "rendering at ";
+    std::printf("scene %s: %zu triangles, %zu capsules, %zu point lights; %s%ux%u\n", session.scene.name.c_str(),
+                session.scene.triangle_count(), session.scene.capsules.size(), session.scene.point_lights.size(),
+                frames.c_str(), size->width, size->height);
     std::fflush(stdout);
     return 0;
 }

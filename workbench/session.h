@@ -30,6 +30,7 @@ struct SessionOptions {
     int device = -1;
     bool validate = false;
     bool force = false;
+    bool frame_count_used = true;  // false: the command renders until closed (an interactive gui)
 };
 
 // Adds the shared flags to a subcommand (set `options.out` and `frames` defaults first).

@@ -123,6 +123,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
     }
 
     Session session;
+    o.session.frame_count_used = o.scripted;
     if (int code = open_session(o.session, "gui", session)) return code;
     uint32_t pick_x = session.size.width / 2, pick_y = session.size.height / 2;
     if (!o.pick.empty()) {
