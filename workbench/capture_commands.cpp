@@ -244,16 +244,22 @@ Result<OutputCheck> check_output(const CaptureReader& capture, uint32_t frame, c
     OutputCheck c;
     c.name = recorded.name;
     auto it = replayed.images.find(recorded.name);
-    if (it == replayed.images.end()) {
+    auto hashed = std::find_if(replayed.frame.outputs.begin(), replayed.frame.outputs.end(),
+                               [&](const CaptureOutput& o) { return o.name == recorded.name; });
+    if (it == replayed.images.end() || hashed == replayed.frame.outputs.end()) {
         c.note = "not produced by this replay (the pass or image no longer exists)";
         return c;
     }
-    const ImageSnapshot& now = it->second;
-    const bool hash_equal = image_hash(now) == recorded.hash;
-    auto stored = capture.image(frame, recorded.name);
-    if (!stored) return stored.error();
-    const bool have_image = stored->has_value();
-    if (have_image) c.relative_rmse = relative_rmse(now, **stored);
+    const bool hash_equal = hashed->hash == recorded.hash;
+    // The stored image (read from the file) is needed only to say by how much a hash differs,
+    // or to compare by the metric on another device.
+    bool have_image = false;
+    if (!same_dev || !hash_equal) {
+        auto stored = capture.image(frame, recorded.name);
+        if (!stored) return stored.error();
+        have_image = stored->has_value();
+        if (have_image) c.relative_rmse = relative_rmse(it->second, **stored);
+    }
     if (same_dev) {
         c.matched = hash_equal;
         if (!hash_equal)
