@@ -147,9 +147,11 @@ TEST_F(PassGraphTest, ChainedPassesSeeEachOthersWritesAndAreTimed) {
         }
     }
     // The busy fill passes do far more work than a scale pass: their timestamps must show it,
-    // also for the last pass, which no later pass waits on.
-    EXPECT_GT(graph.gpu_ms(0).stats().median, 5.0 * graph.gpu_ms(1).stats().median);
-    EXPECT_GT(graph.gpu_ms(4).stats().median, 5.0 * graph.gpu_ms(1).stats().median);
+    // also for the last pass, which no later pass waits on. Against the scale pass's fastest
+    // frame: on lavapipe a pass preempted by other work (CI runs tests side by side on 2 cores)
+    // only ever measures longer, and once a median of 3.3 ms came from that.
+    EXPECT_GT(graph.gpu_ms(0).stats().median, 5.0 * graph.gpu_ms(1).stats().min);
+    EXPECT_GT(graph.gpu_ms(4).stats().median, 5.0 * graph.gpu_ms(1).stats().min);
 }
 
 }  // namespace
