@@ -34,3 +34,12 @@ target_compile_definitions(cs_core PUBLIC
 target_link_libraries(cs_core PUBLIC cs_scene Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
   PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits PkgConfig::OIIO Threads::Threads)
 add_dependencies(cs_core cs_shaders)
+
+# The reference path tracer on Embree: CPU only, beside the passes (it touches none of them).
+add_library(cs_reference STATIC
+  reference/reference_scene.cpp
+  reference/path_tracer.cpp
+  reference/image_error.cpp
+)
+target_compile_options(cs_reference PRIVATE ${CS_WARNINGS})
+target_link_libraries(cs_reference PUBLIC cs_core embree PRIVATE Threads::Threads)

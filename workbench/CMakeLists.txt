@@ -9,10 +9,12 @@ add_library(cs_workbench STATIC
   capture_commands.cpp
   capture_session.cpp
   shader_watcher.cpp
+  reference_command.cpp
+  quality_command.cpp
 )
 target_include_directories(cs_workbench PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(cs_workbench PRIVATE ${CS_WARNINGS})
-target_link_libraries(cs_workbench PUBLIC cs_core cs_captures PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(cs_workbench PUBLIC cs_core cs_reference cs_captures PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(cs_workbench PRIVATE CONESCOPE_VERSION="${PROJECT_VERSION}")
 
 # The ImGui backends, compiled from Debian's sources (not copied into the project). Their

@@ -10,6 +10,8 @@
 #include "workbench/bench_command.h"
 #include "workbench/capture_commands.h"
 #include "workbench/gui/gui_command.h"
+#include "workbench/quality_command.h"
+#include "workbench/reference_command.h"
 #include "workbench/run_command.h"
 
 namespace {
@@ -130,6 +132,16 @@ int main(int argc, char** argv) {
     compare_cmd->add_option("--json", compare.json, "also write the comparison as JSON to this file");
     compare_cmd->add_flag("--force", compare.force, "overwrite an existing --json file");
 
+    cs::ReferenceOptions reference;
+    CLI::App* reference_cmd = app.add_subcommand(
+        "reference", "path-trace the scene on the CPU (Embree): the ground truth ConeScope is measured against");
+    cs::add_reference_flags(*reference_cmd, reference);
+
+    cs::QualityOptions quality;
+    CLI::App* quality_cmd = app.add_subcommand(
+        "quality", "ConeScope's stages against the reference on the same camera: per-stage error, error maps, leak probe");
+    cs::add_quality_flags(*quality_cmd, quality);
+
     app.add_subcommand("devices", "list the Vulkan devices and which one --device N selects");
     app.add_subcommand("params", "list every pipeline parameter with its default, range and meaning");
 
@@ -153,6 +165,8 @@ int main(int argc, char** argv) {
     if (record_cmd->parsed()) return cs::record_command(record);
     if (replay_cmd->parsed()) return cs::replay_command(replay);
     if (compare_cmd->parsed()) return cs::compare_command(compare);
+    if (reference_cmd->parsed()) return cs::reference_command(reference);
+    if (quality_cmd->parsed()) return cs::quality_command(quality);
     if (app.got_subcommand("devices")) return devices_command();
     if (app.got_subcommand("params")) return params_command();
     std::printf("%s", app.help().c_str());

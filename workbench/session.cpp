@@ -11,7 +11,7 @@
 namespace cs {
 
 void add_session_flags(CLI::App& app, SessionOptions& o) {
-    app.add_option("--scene", o.scene, "demo, cornell, or a .obj/.gltf/.glb/.json scene file")->capture_default_str();
+    app.add_option("--scene", o.scene, "demo, cornell, probe:NAME (analytic probe scenes), or a .obj/.gltf/.glb/.json scene file")->capture_default_str();
     app.add_option("--frames", o.frames, "frames to render (30 Hz scene time)")->capture_default_str();
     app.add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str();
     app.add_option("--eye", o.eye, "camera position X,Y,Z in metres (overrides the scene's)");
@@ -37,6 +37,30 @@ int require_cascades(const Session& session, const std::string& command, const s
     return 2;
 }
 
+Status load_scene_with_camera(const std::string& name, const std::optional<std::string>& eye,
+                              const std::optional<std::string>& target, std::optional<double> fov_deg, Scene& scene) {
+    if (fov_deg && !(*fov_deg > 0.0 && *fov_deg < 180.0))
+        return make_error("--fov " + std::to_string(*fov_deg) + ": expected degrees between 0 and 180");
+    auto loaded = load_scene(name);
+    if (!loaded) return loaded.error();
+    scene = std::move(loaded).value();
+    Camera& camera = scene.camera;
+    if (eye) {
+        auto v = parse_vec3("--eye", *eye);
+        if (!v) return v.error();
+        camera.eye = *v;
+    }
+    if (target) {
+        auto v = parse_vec3("--target", *target);
+        if (!v) return v.error();
+        camera.target = *v;
+    }
+    if (fov_deg) camera.fov_y_deg = float(*fov_deg);
+    if (glm::length(camera.eye - camera.target) < 1e-6f)
+        return make_error("--eye and --target: the camera's eye and target are the same point");
+    return ok_status();
+}
+
 int open_session(const SessionOptions& o, const std::string& command, Session& session) {
     auto bad_input = [&](const std::string& message) {
         std::fprintf(stderr, "conescope %s: %s\n", command.c_str(), message.c_str());
@@ -46,25 +70,8 @@ int open_session(const SessionOptions& o, const std::string& command, Session& s
     auto size = parse_size("--size", o.size);
     if (!size) return bad_input(size.error().message);
     session.size = *size;
-    if (o.fov_deg && !(*o.fov_deg > 0.0 && *o.fov_deg < 180.0))
-        return bad_input("--fov " + std::to_string(*o.fov_deg) + ": expected degrees between 0 and 180");
-    auto loaded = load_scene(o.scene);
-    if (!loaded) return bad_input(loaded.error().message);
-    session.scene = std::move(loaded).value();
-    Camera& camera = session.scene.camera;
-    if (o.eye) {
-        auto v = parse_vec3("--eye", *o.eye);
-        if (!v) return bad_input(v.error().message);
-        camera.eye = *v;
-    }
-    if (o.target) {
-        auto v = parse_vec3("--target", *o.target);
-        if (!v) return bad_input(v.error().message);
-        camera.target = *v;
-    }
-    if (o.fov_deg) camera.fov_y_deg = float(*o.fov_deg);
-    if (glm::length(camera.eye - camera.target) < 1e-6f)
-        return bad_input("--eye and --target: the camera's eye and target are the same point");
+    if (auto s = load_scene_with_camera(o.scene, o.eye, o.target, o.fov_deg, session.scene); !s)
+        return bad_input(s.error().message);
 
     Renderer::declare_params(session.params);
     for (const auto& [name, value] : session.scene.params)

@@ -43,6 +43,11 @@ struct Session {
     std::unique_ptr<Context> ctx;
 };
 
+// Loads a scene by name or path and applies the --eye, --target and --fov flags to its camera;
+// errors name the flag or the file.
+Status load_scene_with_camera(const std::string& name, const std::optional<std::string>& eye,
+                              const std::optional<std::string>& target, std::optional<double> fov_deg, Scene& scene);
+
 // Checks every flag, loads the scene, applies its params then --set, prepares the output
 // directory and opens the device. Returns 0 and fills `session`, or the exit code (2: bad
 // input, 1: no usable device) after printing "conescope <command>: <what is wrong>".

@@ -3,6 +3,7 @@ add_library(cs_scene STATIC
   scene.cpp
   demo_scene.cpp
   cornell_scene.cpp
+  probe_scenes.cpp
   load_scene.cpp
   load_obj.cpp
   load_gltf.cpp

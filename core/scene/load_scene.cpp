@@ -1,5 +1,6 @@
 // load_scene: picks a built-in scene or a loader by file extension.
 #include "core/scene/scene.h"
+#include "core/scene/probe_scenes.h"
 
 #include <algorithm>
 #include <cctype>
@@ -11,7 +12,7 @@ namespace cs {
 namespace {
 
 constexpr const char* kAccepted =
-    "accepted: 'demo', 'cornell', or a file ending in .obj, .gltf, .glb or .json";
+    "accepted: 'demo', 'cornell', 'probe:NAME' (e.g. probe:area-light), or a file ending in .obj, .gltf, .glb or .json";
 
 std::string lower_extension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -25,6 +26,11 @@ std::string lower_extension(const std::string& path) {
 Result<Scene> load_scene(const std::string& name_or_path) {
     if (name_or_path == "demo") return make_demo_scene();
     if (name_or_path == "cornell") return make_cornell_scene();
+    if (is_probe_scene_name(name_or_path)) {
+        auto probe = make_probe_scene(name_or_path);
+        if (!probe) return probe.error();
+        return std::move(probe->scene);
+    }
     if (name_or_path.empty()) return make_error(std::string("empty scene name; ") + kAccepted);
 
     const std::string ext = lower_extension(name_or_path);

@@ -1,0 +1,266 @@
+#include "workbench/quality_command.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/frame/renderer.h"
+#include "core/output/image_writer.h"
+#include "core/passes/screen_diffuse.h"
+#include "core/reference/image_error.h"
+#include "core/reference/path_tracer.h"
+#include "core/scene/probe_scenes.h"
+#include "workbench/reference_command.h"
+
+namespace cs {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+// A ConeScope view and the reference stage it is measured against.
+struct StagePair {
+    const char* view;        // the GUI's viewport view
+    ReferenceStage reference;
+    const char* conescope;   // what ConeScope computes for the view
+};
+
+const StagePair kStagePairs[] = {
+    {"final", ReferenceStage::Final, "combine: albedo / pi * cone-traced irradiance + emission"},
+    {"direct", ReferenceStage::Direct, "view.shading=preview-direct: unshadowed sun, open sky and point lights"},
+    {"irradiance", ReferenceStage::Irradiance, "screen trace, upscaled: sun cone + 16 cones gathering Bounce-Bounce + sky"},
+    {"bounce-1", ReferenceStage::IrradianceBounce1, "trace.debug_light=direct: cones gathering the Direct Light texture"},
+    {"bounce-2", ReferenceStage::IrradianceBounce2, "trace.debug_light=bounce: cones gathering the Bounce Light texture"},
+};
+
+// The mean rgb of the image's centre pixels (2 x 2, or the one pixel of an odd size), where the
+// camera's target and so the probe scenes' exact answer lie; with the reference, its standard error.
+double centre_value(const ImageSnapshot& img, const ImageSnapshot* se, double* se_out) {
+    const uint32_t x0 = (img.width - 1) / 2, x1 = img.width / 2, y0 = (img.height - 1) / 2, y1 = img.height / 2;
+    double sum = 0, se2 = 0;
+    int n = 0;
+    for (uint32_t y = y0; y <= y1; ++y)
+        for (uint32_t x = x0; x <= x1; ++x) {
+            for (uint32_t c = 0; c < 3; ++c) {
+                sum += img.at(x, y, c);
+                if (se) se2 += double(se->at(x, y, c)) * se->at(x, y, c);
+                ++n;
+            }
+        }
+    // The standard error of a mean of n (nearly independent) pixel-channel means.
+    if (se_out) *se_out = std::sqrt(se2) / n;
+    return sum / n;
+}
+
+double mean_luminance(const ImageSnapshot& img, const std::vector<uint8_t>& mask) {
+    double sum = 0;
+    size_t n = 0;
+    for (size_t p = 0; p < size_t(img.width) * img.height; ++p)
+        if (mask[p]) {
+            sum += luminance(img.pixels[4 * p], img.pixels[4 * p + 1], img.pixels[4 * p + 2]);
+            ++n;
+        }
+    return n ? sum / double(n) : 0.0;
+}
+
+ordered_json comparison_json(const ImageComparison& c) {
+    return {{"pixels", c.pixels},
+            {"mean_luminance_conescope", c.mean_luminance_test},
+            {"mean_luminance_reference", c.mean_luminance_reference},
+            {"mean_ratio", c.mean_ratio},
+            {"relative_rmse", std::isfinite(c.relative_rmse) ? ordered_json(c.relative_rmse) : ordered_json(nullptr)},
+            {"exposure_scale", c.exposure_scale},
+            {"matched_relative_rmse", c.matched_relative_rmse},
+            {"noise_floor", c.noise_floor}};
+}
+
+}  // namespace
+
+void add_quality_flags(CLI::App& app, QualityOptions& o) {
+    o.session.frames = 64;
+    o.session.size = "160x90";
+    o.session.out = "out/quality";
+    add_session_flags(app, o.session);
+    app.add_option("--spp", o.spp, "reference samples per pixel (1 to 1000000)")->capture_default_str();
+    app.add_option("--max-bounces", o.max_bounces, "reference bounces at most")->capture_default_str();
+    app.add_option("--seed", o.seed, "reference random seed")->capture_default_str();
+    app.add_option("--json", o.json, "also write the results as JSON to this file");
+}
+
+int quality_command(const QualityOptions& o) {
+    if (auto s = check_reference_flags(o.spp, o.max_bounces, 0.0, 0); !s) {
+        std::fprintf(stderr, "conescope quality: %s\n", s.error().message.c_str());
+        return 2;
+    }
+    if (int code = refuse_existing_file(o.json, "--json", o.session.force, "quality")) return code;
+    Session session;
+    if (int code = open_session(o.session, "quality", session)) return code;
+    if (int code = require_cascades(session, "quality", "no cone-traced stages to measure")) return code;
+    Context& ctx = *session.ctx;
+    const std::string& out = o.session.out;
+    const double t_last = (o.session.frames - 1) * kFrameSeconds;
+
+    // ConeScope: N frames, so the schedule has filled every level, then each debug view on
+    // one more frame at the same scene time (they are live parameters).
+    std::map<std::string, ImageSnapshot> conescope;
+    {
+        Renderer renderer(ctx, session.scene, session.params, session.size.width, session.size.height);
+        for (int f = 0; f < o.session.frames; ++f) renderer.render_frame(f * kFrameSeconds);
+        renderer.finish();
+        std::printf("conescope: %d frames rendered\n", o.session.frames);
+        if (!renderer.cone_traced()) {
+            std::fprintf(stderr, "conescope quality: view.shading=%s: the final image is not cone-traced\n",
+                         session.params.value_text("view.shading").c_str());
+            return 2;
+        }
+        conescope["final"] = snapshot_image(renderer.radiance());
+        conescope["irradiance"] = snapshot_image(renderer.screen_diffuse()->irradiance());
+        auto one_frame = [&](const std::string& name, const std::string& value, bool irradiance) -> Status {
+            const std::string param = name == "direct" ? "view.shading" : "trace.debug_light";
+            const std::string before = session.params.value_text(param);
+            if (auto s = session.params.set(param, value); !s) return s;
+            renderer.render_frame(t_last);
+            renderer.finish();
+            conescope[name] = snapshot_image(irradiance ? renderer.screen_diffuse()->irradiance() : renderer.radiance());
+            return session.params.set(param, before);
+        };
+        for (auto [name, value, irradiance] : {std::tuple{"bounce-1", "direct", true}, std::tuple{"bounce-2", "bounce", true},
+                                               std::tuple{"direct", "preview-direct", false}})
+            if (auto s = one_frame(name, value, irradiance); !s) {
+                std::fprintf(stderr, "conescope quality: %s\n", s.error().message.c_str());
+                return 1;
+            }
+    }
+
+    // The reference, on the same camera and scene time.
+    ReferenceSettings settings;
+    settings.width = session.size.width;
+    settings.height = session.size.height;
+    settings.spp = uint32_t(o.spp);
+    settings.max_bounces = o.max_bounces;
+    settings.seed = o.seed;
+    settings.time_seconds = t_last;
+    settings.camera = session.scene.camera;
+    ReferenceAccumulator reference(settings.width, settings.height);
+    auto stats = render_reference_with_progress(session.scene, settings, reference, "quality");
+    if (!stats) {
+        std::fprintf(stderr, "conescope quality: %s\n", stats.error().message.c_str());
+        return 1;
+    }
+
+    // Masks: pixels wholly on geometry or wholly sky; edge pixels (partly covered in the
+    // reference's pixel footprint, a point sample in the G-buffer) are left out of every figure.
+    const ImageSnapshot ref_final = reference.mean(ReferenceStage::Final);
+    const size_t count = size_t(settings.width) * settings.height;
+    std::vector<uint8_t> radiance_mask(count), surface_mask(count);
+    size_t edge_pixels = 0;
+    for (size_t p = 0; p < count; ++p) {
+        const float coverage = ref_final.pixels[4 * p + 3];
+        surface_mask[p] = coverage == 1.0f;
+        radiance_mask[p] = coverage == 1.0f || coverage == 0.0f;
+        edge_pixels += !radiance_mask[p];
+    }
+
+    std::vector<std::string> written;
+    auto write = [&](const std::string& path, const ImageSnapshot& img, bool png) -> bool {
+        const Status s = png ? write_png(path, img) : write_exr(path, img);
+        if (!s) std::fprintf(stderr, "conescope quality: %s\n", s.error().message.c_str());
+        else written.push_back(path);
+        return bool(s);
+    };
+
+    ordered_json j;
+    j["schema"] = "conescope-quality/1";
+    j["scene"] = session.scene.name;
+    j["device"] = ctx.info().name;
+    j["size"] = {{"width", settings.width}, {"height", settings.height}};
+    j["frames"] = o.session.frames;
+    j["time_s"] = t_last;
+    j["edge_pixels_excluded"] = edge_pixels;
+    j["reference"] = reference_stats_json(settings, *stats, reference);
+    ordered_json stages = ordered_json::array();
+
+    std::printf("\n%-11s %-20s %10s %10s %7s %9s %9s %9s\n", "stage", "reference", "ConeScope", "reference", "ratio",
+                "rel.RMSE", "matched", "noise");
+    for (const StagePair& pair : kStagePairs) {
+        const ReferenceStageInfo& info = reference_stage_info(pair.reference);
+        const ImageSnapshot& test = conescope.at(pair.view);
+        const ImageSnapshot ref = reference.mean(pair.reference), se = reference.standard_error(pair.reference);
+        const std::vector<uint8_t>& mask = info.irradiance ? surface_mask : radiance_mask;
+        const ImageComparison c = compare_to_reference(test, ref, se, mask);
+        std::printf("%-11s %-20s %10.4g %10.4g %7.3f %9.3f %9.3f %9.3f\n", pair.view, info.name, c.mean_luminance_test,
+                    c.mean_luminance_reference, c.mean_ratio, c.relative_rmse, c.matched_relative_rmse, c.noise_floor);
+        const std::string base = out + "/" + pair.view;
+        const ImageSnapshot error = signed_relative_error(test, ref, mask);
+        if (!write(base + "-conescope.exr", test, false) || !write(base + "-reference.exr", ref, false) ||
+            !write(base + "-reference-stderr.exr", se, false) || !write(base + "-error.exr", error, false) ||
+            !write(base + "-error.png", diverging_error_map(error), true))
+            return 2;
+        ordered_json row = {{"view", pair.view}, {"conescope", pair.conescope}, {"reference_stage", info.name},
+                            {"kind", info.irradiance ? "irradiance" : "radiance"}};
+        row.update(comparison_json(c));
+        stages.push_back(row);
+    }
+    j["stages"] = stages;
+
+    // The probe scenes' exact answer, at the image centre.
+    if (is_probe_scene_name(o.session.scene)) {
+        auto probe = make_probe_scene(o.session.scene);
+        if (probe) {
+            const ImageSnapshot ref_se = reference.standard_error(ReferenceStage::Final);
+            double se = 0;
+            const double at_ref = centre_value(ref_final, &ref_se, &se);
+            const double at_cs = centre_value(conescope.at("final"), nullptr, nullptr);
+            ordered_json pj = {{"exact_radiance", probe->exact_radiance},
+                               {"exact_formula", probe->exact_formula},
+                               {"reference_radiance", at_ref},
+                               {"reference_standard_error", se},
+                               {"conescope_radiance", at_cs},
+                               {"conescope_ratio", probe->exact_radiance > 0 ? ordered_json(at_cs / probe->exact_radiance)
+                                                                             : ordered_json(nullptr)}};
+            std::printf("\nprobe %s: exact %.4g (%s); reference %.4g +- %.2g; ConeScope %.4g", o.session.scene.c_str(),
+                        probe->exact_radiance, probe->exact_formula.c_str(), at_ref, se, at_cs);
+            if (probe->exact_radiance > 0) std::printf(" (%.3f of exact)", at_cs / probe->exact_radiance);
+            std::printf("\n");
+            if (probe->sealed_wall_voxels) {
+                // The leak probe: the irradiance inside against what an open surface outside gets.
+                const double voxel = session.params.get_float("cascades.voxel_size");
+                const double wall_voxels = *probe->sealed_wall_voxels * kDefaultVoxelSizeForProbes / voxel;
+                const double cs_leak = mean_luminance(conescope.at("irradiance"), surface_mask) / probe->outside_irradiance;
+                const double ref_leak =
+                    mean_luminance(reference.mean(ReferenceStage::Irradiance), surface_mask) / probe->outside_irradiance;
+                pj["leak"] = {{"wall_thickness_m", *probe->sealed_wall_voxels * kDefaultVoxelSizeForProbes},
+                              {"wall_level0_voxels", wall_voxels},
+                              {"outside_irradiance", probe->outside_irradiance},
+                              {"fraction_conescope", cs_leak},
+                              {"fraction_reference", ref_leak}};
+                std::printf("leak: walls %.2g level-0 voxels thick: ConeScope lets %.4f of the outside irradiance in, "
+                            "the reference %.4f\n", wall_voxels, cs_leak, ref_leak);
+            }
+            j["probe"] = pj;
+        }
+    }
+
+    const std::string text = j.dump(2) + "\n";
+    for (const std::string& path : {out + "/quality.json", o.json}) {
+        if (path.empty()) continue;
+        if (auto s = write_text_file(path, text); !s) {
+            std::fprintf(stderr, "conescope quality: %s\n", s.error().message.c_str());
+            return 2;
+        }
+        written.push_back(path);
+    }
+    std::printf("\n(ratio: mean luminance ConeScope / reference; rel.RMSE: sqrt(sum|c-r|^2 / sum|r|^2); matched: the same "
+                "after the best exposure scale; noise: the reference's own; %zu edge pixels left out)\n", edge_pixels);
+    std::printf("\nwrote:\n");
+    for (const auto& w : written) std::printf("  %s\n", w.c_str());
+    if (ctx.validation_error_count() > 0) {
+        std::fprintf(stderr, "conescope quality: %u Vulkan validation error(s), printed above\n", ctx.validation_error_count());
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace cs

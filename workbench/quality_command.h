@@ -1,0 +1,30 @@
+// `conescope quality`: ConeScope's stages against the Embree reference on the same camera and
+// scene time. Per stage: mean luminance ratio, relative RMSE, exposure-matched relative RMSE
+// and the reference's own noise floor; error maps; on the probe scenes the exact answer, and
+// on the sealed boxes the fraction of outside light that leaks in. Schema conescope-quality/1.
+#pragma once
+
+#include <string>
+
+#include "workbench/session.h"
+
+namespace CLI {
+class App;
+}
+
+namespace cs {
+
+struct QualityOptions {
+    SessionOptions session;
+    int spp = 64;
+    int max_bounces = 32;
+    uint64_t seed = 1;
+    std::string json;  // also write the results here
+};
+
+void add_quality_flags(CLI::App& command, QualityOptions& options);
+// Exit codes: 0 done (the figures are reported, never judged), 1 validation errors or no
+// device, 2 bad input.
+int quality_command(const QualityOptions& options);
+
+}  // namespace cs
