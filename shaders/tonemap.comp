@@ -3,6 +3,7 @@
 // Pass `tonemap`: linear radiance -> exposure -> tone curve -> sRGB-encoded 8-bit.
 #include "shared/gpu_types.h"
 #include "shared/common.glsl"
+#include "shared/tone_curve.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -10,18 +11,10 @@ layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
 layout(set = 0, binding = 1) uniform sampler2D in_radiance;
 layout(set = 0, binding = 2, rgba8) uniform writeonly image2D out_ldr;
 
-// Narkowicz's fit of the ACES filmic curve (2015).
-vec3 aces_fit(vec3 x) {
-    return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
-}
-
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(pixel), frame.frame_info.xy))) return;
     vec3 c = texelFetch(in_radiance, pixel, 0).rgb * frame.tonemap.x;
-    uint op = uint(frame.tonemap.y);
-    if (op == TONEMAP_ACES) c = aces_fit(c);
-    else if (op == TONEMAP_REINHARD) c = c / (1.0 + c);
-    else c = clamp(c, 0.0, 1.0);
+    c = tone_curve(c, uint(frame.tonemap.y));
     imageStore(out_ldr, pixel, vec4(linear_to_srgb(c), 1.0));
 }

@@ -91,3 +91,12 @@ add_executable(reference_tests reference/reference_test.cpp)
 target_compile_options(reference_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(reference_tests PRIVATE cs_reference GTest::gtest_main)
 gtest_discover_tests(reference_tests PROPERTIES LABELS reference TIMEOUT 300)
+
+# `conescope reference` and `quality`: files, figures against the exact answers, bad input, and
+# the recorded baseline (docs/quality-baseline.json).
+add_test(NAME quality_cli_tests
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v quality_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(quality_cli_tests PROPERTIES
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_QUALITY_BASELINE=${CMAKE_SOURCE_DIR}/docs/quality-baseline.json"
+  LABELS cli TIMEOUT 900)

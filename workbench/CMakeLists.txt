@@ -33,6 +33,8 @@ add_library(cs_gui STATIC
   gui/panels.cpp
   gui/views_panel.cpp
   gui/capture_panel.cpp
+  gui/reference_worker.cpp
+  gui/reference_view.cpp
 )
 target_compile_options(cs_gui PRIVATE ${CS_WARNINGS})
 target_link_libraries(cs_gui PUBLIC cs_workbench cs_views PRIVATE cs_imgui_backends CLI11::CLI11 Threads::Threads)

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <tuple>
 
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
@@ -43,13 +45,16 @@ double centre_value(const ImageSnapshot& img, const ImageSnapshot* se, double* s
     int n = 0;
     for (uint32_t y = y0; y <= y1; ++y)
         for (uint32_t x = x0; x <= x1; ++x) {
+            // A pixel's channels come from the same paths: their errors add, not in quadrature.
+            double pixel_se = 0;
             for (uint32_t c = 0; c < 3; ++c) {
-                sum += img.at(x, y, c);
-                if (se) se2 += double(se->at(x, y, c)) * se->at(x, y, c);
-                ++n;
+                sum += img.at(x, y, c) / 3.0;
+                if (se) pixel_se += se->at(x, y, c) / 3.0;
             }
+            se2 += pixel_se * pixel_se;
+            ++n;
         }
-    // The standard error of a mean of n (nearly independent) pixel-channel means.
+    // Pixels are independent: the standard error of their mean.
     if (se_out) *se_out = std::sqrt(se2) / n;
     return sum / n;
 }

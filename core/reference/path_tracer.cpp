@@ -306,7 +306,7 @@ bool ReferenceRenderer::trace_sample(uint32_t x, uint32_t y, uint32_t index, flo
 ReferenceStats ReferenceRenderer::render(ReferenceAccumulator& out,
                                          const std::function<void(const ReferenceAccumulator&, const ReferenceStats&)>& on_pass,
                                          const std::function<void(const ReferenceProgress&)>& on_progress,
-                                         double progress_interval_s) {
+                                         double progress_interval_s, const std::atomic<bool>* cancel) {
     CS_CHECK(out.width() == settings_.width && out.height() == settings_.height, "accumulator size differs from the settings");
     const unsigned threads = settings_.threads ? settings_.threads : std::max(1u, std::thread::hardware_concurrency());
     const uint32_t tiles_x = (settings_.width + kTile - 1) / kTile, tiles_y = (settings_.height + kTile - 1) / kTile;
@@ -317,25 +317,30 @@ ReferenceStats ReferenceRenderer::render(ReferenceAccumulator& out,
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
     uint32_t done = out.samples_;
-    while (done < settings_.spp) {
+    auto cancelled = [&] { return cancel && cancel->load(); };
+    while (done < settings_.spp && !cancelled()) {
         const uint32_t pass_samples = std::min(std::max(done, 1u), settings_.spp - done);  // 1, 1, 2, 4, ...
+        // A cancelled pass would leave some pixels with more samples than others: it works on a
+        // copy of the sums, kept only when the pass completes.
+        std::vector<double> sum = out.sum_, sum_sq = out.sum_sq_;
+        std::vector<uint32_t> geometry_hits = out.geometry_hits_;
         std::atomic<uint32_t> next_tile{0}, tiles_done{0};
         std::atomic<uint64_t> camera{0}, bounce{0}, shadow{0};
         auto work = [&] {
             std::vector<float> estimate(ReferenceAccumulator::kValues);
             RayCounts local;
-            for (uint32_t tile = next_tile++; tile < tile_count; tile = next_tile++) {
+            for (uint32_t tile = next_tile++; tile < tile_count && !cancelled(); tile = next_tile++) {
                 const uint32_t x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
                 for (uint32_t y = y0; y < std::min(y0 + kTile, settings_.height); ++y)
                     for (uint32_t x = x0; x < std::min(x0 + kTile, settings_.width); ++x) {
                         const size_t p = size_t(y) * settings_.width + x;
-                        double* sum = &out.sum_[p * ReferenceAccumulator::kValues];
-                        double* sum_sq = &out.sum_sq_[p * ReferenceAccumulator::kValues];
+                        double* s1 = &sum[p * ReferenceAccumulator::kValues];
+                        double* s2 = &sum_sq[p * ReferenceAccumulator::kValues];
                         for (uint32_t s = done; s < done + pass_samples; ++s) {
-                            if (trace_sample(x, y, s, estimate.data(), local)) ++out.geometry_hits_[p];
+                            if (trace_sample(x, y, s, estimate.data(), local)) ++geometry_hits[p];
                             for (int v = 0; v < ReferenceAccumulator::kValues; ++v) {
-                                sum[v] += estimate[size_t(v)];
-                                sum_sq[v] += double(estimate[size_t(v)]) * estimate[size_t(v)];
+                                s1[v] += estimate[size_t(v)];
+                                s2[v] += double(estimate[size_t(v)]) * estimate[size_t(v)];
                             }
                         }
                     }
@@ -350,7 +355,7 @@ ReferenceStats ReferenceRenderer::render(ReferenceAccumulator& out,
         if (on_progress) {
             // Report while the pass runs, from this thread.
             auto last = elapsed();
-            while (tiles_done.load() < tile_count) {
+            while (tiles_done.load() < tile_count && !cancelled()) {
                 std::this_thread::sleep_for(std::chrono::milliseconds(50));
                 const double now = elapsed();
                 if (now - last < progress_interval_s) continue;
@@ -366,6 +371,10 @@ ReferenceStats ReferenceRenderer::render(ReferenceAccumulator& out,
             }
         }
         for (auto& t : pool) t.join();
+        if (cancelled()) break;
+        out.sum_ = std::move(sum);
+        out.sum_sq_ = std::move(sum_sq);
+        out.geometry_hits_ = std::move(geometry_hits);
         done += pass_samples;
         out.samples_ = done;
         stats.spp = done;

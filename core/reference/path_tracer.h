@@ -105,10 +105,12 @@ public:
     // Renders progressively: passes of 1, 1, 2, 4, ... samples per pixel (so `on_pass` sees the
     // image after each doubling of spp) up to settings.spp. `on_progress` is called from the
     // calling thread about every `progress_interval_s` while a pass runs.
+    // A set `cancel` stops the render between tiles; the pass in progress is then dropped, so
+    // `out` holds the last whole pass.
     ReferenceStats render(ReferenceAccumulator& out,
                           const std::function<void(const ReferenceAccumulator&, const ReferenceStats&)>& on_pass = {},
                           const std::function<void(const ReferenceProgress&)>& on_progress = {},
-                          double progress_interval_s = 1.0);
+                          double progress_interval_s = 1.0, const std::atomic<bool>* cancel = nullptr);
 
     // One path's estimate for every stage (kReferenceStageCount x rgb) through pixel (x, y),
     // sample `index`; returns whether the camera ray hit geometry. Deterministic in its inputs.

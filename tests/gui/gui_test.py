@@ -190,6 +190,43 @@ class ScriptedScreenshot(unittest.TestCase):
 
 
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class ReferenceViews(unittest.TestCase):
+    """The `reference` and `error` views on the sun probe, whose floor ConeScope gets right (3 / pi
+    under the image centre): the reference shows it through the same tone curve, and the error
+    map is white (no error) there."""
+
+    def scripted(self, view):
+        with tempfile.TemporaryDirectory() as tmp:
+            shot = os.path.join(tmp, "shot.png")
+            r = under_xvfb("gui", "--scene", "probe:sun", *RENDER, "--frames", "8", "--view", view, "--screenshot", shot)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "shot.layout.json")) as f:
+                layout = json.load(f)
+            return read_png(shot), layout
+
+    def centre(self, png, layout):
+        r = layout["rects"]["viewport-image"]
+        return pixel(png, int(r["x"] + r["w"] / 2), int(r["y"] + r["h"] / 2))
+
+    def test_reference_view_shows_the_path_traced_floor(self):
+        png, layout = self.scripted("reference")
+        ref = layout["reference"]
+        self.assertTrue(ref["matches_frame"], ref)
+        self.assertGreaterEqual(ref["spp"], 1)
+        # ACES(3 / pi) = 0.794, sRGB-encoded 0.90: 230 of 255, grey (+- 6 for the footprint).
+        for c in self.centre(png, layout)[:3]:
+            self.assertAlmostEqual(c, 230, delta=6)
+        self.assertLess(abs(ref["final"]["mean_ratio"] - 1.0), 0.05, ref)
+
+    def test_error_view_is_white_where_conescope_is_right(self):
+        png, layout = self.scripted("error")
+        self.assertIsNotNone(layout["reference"]["final"])
+        red, green, blue = self.centre(png, layout)[:3]
+        # Within 5 % of the reference: the diverging map is within 11 of white (0.85 * 255 * 0.05).
+        self.assertGreater(min(red, green, blue), 255 - 12, (red, green, blue))
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
 class ShaderHotReloadAndConeView(unittest.TestCase):
     """One scripted run (to keep the suite short) on the cones tab, picking a ground pixel, that
     also edits a shader."""

@@ -198,6 +198,8 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
         RenderWorker worker(std::move(session.ctx), session.scene, s.controls,
                             builtin ? "builtin:" + o.session.scene : fs::absolute(o.session.scene).string(), o.record);
         s.worker = &worker;
+        ReferenceWorker reference(session.scene);
+        s.reference = &reference;
         if (!o.capture.empty()) {
             Status shown = open_capture(s, o.capture);
             if (shown) {
@@ -228,6 +230,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
                 }
                 s.report = r;
                 upload_rgba_texture(s.viewport_texture, int(r->width), int(r->height), r->rgba.data(), true);
+                s.reference_compared_to.reset();  // the reference views redraw over the new frame
                 if (!r->level_bounds.empty() && s.capture_volume.empty()) {  // a capture's volume has its own
                     s.cascade_view.set_level_bounds(r->level_bounds, r->updated_levels);
                     if (s.view_tab == "cascades") s.view_dirty = true;
@@ -241,6 +244,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
                     s.cascade_requested_at = seconds_since_start();
                 }
             }
+            update_reference_view(s);
             const std::string worker_error = worker.error();
             if (!worker_error.empty()) s.error = worker_error;
 
@@ -254,7 +258,8 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
                 } else if (phase == Script::Views) {
                     const bool cascades_on = s.controls.params.get_bool("cascades.enabled");
                     if (!cascades_on || (s.shown_volume && s.shown_pick && !s.view_dirty)) phase = Script::Settle;
-                } else if (phase == Script::Settle && ++settle_frames >= 3 && seconds_since_start() > kScriptMinimumS) {
+                } else if (phase == Script::Settle && ++settle_frames >= 3 && seconds_since_start() > kScriptMinimumS &&
+                           (!shows_reference(s) || s.reference_final)) {  // the reference views wait for its first pass
                     phase = Script::Done;  // this frame is the screenshot
                 }
                 if (seconds_since_start() > kScriptTimeoutS) {
@@ -386,6 +391,19 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
                     layout["cone_pixel"] = {pc.x, pc.y};
                     layout["cone_start_level"] = pc.start_level;
                     layout["cone_origin"] = {pc.origin.x, pc.origin.y, pc.origin.z};
+                }
+                if (shows_reference(s)) {
+                    nlohmann::ordered_json ref = {{"matches_frame", s.reference_matches}};
+                    if (s.shown_reference) ref["spp"] = s.shown_reference->spp;
+                    auto figures = [](const std::optional<ImageComparison>& c) {
+                        return c ? nlohmann::ordered_json{{"mean_ratio", c->mean_ratio}, {"relative_rmse", c->relative_rmse},
+                                                          {"matched_relative_rmse", c->matched_relative_rmse},
+                                                          {"noise_floor", c->noise_floor}}
+                                 : nlohmann::ordered_json(nullptr);
+                    };
+                    ref["final"] = figures(s.reference_final);
+                    ref["irradiance"] = figures(s.reference_irradiance);
+                    layout["reference"] = ref;
                 }
                 layout["validation_errors"] = s.report ? s.report->validation_errors : 0;
                 glfwSwapBuffers(window);

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,8 @@
 #include "core/graph/timing.h"
 #include "views/cascade_view.h"
 #include "views/cone_view.h"
+#include "core/reference/image_error.h"
+#include "workbench/gui/reference_worker.h"
 #include "workbench/gui/render_worker.h"
 
 namespace cs {
@@ -72,6 +75,13 @@ struct GuiState {
     std::string capture_volume;        // the stored cascade texture shown in the cascades view ("" none)
     std::shared_ptr<const CascadeVolume> last_worker_volume;  // so a capture's volume is not replaced by an old live one
 
+    // The `reference` and `error` views (workbench/gui/reference_view.cpp).
+    ReferenceWorker* reference = nullptr;
+    std::shared_ptr<const ReferenceView> shown_reference;      // the one the viewport shows
+    std::shared_ptr<const FrameReport> reference_compared_to;  // the frame it was measured against
+    bool reference_matches = false;  // the shown reference is of the shown frame's camera and size
+    std::optional<ImageComparison> reference_final, reference_irradiance;
+
     // UI frame time
     TimingHistory ui_ms{240};
     double last_ui_ms = 0.0;
@@ -90,6 +100,13 @@ void draw_timings_panel(GuiState& s);
 void draw_parameters_panel(GuiState& s);
 void draw_memory_panel(GuiState& s);
 void draw_views_panel(GuiState& s);
+// Asks the reference worker for the frame shown, and while the `reference` or `error` view is
+// on, puts its image (or the error map) in the viewport texture and measures the frame against
+// it. Returns true when the viewport texture was replaced.
+bool update_reference_view(GuiState& s);
+bool shows_reference(const GuiState& s);
+// The reference's spp and the figures, above the viewport image (reference and error views).
+void draw_reference_status(GuiState& s);
 
 // Uploads RGBA8 pixels (top row first) into `texture`, creating it on first use. `nearest`:
 // magnify without filtering, so the render's own pixels show.

@@ -180,6 +180,7 @@ void draw_viewport_panel(GuiState& s) {
             }
         }
 
+        draw_reference_status(s);
         // A capture's stored image, when the Capture panel asks for it, instead of the live frame.
         const bool from_capture = s.capture_in_viewport && s.capture && s.capture_texture;
         if (from_capture)

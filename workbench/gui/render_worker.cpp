@@ -35,6 +35,10 @@ const std::vector<ViewportView>& viewport_views() {
                      "auto-exposed"},
         {"fail-mask", "upscale fail cases, traced again at full resolution (pass fail-trace)"},
         {"start-level", "the cascade level each pixel's cones start in (P17), level colours"},
+        {"reference", "the Embree path-traced reference of this camera (progressive, lowest priority; restarts when the "
+                      "camera or size changes), through the same tone curve"},
+        {"error", "the final image against the reference: signed relative error of luminance, blue -100 %, white 0, "
+                  "red +100 %"},
     };
     return views;
 }
@@ -409,8 +413,13 @@ void RenderWorker::run() {
                 report->width = low.width;
                 report->height = low.height;
             }
-            if (report->rgba.empty()) {  // final, direct, or a view this configuration lacks
-                if (v != "final" && v != "direct") set_error("view " + v + ": needs the cascades (cascades.enabled=true)");
+            report->camera = controls.camera;
+            if (v == "reference" || v == "error") {
+                report->final_linear = snapshot_image(renderer->radiance());
+                if (sd) report->irradiance_linear = snapshot_image(sd->irradiance());
+            }
+            if (report->rgba.empty()) {  // final, direct, reference, error, or a view this configuration lacks
+                if (v != "final" && v != "direct" && v != "reference" && v != "error") set_error("view " + v + ": needs the cascades (cascades.enabled=true)");
                 report->rgba = display_rgba8(snapshot_image(renderer->ldr()));
             }
             PassGraph& graph = renderer->graph();

@@ -21,6 +21,7 @@
 #include "core/graph/timing.h"
 #include "core/params.h"
 #include "core/scene/scene.h"
+#include "core/snapshot.h"
 #include "core/vk/context.h"
 #include "views/cascade_view.h"
 
@@ -57,6 +58,10 @@ struct FrameReport {
     std::vector<int> updated_levels;
     std::vector<CascadeLevelBounds> level_bounds;  // placement of every level after this frame
     uint32_t validation_errors = 0;
+    // The `reference` and `error` views only: the frame's camera and its linear final radiance
+    // and irradiance, which the reference is measured against (workbench/gui/reference_view).
+    Camera camera;
+    ImageSnapshot final_linear, irradiance_linear;
 };
 
 struct WorkerControls {

@@ -1,0 +1,224 @@
+"""`conescope reference` and `conescope quality` driven as a user would: what they write, their
+figures against the exact answers, and how they refuse bad input. Small sizes keep this quick."""
+import json
+import os
+import subprocess
+import tempfile
+import unittest
+
+EXE = os.environ["CONESCOPE"]
+BASELINE = os.environ["CONESCOPE_QUALITY_BASELINE"]
+STAGE_FILES = ["direct", "one-bounce", "two-bounce", "irradiance", "irradiance-direct", "irradiance-bounce-1",
+               "irradiance-bounce-2"]
+VIEWS = ["final", "direct", "irradiance", "bounce-1", "bounce-2"]
+STAGE_FIELDS = ["view", "conescope", "reference_stage", "kind", "pixels", "mean_luminance_conescope",
+                "mean_luminance_reference", "mean_ratio", "relative_rmse", "exposure_scale", "matched_relative_rmse",
+                "noise_floor"]
+
+
+def conescope(*args, timeout=600):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=timeout)
+
+
+class ReferenceWritesEverything(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.out = os.path.join(cls.tmp.name, "ref")
+        cls.args = ["reference", "--scene", "probe:area-light", "--size", "48x27", "--spp", "16"]
+        cls.result = conescope(*cls.args, "--out", cls.out)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_files_and_progress(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        for name in ["reference.exr", "reference-stderr.exr", "reference.png", "reference.json"] + \
+                [f"stages/{s}.exr" for s in STAGE_FILES] + [f"stages/{s}-stderr.exr" for s in STAGE_FILES]:
+            self.assertTrue(os.path.isfile(os.path.join(self.out, name)), name)
+        for spp in (1, 2, 4, 8, 16):  # a line after each doubling
+            self.assertIn(f"{spp} spp after", self.result.stdout)
+        self.assertIn("M rays/s", self.result.stdout)
+        self.assertEqual([n for n in os.listdir(self.out) if ".tmp-" in n], [])
+
+    def test_json_schema(self):
+        with open(os.path.join(self.out, "reference.json")) as f:
+            j = json.load(f)
+        self.assertEqual(j["schema"], "conescope-reference/1")
+        self.assertEqual(j["scene"], "probe:area-light")
+        self.assertEqual(j["size"], {"width": 48, "height": 27})
+        self.assertTrue(j["complete"])
+        r = j["reference"]
+        self.assertEqual(r["spp"], 16)
+        self.assertEqual(r["rays"]["camera"], 48 * 27 * 16)
+        self.assertGreater(r["rays"]["shadow"], 0)
+        self.assertEqual(r["rays"]["total"], r["rays"]["camera"] + r["rays"]["bounce"] + r["rays"]["shadow"])
+        self.assertGreater(r["rays_per_second"], 0)
+        self.assertEqual([s["name"] for s in r["stages"]], ["final"] + STAGE_FILES)
+        # The floor is lit directly by the square only: no bounce light (the emitter is black,
+        # the floor's light escapes), so the bounce stages are exactly 0.
+        by_name = {s["name"]: s for s in r["stages"]}
+        self.assertGreater(by_name["irradiance-direct"]["mean_rgb"][0], 0.1)
+        self.assertEqual(by_name["irradiance-bounce-1"]["mean_rgb"], [0.0, 0.0, 0.0])
+
+    def test_same_seed_same_image(self):
+        out2 = os.path.join(self.tmp.name, "ref2")
+        r = conescope(*self.args, "--out", out2)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.out, "reference.json")) as f:
+            a = json.load(f)["reference"]["stages"]
+        with open(os.path.join(out2, "reference.json")) as f:
+            b = json.load(f)["reference"]["stages"]
+        self.assertEqual(a, b)
+        out3 = os.path.join(self.tmp.name, "ref3")
+        r = conescope(*self.args, "--seed", "2", "--out", out3)
+        with open(os.path.join(out3, "reference.json")) as f:
+            c = json.load(f)["reference"]["stages"]
+        self.assertNotEqual(a[0]["mean_rgb"], c[0]["mean_rgb"])
+
+
+class QualityOnProbes(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.out = os.path.join(cls.tmp.name, "q")
+        cls.json_file = os.path.join(cls.tmp.name, "extra.json")
+        cls.result = conescope("quality", "--scene", "probe:area-light", "--size", "64x36", "--frames", "4", "--spp",
+                               "16", "--out", cls.out, "--json", cls.json_file, "--validate")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_table_maps_and_json(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        for word in ["stage", "rel.RMSE", "matched", "noise", "probe probe:area-light: exact 0.7348"]:
+            self.assertIn(word, self.result.stdout)
+        for view in VIEWS:
+            for suffix in ["-conescope.exr", "-reference.exr", "-reference-stderr.exr", "-error.exr", "-error.png"]:
+                self.assertTrue(os.path.isfile(os.path.join(self.out, view + suffix)), view + suffix)
+        with open(os.path.join(self.out, "quality.json")) as f:
+            j = json.load(f)
+        with open(self.json_file) as f:
+            self.assertEqual(json.load(f), j)
+        self.assertEqual(j["schema"], "conescope-quality/1")
+        self.assertEqual([s["view"] for s in j["stages"]], VIEWS)
+        for s in j["stages"]:
+            for field in STAGE_FIELDS:
+                self.assertIn(field, s, s["view"])
+        self.assertAlmostEqual(j["probe"]["exact_radiance"], 0.7348, places=3)
+        # The reference's centre pixels (16 spp) agree with the exact value within 5 standard
+        # errors plus 2 % (the 2 x 2 centre pixels' footprint: the radiance falls off from the centre).
+        p = j["probe"]
+        self.assertLess(abs(p["reference_radiance"] - p["exact_radiance"]),
+                        5 * p["reference_standard_error"] + 0.02 * p["exact_radiance"])
+        self.assertGreater(p["conescope_radiance"], 0.0)
+
+    def test_existing_json_refused(self):
+        r = conescope("quality", "--scene", "probe:sun", "--size", "64x36", "--frames", "1", "--out",
+                      os.path.join(self.tmp.name, "q2"), "--json", self.json_file)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--json", r.stderr)
+        self.assertIn("exists", r.stderr)
+
+
+class LeakProbe(unittest.TestCase):
+    def test_sealed_box_reports_the_leak(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = conescope("quality", "--scene", "probe:sealed-box-1", "--size", "64x36", "--frames", "4", "--spp", "4",
+                          "--out", tmp, "--force")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("leak: walls 1 level-0 voxels thick", r.stdout)
+            with open(os.path.join(tmp, "quality.json")) as f:
+                leak = json.load(f)["probe"]["leak"]
+            self.assertEqual(leak["fraction_reference"], 0.0)
+            self.assertGreaterEqual(leak["fraction_conescope"], 0.0)
+            self.assertAlmostEqual(leak["wall_thickness_m"], 0.4, places=5)
+
+
+class BadInput(unittest.TestCase):
+    def expect_refused(self, args, fragment):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "out")
+            r = conescope(*args, *([] if "--out" in args else ["--out", out]))
+            self.assertEqual(r.returncode, 2, f"{args}: {r.stdout} {r.stderr}")
+            self.assertIn(fragment, r.stderr, args)
+            self.assertFalse(os.path.exists(os.path.join(out, "reference.exr")), "wrote output despite bad input")
+            self.assertFalse(os.path.exists(os.path.join(out, "quality.json")), "wrote output despite bad input")
+
+    def test_reference_flags(self):
+        for args, fragment in [
+                (["--spp", "0"], "--spp 0"), (["--spp", "-3"], "--spp -3"), (["--spp", "many"], "--spp"),
+                (["--size", "8x8"], "--size 8x8"), (["--size", "wide"], "--size wide"),
+                (["--max-bounces", "-1"], "--max-bounces -1"), (["--time", "-1"], "--time"),
+                (["--threads", "-2"], "--threads -2"), (["--fov", "0"], "--fov"), (["--eye", "1,2"], "--eye 1,2"),
+                (["--scene", "probe:nope"], "probe:nope: unknown probe scene"),
+                (["--scene", "probe:sealed-box-99"], "probe:sealed-box-99"),
+                (["--scene", "/nonexistent.obj"], "/nonexistent.obj"), (["--bogus"], "bogus")]:
+            self.expect_refused(["reference", "--size", "32x18", "--spp", "1", *args], fragment)
+
+    def test_quality_flags(self):
+        for args, fragment in [
+                (["--spp", "0"], "--spp 0"), (["--max-bounces", "2000"], "--max-bounces 2000"),
+                (["--frames", "0"], "--frames 0"), (["--scene", "probe:nope"], "probe:nope"),
+                (["--set", "cascades.enabled=false"], "cascades.enabled=false"),
+                (["--set", "view.shading=preview-direct"], "not cone-traced")]:
+            self.expect_refused(["quality", "--size", "32x18", "--frames", "1", "--spp", "1", *args], fragment)
+
+    def test_output_directory_is_protected(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "notes.txt"), "w") as f:
+                f.write("keep me")
+            self.expect_refused(["reference", "--size", "32x18", "--spp", "1", "--out", tmp], "--force")
+            with open(os.path.join(tmp, "notes.txt")) as f:
+                self.assertEqual(f.read(), "keep me")
+
+
+class Baseline(unittest.TestCase):
+    """docs/quality-baseline.json: the figures ConeScope reaches, recorded (README "Quality")."""
+
+    @classmethod
+    def setUpClass(cls):
+        with open(BASELINE) as f:
+            cls.doc = json.load(f)
+        cls.by_scene = {r["scene"]: r for r in cls.doc["results"]}
+
+    def test_schema_and_scenes(self):
+        self.assertEqual(self.doc["schema"], "conescope-quality-baseline/1")
+        for scene in ["probe:sun", "probe:sky", "probe:area-light", "probe:point-light", "probe:furnace",
+                      "probe:sealed-box-0.5", "probe:sealed-box-1", "probe:sealed-box-2", "probe:sealed-box-4",
+                      "cornell"]:
+            self.assertIn(scene, self.by_scene)
+            self.assertEqual([s["view"] for s in self.by_scene[scene]["stages"]], VIEWS)
+
+    def test_recorded_reference_matches_the_exact_answers(self):
+        for scene, r in self.by_scene.items():
+            if "probe" not in r:
+                continue
+            p = r["probe"]
+            self.assertLess(abs(p["reference_radiance"] - p["exact_radiance"]),
+                            5 * p["reference_standard_error"] + 0.02 * p["exact_radiance"], scene)
+
+    def test_conescope_today_is_what_was_recorded(self):
+        """Re-measures the area-light probe as recorded: a change to ConeScope's light shows here
+        (then re-record the baseline: README "Quality"), so the light-transport work has its before."""
+        base = self.by_scene["probe:area-light"]
+        with tempfile.TemporaryDirectory() as tmp:
+            size = f'{self.doc["size"]}'
+            r = conescope("quality", "--scene", "probe:area-light", "--size", size, "--frames",
+                          str(self.doc["frames"]), "--spp", "16", "--out", tmp, "--force")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "quality.json")) as f:
+                now = json.load(f)
+        # ConeScope is deterministic on a device; across devices (and against a reference at
+        # other spp) 2 % relative is the tolerance.
+        self.assertAlmostEqual(now["probe"]["conescope_radiance"], base["probe"]["conescope_radiance"],
+                               delta=0.02 * base["probe"]["conescope_radiance"])
+        final_now = now["stages"][0]["mean_luminance_conescope"]
+        final_base = base["stages"][0]["mean_luminance_conescope"]
+        self.assertAlmostEqual(final_now, final_base, delta=0.02 * final_base)
+
+
+if __name__ == "__main__":
+    unittest.main()
