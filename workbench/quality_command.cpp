@@ -74,7 +74,8 @@ ordered_json comparison_json(const ImageComparison& c) {
     return {{"pixels", c.pixels},
             {"mean_luminance_conescope", c.mean_luminance_test},
             {"mean_luminance_reference", c.mean_luminance_reference},
-            {"mean_ratio", c.mean_ratio},
+            // Undefined (null) where the reference is black: the sealed boxes (their leak says it).
+            {"mean_ratio", c.mean_luminance_reference > 0 ? ordered_json(c.mean_ratio) : ordered_json(nullptr)},
             {"relative_rmse", std::isfinite(c.relative_rmse) ? ordered_json(c.relative_rmse) : ordered_json(nullptr)},
             {"exposure_scale", c.exposure_scale},
             {"matched_relative_rmse", c.matched_relative_rmse},
@@ -92,7 +93,109 @@ void add_quality_flags(CLI::App& app, QualityOptions& o) {
     app.add_option("--max-bounces", o.max_bounces, "reference bounces at most")->capture_default_str();
     app.add_option("--seed", o.seed, "reference random seed")->capture_default_str();
     app.add_option("--json", o.json, "also write the results as JSON to this file");
+    app.add_flag("--flicker", o.flicker,
+                 "also the flicker probe: a 16-degree pan over 64 frames, frame-to-frame change against the reference's");
 }
+
+namespace {
+
+// The camera of pan frame i: the scene camera turned about +Y through its eye.
+Camera pan_camera(const Camera& base, int i) {
+    Camera c = base;
+    const double a = glm::radians(kFlickerDegreesPerFrame * i);
+    const glm::vec3 d = base.target - base.eye;
+    const float ca = float(std::cos(a)), sa = float(std::sin(a));
+    c.target = base.eye + glm::vec3(ca * d.x + sa * d.z, d.y, -sa * d.x + ca * d.z);
+    return c;
+}
+
+// sqrt(sum |a - b|^2 / sum |b|^2) over rgb: the change from frame b to frame a.
+double relative_change(const ImageSnapshot& a, const ImageSnapshot& b) {
+    double num = 0, den = 0;
+    for (size_t p = 0; p < size_t(a.width) * a.height; ++p)
+        for (int c = 0; c < 3; ++c) {
+            const double x = a.pixels[4 * p + c], y = b.pixels[4 * p + c];
+            num += (x - y) * (x - y);
+            den += y * y;
+        }
+    return den > 0 ? std::sqrt(num / den) : 0.0;
+}
+
+// The flicker probe: after the stage measurement's warm-up, a slow pan; per frame the relative
+// change of ConeScope's final image and of the reference's (same poses, same scene time, a
+// fixed seed so its noise pattern is the same from pose to pose) and the reference's noise.
+Result<ordered_json> flicker_probe(Session& session, int warmup_frames, uint32_t spp, int max_bounces, uint64_t seed) {
+    std::vector<ImageSnapshot> conescope_frames;
+    const double t0 = (warmup_frames - 1) * kFrameSeconds;
+    {
+        Renderer renderer(*session.ctx, session.scene, session.params, session.size.width, session.size.height);
+        for (int f = 0; f < warmup_frames; ++f) renderer.render_frame(f * kFrameSeconds);
+        for (int i = 0; i < kFlickerFrames; ++i) {
+            renderer.camera() = pan_camera(session.scene.camera, i);
+            renderer.render_frame(t0 + (i + 1) * kFrameSeconds);
+            renderer.finish();
+            conescope_frames.push_back(snapshot_image(renderer.radiance()));
+        }
+    }
+    auto built = ReferenceScene::build(session.scene, t0);
+    if (!built) return built.error();
+    std::printf("flicker: %d ConeScope frames panned; path tracing the %d poses at %u spp\n", kFlickerFrames, kFlickerFrames,
+                spp);
+    std::fflush(stdout);
+    std::vector<ImageSnapshot> reference_frames;
+    double noise2 = 0, ref2 = 0;
+    for (int i = 0; i < kFlickerFrames; ++i) {
+        ReferenceSettings settings;
+        settings.width = session.size.width;
+        settings.height = session.size.height;
+        settings.spp = spp;
+        settings.max_bounces = max_bounces;
+        settings.seed = seed;
+        settings.time_seconds = t0;
+        settings.camera = pan_camera(session.scene.camera, i);
+        ReferenceAccumulator acc(settings.width, settings.height);
+        ReferenceRenderer(**built, settings).render(acc);
+        reference_frames.push_back(acc.mean(ReferenceStage::Final));
+        const ImageSnapshot se = acc.standard_error(ReferenceStage::Final);
+        for (size_t p = 0; p < size_t(se.width) * se.height; ++p)
+            for (int c = 0; c < 3; ++c) {
+                noise2 += double(se.pixels[4 * p + c]) * se.pixels[4 * p + c];
+                ref2 += double(reference_frames.back().pixels[4 * p + c]) * reference_frames.back().pixels[4 * p + c];
+            }
+        if ((i + 1) % 16 == 0) {
+            std::printf("flicker: reference pose %d of %d\n", i + 1, kFlickerFrames);
+            std::fflush(stdout);
+        }
+    }
+    ordered_json per_frame = ordered_json::array();
+    double cs_sum = 0, ref_sum = 0, cs_max = 0, excess_max = 0;
+    for (int i = 1; i < kFlickerFrames; ++i) {
+        const double cs = relative_change(conescope_frames[i], conescope_frames[i - 1]);
+        const double ref = relative_change(reference_frames[i], reference_frames[i - 1]);
+        cs_sum += cs;
+        ref_sum += ref;
+        cs_max = std::max(cs_max, cs);
+        excess_max = std::max(excess_max, cs - ref);
+        per_frame.push_back({{"frame", i}, {"conescope_change", cs}, {"reference_change", ref}});
+    }
+    const int n = kFlickerFrames - 1;
+    ordered_json j = {{"frames", kFlickerFrames},
+                      {"degrees_per_frame", kFlickerDegreesPerFrame},
+                      {"reference_spp", spp},
+                      {"conescope_mean_change", cs_sum / n},
+                      {"reference_mean_change", ref_sum / n},
+                      {"conescope_max_change", cs_max},
+                      {"max_excess_change", excess_max},
+                      {"reference_noise_floor", ref2 > 0 ? std::sqrt(noise2 / ref2) : 0.0},
+                      {"per_frame", per_frame}};
+    std::printf("flicker: frame-to-frame change over a %.0f-degree pan: ConeScope mean %.4f (max %.4f), reference %.4f "
+                "(its noise %.4f); ConeScope's largest excess over the reference %.4f\n",
+                kFlickerDegreesPerFrame * n, cs_sum / n, cs_max, ref_sum / n, j["reference_noise_floor"].get<double>(),
+                excess_max);
+    return j;
+}
+
+}  // namespace
 
 int quality_command(const QualityOptions& o) {
     if (auto s = check_reference_flags(o.spp, o.max_bounces, 0.0, 0); !s) {
@@ -195,8 +298,12 @@ int quality_command(const QualityOptions& o) {
         const ImageSnapshot ref = reference.mean(pair.reference), se = reference.standard_error(pair.reference);
         const std::vector<uint8_t>& mask = info.irradiance ? surface_mask : radiance_mask;
         const ImageComparison c = compare_to_reference(test, ref, se, mask);
-        std::printf("%-11s %-20s %10.4g %10.4g %7.3f %9.3f %9.3f %9.3f\n", pair.view, info.name, c.mean_luminance_test,
-                    c.mean_luminance_reference, c.mean_ratio, c.relative_rmse, c.matched_relative_rmse, c.noise_floor);
+        if (c.mean_luminance_reference > 0)
+            std::printf("%-11s %-20s %10.4g %10.4g %7.3f %9.3f %9.3f %9.3f\n", pair.view, info.name, c.mean_luminance_test,
+                        c.mean_luminance_reference, c.mean_ratio, c.relative_rmse, c.matched_relative_rmse, c.noise_floor);
+        else  // a black reference: no ratio or relative error, only what ConeScope shows
+            std::printf("%-11s %-20s %10.4g %10.4g %7s %9s %9s %9s\n", pair.view, info.name, c.mean_luminance_test,
+                        c.mean_luminance_reference, "-", "-", "-", "-");
         const std::string base = out + "/" + pair.view;
         const ImageSnapshot error = signed_relative_error(test, ref, mask);
         if (!write(base + "-conescope.exr", test, false) || !write(base + "-reference.exr", ref, false) ||
@@ -246,6 +353,15 @@ int quality_command(const QualityOptions& o) {
             }
             j["probe"] = pj;
         }
+    }
+
+    if (o.flicker) {
+        auto flicker = flicker_probe(session, o.session.frames, uint32_t(o.spp), o.max_bounces, o.seed);
+        if (!flicker) {
+            std::fprintf(stderr, "conescope quality: %s\n", flicker.error().message.c_str());
+            return 1;
+        }
+        j["flicker"] = *flicker;
     }
 
     const std::string text = j.dump(2) + "\n";

@@ -20,7 +20,12 @@ struct QualityOptions {
     int max_bounces = 32;
     uint64_t seed = 1;
     std::string json;  // also write the results here
+    bool flicker = false;  // also run the flicker probe: a slow pan over kFlickerFrames frames
 };
+
+// The flicker probe's pan: frames, and degrees of yaw per frame.
+inline constexpr int kFlickerFrames = 64;
+inline constexpr double kFlickerDegreesPerFrame = 0.25;
 
 void add_quality_flags(CLI::App& command, QualityOptions& options);
 // Exit codes: 0 done (the figures are reported, never judged), 1 validation errors or no

@@ -16,6 +16,15 @@ STAGE_FIELDS = ["view", "conescope", "reference_stage", "kind", "pixels", "mean_
                 "noise_floor"]
 
 
+def with_defaults(args, defaults):
+    """args, then each default flag (and its value) that args does not give."""
+    out = list(args)
+    for flag, value in defaults.items():
+        if flag not in args:
+            out += [flag, value]
+    return out
+
+
 def conescope(*args, timeout=600):
     return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=timeout)
 
@@ -137,6 +146,23 @@ class LeakProbe(unittest.TestCase):
             self.assertAlmostEqual(leak["wall_thickness_m"], 0.4, places=5)
 
 
+class FlickerProbe(unittest.TestCase):
+    def test_pan_reports_frame_to_frame_change(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = conescope("quality", "--scene", "probe:sun", "--size", "32x18", "--frames", "1", "--spp", "2", "--flicker",
+                          "--out", tmp, "--force")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("flicker: frame-to-frame change over a 16-degree pan", r.stdout)
+            with open(os.path.join(tmp, "quality.json")) as f:
+                flicker = json.load(f)["flicker"]
+            self.assertEqual(flicker["frames"], 64)
+            self.assertEqual(len(flicker["per_frame"]), 63)
+            # The sun probe's floor is smooth and ConeScope exact on it: a 0.25-degree turn changes
+            # little, in ConeScope as in the reference.
+            self.assertLess(flicker["conescope_mean_change"], 0.1)
+            self.assertGreater(flicker["reference_mean_change"], 0.0)
+
+
 class BadInput(unittest.TestCase):
     def expect_refused(self, args, fragment):
         with tempfile.TemporaryDirectory() as tmp:
@@ -156,7 +182,7 @@ class BadInput(unittest.TestCase):
                 (["--scene", "probe:nope"], "probe:nope: unknown probe scene"),
                 (["--scene", "probe:sealed-box-99"], "probe:sealed-box-99"),
                 (["--scene", "/nonexistent.obj"], "/nonexistent.obj"), (["--bogus"], "bogus")]:
-            self.expect_refused(["reference", "--size", "32x18", "--spp", "1", *args], fragment)
+            self.expect_refused(["reference", *with_defaults(args, {"--size": "32x18", "--spp": "1"})], fragment)
 
     def test_quality_flags(self):
         for args, fragment in [
@@ -164,7 +190,8 @@ class BadInput(unittest.TestCase):
                 (["--frames", "0"], "--frames 0"), (["--scene", "probe:nope"], "probe:nope"),
                 (["--set", "cascades.enabled=false"], "cascades.enabled=false"),
                 (["--set", "view.shading=preview-direct"], "not cone-traced")]:
-            self.expect_refused(["quality", "--size", "32x18", "--frames", "1", "--spp", "1", *args], fragment)
+            self.expect_refused(["quality", *with_defaults(args, {"--size": "32x18", "--frames": "1", "--spp": "1"})],
+                                fragment)
 
     def test_output_directory_is_protected(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -197,8 +224,8 @@ class Baseline(unittest.TestCase):
             if "probe" not in r:
                 continue
             p = r["probe"]
-            self.assertLess(abs(p["reference_radiance"] - p["exact_radiance"]),
-                            5 * p["reference_standard_error"] + 0.02 * p["exact_radiance"], scene)
+            self.assertLessEqual(abs(p["reference_radiance"] - p["exact_radiance"]),
+                                 5 * p["reference_standard_error"] + 0.02 * p["exact_radiance"], scene)
 
     def test_conescope_today_is_what_was_recorded(self):
         """Re-measures the area-light probe as recorded: a change to ConeScope's light shows here
