@@ -314,7 +314,10 @@ ReferenceStats ReferenceRenderer::render(ReferenceAccumulator& out,
     ReferenceStats stats;
     stats.threads = threads;
     const auto start = std::chrono::steady_clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    double callback_seconds = 0.0;  // spent in on_pass (writing files): not tracing, not counted
+    auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - callback_seconds;
+    };
 
     uint32_t done = out.samples_;
     auto cancelled = [&] { return cancel && cancel->load(); };
@@ -382,7 +385,11 @@ ReferenceStats ReferenceRenderer::render(ReferenceAccumulator& out,
         stats.bounce_rays += bounce.load();
         stats.shadow_rays += shadow.load();
         stats.seconds = elapsed();
-        if (on_pass) on_pass(out, stats);
+        if (on_pass) {
+            const auto before = std::chrono::steady_clock::now();
+            on_pass(out, stats);
+            callback_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
+        }
     }
     stats.seconds = elapsed();
     return stats;
