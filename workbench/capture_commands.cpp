@@ -13,6 +13,7 @@
 #include "core/frame/renderer.h"
 #include "core/graph/timing.h"
 #include "core/output/image_writer.h"
+#include "core/scene/probe_scenes.h"
 #include "workbench/camera_path.h"
 #include "workbench/capture_session.h"
 #include "workbench/output_dir.h"
@@ -151,7 +152,7 @@ int record_command(const RecordOptions& o) {
     // A scene file is always embedded (files change and move); a built-in scene is named.
     const bool builtin = o.session.scene == "demo" || o.session.scene == "cornell";
     const CaptureHeader header = make_capture_header(
-        ctx, session.scene, builtin ? "builtin:" + o.session.scene : fs::absolute(o.session.scene).string(),
+        ctx, session.scene, builtin ? "builtin:" + o.session.scene : (is_probe_scene_name(o.session.scene) ? o.session.scene : fs::absolute(o.session.scene).string()),
         !builtin || o.embed_scene, session.params, session.size.width, session.size.height, uint32_t(o.session.frames),
         o.camera_path, o.tolerance);
 

@@ -17,6 +17,7 @@
 
 #include "core/cascades/cascade_export.h"
 #include "core/output/image_writer.h"
+#include "core/scene/probe_scenes.h"
 #include "workbench/gui/capture_panel.h"
 #include "workbench/gui/gui_state.h"
 
@@ -196,7 +197,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
         const Camera scene_camera = session.scene.camera;
         const bool builtin = o.session.scene == "demo" || o.session.scene == "cornell";
         RenderWorker worker(std::move(session.ctx), session.scene, s.controls,
-                            builtin ? "builtin:" + o.session.scene : fs::absolute(o.session.scene).string(), o.record);
+                            builtin ? "builtin:" + o.session.scene : (is_probe_scene_name(o.session.scene) ? o.session.scene : fs::absolute(o.session.scene).string()), o.record);
         s.worker = &worker;
         ReferenceWorker reference(session.scene);
         s.reference = &reference;
