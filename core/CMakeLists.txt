@@ -13,6 +13,7 @@ add_library(cs_core STATIC
   vk/shader_compiler.cpp
   vk/pipeline.cpp
   graph/pass_graph.cpp
+  graph/barrier_plan.cpp
   graph/timing.cpp
   passes/gbuffer_pass.cpp
   passes/preview_direct_pass.cpp

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/graph/barrier_plan.h"
 #include "core/graph/timing.h"
 #include "core/vk/context.h"
 #include "core/vk/resources.h"
@@ -24,23 +25,6 @@
 namespace cs {
 
 inline constexpr uint32_t kFramesInFlight = 2;
-
-// Mixed: a pass that records several kinds of work (e.g. draws, then dispatches) and orders
-// them itself; the graph then synchronises it against all stages.
-enum class PassKind { Compute, Graphics, Transfer, Mixed };
-
-enum class ImageAccess {
-    Sampled,           // texture() in a shader
-    StorageRead,       // imageLoad
-    StorageWrite,      // imageStore, whole image rewritten by the pass
-    StorageReadWrite,  // imageLoad + imageStore
-    ColorAttachment,
-    DepthAttachment,
-    TransferSrc,
-    TransferDst,
-};
-
-enum class BufferAccess { Uniform, StorageRead, StorageWrite, StorageReadWrite, IndirectArgs, Vertex, Index, TransferSrc, TransferDst };
 
 struct ImageUse {
     Image* image = nullptr;
@@ -122,11 +106,6 @@ private:
         bool pending = false;
         FrameRecord record;  // CPU side filled at record time, GPU side when collected
     };
-    struct BufferState {
-        VkPipelineStageFlags2 stages = VK_PIPELINE_STAGE_2_NONE;
-        VkAccessFlags2 access = VK_ACCESS_2_NONE;
-        bool written = false;
-    };
 
     void collect(Slot& slot);
     void insert_barriers(VkCommandBuffer cmd, const PassDesc& pass);
@@ -141,7 +120,7 @@ private:
     uint32_t current_slot_ = 0;
     bool slot_acquired_ = false;
     uint64_t frame_ = 0;
-    std::map<VkBuffer, BufferState> buffer_states_;
+    std::map<VkBuffer, ResourceState> buffer_states_;
     std::chrono::steady_clock::time_point cpu_epoch_;
     uint64_t gpu_epoch_ticks_ = 0;
     bool gpu_epoch_set_ = false;

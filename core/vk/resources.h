@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/vk/context.h"
+#include "core/vk/resource_state.h"
 
 namespace cs {
 
@@ -93,12 +94,8 @@ struct ImageDesc {
 };
 
 // The last use of an image the pass graph knows of; it derives barriers from it.
-struct ImageState {
-    VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
-    VkPipelineStageFlags2 stages = VK_PIPELINE_STAGE_2_NONE;
-    VkAccessFlags2 access = VK_ACCESS_2_NONE;
-    bool written = false;  // the last use wrote it (a later use must wait for it)
-};
+// What the pass graph tracks per image (core/vk/resource_state.h).
+using ImageState = ResourceState;
 
 class Image {
 public:
