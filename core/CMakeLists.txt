@@ -29,9 +29,12 @@ add_library(cs_core STATIC
 )
 target_include_directories(cs_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 target_compile_options(cs_core PRIVATE ${CS_WARNINGS})
+# The shader list as one comma-separated string (a ";" list would split the definition).
+string(REPLACE ";" "," CONESCOPE_SHADER_FILES "${CONESCOPE_SHADER_SOURCES}")
 target_compile_definitions(cs_core PUBLIC
   CONESCOPE_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
-  CONESCOPE_SPIRV_DIR="${CONESCOPE_SPIRV_DIR}")
+  CONESCOPE_SPIRV_DIR="${CONESCOPE_SPIRV_DIR}"
+  CONESCOPE_SHADER_FILES="${CONESCOPE_SHADER_FILES}")
 target_link_libraries(cs_core PUBLIC cs_scene Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
   PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits PkgConfig::OIIO Threads::Threads)
 add_dependencies(cs_core cs_shaders)

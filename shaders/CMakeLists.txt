@@ -1,6 +1,8 @@
 # Every GLSL program of the project, compiled to SPIR-V at build time (cmake/Shaders.cmake).
 set(CONESCOPE_SPIRV_DIR "${CMAKE_BINARY_DIR}/spirv" CACHE INTERNAL "")
-cs_compile_shaders(TARGET cs_shaders OUTPUT_DIR "${CONESCOPE_SPIRV_DIR}" SOURCES
+# The list is also handed to core (CONESCOPE_SHADER_FILES), which checks every compiled file
+# before a renderer is made, so a missing or damaged one is an error naming it, not an abort.
+set(CONESCOPE_SHADER_SOURCES
   gbuffer.vert
   gbuffer.frag
   preview_direct.comp
@@ -22,3 +24,5 @@ cs_compile_shaders(TARGET cs_shaders OUTPUT_DIR "${CONESCOPE_SPIRV_DIR}" SOURCES
   fail_trace.comp
   combine.comp
 )
+set(CONESCOPE_SHADER_SOURCES "${CONESCOPE_SHADER_SOURCES}" CACHE INTERNAL "")
+cs_compile_shaders(TARGET cs_shaders OUTPUT_DIR "${CONESCOPE_SPIRV_DIR}" SOURCES ${CONESCOPE_SHADER_SOURCES})

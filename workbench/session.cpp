@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/frame/renderer.h"
+#include "core/vk/shader_compiler.h"
 #include "workbench/output_dir.h"
 
 namespace cs {
@@ -94,6 +95,12 @@ int open_session(const SessionOptions& o, const std::string& command, Session& s
         return 1;
     }
     session.ctx = std::move(ctx).value();
+    // Every pass loads its SPIR-V when the renderer is made; a missing or damaged file would
+    // abort there, so it is checked here, with the file named.
+    if (auto s = check_project_shaders(); !s) {
+        std::fprintf(stderr, "conescope %s: %s\n", command.c_str(), s.error().message.c_str());
+        return 1;
+    }
     const DeviceInfo& d = session.ctx->info();
     std::printf("device %u: %s (%s), driver %s, Vulkan %s%s\n", d.index, d.name.c_str(), d.type.c_str(),
                 d.driver.c_str(), d.api_version.c_str(), o.validate ? ", validation on" : "");

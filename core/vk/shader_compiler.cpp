@@ -3,7 +3,9 @@
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
+#include <spirv-tools/libspirv.hpp>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -111,6 +113,46 @@ Result<Spirv> load_spirv(const std::string& shader_file) {
     in.read(reinterpret_cast<char*>(code.data()), std::streamsize(size));
     if (code[0] != 0x07230203u) return make_error(path + ": not a SPIR-V file (bad magic number)");
     return code;
+}
+
+std::vector<std::string> project_shader_files() {
+    std::vector<std::string> files;
+    const std::string list = CONESCOPE_SHADER_FILES;  // comma-separated, from CMake
+    size_t start = 0;
+    while (start <= list.size()) {
+        const size_t end = std::min(list.find(',', start), list.size());
+        if (end > start) files.push_back(list.substr(start, end - start));
+        start = end + 1;
+    }
+    return files;
+}
+
+Status check_project_shaders() {
+    spvtools::SpirvTools tools(SPV_ENV_VULKAN_1_3);
+    for (const std::string& file : project_shader_files()) {
+        auto code = load_spirv(file);
+        if (!code) return code.error();
+        std::string first_message;
+        tools.SetMessageConsumer([&](spv_message_level_t, const char*, const spv_position_t& at, const char* message) {
+            if (!first_message.empty()) return;
+            // The message may quote the damaged bytes: keep it printable.
+            for (const char* c = message; *c; ++c) {
+                const unsigned char u = static_cast<unsigned char>(*c);
+                if (u >= 0x20 && u < 0x7f) {
+                    first_message += *c;
+                } else {
+                    char hex[8];
+                    std::snprintf(hex, sizeof hex, "\\x%02x", u);
+                    first_message += hex;
+                }
+            }
+            first_message += " (word " + std::to_string(at.index) + ")";
+        });
+        if (!tools.Validate(code->data(), code->size()))
+            return make_error(spirv_dir() + "/" + file + ".spv: invalid SPIR-V: " + first_message +
+                              "; rebuild the shaders (`make build`)");
+    }
+    return ok_status();
 }
 
 Result<Spirv> compile_glsl_source(const std::string& source, const std::string& virtual_path) {

@@ -22,6 +22,13 @@ std::string spirv_dir();
 // replaced that shader (set_spirv_override): then the replacement.
 Result<Spirv> load_spirv(const std::string& shader_file);
 
+// Every shader the project builds (shaders/CMakeLists.txt), e.g. "tonemap.comp".
+std::vector<std::string> project_shader_files();
+// Loads every project shader as load_spirv would and validates it for Vulkan 1.3 (the rules of
+// spirv-val, SPIRV-Tools): the first that is missing, not SPIR-V or invalid SPIR-V is an error
+// naming its file. Commands call it before they make a renderer, whose passes would abort.
+Status check_project_shaders();
+
 // Hot reload: from now on load_spirv(shader_file) gives `code` (pipelines made afterwards use
 // it; existing pipelines are untouched). Thread-safe.
 void set_spirv_override(const std::string& shader_file, Spirv code);

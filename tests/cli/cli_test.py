@@ -3,6 +3,7 @@ and how it refuses bad input. Small sizes and few frames keep this quick on lava
 import json
 import os
 import re
+import shutil
 import subprocess
 import tempfile
 import unittest
@@ -258,6 +259,47 @@ class BadInputExits2(unittest.TestCase):
             with open(file_out, "w") as f:
                 f.write("x")
             self.expect_refused(["run", *SMALL, "--out", file_out], "not a directory")
+
+
+class DamagedShaderBinaries(unittest.TestCase):
+    """A missing or damaged SPIR-V file is an error naming it (exit 1), not an abort."""
+
+    def run_with(self, damage):
+        spirv = os.environ.get("CONESCOPE_SPIRV_BUILD_DIR")
+        if not spirv:
+            self.skipTest("CONESCOPE_SPIRV_BUILD_DIR not set")
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = os.path.join(tmp, "spirv")
+            shutil.copytree(spirv, copy)
+            damage(copy)
+            env = dict(os.environ, CONESCOPE_SPIRV_DIR=copy)
+            return subprocess.run([EXE, "run", "--scene", "probe:sun", "--size", "32x18", "--frames", "1", "--out",
+                                   os.path.join(tmp, "out")], capture_output=True, text=True, timeout=120, env=env)
+
+    def test_missing_file(self):
+        r = self.run_with(lambda d: os.remove(os.path.join(d, "upscale.comp.spv")))
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("upscale.comp.spv: compiled shader not found", r.stderr)
+
+    def test_not_spirv(self):
+        def damage(d):
+            with open(os.path.join(d, "tonemap.comp.spv"), "wb") as f:
+                f.write(b"not spirv at all")
+        r = self.run_with(damage)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("tonemap.comp.spv: not a SPIR-V file", r.stderr)
+
+    def test_invalid_spirv_with_a_good_header(self):
+        def damage(d):
+            path = os.path.join(d, "combine.comp.spv")
+            with open(path, "rb") as f:
+                data = bytearray(f.read())
+            data[40:48] = b"\xff" * 8  # inside the module: the header still says SPIR-V
+            with open(path, "wb") as f:
+                f.write(data)
+        r = self.run_with(damage)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("combine.comp.spv: invalid SPIR-V", r.stderr)
 
 
 if __name__ == "__main__":
