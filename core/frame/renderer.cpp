@@ -28,9 +28,9 @@ void Renderer::declare_params(ParamRegistry& params) {
         params.mark_live(name);
 }
 
-Renderer::Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params, uint32_t width, uint32_t height)
-    : ctx_(ctx), scene_(scene), params_(params), width_(width), height_(height), camera_(scene.camera),
-      scene_gpu_(ctx, scene) {
+Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint32_t width, uint32_t height)
+    : ctx_(ctx), scene_(std::move(scene)), params_(params), width_(width), height_(height), camera_(scene_.camera),
+      scene_gpu_(ctx, scene_) {
     for (uint32_t i = 0; i < kFramesInFlight; ++i)
         constants_.slots[i] = Buffer(ctx, "frame-constants", sizeof(gpu::FrameConstants),
                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryKind::Upload);
@@ -46,7 +46,7 @@ Renderer::Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params
 
     graph_ = std::make_unique<PassGraph>(ctx);
     if (params.get_bool("cascades.enabled")) {
-        cascades_ = std::make_unique<Cascades>(ctx, cascade_config_from(params), scene_gpu_, scene, constants_);
+        cascades_ = std::make_unique<Cascades>(ctx, cascade_config_from(params), scene_gpu_, scene_, constants_);
         cascades_->add_passes(*graph_);
     }
     gbuffer_pass_ = std::make_unique<GBufferPass>(ctx, scene_gpu_, gbuffer_, constants_);

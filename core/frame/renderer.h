@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <utility>
 
 #include "core/frame/frame_resources.h"
 #include "core/frame/scene_gpu.h"
@@ -25,8 +26,10 @@ public:
     // Declares every pipeline parameter of every pass.
     static void declare_params(ParamRegistry& params);
 
-    // `params` must outlive the renderer; changes to it take effect on the next frame.
-    Renderer(Context& ctx, const Scene& scene, const ParamRegistry& params, uint32_t width, uint32_t height);
+    // The renderer keeps its own copy of `scene` (move one in to save the copy), so no caller's
+    // Scene has to outlive it: a temporary once dangled here. `params` must outlive the renderer;
+    // changes to it take effect on the next frame.
+    Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint32_t width, uint32_t height);
     ~Renderer();
 
     // Records and submits one frame of the scene at time `t_seconds`. Returns at once unless
@@ -60,7 +63,7 @@ public:
 
 private:
     Context& ctx_;
-    const Scene& scene_;
+    const Scene scene_;  // before scene_gpu_ and cascades_, which are built from it
     const ParamRegistry& params_;
     uint32_t width_, height_;
     Camera camera_;

@@ -143,6 +143,8 @@ TEST_F(ScreenTraceTest, DemoOptimizedMatchesReference) {
 // own light) is at least their sum, since a cone trace is linear in the light it gathers.
 // Measured: 0.0095, 0.0016 and 0.0497 W/m^2 (mostly the ceiling light seen through the cones).
 TEST_F(ScreenTraceTest, EachBounceViewGathersItsOwnLight) {
+    // A temporary scene on purpose: the renderer keeps its own copy. When it kept a reference,
+    // frame_constants read this destroyed scene's sun (a stack use after scope under ASan).
     auto r = render(make_cornell_scene(), {"cascades.count=4", "cascades.schedule=all", "trace.scale=1"}, 8);
     ASSERT_TRUE(params_->set("cascades.paused", "true").ok());  // the same cascades for every view
     std::map<std::string, double> mean;

@@ -55,6 +55,13 @@ std::optional<float> ground_height(const Scene& s, float x, float z) {
 
 float max_component(glm::vec3 v) { return std::max(v.x, std::max(v.y, v.z)); }
 
+// Bit-for-bit equality of two vectors' contents. Not memcmp on data() alone: an empty vector's
+// data() may be null, and memcmp of a null pointer is undefined even for 0 bytes (UBSan).
+template <typename T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
 TEST(DemoSceneTest, IsDeterministicBitForBit) {
     const Scene a = make_demo_scene();
     const Scene b = make_demo_scene();
@@ -64,12 +71,10 @@ TEST(DemoSceneTest, IsDeterministicBitForBit) {
         const Mesh& mb = b.meshes[i];
         EXPECT_EQ(ma.name, mb.name);
         ASSERT_EQ(ma.vertices.size(), mb.vertices.size()) << ma.name;
-        EXPECT_EQ(0, std::memcmp(ma.vertices.data(), mb.vertices.data(), ma.vertices.size() * sizeof(Vertex)))
-            << ma.name;
+        EXPECT_TRUE(same_bytes(ma.vertices, mb.vertices)) << ma.name;
         EXPECT_EQ(ma.indices, mb.indices) << ma.name;
         ASSERT_EQ(ma.path.waypoints.size(), mb.path.waypoints.size());
-        EXPECT_EQ(0, std::memcmp(ma.path.waypoints.data(), mb.path.waypoints.data(),
-                                 ma.path.waypoints.size() * sizeof(glm::vec3)));
+        EXPECT_TRUE(same_bytes(ma.path.waypoints, mb.path.waypoints)) << ma.name;
     }
     ASSERT_EQ(a.capsules.size(), b.capsules.size());
     for (size_t i = 0; i < a.capsules.size(); ++i) {
