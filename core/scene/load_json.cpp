@@ -98,16 +98,18 @@ public:
     }
 
     glm::vec3 vec3(const Json& j, const std::string& key) const {
-        bool ok = j.is_array() && j.size() == 3;
-        if (ok) {
-            for (const Json& e : j) ok = ok && e.is_number();
-        }
-        if (!ok) fail("'" + key + "' must be an array of 3 numbers, got " + describe(j));
+        if (!j.is_array() || j.size() != 3) fail("'" + key + "' must be an array of 3 numbers, got " + describe(j));
         glm::vec3 v;
-        for (int i = 0; i < 3; ++i) {
-            const double d = j[static_cast<size_t>(i)].get<double>();
-            if (!std::isfinite(d)) fail("'" + key + "' must hold finite numbers");
-            v[i] = static_cast<float>(d);
+        for (size_t i = 0; i < 3; ++i) {
+            const std::string element = key + "[" + std::to_string(i) + "]";
+            const Json& e = j[i];
+            if (!e.is_number()) {
+                const bool short_value = e.is_string() || e.is_boolean();  // arrays and objects may be long
+                fail("'" + element + "' must be a number, got " + describe(e) + (short_value ? " " + e.dump() : ""));
+            }
+            const double d = e.get<double>();
+            if (!std::isfinite(d)) fail("'" + element + "' must be a finite number");
+            v[static_cast<int>(i)] = static_cast<float>(d);
         }
         return v;
     }

@@ -76,6 +76,37 @@ std::vector<std::string> mtllib_names(const std::string& line) {
     return names;
 }
 
+// tinyobjloader reads "nan", "inf" and other non-numbers in a `v` line as 0 without a word,
+// and takes 1e30 as it is (the bounds and the camera framing then overflow), so the pre-scan
+// checks the three coordinates of every vertex itself: each must be a number, finite and within
+// kMaxSceneCoordinate. A fourth value (w) or vertex colours after them are left to tinyobjloader.
+Status check_vertex_line(const std::string& path, const std::vector<std::string>& toks, long vertex,
+                         size_t line_no) {
+    const std::string where = path + ": vertex " + std::to_string(vertex) + " (line " + std::to_string(line_no) + ")";
+    if (toks.size() < 4) {
+        return make_error(where + ": has " + std::to_string(toks.size() - 1) + " coordinates; a vertex needs x, y and z");
+    }
+    static const char* kAxis[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+        const std::string& t = toks[size_t(k) + 1];
+        errno = 0;
+        char* end = nullptr;
+        const double d = std::strtod(t.c_str(), &end);
+        // strtod reads hexadecimal floats, tinyobjloader does not (it would give 0).
+        if (end == t.c_str() || *end != '\0' || t.find_first_of("xX") != std::string::npos) {
+            return make_error(where + ": " + kAxis[k] + " coordinate '" + t + "' is not a number");
+        }
+        if (std::isnan(d) || (std::isinf(d) && errno != ERANGE)) {  // ERANGE: 1e400, too large
+            return make_error(where + ": " + kAxis[k] + " coordinate '" + t + "' is not a finite number");
+        }
+        if (std::abs(d) > double(kMaxSceneCoordinate)) {
+            return make_error(where + ": " + kAxis[k] + " coordinate " + t +
+                              " is beyond the scene bound (each coordinate must be within [-1e6, 1e6] m)");
+        }
+    }
+    return ok_status();
+}
+
 struct PreScan {
     size_t faces = 0;
     std::vector<std::pair<std::string, size_t>> usemtl;                // name, line
@@ -112,7 +143,11 @@ Status prescan_obj(const std::string& path, const std::string& text, PreScan& sc
         if (toks.empty()) continue;
         const size_t line_no = li + 1;
         const std::string& key = toks[0];
-        if (key == "v") { ++seen[0]; continue; }
+        if (key == "v") {
+            ++seen[0];
+            if (auto st = check_vertex_line(path, toks, seen[0], line_no); !st) return st;
+            continue;
+        }
         if (key == "vt") { ++seen[1]; continue; }
         if (key == "vn") { ++seen[2]; continue; }
         if (key == "usemtl") {

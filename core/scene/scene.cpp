@@ -51,6 +51,15 @@ bool finite(const glm::vec3& v) {
 
 bool non_negative(const glm::vec3& v) { return v.x >= 0.0f && v.y >= 0.0f && v.z >= 0.0f; }
 
+// Called on finite positions only.
+Status check_bound(const glm::vec3& p, const std::string& what) {
+    if (glm::any(glm::greaterThan(glm::abs(p), glm::vec3(kMaxSceneCoordinate)))) {
+        return make_error(what + " " + vec_text(p) + " is beyond the scene bound (each coordinate must be within "
+                          "[-1e6, 1e6] m)");
+    }
+    return ok_status();
+}
+
 Status check_path(const Path& path, const std::string& where) {
     for (size_t i = 0; i < path.waypoints.size(); ++i) {
         if (!finite(path.waypoints[i])) {
@@ -185,6 +194,7 @@ Status validate_scene(const Scene& scene, const std::string& source) {
             const Vertex& v = mesh.vertices[i];
             const std::string vwhere = where + ": vertex " + std::to_string(i);
             if (!finite(v.position)) return make_error(vwhere + ": position is not finite");
+            if (auto st = check_bound(v.position, vwhere + ": position"); !st) return st;
             if (!finite(v.normal)) return make_error(vwhere + ": normal is not finite");
             const float len = glm::length(v.normal);
             if (!(len > 1e-6f)) return make_error(vwhere + ": normal is zero");
@@ -207,6 +217,7 @@ Status validate_scene(const Scene& scene, const std::string& source) {
             !std::isfinite(c.radius)) {
             return make_error(where + ": base, height, radius or albedo is not finite");
         }
+        if (auto st = check_bound(c.base, where + ": base"); !st) return st;
         if (!(c.radius > 0.0f)) {
             return make_error(where + ": radius must be > 0, got " + std::to_string(c.radius));
         }
@@ -225,6 +236,7 @@ Status validate_scene(const Scene& scene, const std::string& source) {
         if (!finite(l.position) || !finite(l.intensity) || !std::isfinite(l.radius)) {
             return make_error(where + ": position, intensity or radius is not finite");
         }
+        if (auto st = check_bound(l.position, where + ": position"); !st) return st;
         if (!non_negative(l.intensity)) {
             return make_error(where + ": intensity " + vec_text(l.intensity) + " is negative");
         }

@@ -148,8 +148,15 @@ Result<Scene> load_obj_scene(const std::string& path);
 Result<Scene> load_gltf_scene(const std::string& path);
 Result<Scene> load_json_scene(const std::string& path);
 
+// The largest magnitude a scene position (vertex, capsule, point light, camera) may have, in
+// metres. Far beyond any scene this workbench is for (the demo is ~100 m across), and small
+// enough that bounds, camera framing and voxel coordinates stay finite and float-precise
+// (float spacing at 1e6 is 0.06 m); a vertex at 1e30 once overflowed the camera framing.
+inline constexpr float kMaxSceneCoordinate = 1e6f;
+
 // Checks invariants every pass relies on (indices in range, materials in range, finite
-// numbers, unit-ish normals); loaders call it, so a Scene that came from load_scene is valid.
+// numbers, positions within kMaxSceneCoordinate, unit-ish normals); loaders call it, so a Scene
+// that came from load_scene is valid.
 Status validate_scene(const Scene& scene, const std::string& source);
 
 // --- Helpers the loaders share (usable by tools too) ---

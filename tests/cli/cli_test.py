@@ -246,6 +246,17 @@ class BadInputExits2(unittest.TestCase):
         bad = os.path.join(DATA, "cli", "bad_syntax.json")
         self.expect_refused(["run", "--scene", bad], "bad_syntax.json:3")
 
+    def test_bad_numbers_in_scenes(self):
+        scenes = os.path.join(DATA, "scenes")
+        self.expect_refused(["run", "--scene", os.path.join(scenes, "nan_vertex.obj")],
+                            "nan_vertex.obj: vertex 3 (line 4): y coordinate 'nan' is not a finite number")
+        self.expect_refused(["run", "--scene", os.path.join(scenes, "json", "nan_mesh.json")],
+                            "nan_vertex.obj: vertex 3 (line 4)")
+        self.expect_refused(["run", "--scene", os.path.join(scenes, "huge_vertex.obj")],
+                            "huge_vertex.obj: vertex 2 (line 3): x coordinate 1e30 is beyond the scene bound")
+        self.expect_refused(["run", "--scene", os.path.join(scenes, "json", "eye_string.json")],
+                            "'camera.eye[2]' must be a number, got a string \"x\"")
+
     def test_output_directory_is_protected(self):
         with tempfile.TemporaryDirectory() as tmp:
             precious = os.path.join(tmp, "notes.txt")

@@ -148,6 +148,22 @@ TEST(LoadJsonTest, WrongTypeNamesTheKeyPath) {
     EXPECT_EQ(r.error().message, path + ": 'sun.irradiance' must be an array of 3 numbers, got a string");
 }
 
+TEST(LoadJsonTest, ANonNumberInAVectorIsNamedByItsIndex) {
+    const std::string path = data("json/eye_string.json");
+    auto r = load_json_scene(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, path + ": 'camera.eye[2]' must be a number, got a string \"x\"");
+}
+
+TEST(LoadJsonTest, ANanVertexInTheMeshNamesBothFilesAndTheLine) {
+    const std::string path = data("json/nan_mesh.json");
+    auto r = load_json_scene(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_TRUE(contains(r.error().message, path + ": 'mesh': ")) << r.error().message;
+    EXPECT_TRUE(contains(r.error().message, "nan_vertex.obj: vertex 3 (line 4): y coordinate 'nan' is not a finite number"))
+        << r.error().message;
+}
+
 TEST(LoadJsonTest, ZeroSunDirectionIsAnError) {
     const std::string path = data("json/zero_sun.json");
     auto r = load_json_scene(path);
@@ -175,7 +191,11 @@ TEST(LoadJsonTest, OtherBadInputs) {
         {"{" + mesh + ", \"camera\": [1]}", "'camera' must be an object, got an array of 1"},
         {"{" + mesh + ", \"sky\": {\"radiance\": [0.1, -0.2, 0.3]}}", "'sky.radiance' must not be negative"},
         {"{" + mesh + ", \"sun\": {\"irradiance\": [-1, 0, 0]}}", "'sun.irradiance' must not be negative"},
-        {"{" + mesh + ", \"sun\": {\"direction\": [0, 1, \"up\"]}}", "'sun.direction' must be an array of 3 numbers"},
+        {"{" + mesh + ", \"sun\": {\"direction\": [0, 1, \"up\"]}}", "'sun.direction[2]' must be a number, got a string \"up\""},
+        {"{" + mesh + ", \"camera\": {\"target\": [null, 1, 2]}}", "'camera.target[0]' must be a number, got null"},
+        {"{" + mesh + ", \"camera\": {\"eye\": [0, true, 2]}}", "'camera.eye[1]' must be a number, got a boolean true"},
+        {"{" + mesh + ", \"point_lights\": [{\"position\": [0, [1], 0], \"intensity\": [1, 1, 1]}]}",
+         "'point_lights[0].position[1]' must be a number, got an array of 1"},
         {"{" + mesh + ", \"default_albedo\": [1.2, 0.5, 0.5]}", "'default_albedo' must be in [0, 1]"},
         {"{" + mesh + ", \"default_albedo\": [-0.1, 0.5, 0.5]}", "'default_albedo' must be in [0, 1]"},
         {"{" + mesh + ", \"point_lights\": {}}", "'point_lights' must be an array, got an object"},

@@ -229,11 +229,53 @@ TEST(LoadObjTest, BinaryGarbageDoesNotCrash) {
     for (int i = 0; i < 4096; ++i) junk.push_back(static_cast<char>((i * 7919 + 13) & 0xff));
     auto r = load_obj_scene(dir.write("junk.obj", junk));
     EXPECT_FALSE(r.ok());
-    // A coordinate too large for a float is caught by validation.
-    auto inf = load_obj_scene(dir.write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1e39 0\nf 1 2 3\n"));
-    ASSERT_FALSE(inf.ok());
-    EXPECT_TRUE(contains(inf.error().message, "inf.obj")) << inf.error().message;
-    EXPECT_TRUE(contains(inf.error().message, "not finite")) << inf.error().message;
+}
+
+// tinyobjloader reads "nan" and "inf" as 0 and 1e30 as it is; the loader refuses each, naming the
+// vertex and its line, before tinyobjloader sees the file.
+TEST(LoadObjTest, NanVertexGivesVertexAndLine) {
+    const std::string path = data("nan_vertex.obj");
+    auto r = load_obj_scene(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, path + ": vertex 3 (line 4): y coordinate 'nan' is not a finite number");
+}
+
+TEST(LoadObjTest, HugeVertexNamesTheSceneBound) {
+    const std::string path = data("huge_vertex.obj");
+    auto r = load_obj_scene(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, path + ": vertex 2 (line 3): x coordinate 1e30 is beyond the scene bound (each "
+                                        "coordinate must be within [-1e6, 1e6] m)");
+}
+
+TEST(LoadObjTest, OtherBadVertices) {
+    TempDir dir;
+    struct Case {
+        const char* text;
+        const char* expect;
+    } cases[] = {
+        {"v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n", "vertex 2 (line 2): x coordinate 'inf' is not a finite number"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 -Infinity\nf 1 2 3\n", "vertex 3 (line 3): z coordinate '-Infinity' is not a finite number"},
+        {"v 0 0 0\nv 1 0 0\nv 0 NaN 0\nf 1 2 3\n", "vertex 3 (line 3): y coordinate 'NaN' is not a finite number"},
+        // Too large for a float (and for a double): beyond the bound, not "not finite".
+        {"v 0 0 0\nv 1 0 0\nv 0 1e39 0\nf 1 2 3\n", "vertex 3 (line 3): y coordinate 1e39 is beyond the scene bound"},
+        {"v 0 0 0\nv 1 0 0\nv 0 -1e400 0\nf 1 2 3\n", "vertex 3 (line 3): y coordinate -1e400 is beyond the scene bound"},
+        {"v 0 0 0\nv 1 0 1000001\nv 0 1 0\nf 1 2 3\n", "vertex 2 (line 2): z coordinate 1000001 is beyond"},
+        {"# c\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 x\r\nf 1 2 3\r\n", "vertex 3 (line 4): z coordinate 'x' is not a number"},
+        {"v 0 0 0\nv 1 0 0\nv 0x1 1 0\nf 1 2 3\n", "vertex 3 (line 3): x coordinate '0x1' is not a number"},
+        {"v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", "vertex 2 (line 2): has 2 coordinates; a vertex needs x, y and z"},
+    };
+    int i = 0;
+    for (const Case& c : cases) {
+        const std::string path = dir.write("case" + std::to_string(i++) + ".obj", c.text);
+        auto r = load_obj_scene(path);
+        ASSERT_FALSE(r.ok()) << c.text;
+        EXPECT_TRUE(contains(r.error().message, path + ": " + c.expect)) << r.error().message;
+    }
+    // At the bound, a w coordinate and vertex colours after x y z: still loads.
+    const std::string ok = dir.write("ok.obj", "v 0 0 0 1\nv 1e6 0 0 1 0.5 0.5 0.5\nv 0 -1e6 0\nf 1 2 3\n");
+    auto r = load_obj_scene(ok);
+    ASSERT_TRUE(r.ok()) << r.error().message;
 }
 
 }  // namespace

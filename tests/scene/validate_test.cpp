@@ -55,6 +55,12 @@ TEST(ValidateTest, CatchesBrokenInvariants) {
     expect_error([](Scene& s) { s.meshes[0].vertices[1].material = 1; }, {"mesh 'tri'", "material 1 out of range"});
     expect_error([=](Scene& s) { s.meshes[0].vertices[2].position.y = nan; }, {"mesh 'tri'", "vertex 2", "not finite"});
     expect_error([=](Scene& s) { s.meshes[0].vertices[0].normal.x = inf; }, {"mesh 'tri'", "normal"});
+    // Positions beyond kMaxSceneCoordinate (1e6 m), e.g. from a glTF, where no line is known.
+    expect_error([](Scene& s) { s.meshes[0].vertices[1].position.x = 1e30f; },
+                 {"mesh 'tri'", "vertex 1", "beyond the scene bound", "[-1e6, 1e6] m"});
+    expect_error([](Scene& s) { s.capsules[0].base.z = -2e6f; }, {"capsule 'walker'", "base", "beyond the scene bound"});
+    expect_error([](Scene& s) { s.point_lights.push_back({{0, 1e7f, 0}, {1, 1, 1}, 0.1f}); },
+                 {"point light 0", "position", "beyond the scene bound"});
     expect_error([](Scene& s) { s.meshes[0].vertices[0].normal = glm::vec3(0.0f); }, {"mesh 'tri'", "normal is zero"});
     expect_error([](Scene& s) { s.meshes[0].vertices[0].normal = {0, 0, 3}; }, {"mesh 'tri'", "not unit length"});
     expect_error([](Scene& s) { s.capsules[0].radius = 0.0f; }, {"capsule 'walker'", "radius"});
