@@ -21,6 +21,18 @@ if(CONESCOPE_WERROR)
   list(APPEND CS_WARNINGS -Werror)
 endif()
 
+# AddressSanitizer and UBSan for the whole build (`make test-sanitize` configures build-sanitize/
+# with it). vptr is left out: it needs RTTI, and Debian's glslang is built without. Any UBSan
+# finding aborts (no recover), as an ASan one does, so a finding fails the test that hit it.
+option(CONESCOPE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(CONESCOPE_SANITIZE)
+  # -Wno-maybe-uninitialized: with ASan, GCC 12 warns about libstdc++'s own <regex> (GCC bug
+  # 105616, a false positive), which -Werror would make fatal.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -Wno-maybe-uninitialized)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)  # before glslang: its config needs Threads::Threads
 find_package(Vulkan REQUIRED)
