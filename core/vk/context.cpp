@@ -4,6 +4,11 @@
 #include <cstdio>
 #include <cstring>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
+
 #include "core/check.h"
 
 namespace cs {
@@ -197,6 +202,23 @@ Result<VkInstance> create_instance(bool validation, bool debug_utils) {
     return instance;
 }
 
+// ASan builds only (make test-sanitize): the Vulkan loader unloads the driver and the layers
+// in vkDestroyInstance, so by the time LeakSanitizer runs at exit, what they leaked (the
+// validation layer does) comes from "<unknown module>" and no suppression can name it. Marking
+// every library loaded now as never-unloaded (RTLD_NOLOAD | RTLD_NODELETE) keeps them mapped,
+// so .ci/lsan.supp can suppress them by name while leaks of our own code still fail the test.
+void pin_loaded_libraries() {
+#if defined(__SANITIZE_ADDRESS__)
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, size_t, void*) {
+            if (info->dlpi_name && info->dlpi_name[0] == '/')
+                dlopen(info->dlpi_name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+            return 0;
+        },
+        nullptr);
+#endif
+}
+
 }  // namespace
 
 Result<std::vector<DeviceInfo>> Context::list_devices() {
@@ -320,6 +342,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
     VkResult r = vkCreateDevice(ctx->physical_, &device_info, nullptr, &ctx->device_);
     if (r != VK_SUCCESS)
         return make_error("cannot create a Vulkan device on " + ctx->info_.name + " (" + vk_result_name(r) + ")");
+    pin_loaded_libraries();
     vkGetDeviceQueue(ctx->device_, ctx->queue_family_, 0, &ctx->queue_);
     ctx->cmd_push_descriptor_set = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
         vkGetDeviceProcAddr(ctx->device_, "vkCmdPushDescriptorSetKHR"));
