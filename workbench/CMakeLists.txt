@@ -23,6 +23,13 @@ add_library(cs_imgui_backends STATIC
 )
 target_include_directories(cs_imgui_backends PUBLIC /usr/include/imgui/backends)
 target_link_libraries(cs_imgui_backends PUBLIC PkgConfig::IMGUI glfw OpenGL::GL ${CMAKE_DL_LIBS})
+if(CONESCOPE_SANITIZE)
+  # ImGui 1.86's GL loader fills `GL3WglProc ptr[53]` with 54 entry points (imgl3w's
+  # load_procs, imgui_impl_opengl3_loader.h:751): the 54th lands inside the same union, so it is
+  # harmless, but UBSan's bounds check aborts every GUI start. Not our code to fix (Debian's
+  # sources; upstream later sized the array from the name list): no bounds check in this library.
+  target_compile_options(cs_imgui_backends PRIVATE -fno-sanitize=bounds)
+endif()
 
 # The workbench GUI: `conescope gui` (workbench/gui/).
 add_library(cs_gui STATIC

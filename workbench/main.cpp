@@ -61,6 +61,9 @@ int main(int argc, char** argv) {
     CLI::App* run_cmd = app.add_subcommand("run", "render frames of a scene headless and write images and timings");
     cs::add_session_flags(*run_cmd, run.session);
     run_cmd->add_flag("--dump-passes", run.dump_passes, "also write every pass's 2D output images to DIR/passes/");
+    run_cmd->add_option("--progress", run.progress_every,
+                        "every N frames print 'run: frame F/N, S s, rss M MiB' to stderr (0: never)")
+        ->check(CLI::Range(0, 100000));
 
     cs::ExportOptions export_options;
     export_options.session.frames = 64;

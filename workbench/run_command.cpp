@@ -1,8 +1,11 @@
 #include "workbench/run_command.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "core/cascades/cascade_export.h"
 #include "core/cascades/cascades.h"
@@ -48,6 +51,16 @@ RunInfo run_info(const Session& session, const Renderer& renderer, int frames, b
     return info;
 }
 
+// The process's resident set in MiB (Linux /proc; -1 where it cannot be read).
+double resident_mib() {
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    while (std::getline(status, line)) {
+        if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // "VmRSS:  1234 kB"
+    }
+    return -1.0;
+}
+
 int write_failed(const char* command, const Status& s) {
     std::fprintf(stderr, "conescope %s: %s\n", command, s.error().message.c_str());
     return 2;
@@ -74,7 +87,14 @@ int run_command(const RunOptions& o) {
     std::vector<std::string> written;
     {
         Renderer renderer(ctx, session.scene, session.params, session.size.width, session.size.height);
-        for (int f = 0; f < o.session.frames; ++f) renderer.render_frame(f * kFrameSeconds);
+        const auto start = std::chrono::steady_clock::now();
+        for (int f = 0; f < o.session.frames; ++f) {
+            renderer.render_frame(f * kFrameSeconds);
+            if (o.progress_every > 0 && ((f + 1) % o.progress_every == 0 || f + 1 == o.session.frames)) {
+                const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                std::fprintf(stderr, "run: frame %d/%d, %.1f s, rss %.1f MiB\n", f + 1, o.session.frames, s, resident_mib());
+            }
+        }
         renderer.finish();
 
         if (auto s = write_exr(out + "/final.exr", snapshot_image(renderer.radiance())); !s) return write_failed("run", s);

@@ -13,6 +13,9 @@ namespace cs {
 struct RunOptions {
     SessionOptions session;
     bool dump_passes = false;
+    // Every this many frames (0: never) a line on stderr: frame, seconds since the first frame,
+    // resident memory. For long runs such as tests/soak/soak.py.
+    int progress_every = 0;
 };
 
 struct ExportOptions {

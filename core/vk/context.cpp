@@ -202,11 +202,9 @@ Result<VkInstance> create_instance(bool validation, bool debug_utils) {
     return instance;
 }
 
-// ASan builds only (make test-sanitize): the Vulkan loader unloads the driver and the layers
-// in vkDestroyInstance, so by the time LeakSanitizer runs at exit, what they leaked (the
-// validation layer does) comes from "<unknown module>" and no suppression can name it. Marking
-// every library loaded now as never-unloaded (RTLD_NOLOAD | RTLD_NODELETE) keeps them mapped,
-// so .ci/lsan.supp can suppress them by name while leaks of our own code still fail the test.
+}  // namespace
+
+// See context.h: ASan builds only.
 void pin_loaded_libraries() {
 #if defined(__SANITIZE_ADDRESS__)
     dl_iterate_phdr(
@@ -218,8 +216,6 @@ void pin_loaded_libraries() {
         nullptr);
 #endif
 }
-
-}  // namespace
 
 Result<std::vector<DeviceInfo>> Context::list_devices() {
     auto instance = create_instance(false, false);

@@ -44,6 +44,14 @@ private:
     std::map<std::string, uint64_t> bytes_;
 };
 
+// ASan builds only (make test-sanitize; a no-op otherwise): marks every shared library loaded
+// now as never unloaded. The Vulkan loader unloads the driver and layers in vkDestroyInstance,
+// GLX its GL driver at exit, so what they leaked came from "<unknown module>" by the time
+// LeakSanitizer ran, and no suppression could name it; pinned, .ci/lsan.supp suppresses them
+// by library name, while leaks in our own code still fail the test. Context::create calls it
+// once the device exists; `conescope gui` once its GL context does.
+void pin_loaded_libraries();
+
 class Context {
 public:
     static Result<std::unique_ptr<Context>> create(const ContextOptions& options);

@@ -17,6 +17,7 @@
 
 #include "core/cascades/cascade_export.h"
 #include "core/output/image_writer.h"
+#include "core/vk/context.h"
 #include "workbench/gui/capture_panel.h"
 #include "workbench/gui/gui_state.h"
 
@@ -164,6 +165,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
+    pin_loaded_libraries();  // the GL driver, for LeakSanitizer (core/vk/context.h)
 
     int exit_code = 0;
     std::string scripted_error;
