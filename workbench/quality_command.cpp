@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -258,18 +259,10 @@ int quality_command(const QualityOptions& o) {
         return 1;
     }
 
-    // Masks: pixels wholly on geometry or wholly sky; edge pixels (partly covered in the
-    // reference's pixel footprint, a point sample in the G-buffer) are left out of every figure.
+    // Edge pixels (partly covered in the reference's footprint) are left out of every figure.
     const ImageSnapshot ref_final = reference.mean(ReferenceStage::Final);
-    const size_t count = size_t(settings.width) * settings.height;
-    std::vector<uint8_t> radiance_mask(count), surface_mask(count);
-    size_t edge_pixels = 0;
-    for (size_t p = 0; p < count; ++p) {
-        const float coverage = ref_final.pixels[4 * p + 3];
-        surface_mask[p] = coverage == 1.0f;
-        radiance_mask[p] = coverage == 1.0f || coverage == 0.0f;
-        edge_pixels += !radiance_mask[p];
-    }
+    const std::vector<uint8_t> radiance_mask = coverage_mask(ref_final, false), surface_mask = coverage_mask(ref_final, true);
+    const size_t edge_pixels = size_t(std::count(radiance_mask.begin(), radiance_mask.end(), 0));
 
     std::vector<std::string> written;
     auto write = [&](const std::string& path, const ImageSnapshot& img, bool png) -> bool {

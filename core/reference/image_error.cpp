@@ -20,6 +20,15 @@ void check_same_size(const ImageSnapshot& a, const ImageSnapshot& b) {
 
 }  // namespace
 
+std::vector<uint8_t> coverage_mask(const ImageSnapshot& reference, bool surfaces_only) {
+    std::vector<uint8_t> mask(size_t(reference.width) * reference.height);
+    for (size_t p = 0; p < mask.size(); ++p) {
+        const float coverage = reference.pixels[4 * p + 3];
+        mask[p] = surfaces_only ? coverage == 1.0f : (coverage == 1.0f || coverage == 0.0f);
+    }
+    return mask;
+}
+
 ImageComparison compare_to_reference(const ImageSnapshot& t, const ImageSnapshot& r, const ImageSnapshot& se,
                                      const std::vector<uint8_t>& mask) {
     check_same_size(t, r);

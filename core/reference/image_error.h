@@ -27,6 +27,13 @@ struct ImageComparison {
 
 double luminance(float r, float g, float b);
 
+// The pixels a comparison counts, from a reference image's coverage (its alpha: the fraction of
+// the pixel's samples that hit geometry). Pixels partly covered are left out: the G-buffer
+// point-samples the pixel centre, the reference integrates its footprint, so they differ by
+// aliasing, not by light. `surfaces_only`: wholly geometry (irradiance stages); otherwise
+// wholly geometry or wholly sky (radiance stages).
+std::vector<uint8_t> coverage_mask(const ImageSnapshot& reference, bool surfaces_only);
+
 // `test`, `reference` and `reference_stderr` are RGBA of one size; `mask` (one byte a pixel,
 // or empty: all) picks the pixels.
 ImageComparison compare_to_reference(const ImageSnapshot& test, const ImageSnapshot& reference,

@@ -169,6 +169,16 @@ TEST(ImageError, ComparisonFigures) {
     EXPECT_NEAR(e.pixels[0], -0.5, 1e-6);
 }
 
+TEST(ImageError, CoverageMaskLeavesOutPartlyCoveredPixels) {
+    ImageSnapshot ref;
+    ref.width = 3;
+    ref.height = 1;
+    ref.channels = 4;
+    ref.pixels = {0, 0, 0, 0.0f, 0, 0, 0, 0.5f, 0, 0, 0, 1.0f};  // sky, an edge, geometry
+    EXPECT_EQ(coverage_mask(ref, false), (std::vector<uint8_t>{1, 0, 1}));
+    EXPECT_EQ(coverage_mask(ref, true), (std::vector<uint8_t>{0, 0, 1}));
+}
+
 TEST(ProbeScenes, EveryNameBuildsAndValidates) {
     for (const auto& name : probe_scene_names()) {
         auto probe = make_probe_scene(name);

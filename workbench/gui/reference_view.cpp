@@ -32,16 +32,6 @@ ImageSnapshot tonemapped(const ImageSnapshot& radiance, const ParamRegistry& par
     return out;
 }
 
-std::vector<uint8_t> masks(const ImageSnapshot& reference_final, bool surfaces_only) {
-    // As `conescope quality`: pixels wholly sky or wholly geometry in the reference's footprint.
-    std::vector<uint8_t> mask(size_t(reference_final.width) * reference_final.height);
-    for (size_t p = 0; p < mask.size(); ++p) {
-        const float coverage = reference_final.pixels[4 * p + 3];
-        mask[p] = surfaces_only ? coverage == 1.0f : (coverage == 1.0f || coverage == 0.0f);
-    }
-    return mask;
-}
-
 }  // namespace
 
 bool update_reference_view(GuiState& s) {
@@ -60,7 +50,7 @@ bool update_reference_view(GuiState& s) {
     if (!s.reference_matches || r->final_linear.pixels.empty()) return false;  // the GI frame shows meanwhile
 
     const ReferenceView& ref = *latest;
-    const std::vector<uint8_t> radiance_mask = masks(ref.final, false), surface_mask = masks(ref.final, true);
+    const std::vector<uint8_t> radiance_mask = coverage_mask(ref.final, false), surface_mask = coverage_mask(ref.final, true);
     s.reference_final = compare_to_reference(r->final_linear, ref.final, ref.final_stderr, radiance_mask);
     if (!r->irradiance_linear.pixels.empty() && r->irradiance_linear.width == ref.width)
         s.reference_irradiance = compare_to_reference(r->irradiance_linear, ref.irradiance, ref.irradiance_stderr, surface_mask);
