@@ -47,6 +47,9 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 # The reference path tracer (core/reference/): Embree 3 (Debian 12's libembree-dev is 3.13).
 find_package(embree 3 REQUIRED)
+# Shader reflection (core/vk/shader_reflection.cpp): SPIRV-Cross's C API, Debian's
+# libspirv-cross-c-shared-dev.
+find_package(spirv_cross_c_shared REQUIRED)
 
 # The workbench GUI (views/, workbench/gui/): GLFW window, OpenGL 3 Dear ImGui, VTK views.
 # Without COMPONENTS find_package(VTK) looks for Qt and fails on Debian 12.

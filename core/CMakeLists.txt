@@ -11,9 +11,11 @@ add_library(cs_core STATIC
   vk/context.cpp
   vk/resources.cpp
   vk/shader_compiler.cpp
+  vk/shader_reflection.cpp
   vk/pipeline.cpp
   graph/pass_graph.cpp
   graph/barrier_plan.cpp
+  graph/binding_table.cpp
   graph/timing.cpp
   passes/gbuffer_pass.cpp
   passes/preview_direct_pass.cpp
@@ -36,7 +38,7 @@ target_compile_definitions(cs_core PUBLIC
   CONESCOPE_SPIRV_DIR="${CONESCOPE_SPIRV_DIR}"
   CONESCOPE_SHADER_FILES="${CONESCOPE_SHADER_FILES}")
 target_link_libraries(cs_core PUBLIC cs_scene Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
-  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits PkgConfig::OIIO Threads::Threads)
+  PRIVATE spirv-cross-c-shared glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits PkgConfig::OIIO Threads::Threads)
 add_dependencies(cs_core cs_shaders)
 
 # The reference path tracer on Embree: CPU only, beside the passes (it touches none of them).

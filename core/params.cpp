@@ -166,4 +166,32 @@ std::vector<std::string> ParamRegistry::names() const {
     return out;
 }
 
+void FloatParam::declare(ParamRegistry& p) const {
+    p.declare_float(name, def, min, max, description);
+    if (liveness == Liveness::Live) p.mark_live(name);
+}
+
+void IntParam::declare(ParamRegistry& p) const {
+    p.declare_int(name, def, min, max, description);
+    if (liveness == Liveness::Live) p.mark_live(name);
+}
+
+void BoolParam::declare(ParamRegistry& p) const {
+    p.declare_bool(name, def, description);
+    if (liveness == Liveness::Live) p.mark_live(name);
+}
+
+void ChoiceParam::declare(ParamRegistry& p) const {
+    p.declare_choice(name, def, choices, description);
+    if (liveness == Liveness::Live) p.mark_live(name);
+}
+
+size_t ChoiceParam::read(const ParamRegistry& p) const {
+    const std::string& value = p.get_choice(name);
+    for (size_t i = 0; i < choices.size(); ++i)
+        if (choices[i] == value) return i;
+    CS_CHECK(false, (std::string("parameter ") + name + " holds a value it does not declare").c_str());
+    return 0;
+}
+
 }  // namespace cs

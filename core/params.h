@@ -69,4 +69,48 @@ private:
     uint64_t generation_ = 0;
 };
 
+// One declaration per parameter: its name, default, range, description and whether it is live,
+// in one place beside the pass that reads it. `declare` registers it (so --set, scene files,
+// the UI and captures know it); `read` gives its typed value. A pass reads its parameters by
+// these handles, once a frame, into a settings struct, never by a string it could mistype.
+enum class Liveness { NewRenderer, Live };
+
+struct FloatParam {
+    const char* name;
+    double def, min, max;
+    const char* description;
+    Liveness liveness = Liveness::NewRenderer;
+    void declare(ParamRegistry& p) const;
+    float read(const ParamRegistry& p) const { return float(p.get_float(name)); }
+};
+
+struct IntParam {
+    const char* name;
+    int def, min, max;
+    const char* description;
+    Liveness liveness = Liveness::NewRenderer;
+    void declare(ParamRegistry& p) const;
+    int read(const ParamRegistry& p) const { return p.get_int(name); }
+};
+
+struct BoolParam {
+    const char* name;
+    bool def;
+    const char* description;
+    Liveness liveness = Liveness::NewRenderer;
+    void declare(ParamRegistry& p) const;
+    bool read(const ParamRegistry& p) const { return p.get_bool(name); }
+};
+
+struct ChoiceParam {
+    const char* name;
+    const char* def;
+    std::vector<std::string> choices;
+    const char* description;
+    Liveness liveness = Liveness::NewRenderer;
+    void declare(ParamRegistry& p) const;
+    // The index of the value in `choices`.
+    size_t read(const ParamRegistry& p) const;
+};
+
 }  // namespace cs

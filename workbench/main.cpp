@@ -8,6 +8,7 @@
 #include "core/params.h"
 #include "core/vk/context.h"
 #include "workbench/bench_command.h"
+#include "core/graph/binding_table.h"
 #include "workbench/capture_commands.h"
 #include "workbench/gui/gui_command.h"
 #include "workbench/quality_command.h"
@@ -160,18 +161,25 @@ int main(int argc, char** argv) {
         return 2;
     }
     // No command: the workbench on the demo scene.
-    if (gui_cmd->parsed() || argc == 1) return cs::gui_command(gui, gui_cmd);
-    if (run_cmd->parsed()) return cs::run_command(run);
-    if (export_cascades->parsed()) return cs::export_cascades_command(export_options);
-    if (bench_cascades->parsed()) return cs::bench_cascades_command(bench);
-    if (bench_cmd->parsed()) return cs::bench_trace_command(bench_trace);
-    if (record_cmd->parsed()) return cs::record_command(record);
-    if (replay_cmd->parsed()) return cs::replay_command(replay);
-    if (compare_cmd->parsed()) return cs::compare_command(compare);
-    if (reference_cmd->parsed()) return cs::reference_command(reference);
-    if (quality_cmd->parsed()) return cs::quality_command(quality);
-    if (app.got_subcommand("devices")) return devices_command();
-    if (app.got_subcommand("params")) return params_command();
+    // A pass whose shader is missing, fails reflection or disagrees with its binding table
+    // cannot be set up: the error names the pass, the shader and the binding (exit 1).
+    try {
+        if (gui_cmd->parsed() || argc == 1) return cs::gui_command(gui, gui_cmd);
+        if (run_cmd->parsed()) return cs::run_command(run);
+        if (export_cascades->parsed()) return cs::export_cascades_command(export_options);
+        if (bench_cascades->parsed()) return cs::bench_cascades_command(bench);
+        if (bench_cmd->parsed()) return cs::bench_trace_command(bench_trace);
+        if (record_cmd->parsed()) return cs::record_command(record);
+        if (replay_cmd->parsed()) return cs::replay_command(replay);
+        if (compare_cmd->parsed()) return cs::compare_command(compare);
+        if (reference_cmd->parsed()) return cs::reference_command(reference);
+        if (quality_cmd->parsed()) return cs::quality_command(quality);
+        if (app.got_subcommand("devices")) return devices_command();
+        if (app.got_subcommand("params")) return params_command();
+    } catch (const cs::SetupError& e) {
+        std::fprintf(stderr, "conescope: %s\n", e.what());
+        return 1;
+    }
     std::printf("%s", app.help().c_str());
     return 0;
 }

@@ -7,38 +7,58 @@ namespace cs {
 
 float CascadeConfig::level_voxel_size(int level) const { return voxel_size * std::pow(ratio, float(level)); }
 
+namespace {
+
+const IntParam kCount{"cascades.count", 6, 1, 8, "number of voxel cascade levels (P1)"};
+const IntParam kResolution{"cascades.resolution", 32, 8, 64, "voxels per axis in each level (P1); a multiple of 8"};
+const FloatParam kVoxelSize{"cascades.voxel_size", 0.4, 0.01, 100.0, "voxel edge of level 0, metres (P1)"};
+const FloatParam kRatio{"cascades.ratio", 2.0, 1.25, 4.0, "voxel size ratio between consecutive levels (P1)"};
+const ChoiceParam kSchedule{"cascades.schedule", "ctz", {"ctz", "round-robin", "all"},
+                            "which levels update each frame (P5): ctz (one a frame, level l every 2^(l+1) frames), "
+                            "round-robin, or all every frame"};
+const FloatParam kFarSplit{"cascades.far_split", 4.0, 1.0, 32.0,
+                           "distance, in voxels of the level, where the far-cone texture takes over (P14, P18)"};
+const BoolParam kPaused{"cascades.paused", false,
+                        "skip every cascade-update pass; the cascades keep their state (benchmarks, inspection)",
+                        Liveness::Live};
+const BoolParam kFreezeLight{"cascades.debug_freeze_light", false,
+                             "DEBUG: skip cascade-light, -propagate, -precombine and -far (scrolling and voxelization "
+                             "still run), to inspect what scrolling alone does",
+                             Liveness::Live};
+const FloatParam kBoostScale{"bounce.boost_scale", 10.0, 0.0, 100.0,
+                             "P11: bounce_diff = min(scale * max(second - first, 0), ...)"};
+const FloatParam kBoostLimit{"bounce.boost_limit", 0.5, 0.0, 10.0, "P11: ... limit * second bounce)"};
+
+}  // namespace
+
 void declare_cascade_params(ParamRegistry& p) {
-    p.declare_int("cascades.count", 6, 1, 8, "number of voxel cascade levels (P1)");
-    p.declare_int("cascades.resolution", 32, 8, 64, "voxels per axis in each level (P1); a multiple of 8");
-    p.declare_float("cascades.voxel_size", 0.4, 0.01, 100.0, "voxel edge of level 0, metres (P1)");
-    p.declare_float("cascades.ratio", 2.0, 1.25, 4.0, "voxel size ratio between consecutive levels (P1)");
-    p.declare_choice("cascades.schedule", "ctz", {"ctz", "round-robin", "all"},
-                     "which levels update each frame (P5): ctz (one a frame, level l every 2^(l+1) frames), "
-                     "round-robin, or all every frame");
-    p.declare_float("cascades.far_split", 4.0, 1.0, 32.0,
-                    "distance, in voxels of the level, where the far-cone texture takes over (P14, P18)");
-    p.declare_bool("cascades.paused", false,
-                   "skip every cascade-update pass; the cascades keep their state (benchmarks, inspection)");
-    p.declare_bool("cascades.debug_freeze_light", false,
-                   "DEBUG: skip cascade-light, -propagate, -precombine and -far (scrolling and voxelization "
-                   "still run), to inspect what scrolling alone does");
-    p.declare_float("bounce.boost_scale", 10.0, 0.0, 100.0, "P11: bounce_diff = min(scale * max(second - first, 0), ...)");
-    p.declare_float("bounce.boost_limit", 0.5, 0.0, 10.0, "P11: ... limit * second bounce)");
+    kCount.declare(p);
+    kResolution.declare(p);
+    kVoxelSize.declare(p);
+    kRatio.declare(p);
+    kSchedule.declare(p);
+    kFarSplit.declare(p);
+    kPaused.declare(p);
+    kFreezeLight.declare(p);
+    kBoostScale.declare(p);
+    kBoostLimit.declare(p);
 }
 
 CascadeConfig cascade_config_from(const ParamRegistry& p) {
     CascadeConfig c;
-    c.count = p.get_int("cascades.count");
-    c.resolution = p.get_int("cascades.resolution") / 8 * 8;
-    c.voxel_size = float(p.get_float("cascades.voxel_size"));
-    c.ratio = float(p.get_float("cascades.ratio"));
-    c.schedule = p.get_choice("cascades.schedule");
-    c.far_split_voxels = float(p.get_float("cascades.far_split"));
-    c.debug_freeze_light = p.get_bool("cascades.debug_freeze_light");
-    c.boost_scale = float(p.get_float("bounce.boost_scale"));
-    c.boost_limit = float(p.get_float("bounce.boost_limit"));
+    c.count = kCount.read(p);
+    c.resolution = kResolution.read(p) / 8 * 8;
+    c.voxel_size = kVoxelSize.read(p);
+    c.ratio = kRatio.read(p);
+    c.schedule = kSchedule.choices[kSchedule.read(p)];
+    c.far_split_voxels = kFarSplit.read(p);
+    c.debug_freeze_light = kFreezeLight.read(p);
+    c.boost_scale = kBoostScale.read(p);
+    c.boost_limit = kBoostLimit.read(p);
     return c;
 }
+
+CascadeLiveSettings CascadeLiveSettings::read(const ParamRegistry& p) { return {kPaused.read(p), kFreezeLight.read(p)}; }
 
 std::vector<int> levels_for_frame(const std::string& schedule, uint64_t frame, int count) {
     if (count <= 1) return {0};

@@ -32,6 +32,12 @@ struct CascadeConfig {
 
 void declare_cascade_params(ParamRegistry& params);
 CascadeConfig cascade_config_from(const ParamRegistry& params);
+// The live cascade parameters (cascades.paused, cascades.debug_freeze_light), read once a frame.
+struct CascadeLiveSettings {
+    bool paused = false;
+    bool freeze_light = false;
+    static CascadeLiveSettings read(const ParamRegistry& params);
+};
 
 // P5: the levels updated on frame `frame` (counted from 0). `ctz`: one level a frame,
 // level = ctz(frame | ~((1 << (count - 1)) - 1)), so levels 0 .. count-1 update on 1/2, 1/4, ...

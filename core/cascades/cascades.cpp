@@ -20,20 +20,20 @@ Image make_volume(Context& ctx, const std::string& name, uint32_t w, uint32_t h,
     return create_image_3d(ctx, name, format, w, h, d, VK_IMAGE_USAGE_STORAGE_BIT);
 }
 
-
-ComputePipeline load_compute(Context& ctx, const char* file, const std::vector<VkDescriptorType>& bindings) {
-    auto code = load_spirv(file);
-    CS_CHECK(code.ok(), code.ok() ? "" : code.error().message.c_str());
-    std::string name = file;
-    name = name.substr(0, name.find('.'));
+// The pass name of a compute shader: its file name in kebab case ("cascade_light.comp" is
+// pass "cascade-light").
+std::string pass_name_of(const std::string& shader_file) {
+    std::string name = shader_file.substr(0, shader_file.find('.'));
     std::replace(name.begin(), name.end(), '_', '-');
-    return create_compute_pipeline(ctx, name, *code, bindings, sizeof(gpu::CascadePush));
+    return name;
 }
 
-constexpr auto kUbo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-constexpr auto kSsbo = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-constexpr auto kStorage = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-constexpr auto kSampled = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+ComputePipeline load_compute(Context& ctx, const std::string& file, const BindingTable& table) {
+    return create_pass_pipeline(ctx, pass_name_of(file), file, table, sizeof(gpu::CascadePush));
+}
+
+constexpr auto RW = ImageAccess::StorageReadWrite;  // a level's region of a shared volume
+constexpr auto R = ImageAccess::StorageRead;
 
 }  // namespace
 
@@ -45,6 +45,8 @@ std::vector<std::pair<std::string, Image*>> CascadeTextures::inspectable() {
 }
 
 struct Cascades::Pipelines {
+    BindingTable scroll_bindings, voxelize_bindings, solid_fill_bindings, resolve_bindings, inject_bindings,
+        light_bindings, propagate_bindings, precombine_bindings, far_bindings;
     PipelineLayout voxelize_layout;
     UniqueHandle<VkPipeline> voxelize;
     ComputePipeline solid_fill, resolve, inject, light, propagate, precombine, far, scroll;
@@ -52,9 +54,66 @@ struct Cascades::Pipelines {
 
 const std::vector<std::string>& Cascades::pass_names() {
     static const std::vector<std::string> names = {
-        "cascade-scroll", "cascade-scroll-commit", "cascade-voxelize",  "cascade-inject", "cascade-light",
-        "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far"};
+        "cascade-scroll", "cascade-scroll-commit", "cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill",
+        "cascade-resolve", "cascade-inject", "cascade-light", "cascade-light-commit", "cascade-propagate",
+        "cascade-precombine", "cascade-far"};
     return names;
+}
+
+// One table per pass, binding for binding as its shader declares them (checked when its
+// pipeline is made).
+void Cascades::make_binding_tables() {
+    auto& t = textures_;
+    Pipelines& p = *pipelines_;
+    VkSampler linear = linear_;
+    p.scroll_bindings.uniform(0, constants_)
+        .sampled_image(1, t.direct, linear)
+        .sampled_image(2, t.bounce, linear)
+        .sampled_image(3, t.bounce_bounce, linear)
+        .storage_image(4, t.direct_next, RW)
+        .storage_image(5, t.bounce_next, RW)
+        .storage_image(6, t.bounce_bounce_next, RW);
+    p.voxelize_bindings.uniform(0, constants_)
+        .storage_buffer(1, scene_.materials(), BufferAccess::StorageRead)
+        .storage_image(2, t.voxel_accum, RW)
+        .storage_image(3, t.voxel_winding, RW);
+    p.solid_fill_bindings.uniform(0, constants_).storage_image(1, t.voxel_winding, RW);
+    p.resolve_bindings.uniform(0, constants_)
+        .storage_image(1, t.voxel_accum, RW)
+        .storage_image(2, t.voxel_winding, RW)
+        .storage_image(3, t.albedo, RW)
+        .storage_image(4, t.normal, RW)
+        .storage_image(5, t.occlusion, RW)
+        .storage_image(6, t.emission, RW);
+    p.inject_bindings.uniform(0, constants_)
+        .uniform(1, frame_constants_.slots)
+        .storage_buffer(2, scene_.lights(), BufferAccess::StorageRead)
+        .storage_image(3, t.albedo, R)
+        .storage_image(4, t.emission, R)
+        .storage_image(5, t.input, RW);
+    p.light_bindings.uniform(0, constants_)
+        .sampled_image(1, t.occlusion, linear)
+        .sampled_image(2, t.input, linear)
+        .sampled_image(3, t.direct, linear)
+        .sampled_image(4, t.bounce, linear)
+        .sampled_image(5, t.albedo, linear)
+        .sampled_image(6, t.normal, linear)
+        .storage_image(7, t.direct_next, RW)
+        .storage_image(8, t.bounce_next, RW)
+        .storage_image(9, t.bounce_bounce_next, RW);
+    // Reads the finer level's light (sampled) where it writes the coarser one's: GENERAL layout.
+    p.propagate_bindings.uniform(0, constants_)
+        .sampled_image(1, t.direct, linear)
+        .sampled_image(2, t.bounce, linear)
+        .sampled_image(3, t.bounce_bounce, linear)
+        .storage_image(4, t.direct, RW)
+        .storage_image(5, t.bounce, RW)
+        .storage_image(6, t.bounce_bounce, RW);
+    p.precombine_bindings.uniform(0, constants_)
+        .storage_image(1, t.bounce_bounce, R)
+        .storage_image(2, t.occlusion, R)
+        .storage_image(3, t.precombined, RW);
+    p.far_bindings.uniform(0, constants_).sampled_image(1, t.precombined, linear).storage_image(2, t.far, RW);
 }
 
 Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, const Scene& scene_desc,
@@ -85,14 +144,7 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
                                &t.bounce, &t.bounce_bounce, &t.direct_next, &t.bounce_next,
                                &t.bounce_bounce_next, &t.precombined, &t.far, &t.voxel_accum, &t.voxel_winding};
     ctx.submit_and_wait([&](VkCommandBuffer cmd) {
-        for (Image* image : all) {
-            transition_image(cmd, *image, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                             VK_ACCESS_2_TRANSFER_WRITE_BIT);
-            VkClearColorValue zero{};
-            VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-            vkCmdClearColorImage(cmd, image->handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
-            image->state.written = true;
-        }
+        for (Image* image : all) clear_image_to_zero(cmd, *image);
     });
 
     for (auto& b : constants_)
@@ -102,21 +154,21 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     linear_ = create_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
 
     pipelines_ = std::make_unique<Pipelines>();
+    make_binding_tables();
     Pipelines& p = *pipelines_;
-    p.solid_fill = load_compute(ctx, "cascade_solid_fill.comp", {kUbo, kStorage});
-    p.resolve = load_compute(ctx, "cascade_resolve.comp", {kUbo, kStorage, kStorage, kStorage, kStorage, kStorage, kStorage});
-    p.inject = load_compute(ctx, "cascade_inject.comp", {kUbo, kUbo, kSsbo, kStorage, kStorage, kStorage});
-    p.light = load_compute(ctx, "cascade_light.comp",
-                           {kUbo, kSampled, kSampled, kSampled, kSampled, kSampled, kSampled, kStorage, kStorage, kStorage});
-    p.propagate = load_compute(ctx, "cascade_propagate.comp", {kUbo, kSampled, kSampled, kSampled, kStorage, kStorage, kStorage});
-    p.precombine = load_compute(ctx, "cascade_precombine.comp", {kUbo, kStorage, kStorage, kStorage});
-    p.far = load_compute(ctx, "cascade_far.comp", {kUbo, kSampled, kStorage});
-    p.scroll = load_compute(ctx, "cascade_scroll.comp", {kUbo, kSampled, kSampled, kSampled, kStorage, kStorage, kStorage});
+    p.scroll = load_compute(ctx, "cascade_scroll.comp", p.scroll_bindings);
+    p.solid_fill = load_compute(ctx, "cascade_solid_fill.comp", p.solid_fill_bindings);
+    p.resolve = load_compute(ctx, "cascade_resolve.comp", p.resolve_bindings);
+    p.inject = load_compute(ctx, "cascade_inject.comp", p.inject_bindings);
+    p.light = load_compute(ctx, "cascade_light.comp", p.light_bindings);
+    p.propagate = load_compute(ctx, "cascade_propagate.comp", p.propagate_bindings);
+    p.precombine = load_compute(ctx, "cascade_precombine.comp", p.precombine_bindings);
+    p.far = load_compute(ctx, "cascade_far.comp", p.far_bindings);
 
     // The voxelization pipeline: no attachments; the fragment shader writes with atomics.
-    p.voxelize_layout = create_push_descriptor_layout(ctx, {kUbo, kSsbo, kStorage, kStorage},
-                                                      VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
-                                                      sizeof(gpu::VoxelizePush));
+    const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    p.voxelize_layout = create_pass_layout(ctx, "cascade-voxelize", {"cascade_voxelize.vert", "cascade_voxelize.frag"},
+                                           p.voxelize_bindings, stages, sizeof(gpu::VoxelizePush));
     MeshPipelineDesc desc;
     desc.name = "cascade-voxelize";
     desc.vertex_shader = "cascade_voxelize.vert";
@@ -134,6 +186,7 @@ void Cascades::prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& cam
     gpu::CascadeConstants& c = constants_cpu_;
     if (paused_) {  // nothing moves, nothing updates; the screen passes still need the constants
         updated_.clear();
+        propagate_from_ = config_.count;
         for (int l = 0; l < CASCADE_MAX_LEVELS; ++l) c.previous[l] = c.levels[l];
         std::memcpy(constants_[slot].mapped(), &c, sizeof(c));
         return;
@@ -156,6 +209,9 @@ void Cascades::prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& cam
         c.levels[l].origin_voxel = glm::vec4(glm::vec3(state.min_index) * s, s);
         c.levels[l].min_index = glm::ivec4(state.min_index, state.filled ? 1 : 0);
     }
+    // Propagation (P12) runs from the level below the lowest updated one (its finer light
+    // replaces the fresh coarse trace in the middle of the updated level) up the whole chain.
+    propagate_from_ = updated_.empty() ? config_.count : std::max(0, *std::min_element(updated_.begin(), updated_.end()) - 1);
     const auto& dirs = cascade_directions();
     for (int i = 0; i < kCascadeDirections; ++i) c.directions[i] = glm::vec4(dirs[size_t(i)], 4.0f * kPi / 16.0f);
     c.info = glm::uvec4(uint32_t(config_.count), uint32_t(config_.resolution), 0u, uint32_t(frame));
@@ -170,10 +226,11 @@ void Cascades::prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& cam
 }
 
 void Cascades::record_per_level(PassContext& pc, const ComputePipeline& pipeline, const std::vector<int>& levels,
-                                DescriptorPush push, uint32_t groups_z_per_level) {
+                                uint32_t groups_z_per_level) {
     const uint32_t r = uint32_t(config_.resolution);
     vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
-    push.push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout.layout);
+    pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout.layout);
+    // The levels' regions of the volumes are disjoint: one dispatch after another, no barrier.
     for (int l : levels) {
         gpu::CascadePush constants{glm::ivec4(l, 0, 0, 0)};
         vkCmdPushConstants(pc.cmd, pipeline.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
@@ -194,230 +251,139 @@ void Cascades::record_commit(PassContext& pc, const std::vector<int>& levels, Im
     }
 }
 
-void Cascades::record_voxelize(PassContext& pc) {
-    const uint32_t r = uint32_t(config_.resolution);
-    auto& t = textures_;
-    Pipelines& p = *pipelines_;
-    const Buffer& constants = constants_[pc.slot];
-    for (int l : voxelized_) {
-        VkClearColorValue zero{};
-        VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-        memory_barrier_all(pc.cmd);
-        vkCmdClearColorImage(pc.cmd, t.voxel_accum.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
-        vkCmdClearColorImage(pc.cmd, t.voxel_winding.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
-        memory_barrier_all(pc.cmd);
-
-        VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        rendering.renderArea = {{0, 0}, {4 * r, 4 * r}};
-        rendering.layerCount = 1;
-        vkCmdBeginRendering(pc.cmd, &rendering);
-        VkViewport viewport{0.0f, 0.0f, float(4 * r), float(4 * r), 0.0f, 1.0f};
-        VkRect2D scissor{{0, 0}, {4 * r, 4 * r}};
-        vkCmdSetViewport(pc.cmd, 0, 1, &viewport);
-        vkCmdSetScissor(pc.cmd, 0, 1, &scissor);
-        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.voxelize);
-        DescriptorPush()
-            .uniform(constants)
-            .storage(scene_.materials())
-            .storage_image(t.voxel_accum)
-            .storage_image(t.voxel_winding)
-            .push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.voxelize_layout.layout);
-        for (int axis = 0; axis < 3; ++axis) {
-            for (size_t i = 0; i < scene_.meshes().size(); ++i) {
-                const GpuMesh& mesh = scene_.meshes()[i];
-                if (mesh.dynamic) continue;  // P7: static geometry only (dynamic objects: P21)
-                gpu::VoxelizePush push{scene_.transform(i, 0.0), glm::ivec4(l, axis, 0, 0)};
-                vkCmdPushConstants(pc.cmd, p.voxelize_layout.layout,
-                                   VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
-                draw_mesh(pc.cmd, mesh);
-            }
-        }
-        vkCmdEndRendering(pc.cmd);
-        memory_barrier_all(pc.cmd);
-
-        gpu::CascadePush level{glm::ivec4(l, 0, 0, 0)};
-        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.solid_fill.pipeline);
-        DescriptorPush().uniform(constants).storage_image(t.voxel_winding).push(
-            ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.solid_fill.layout.layout);
-        vkCmdPushConstants(pc.cmd, p.solid_fill.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(level), &level);
-        vkCmdDispatch(pc.cmd, group_count(4 * r, 8), group_count(4 * r, 8), 3);
-        memory_barrier_all(pc.cmd);
-
-        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.resolve.pipeline);
-        DescriptorPush()
-            .uniform(constants)
-            .storage_image(t.voxel_accum)
-            .storage_image(t.voxel_winding)
-            .storage_image(t.albedo)
-            .storage_image(t.normal)
-            .storage_image(t.occlusion)
-            .storage_image(t.emission)
-            .push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.resolve.layout.layout);
-        vkCmdPushConstants(pc.cmd, p.resolve.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(level), &level);
-        vkCmdDispatch(pc.cmd, r / 4, r / 4, r / 4);
-    }
+void Cascades::record_voxelize_clear(PassContext& pc) {
+    VkClearColorValue zero{};
+    VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdClearColorImage(pc.cmd, textures_.voxel_accum.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+    vkCmdClearColorImage(pc.cmd, textures_.voxel_winding.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
 }
 
-void Cascades::record_propagate(PassContext& pc) {
-    if (updated_.empty() || config_.count < 2) return;
-    const int lowest = *std::min_element(updated_.begin(), updated_.end());
-    auto& t = textures_;
-    Pipelines& p = *pipelines_;
-    vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.propagate.pipeline);
-    DescriptorPush()
-        .uniform(constants_[pc.slot])
-        .sampled_image(t.direct, linear_, VK_IMAGE_LAYOUT_GENERAL)
-        .sampled_image(t.bounce, linear_, VK_IMAGE_LAYOUT_GENERAL)
-        .sampled_image(t.bounce_bounce, linear_, VK_IMAGE_LAYOUT_GENERAL)
-        .storage_image(t.direct)
-        .storage_image(t.bounce)
-        .storage_image(t.bounce_bounce)
-        .push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.propagate.layout.layout);
+void Cascades::record_voxelize_raster(PassContext& pc) {
     const uint32_t r = uint32_t(config_.resolution);
-    // From the level below the lowest updated one (its finer light replaces the fresh coarse
-    // trace in the middle of the updated level) up the whole chain.
-    for (int fine = std::max(0, lowest - 1); fine + 1 < config_.count; ++fine) {
-        if (!levels_[size_t(fine)].filled || !levels_[size_t(fine + 1)].filled) continue;
-        gpu::CascadePush level{glm::ivec4(fine, 0, 0, 0)};
-        vkCmdPushConstants(pc.cmd, p.propagate.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(level), &level);
-        vkCmdDispatch(pc.cmd, r / 4, r / 4, r / 4);
-        memory_barrier_all(pc.cmd);
+    const int l = voxelized_[pc.iteration];
+    Pipelines& p = *pipelines_;
+    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = {{0, 0}, {4 * r, 4 * r}};
+    rendering.layerCount = 1;
+    vkCmdBeginRendering(pc.cmd, &rendering);
+    VkViewport viewport{0.0f, 0.0f, float(4 * r), float(4 * r), 0.0f, 1.0f};
+    VkRect2D scissor{{0, 0}, {4 * r, 4 * r}};
+    vkCmdSetViewport(pc.cmd, 0, 1, &viewport);
+    vkCmdSetScissor(pc.cmd, 0, 1, &scissor);
+    vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.voxelize);
+    pc.push_bindings(VK_PIPELINE_BIND_POINT_GRAPHICS, p.voxelize_layout.layout);
+    for (int axis = 0; axis < 3; ++axis) {
+        for (size_t i = 0; i < scene_.meshes().size(); ++i) {
+            const GpuMesh& mesh = scene_.meshes()[i];
+            if (mesh.dynamic) continue;  // P7: static geometry only (dynamic objects: P21)
+            gpu::VoxelizePush push{scene_.transform(i, 0.0), glm::ivec4(l, axis, 0, 0)};
+            vkCmdPushConstants(pc.cmd, p.voxelize_layout.layout,
+                               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
+            draw_mesh(pc.cmd, mesh);
+        }
     }
+    vkCmdEndRendering(pc.cmd);
+}
+
+void Cascades::record_level_dispatch(PassContext& pc, const ComputePipeline& pipeline, int level, glm::uvec3 groups) {
+    gpu::CascadePush push{glm::ivec4(level, 0, 0, 0)};
+    vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+    pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout.layout);
+    vkCmdPushConstants(pc.cmd, pipeline.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+    vkCmdDispatch(pc.cmd, groups.x, groups.y, groups.z);
 }
 
 void Cascades::add_commit_pass(PassGraph& graph, const char* name, const char* stages, const std::vector<int>& levels,
                                std::function<bool()> enabled) {
     auto& t = textures_;
     using IA = ImageAccess;
-    graph.add_pass({name, BudgetGroup::CascadeUpdate, stages, PassKind::Transfer,
-                    {{&t.direct_next, IA::TransferSrc}, {&t.bounce_next, IA::TransferSrc},
-                     {&t.bounce_bounce_next, IA::TransferSrc}, {&t.direct, IA::TransferDst},
-                     {&t.bounce, IA::TransferDst}, {&t.bounce_bounce, IA::TransferDst}},
-                    {},
-                    [this, &t, &levels](PassContext& pc) {
-                        Image* from[3] = {&t.direct_next, &t.bounce_next, &t.bounce_bounce_next};
-                        Image* to[3] = {&t.direct, &t.bounce, &t.bounce_bounce};
-                        record_commit(pc, levels, from, to);
-                    },
-                    std::move(enabled)});
+    PassDesc desc{name, BudgetGroup::CascadeUpdate, stages, PassKind::Transfer};
+    desc.images = {{&t.direct_next, IA::TransferSrc}, {&t.bounce_next, IA::TransferSrc},
+                   {&t.bounce_bounce_next, IA::TransferSrc}, {&t.direct, IA::TransferDst},
+                   {&t.bounce, IA::TransferDst}, {&t.bounce_bounce, IA::TransferDst}};
+    desc.record = [this, &t, &levels](PassContext& pc) {
+        Image* from[3] = {&t.direct_next, &t.bounce_next, &t.bounce_bounce_next};
+        Image* to[3] = {&t.direct, &t.bounce, &t.bounce_bounce};
+        record_commit(pc, levels, from, to);
+    };
+    desc.enabled = std::move(enabled);
+    graph.add_pass(std::move(desc));
+}
+
+PassDesc Cascades::per_level_pass(const char* name, const char* stages, const BindingTable& bindings,
+                                  const ComputePipeline& pipeline, uint32_t groups_z_per_level,
+                                  std::function<bool()> enabled) {
+    PassDesc desc{name, BudgetGroup::CascadeUpdate, stages, PassKind::Compute, bindings};
+    desc.record = [this, &pipeline, groups_z_per_level](PassContext& pc) {
+        record_per_level(pc, pipeline, updated_, groups_z_per_level);
+    };
+    desc.enabled = std::move(enabled);
+    return desc;
 }
 
 void Cascades::add_passes(PassGraph& graph) {
     auto& t = textures_;
     Pipelines& p = *pipelines_;
     using IA = ImageAccess;
+    const uint32_t r = uint32_t(config_.resolution);
     auto any_scrolled = [this] { return !scrolled_.empty(); };
     auto light_on = [this] { return !paused_ && !config_.debug_freeze_light; };
     auto updating = [this] { return !paused_; };
 
-    graph.add_pass({"cascade-scroll", BudgetGroup::CascadeUpdate, "P6 P12", PassKind::Compute,
-                    {{&t.direct, IA::Sampled}, {&t.bounce, IA::Sampled}, {&t.bounce_bounce, IA::Sampled},
-                     {&t.direct_next, IA::StorageReadWrite}, {&t.bounce_next, IA::StorageReadWrite},
-                     {&t.bounce_bounce_next, IA::StorageReadWrite}},
-                    {},
-                    [this, &t, &p](PassContext& pc) {
-                        record_per_level(pc, p.scroll, scrolled_,
-                                         DescriptorPush()
-                                             .uniform(constants_[pc.slot])
-                                             .sampled_image(t.direct, linear_)
-                                             .sampled_image(t.bounce, linear_)
-                                             .sampled_image(t.bounce_bounce, linear_)
-                                             .storage_image(t.direct_next)
-                                             .storage_image(t.bounce_next)
-                                             .storage_image(t.bounce_bounce_next),
-                                         uint32_t(config_.resolution) / 4);
-                    },
-                    any_scrolled});
+    PassDesc scroll{"cascade-scroll", BudgetGroup::CascadeUpdate, "P6 P12", PassKind::Compute, p.scroll_bindings};
+    scroll.record = [this, &p, r](PassContext& pc) { record_per_level(pc, p.scroll, scrolled_, r / 4); };
+    scroll.enabled = any_scrolled;
+    graph.add_pass(std::move(scroll));
     add_commit_pass(graph, "cascade-scroll-commit", "P6", scrolled_, any_scrolled);
 
-    PassDesc voxelize{"cascade-voxelize", BudgetGroup::CascadeUpdate, "P7 P8", PassKind::Mixed,
-                      {{&t.voxel_accum, IA::StorageReadWrite}, {&t.voxel_winding, IA::StorageReadWrite},
-                       {&t.albedo, IA::StorageReadWrite}, {&t.normal, IA::StorageReadWrite},
-                       {&t.occlusion, IA::StorageReadWrite}, {&t.emission, IA::StorageReadWrite}},
-                      {{&scene_.materials(), BufferAccess::StorageRead}},
-                      [this](PassContext& pc) { record_voxelize(pc); },
-                      [this] { return !voxelized_.empty(); }};
-    for (const auto& mesh : scene_.meshes()) {
-        voxelize.buffers.push_back({const_cast<Buffer*>(&mesh.vertices), BufferAccess::Vertex});
-        voxelize.buffers.push_back({const_cast<Buffer*>(&mesh.indices), BufferAccess::Index});
+    // P7/P8 for each level to voxelize, one level after another: they share the scratch volumes.
+    std::vector<PassDesc> voxelize;
+    {
+        PassDesc clear{"cascade-voxelize-clear", BudgetGroup::CascadeUpdate, "P7", PassKind::Transfer};
+        clear.images = {{&t.voxel_accum, IA::TransferDst}, {&t.voxel_winding, IA::TransferDst}};
+        clear.record = [this](PassContext& pc) { record_voxelize_clear(pc); };
+        voxelize.push_back(std::move(clear));
+
+        PassDesc raster{"cascade-voxelize", BudgetGroup::CascadeUpdate, "P7", PassKind::Graphics, p.voxelize_bindings};
+        for (const auto& mesh : scene_.meshes()) {
+            raster.buffers.push_back({const_cast<Buffer*>(&mesh.vertices), BufferAccess::Vertex});
+            raster.buffers.push_back({const_cast<Buffer*>(&mesh.indices), BufferAccess::Index});
+        }
+        raster.record = [this](PassContext& pc) { record_voxelize_raster(pc); };
+        voxelize.push_back(std::move(raster));
+
+        PassDesc fill{"cascade-solid-fill", BudgetGroup::CascadeUpdate, "P8", PassKind::Compute, p.solid_fill_bindings};
+        fill.record = [this, &p, r](PassContext& pc) {
+            record_level_dispatch(pc, p.solid_fill, voxelized_[pc.iteration],
+                                  {group_count(4 * r, 8), group_count(4 * r, 8), 3});
+        };
+        voxelize.push_back(std::move(fill));
+
+        PassDesc resolve{"cascade-resolve", BudgetGroup::CascadeUpdate, "P7 P8", PassKind::Compute, p.resolve_bindings};
+        resolve.record = [this, &p, r](PassContext& pc) {
+            record_level_dispatch(pc, p.resolve, voxelized_[pc.iteration], {r / 4, r / 4, r / 4});
+        };
+        voxelize.push_back(std::move(resolve));
     }
-    graph.add_pass(std::move(voxelize));
+    graph.add_repeated(std::move(voxelize), [this] { return uint32_t(voxelized_.size()); });
 
-    graph.add_pass({"cascade-inject", BudgetGroup::CascadeUpdate, "P9", PassKind::Compute,
-                    {{&t.albedo, IA::StorageRead}, {&t.emission, IA::StorageRead}, {&t.input, IA::StorageReadWrite}},
-                    {{&scene_.lights(), BufferAccess::StorageRead}},
-                    [this, &t, &p](PassContext& pc) {
-                        record_per_level(pc, p.inject, updated_,
-                                         DescriptorPush()
-                                             .uniform(constants_[pc.slot])
-                                             .uniform(frame_constants_.at(pc.slot))
-                                             .storage(scene_.lights())
-                                             .storage_image(t.albedo)
-                                             .storage_image(t.emission)
-                                             .storage_image(t.input),
-                                         uint32_t(config_.resolution) / 4);
-                    },
-                    updating});
-
-    graph.add_pass({"cascade-light", BudgetGroup::CascadeUpdate, "P9 P10 P11 P16", PassKind::Compute,
-                    {{&t.occlusion, IA::Sampled}, {&t.input, IA::Sampled}, {&t.direct, IA::Sampled},
-                     {&t.bounce, IA::Sampled}, {&t.albedo, IA::Sampled}, {&t.normal, IA::Sampled},
-                     {&t.direct_next, IA::StorageReadWrite}, {&t.bounce_next, IA::StorageReadWrite},
-                     {&t.bounce_bounce_next, IA::StorageReadWrite}},
-                    {},
-                    [this, &t, &p](PassContext& pc) {
-                        record_per_level(pc, p.light, updated_,
-                                         DescriptorPush()
-                                             .uniform(constants_[pc.slot])
-                                             .sampled_image(t.occlusion, linear_)
-                                             .sampled_image(t.input, linear_)
-                                             .sampled_image(t.direct, linear_)
-                                             .sampled_image(t.bounce, linear_)
-                                             .sampled_image(t.albedo, linear_)
-                                             .sampled_image(t.normal, linear_)
-                                             .storage_image(t.direct_next)
-                                             .storage_image(t.bounce_next)
-                                             .storage_image(t.bounce_bounce_next),
-                                         uint32_t(config_.resolution) / 4);
-                    },
-                    light_on});
-
+    graph.add_pass(per_level_pass("cascade-inject", "P9", p.inject_bindings, p.inject, r / 4, updating));
+    graph.add_pass(per_level_pass("cascade-light", "P9 P10 P11 P16", p.light_bindings, p.light, r / 4, light_on));
     add_commit_pass(graph, "cascade-light-commit", "P10", updated_, light_on);
 
-    graph.add_pass({"cascade-propagate", BudgetGroup::CascadeUpdate, "P12", PassKind::Compute,
-                    {{&t.direct, IA::StorageReadWrite}, {&t.bounce, IA::StorageReadWrite},
-                     {&t.bounce_bounce, IA::StorageReadWrite}},
-                    {},
-                    [this](PassContext& pc) { record_propagate(pc); },
-                    [this] { return config_.count > 1 && !paused_ && !config_.debug_freeze_light; }});
+    // P12, one finer-to-coarser step a run: each reads what the previous run wrote.
+    PassDesc propagate{"cascade-propagate", BudgetGroup::CascadeUpdate, "P12", PassKind::Compute, p.propagate_bindings};
+    propagate.record = [this, &p, r](PassContext& pc) {
+        const int fine = propagate_from_ + int(pc.iteration);
+        if (!levels_[size_t(fine)].filled || !levels_[size_t(fine + 1)].filled) return;
+        record_level_dispatch(pc, p.propagate, fine, {r / 4, r / 4, r / 4});
+    };
+    propagate.enabled = [this] { return config_.count > 1 && !paused_ && !config_.debug_freeze_light; };
+    graph.add_repeated({std::move(propagate)},
+                       [this] { return uint32_t(std::max(0, config_.count - 1 - propagate_from_)); });
 
-    graph.add_pass({"cascade-precombine", BudgetGroup::CascadeUpdate, "P13", PassKind::Compute,
-                    {{&t.bounce_bounce, IA::StorageRead}, {&t.occlusion, IA::StorageRead},
-                     {&t.precombined, IA::StorageReadWrite}},
-                    {},
-                    [this, &t, &p](PassContext& pc) {
-                        record_per_level(pc, p.precombine, updated_,
-                                         DescriptorPush()
-                                             .uniform(constants_[pc.slot])
-                                             .storage_image(t.bounce_bounce)
-                                             .storage_image(t.occlusion)
-                                             .storage_image(t.precombined),
-                                         uint32_t(config_.resolution) * 16 / 4);
-                    },
-                    light_on});
-
-    graph.add_pass({"cascade-far", BudgetGroup::CascadeUpdate, "P14", PassKind::Compute,
-                    {{&t.precombined, IA::Sampled}, {&t.far, IA::StorageReadWrite}},
-                    {},
-                    [this, &t, &p](PassContext& pc) {
-                        record_per_level(pc, p.far, updated_,
-                                         DescriptorPush()
-                                             .uniform(constants_[pc.slot])
-                                             .sampled_image(t.precombined, linear_)
-                                             .storage_image(t.far),
-                                         uint32_t(config_.resolution) * 16 / 4);
-                    },
-                    light_on});
+    graph.add_pass(per_level_pass("cascade-precombine", "P13", p.precombine_bindings, p.precombine, r * 16 / 4, light_on));
+    graph.add_pass(per_level_pass("cascade-far", "P14", p.far_bindings, p.far, r * 16 / 4, light_on));
 }
 
 }  // namespace cs

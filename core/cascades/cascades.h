@@ -1,7 +1,9 @@
 // The voxel cascades (Phase A, P1-P16): their textures, the per-level placement and update
 // bookkeeping, and the passes of the `cascade-update` budget group:
-//   cascade-scroll -> cascade-scroll-commit -> cascade-voxelize -> cascade-inject ->
-//   cascade-light -> cascade-light-commit -> cascade-propagate -> cascade-precombine -> cascade-far
+//   cascade-scroll -> cascade-scroll-commit ->
+//   [cascade-voxelize-clear -> cascade-voxelize -> cascade-solid-fill -> cascade-resolve] per level ->
+//   cascade-inject -> cascade-light -> cascade-light-commit -> [cascade-propagate] per level step ->
+//   cascade-precombine -> cascade-far
 // Each frame the schedule (P5) picks the levels to update; every pass then works on those.
 #pragma once
 
@@ -60,21 +62,27 @@ public:
     // The constants of the most recent frame (placement of every level's data).
     const gpu::CascadeConstants& constants() const { return constants_cpu_; }
     const Buffer& constants_buffer(uint32_t slot) const { return constants_[slot]; }
+    using ConstantsRing = Buffer[kFramesInFlight];
+    const ConstantsRing& constants_ring() const { return constants_; }
 
     // Pass names in frame order.
     static const std::vector<std::string>& pass_names();
 
 private:
     struct Pipelines;
-    void record_scroll(PassContext& pc);
+    void make_binding_tables();
     void record_commit(PassContext& pc, const std::vector<int>& levels, Image* const* from, Image* const* to);
     // Copies the `*_next` light tiles of `levels` back to the current textures.
     void add_commit_pass(PassGraph& graph, const char* name, const char* stages, const std::vector<int>& levels,
                          std::function<bool()> enabled);
-    void record_voxelize(PassContext& pc);
+    // A compute pass that dispatches once for each level updated this frame.
+    PassDesc per_level_pass(const char* name, const char* stages, const BindingTable& bindings,
+                            const ComputePipeline& pipeline, uint32_t groups_z_per_level, std::function<bool()> enabled);
+    void record_voxelize_clear(PassContext& pc);
+    void record_voxelize_raster(PassContext& pc);
     void record_per_level(PassContext& pc, const ComputePipeline& pipeline, const std::vector<int>& levels,
-                          DescriptorPush push, uint32_t groups_z_per_level);
-    void record_propagate(PassContext& pc);
+                          uint32_t groups_z_per_level);
+    void record_level_dispatch(PassContext& pc, const ComputePipeline& pipeline, int level, glm::uvec3 groups);
 
     Context& ctx_;
     CascadeConfig config_;
@@ -88,6 +96,7 @@ private:
     UniqueHandle<VkSampler> linear_;
     std::vector<CascadeLevelState> levels_;
     std::vector<int> updated_, scrolled_, voxelized_;
+    int propagate_from_ = 0;  // the finest level cascade-propagate reads this frame
     bool paused_ = false;
 };
 

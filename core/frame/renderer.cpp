@@ -12,20 +12,24 @@
 
 namespace cs {
 
+namespace {
+
+const BoolParam kCascadesEnabled{"cascades.enabled", true,
+                                 "run Phase A, the voxel cascade update (P1-P16), every frame"};
+// The order of the choices is cone_traced()'s test.
+const ChoiceParam kShading{"view.shading", "cone-traced", {"cone-traced", "preview-direct"},
+                           "final image: cone-traced diffuse (P17), or the preview-direct debug view "
+                           "(unshadowed direct light only)",
+                           Liveness::Live};
+
+}  // namespace
+
 void Renderer::declare_params(ParamRegistry& params) {
-    params.declare_bool("cascades.enabled", true, "run Phase A, the voxel cascade update (P1-P16), every frame");
+    kCascadesEnabled.declare(params);
     declare_cascade_params(params);
     ScreenDiffuse::declare_params(params);
-    params.declare_choice("view.shading", "cone-traced", {"cone-traced", "preview-direct"},
-                          "final image: cone-traced diffuse (P17), or the preview-direct debug view "
-                          "(unshadowed direct light only)");
+    kShading.declare(params);
     TonemapPass::declare_params(params);
-    // The parameters render_frame and the passes' record functions read every frame; the rest
-    // size images, build pipelines or place the cascades when the renderer is created.
-    for (const char* name : {"cascades.paused", "cascades.debug_freeze_light", "trace.bias", "trace.precombined",
-                             "trace.near_far", "trace.debug_light", "trace.upscale_depth_tolerance", "trace.upscale_normal_tolerance",
-                             "view.shading", "tonemap.exposure", "tonemap.operator"})
-        params.mark_live(name);
 }
 
 Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint32_t width, uint32_t height)
@@ -44,8 +48,9 @@ Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint3
                             VK_IMAGE_USAGE_STORAGE_BIT);
     ldr_ = create_image_2d(ctx, "final-ldr", VK_FORMAT_R8G8B8A8_UNORM, width, height, VK_IMAGE_USAGE_STORAGE_BIT);
 
+    cone_traced_view_ = kShading.read(params) == 0;
     graph_ = std::make_unique<PassGraph>(ctx);
-    if (params.get_bool("cascades.enabled")) {
+    if (kCascadesEnabled.read(params)) {
         cascades_ = std::make_unique<Cascades>(ctx, cascade_config_from(params), scene_gpu_, scene_, constants_);
         cascades_->add_passes(*graph_);
     }
@@ -63,9 +68,7 @@ Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint3
 
 Renderer::~Renderer() { graph_->wait_idle(); }
 
-bool Renderer::cone_traced() const {
-    return screen_diffuse_ && params_.get_choice("view.shading") == "cone-traced";
-}
+bool Renderer::cone_traced() const { return screen_diffuse_ && cone_traced_view_; }
 
 void Renderer::collect_fail_count(uint32_t slot) {
     if (slot_frame_[slot] < 0) return;
@@ -90,7 +93,8 @@ gpu::FrameConstants Renderer::frame_constants(double t_seconds, uint64_t frame) 
     c.sun_irradiance = glm::vec4(scene_.sun.irradiance, 0.0f);
     c.sky_radiance = glm::vec4(scene_.sky.radiance, 0.0f);
     c.frame_info = glm::uvec4(width_, height_, scene_gpu_.light_count(), uint32_t(frame));
-    c.tonemap = glm::vec4(float(params_.get_float("tonemap.exposure")), float(TonemapPass::operator_id(params_)), 0, 0);
+    const TonemapSettings tonemap = TonemapSettings::read(params_);
+    c.tonemap = glm::vec4(tonemap.exposure, float(tonemap.operator_id), 0, 0);
     return c;
 }
 
@@ -99,10 +103,14 @@ void Renderer::render_frame(double t_seconds) {
     collect_fail_count(slot);  // the slot's previous frame has finished
     const uint64_t frame = graph_->frames_submitted();
     slot_frame_[slot] = int64_t(frame);
+    // The live parameters, read once for the whole frame.
     constants_.write(slot, frame_constants(t_seconds, frame));
+    cone_traced_view_ = kShading.read(params_) == 0;
+    if (screen_diffuse_) screen_diffuse_->set_settings(ScreenTraceSettings::read(params_));
     if (cascades_) {
-        cascades_->set_debug_freeze_light(params_.get_bool("cascades.debug_freeze_light"));
-        cascades_->set_paused(params_.get_bool("cascades.paused"));
+        const CascadeLiveSettings live = CascadeLiveSettings::read(params_);
+        cascades_->set_debug_freeze_light(live.freeze_light);
+        cascades_->set_paused(live.paused);
         cascades_->prepare_frame(slot, frame, camera_.eye);
         cascade_levels_per_frame_.push_back(cascades_->updated_levels());
     }

@@ -76,6 +76,7 @@ private:
     std::unique_ptr<Cascades> cascades_;
     std::unique_ptr<ScreenDiffuse> screen_diffuse_;
     std::vector<uint32_t> fail_counts_;
+    bool cone_traced_view_ = true;  // view.shading, read once a frame
     int64_t slot_frame_[kFramesInFlight] = {-1, -1};  // the frame each slot last carried
     void collect_fail_count(uint32_t slot);
     std::vector<std::vector<int>> cascade_levels_per_frame_;

@@ -84,15 +84,55 @@ BufferAccessInfo buffer_access_info(BufferAccess a, PassKind kind) {
 
 }  // namespace
 
+namespace {
+
+// A read after reads: no barrier if the last write is already visible to this stage and access
+// (or there was none); else one from the writer's stages. Either way a later writer must wait
+// for this reader too.
+std::optional<PlannedBarrier> plan_read_after_read(ResourceState& s, VkPipelineStageFlags2 stages,
+                                                   VkAccessFlags2 access) {
+    std::optional<PlannedBarrier> b;
+    const bool visible = (stages & ~s.visible_stages) == 0 && (access & ~s.visible_access) == 0;
+    if (s.write_stages != VK_PIPELINE_STAGE_2_NONE && !visible) {
+        b = PlannedBarrier{};
+        b->src_stages = s.write_stages;
+        b->src_access = s.write_access;
+        b->dst_stages = stages;
+        b->dst_access = access;
+        b->old_layout = b->new_layout = s.layout;
+        s.visible_stages |= stages;
+        s.visible_access |= access;
+    }
+    s.stages |= stages;
+    s.access |= access;
+    return b;
+}
+
+// After a barrier to a use: remember the write it makes, or that the last write is visible to it.
+void record_use(ResourceState& s, VkPipelineStageFlags2 stages, VkAccessFlags2 access, bool writes) {
+    if (writes) {
+        s.write_stages = stages;
+        s.write_access = access;
+        s.visible_stages = VK_PIPELINE_STAGE_2_NONE;
+        s.visible_access = VK_ACCESS_2_NONE;
+    } else {
+        s.visible_stages |= stages;
+        s.visible_access |= access;
+    }
+    s.stages = stages;
+    s.access = access;
+    s.written = writes;
+}
+
+}  // namespace
+
 std::optional<PlannedBarrier> plan_image_use(ResourceState& s, ImageAccess use, PassKind kind) {
     const AccessInfo want = image_access_info(use, kind);
     const bool need = s.layout != want.layout || s.written || want.writes;
     if (!need) {
-        // Read after read in the same layout: no barrier, but a later writer must wait
-        // for this reader too.
-        s.stages |= want.stages;
-        s.access |= want.access;
-        return std::nullopt;
+        auto b = plan_read_after_read(s, want.stages, want.access);
+        if (b) b->old_layout = b->new_layout = want.layout;
+        return b;
     }
     PlannedBarrier b;
     b.src_stages = s.stages == VK_PIPELINE_STAGE_2_NONE ? VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT : s.stages;
@@ -104,19 +144,13 @@ std::optional<PlannedBarrier> plan_image_use(ResourceState& s, ImageAccess use, 
     b.old_layout = use == ImageAccess::StorageWrite ? VK_IMAGE_LAYOUT_UNDEFINED : s.layout;
     b.new_layout = want.layout;
     s.layout = want.layout;
-    s.stages = want.stages;
-    s.access = want.access;
-    s.written = want.writes;
+    record_use(s, want.stages, want.access, want.writes);
     return b;
 }
 
 std::optional<PlannedBarrier> plan_buffer_use(ResourceState& s, BufferAccess use, PassKind kind) {
     const BufferAccessInfo want = buffer_access_info(use, kind);
-    if (!s.written && !want.writes) {
-        s.stages |= want.stages;
-        s.access |= want.access;
-        return std::nullopt;
-    }
+    if (!s.written && !want.writes) return plan_read_after_read(s, want.stages, want.access);
     std::optional<PlannedBarrier> b;
     if (s.stages != VK_PIPELINE_STAGE_2_NONE) {
         b = PlannedBarrier{};
@@ -125,9 +159,7 @@ std::optional<PlannedBarrier> plan_buffer_use(ResourceState& s, BufferAccess use
         b->dst_stages = want.stages;
         b->dst_access = want.access;
     }
-    s.stages = want.stages;
-    s.access = want.access;
-    s.written = want.writes;
+    record_use(s, want.stages, want.access, want.writes);
     return b;
 }
 

@@ -1,5 +1,6 @@
 #include "core/graph/pass_graph.h"
 
+#include <algorithm>
 #include <regex>
 
 #include "core/check.h"
@@ -43,7 +44,7 @@ PassGraph::PassGraph(Context& ctx, uint32_t max_passes) : ctx_(ctx), max_passes_
         slot.fence = UniqueHandle<VkFence>(ctx.device(), fence, vkDestroyFence);
         VkQueryPoolCreateInfo query_info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
         query_info.queryType = VK_QUERY_TYPE_TIMESTAMP;
-        query_info.queryCount = 2 * max_passes_ + 1;  // + the frame's start
+        query_info.queryCount = 2 * kMaxRunsPerFrame + 1;  // + the frame's start
         VkQueryPool queries;
         VK_CHECK(vkCreateQueryPool(ctx.device(), &query_info, nullptr, &queries));
         slot.queries = UniqueHandle<VkQueryPool>(ctx.device(), queries, vkDestroyQueryPool);
@@ -57,11 +58,44 @@ void PassGraph::add_pass(PassDesc desc) {
     CS_CHECK(find_pass(desc.name) == nullptr, ("duplicate pass name: " + desc.name).c_str());
     CS_CHECK(passes_.size() < max_passes_, "too many passes for the timestamp pool");
     CS_CHECK(bool(desc.record), ("pass without a record function: " + desc.name).c_str());
+    // The table's uses first, then the declared ones (an image or buffer in both would need two
+    // accesses in one barrier: a programming error).
+    std::vector<ImageUse> images = desc.bindings.image_uses();
+    for (const auto& use : desc.images) {
+        auto it = std::find_if(images.begin(), images.end(), [&](const ImageUse& u) { return u.image == use.image; });
+        CS_CHECK(it == images.end(), ("pass " + desc.name + " declares an image its binding table binds: " +
+                                      (use.image ? use.image->name() : "null")).c_str());
+        images.push_back(use);
+    }
+    desc.images = std::move(images);
+    std::vector<BufferUse> buffers = desc.bindings.buffer_uses();
+    for (const auto& use : desc.buffers) {
+        auto it = std::find_if(buffers.begin(), buffers.end(), [&](const BufferUse& u) { return u.buffer == use.buffer; });
+        CS_CHECK(it == buffers.end(), ("pass " + desc.name + " declares a buffer its binding table binds: " +
+                                       (use.buffer ? use.buffer->name() : "null")).c_str());
+        buffers.push_back(use);
+    }
+    desc.buffers = std::move(buffers);
     for (const auto& use : desc.images) CS_CHECK(use.image && *use.image, ("null image in " + desc.name).c_str());
     for (const auto& use : desc.buffers) CS_CHECK(use.buffer && *use.buffer, ("null buffer in " + desc.name).c_str());
     passes_.push_back(std::move(desc));
     gpu_ms_.emplace_back();
     cpu_ms_.emplace_back();
+}
+
+void PassGraph::add_repeated(std::vector<PassDesc> chain, std::function<uint32_t()> count) {
+    CS_CHECK(!chain.empty() && bool(count), "add_repeated: an empty chain or no count");
+    RepeatedChain c;
+    c.first = uint32_t(passes_.size());
+    for (auto& desc : chain) add_pass(std::move(desc));
+    c.last = uint32_t(passes_.size()) - 1;
+    c.count = std::move(count);
+    chains_.push_back(std::move(c));
+}
+
+void PassContext::push_bindings(VkPipelineBindPoint bind_point, VkPipelineLayout layout) const {
+    CS_CHECK(pass != nullptr, "push_bindings outside a pass");
+    pass->bindings.push(ctx, cmd, bind_point, layout, slot);
 }
 
 const PassDesc* PassGraph::find_pass(const std::string& name) const {
@@ -99,6 +133,7 @@ void PassGraph::collect(Slot& slot) {
         gpu_epoch_set_ = true;
     }
     auto to_ns = [&](uint64_t t) { return double(int64_t((t & timestamp_mask_) - gpu_epoch_ticks_)) * period; };
+    std::vector<double> gpu_sum(passes_.size(), -1.0), cpu_sum(passes_.size(), 0.0);
     for (uint32_t i = 0; i < n; ++i) {
         PassEvent& e = slot.record.events[i];
         // On lavapipe a pass's work lands between the previous pass's end timestamp and its own
@@ -107,8 +142,13 @@ void PassGraph::collect(Slot& slot) {
         // GPUs honour ALL_COMMANDS timestamps, and their passes get [begin, end].
         e.gpu_begin_ns = contiguous_timing_ ? to_ns(ticks[2 * i]) : to_ns(ticks[2 * i + 1]);
         e.gpu_end_ns = to_ns(ticks[2 * i + 2]);
-        gpu_ms_[e.pass].add(std::max(0.0, (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6));
-        cpu_ms_[e.pass].add((e.cpu_end_ns - e.cpu_begin_ns) * 1e-6);
+        gpu_sum[e.pass] = std::max(0.0, gpu_sum[e.pass]) + std::max(0.0, (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6);
+        cpu_sum[e.pass] += (e.cpu_end_ns - e.cpu_begin_ns) * 1e-6;
+    }
+    for (uint32_t p = 0; p < passes_.size(); ++p) {
+        if (gpu_sum[p] < 0.0) continue;  // did not run this frame
+        gpu_ms_[p].add(gpu_sum[p]);
+        cpu_ms_[p].add(cpu_sum[p]);
     }
     records_.push_back(slot.record);
     if (records_.size() > 1024) records_.erase(records_.begin());
@@ -167,27 +207,26 @@ void PassGraph::execute() {
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
-    vkCmdResetQueryPool(slot.cmd, slot.queries, 0, 2 * max_passes_ + 1);
+    vkCmdResetQueryPool(slot.cmd, slot.queries, 0, 2 * kMaxRunsPerFrame + 1);
     vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, 0);
 
     slot.record = FrameRecord{};
     slot.record.frame = frame_;
-    PassContext pc{ctx_, slot.cmd, current_slot_, frame_};
     uint32_t query = 1;
-    for (uint32_t i = 0; i < passes_.size(); ++i) {
-        const PassDesc& pass = passes_[i];
-        if (pass.enabled && !pass.enabled()) continue;
-        PassEvent event;
-        event.pass = i;
-        event.cpu_begin_ns = cpu_now_ns();
-        ctx_.begin_label(slot.cmd, pass.name);
-        insert_barriers(slot.cmd, pass);
-        vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, query++);
-        pass.record(pc);
-        vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, query++);
-        ctx_.end_label(slot.cmd);
-        event.cpu_end_ns = cpu_now_ns();
-        slot.record.events.push_back(event);
+    for (uint32_t i = 0; i < passes_.size();) {
+        auto chain = std::find_if(chains_.begin(), chains_.end(), [i](const RepeatedChain& c) { return c.first == i; });
+        if (chain == chains_.end()) {
+            if (!passes_[i].enabled || passes_[i].enabled()) record_run(slot, i, 0, query);
+            ++i;
+            continue;
+        }
+        std::vector<uint32_t> on;
+        for (uint32_t p = chain->first; p <= chain->last; ++p)
+            if (!passes_[p].enabled || passes_[p].enabled()) on.push_back(p);
+        const uint32_t runs = on.empty() ? 0 : chain->count();
+        for (uint32_t it = 0; it < runs; ++it)
+            for (uint32_t p : on) record_run(slot, p, it, query);
+        i = chain->last + 1;
     }
     VK_CHECK(vkEndCommandBuffer(slot.cmd));
     VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -197,6 +236,24 @@ void PassGraph::execute() {
     VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &submit, fence));
     slot.pending = true;
     ++frame_;
+}
+
+void PassGraph::record_run(Slot& slot, uint32_t pass_index, uint32_t iteration, uint32_t& query) {
+    CS_CHECK(query + 1 <= 2 * kMaxRunsPerFrame, "more pass runs in one frame than the timestamp pool holds");
+    const PassDesc& pass = passes_[pass_index];
+    PassContext pc{ctx_, slot.cmd, current_slot_, frame_, iteration, &pass};
+    PassEvent event;
+    event.pass = pass_index;
+    event.iteration = iteration;
+    event.cpu_begin_ns = cpu_now_ns();
+    ctx_.begin_label(slot.cmd, pass.name);
+    insert_barriers(slot.cmd, pass);
+    vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, query++);
+    pass.record(pc);
+    vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, query++);
+    ctx_.end_label(slot.cmd);
+    event.cpu_end_ns = cpu_now_ns();
+    slot.record.events.push_back(event);
 }
 
 void PassGraph::wait_idle() {

@@ -1,5 +1,11 @@
 // The pass graph: every GPU pass of a frame, in order, each with a stable kebab-case name, a
-// budget group, the resources it reads and writes, and a record function that only records.
+// budget group, its binding table (the resources its shader binds, core/graph/binding_table.h)
+// and any other resources it touches, and a record function that only records.
+//
+// A step of a pass that must finish before the next step starts is a pass of its own (a
+// sub-pass), so the graph times and synchronises it; steps repeated per cascade level are a
+// repeated chain (add_repeated): every run of every pass of the chain gets its barriers and
+// its timestamps, and a pass's time in a frame is the sum over its runs.
 //
 // The graph, not the passes, derives and inserts the barriers from the declared uses, wraps
 // each pass in a debug label, writes GPU timestamps around it and measures its CPU recording
@@ -18,29 +24,25 @@
 #include <vector>
 
 #include "core/graph/barrier_plan.h"
+#include "core/graph/binding_table.h"
 #include "core/graph/timing.h"
 #include "core/vk/context.h"
 #include "core/vk/resources.h"
 
 namespace cs {
 
-inline constexpr uint32_t kFramesInFlight = 2;
-
-struct ImageUse {
-    Image* image = nullptr;
-    ImageAccess access = ImageAccess::Sampled;
-};
-
-struct BufferUse {
-    Buffer* buffer = nullptr;
-    BufferAccess access = BufferAccess::StorageRead;
-};
+struct PassDesc;
 
 struct PassContext {
     Context& ctx;
     VkCommandBuffer cmd;
     uint32_t slot;   // frame-in-flight slot: index of per-slot resources (constant buffers)
     uint64_t frame;  // frame number since the graph was made
+    uint32_t iteration = 0;  // which run of a repeated chain (add_repeated); 0 otherwise
+    const PassDesc* pass = nullptr;
+
+    // Pushes the pass's binding table (set 0) for this frame's slot.
+    void push_bindings(VkPipelineBindPoint bind_point, VkPipelineLayout layout) const;
 };
 
 struct PassDesc {
@@ -48,8 +50,9 @@ struct PassDesc {
     BudgetGroup group = BudgetGroup::Other;
     std::string stages;    // pipeline.md stage ids it implements, e.g. "P17"; "" when none
     PassKind kind = PassKind::Compute;
-    std::vector<ImageUse> images;    // every image the pass touches, with how
-    std::vector<BufferUse> buffers;  // every buffer the pass touches, except per-frame constants
+    BindingTable bindings;           // what its shader binds; the graph adds the rows' uses
+    std::vector<ImageUse> images;    // other images it touches (attachments, copies), with how
+    std::vector<BufferUse> buffers;  // other buffers (vertices, indirect arguments, copies)
     std::function<void(PassContext&)> record;
     std::function<bool()> enabled;   // optional; a disabled pass is skipped (no barriers, no timing)
 };
@@ -58,7 +61,8 @@ struct PassDesc {
 // timestamp clock relative to the graph's first GPU timestamp, CPU times on steady_clock
 // relative to the graph's creation.
 struct PassEvent {
-    uint32_t pass = 0;  // index into passes()
+    uint32_t pass = 0;       // index into passes()
+    uint32_t iteration = 0;  // run of a repeated chain; a pass has one event per run
     double gpu_begin_ns = 0, gpu_end_ns = 0;
     double cpu_begin_ns = 0, cpu_end_ns = 0;
 };
@@ -72,13 +76,20 @@ struct FrameRecord {
 class PassGraph {
 public:
     explicit PassGraph(Context& ctx, uint32_t max_passes = 64);
+    // The most pass runs one frame may record (repeated chains run their passes several times).
+    static constexpr uint32_t kMaxRunsPerFrame = 256;
     ~PassGraph();
     PassGraph(const PassGraph&) = delete;
     PassGraph& operator=(const PassGraph&) = delete;
 
     // Adds a pass at the end of the frame. Names must be unique and kebab-case (aborts otherwise:
     // a pass name is a programming decision, not user input).
+    // The binding table's uses are merged into the declared ones.
     void add_pass(PassDesc desc);
+    // Adds passes that run as a chain `count()` times a frame (0: not at all), e.g. the steps
+    // of voxelizing one cascade level, for each level that needs it; each run sees its index
+    // as PassContext::iteration. A pass's `enabled` is still asked once a frame.
+    void add_repeated(std::vector<PassDesc> chain, std::function<uint32_t()> count);
 
     // Waits until the next slot's previous frame has finished, folds its timestamps into the
     // history, and returns the slot the coming frame will use (for per-slot constant buffers).
@@ -107,13 +118,20 @@ private:
         FrameRecord record;  // CPU side filled at record time, GPU side when collected
     };
 
+    struct RepeatedChain {
+        uint32_t first = 0, last = 0;  // pass indices, inclusive
+        std::function<uint32_t()> count;
+    };
+
     void collect(Slot& slot);
     void insert_barriers(VkCommandBuffer cmd, const PassDesc& pass);
+    void record_run(Slot& slot, uint32_t pass, uint32_t iteration, uint32_t& query);
     double cpu_now_ns() const;
 
     Context& ctx_;
     uint32_t max_passes_;
     std::vector<PassDesc> passes_;
+    std::vector<RepeatedChain> chains_;
     std::vector<TimingHistory> gpu_ms_, cpu_ms_;
     std::vector<FrameRecord> records_;
     Slot slots_[kFramesInFlight];

@@ -135,7 +135,8 @@ json trace_json(const PassGraph& graph) {
     for (const auto& r : records) {
         for (const auto& e : r.events) {
             const auto& p = graph.passes()[e.pass];
-            json args = {{"frame", r.frame}, {"group", budget_group_name(p.group)}};
+            // run: which run of a repeated chain (the voxelize steps per level, propagation per step)
+            json args = {{"frame", r.frame}, {"group", budget_group_name(p.group)}, {"run", e.iteration}};
             events.push_back({{"name", p.name}, {"cat", "gpu"}, {"ph", "X"}, {"pid", kPid}, {"tid", kGpuTid},
                               {"ts", (e.gpu_begin_ns + gpu_shift_ns) * 1e-3},
                               {"dur", (e.gpu_end_ns - e.gpu_begin_ns) * 1e-3}, {"args", args}});

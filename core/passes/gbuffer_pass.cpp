@@ -7,9 +7,9 @@ namespace cs {
 
 GBufferPass::GBufferPass(Context& ctx, SceneGpu& scene, GBuffer& gbuffer, FrameConstantsRing& constants)
     : ctx_(ctx), scene_(scene), gbuffer_(gbuffer), constants_(constants) {
-    layout_ = create_push_descriptor_layout(
-        ctx, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-        VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, sizeof(gpu::DrawConstants));
+    bindings_.uniform(0, constants.slots).storage_buffer(1, scene.materials(), BufferAccess::StorageRead);
+    layout_ = create_pass_layout(ctx, "gbuffer", {"gbuffer.vert", "gbuffer.frag"}, bindings_,
+                                 VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, sizeof(gpu::DrawConstants));
     MeshPipelineDesc desc;
     desc.name = "gbuffer";
     desc.vertex_shader = "gbuffer.vert";
@@ -29,7 +29,7 @@ void GBufferPass::add_to(PassGraph& graph) {
                    {&gbuffer_.normal, ImageAccess::ColorAttachment},
                    {&gbuffer_.albedo, ImageAccess::ColorAttachment},
                    {&gbuffer_.emission, ImageAccess::ColorAttachment}};
-    desc.buffers = {{&scene_.materials(), BufferAccess::StorageRead}};
+    desc.bindings = bindings_;
     for (const auto& mesh : scene_.meshes()) {
         desc.buffers.push_back({const_cast<Buffer*>(&mesh.vertices), BufferAccess::Vertex});
         desc.buffers.push_back({const_cast<Buffer*>(&mesh.indices), BufferAccess::Index});
@@ -69,10 +69,7 @@ void GBufferPass::record(PassContext& pc) {
     vkCmdSetViewport(pc.cmd, 0, 1, &viewport);
     vkCmdSetScissor(pc.cmd, 0, 1, &scissor);
     vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
-    DescriptorPush()
-        .uniform(constants_.at(pc.slot))
-        .storage(scene_.materials())
-        .push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.layout);
+    pc.push_bindings(VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.layout);
     for (size_t i = 0; i < scene_.meshes().size(); ++i) {
         const GpuMesh& mesh = scene_.meshes()[i];
         gpu::DrawConstants draw{scene_.transform(i, time_s_)};

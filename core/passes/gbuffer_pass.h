@@ -4,6 +4,7 @@
 
 #include "core/frame/frame_resources.h"
 #include "core/frame/scene_gpu.h"
+#include "core/graph/binding_table.h"
 #include "core/vk/pipeline.h"
 
 namespace cs {
@@ -21,6 +22,7 @@ private:
     SceneGpu& scene_;
     GBuffer& gbuffer_;
     FrameConstantsRing& constants_;
+    BindingTable bindings_;
     PipelineLayout layout_;
     UniqueHandle<VkPipeline> pipeline_;
     double time_s_ = 0.0;

@@ -1,19 +1,20 @@
 #include "core/passes/preview_direct_pass.h"
 
-#include "core/check.h"
 
 namespace cs {
 
 PreviewDirectPass::PreviewDirectPass(Context& ctx, SceneGpu& scene, GBuffer& gbuffer, FrameConstantsRing& constants,
                                      Image& radiance)
     : ctx_(ctx), scene_(scene), gbuffer_(gbuffer), constants_(constants), radiance_(radiance) {
-    auto code = load_spirv("preview_direct.comp");
-    CS_CHECK(code.ok(), code.ok() ? "" : code.error().message.c_str());
-    const auto sampled = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    pipeline_ = create_compute_pipeline(ctx, "preview-direct", *code,
-                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sampled,
-                                         sampled, sampled, sampled, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
     sampler_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+    bindings_.uniform(0, constants.slots)
+        .storage_buffer(1, scene.lights(), BufferAccess::StorageRead)
+        .sampled_image(2, gbuffer.depth, sampler_)
+        .sampled_image(3, gbuffer.normal, sampler_)
+        .sampled_image(4, gbuffer.albedo, sampler_)
+        .sampled_image(5, gbuffer.emission, sampler_)
+        .storage_image(6, radiance, ImageAccess::StorageWrite);
+    pipeline_ = create_pass_pipeline(ctx, "preview-direct", "preview_direct.comp", bindings_, 0);
 }
 
 void PreviewDirectPass::add_to(PassGraph& graph, std::function<bool()> enabled) {
@@ -21,23 +22,10 @@ void PreviewDirectPass::add_to(PassGraph& graph, std::function<bool()> enabled) 
     desc.name = "preview-direct";
     desc.group = BudgetGroup::Other;
     desc.kind = PassKind::Compute;
-    desc.images = {{&gbuffer_.depth, ImageAccess::Sampled},
-                   {&gbuffer_.normal, ImageAccess::Sampled},
-                   {&gbuffer_.albedo, ImageAccess::Sampled},
-                   {&gbuffer_.emission, ImageAccess::Sampled},
-                   {&radiance_, ImageAccess::StorageWrite}};
-    desc.buffers = {{&scene_.lights(), BufferAccess::StorageRead}};
+    desc.bindings = bindings_;
     desc.record = [this](PassContext& pc) {
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.pipeline);
-        DescriptorPush()
-            .uniform(constants_.at(pc.slot))
-            .storage(scene_.lights())
-            .sampled_image(gbuffer_.depth, sampler_)
-            .sampled_image(gbuffer_.normal, sampler_)
-            .sampled_image(gbuffer_.albedo, sampler_)
-            .sampled_image(gbuffer_.emission, sampler_)
-            .storage_image(radiance_)
-            .push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.layout.layout);
+        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.layout.layout);
         vkCmdDispatch(pc.cmd, group_count(radiance_.desc().width, 8), group_count(radiance_.desc().height, 8), 1);
     };
     desc.enabled = std::move(enabled);

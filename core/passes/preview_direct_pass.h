@@ -5,6 +5,7 @@
 
 #include "core/frame/frame_resources.h"
 #include "core/frame/scene_gpu.h"
+#include "core/graph/binding_table.h"
 #include "core/vk/pipeline.h"
 
 namespace cs {
@@ -22,8 +23,9 @@ private:
     GBuffer& gbuffer_;
     FrameConstantsRing& constants_;
     Image& radiance_;
-    ComputePipeline pipeline_;
     UniqueHandle<VkSampler> sampler_;
+    BindingTable bindings_;
+    ComputePipeline pipeline_;
 };
 
 }  // namespace cs

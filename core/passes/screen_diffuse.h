@@ -1,8 +1,11 @@
-// Phase B, per-pixel diffuse lighting by cone tracing the cascades (P17, P18, P25), as four
-// passes after the G-buffer:
+// Phase B, per-pixel diffuse lighting by cone tracing the cascades (P17, P18, P25), as passes
+// after the G-buffer:
 //   screen-trace (group screen-trace): 16 cones per low-resolution pixel (1/trace.scale per axis)
+//   fail-reset   (upscale-combine):    zeroes the fail-pixel count
 //   upscale      (upscale-combine):    depth/normal-aware upscale; fail cases to an append buffer
+//   fail-args    (upscale-combine):    the fail count as indirect dispatch arguments
 //   fail-trace   (upscale-combine):    their own cone traces via vkCmdDispatchIndirect
+//   fail-count-readback (upscale-combine): the count, for timings.json
 //   combine      (upscale-combine):    albedo / pi * irradiance + emission
 // Reference variants, each a parameter: trace.precombined=false (3-face blend per step),
 // trace.near_far=false (full-length cones), trace.scale=1 (full resolution, no upscale).
@@ -20,6 +23,18 @@ namespace cs {
 class Cascades;
 class ParamRegistry;
 
+// The live trace parameters, read once a frame (ScreenDiffuse::set_settings).
+struct ScreenTraceSettings {
+    // What the cones gather (trace.debug_light); the order of the binding-6 candidates.
+    enum class Light { BounceBounce = 0, Direct = 1, Bounce = 2 };
+    float bias_voxels = 0.5f;
+    bool precombined = true;
+    bool near_far = true;
+    Light light = Light::BounceBounce;
+    float upscale_depth_tolerance = 0.05f, upscale_normal_tolerance = 0.9f;
+    static ScreenTraceSettings read(const ParamRegistry& params);
+};
+
 class ScreenDiffuse {
 public:
     static void declare_params(ParamRegistry& params);
@@ -31,6 +46,8 @@ public:
 
     // `enabled` says, each frame, whether the cone-traced shading is the one shown.
     void add_passes(PassGraph& graph, std::function<bool()> enabled);
+    // This frame's live parameters.
+    void set_settings(const ScreenTraceSettings& settings) { settings_ = settings; }
 
     // Fail-case pixels of the frame that last used `slot` (valid once its fence has signalled).
     uint32_t fail_count(uint32_t slot) const;
@@ -42,21 +59,26 @@ public:
 
 private:
     gpu::TracePush trace_push(uint32_t width, uint32_t height) const;
-    // The light texture the cones gather: Bounce-Bounce, or Direct / Bounce (trace.debug_light).
-    Image& gathered_light();
+    // The light texture the cones gather, as an index into {Bounce-Bounce, Direct, Bounce}
+    // (trace.debug_light).
+    size_t gathered_light() const;
+    // The bindings 0-7 the screen trace and the fail trace share (shaders/shared/screen_bindings.glsl).
+    BindingTable screen_bindings();
+    void add_upscale_passes(PassGraph& graph, std::function<bool()> enabled);
 
     Context& ctx_;
-    const ParamRegistry& params_;
     Cascades& cascades_;
     GBuffer& gbuffer_;
     FrameConstantsRing& frame_constants_;
     Image& radiance_;
     uint32_t scale_;
+    ScreenTraceSettings settings_;
     Image low_, full_, fail_mask_;
     Buffer fails_, args_;
     Buffer fail_count_readback_[kFramesInFlight];
-    ComputePipeline trace_, upscale_, fail_args_, fail_trace_, combine_;
     UniqueHandle<VkSampler> nearest_, linear_;
+    BindingTable trace_bindings_, upscale_bindings_, fail_args_bindings_, fail_trace_bindings_, combine_bindings_;
+    ComputePipeline trace_, upscale_, fail_args_, fail_trace_, combine_;
 };
 
 }  // namespace cs

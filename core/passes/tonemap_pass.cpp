@@ -5,27 +5,31 @@
 
 namespace cs {
 
+namespace {
+
+const FloatParam kExposure{"tonemap.exposure", 1.0, 0.0, 1e6, "linear multiplier on radiance before the tone curve",
+                           Liveness::Live};
+// The order of the choices is the TONEMAP_* ids' (shaders/shared/tone_curve.h).
+const ChoiceParam kOperator{"tonemap.operator", "aces", {"aces", "reinhard", "clamp"},
+                            "tone curve: ACES fit (Narkowicz), Reinhard x/(1+x), or clamp to [0,1]", Liveness::Live};
+static_assert(TONEMAP_ACES == 0 && TONEMAP_REINHARD == 1 && TONEMAP_CLAMP == 2, "kOperator's choices follow the ids");
+
+}  // namespace
+
 void TonemapPass::declare_params(ParamRegistry& params) {
-    params.declare_float("tonemap.exposure", 1.0, 0.0, 1e6, "linear multiplier on radiance before the tone curve");
-    params.declare_choice("tonemap.operator", "aces", {"aces", "reinhard", "clamp"},
-                          "tone curve: ACES fit (Narkowicz), Reinhard x/(1+x), or clamp to [0,1]");
+    kExposure.declare(params);
+    kOperator.declare(params);
 }
 
-uint32_t TonemapPass::operator_id(const ParamRegistry& params) {
-    const std::string& op = params.get_choice("tonemap.operator");
-    if (op == "reinhard") return TONEMAP_REINHARD;
-    if (op == "clamp") return TONEMAP_CLAMP;
-    return TONEMAP_ACES;
+TonemapSettings TonemapSettings::read(const ParamRegistry& params) {
+    return {kExposure.read(params), uint32_t(kOperator.read(params))};
 }
 
 TonemapPass::TonemapPass(Context& ctx, FrameConstantsRing& constants, Image& radiance, Image& ldr)
     : ctx_(ctx), constants_(constants), radiance_(radiance), ldr_(ldr) {
-    auto code = load_spirv("tonemap.comp");
-    CS_CHECK(code.ok(), code.ok() ? "" : code.error().message.c_str());
-    pipeline_ = create_compute_pipeline(
-        ctx, "tonemap", *code,
-        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
     sampler_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+    bindings_.uniform(0, constants.slots).sampled_image(1, radiance, sampler_).storage_image(2, ldr, ImageAccess::StorageWrite);
+    pipeline_ = create_pass_pipeline(ctx, "tonemap", "tonemap.comp", bindings_, 0);
 }
 
 void TonemapPass::add_to(PassGraph& graph) {
@@ -33,14 +37,10 @@ void TonemapPass::add_to(PassGraph& graph) {
     desc.name = "tonemap";
     desc.group = BudgetGroup::Other;
     desc.kind = PassKind::Compute;
-    desc.images = {{&radiance_, ImageAccess::Sampled}, {&ldr_, ImageAccess::StorageWrite}};
+    desc.bindings = bindings_;
     desc.record = [this](PassContext& pc) {
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.pipeline);
-        DescriptorPush()
-            .uniform(constants_.at(pc.slot))
-            .sampled_image(radiance_, sampler_)
-            .storage_image(ldr_)
-            .push(ctx_, pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.layout.layout);
+        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.layout.layout);
         vkCmdDispatch(pc.cmd, group_count(ldr_.desc().width, 8), group_count(ldr_.desc().height, 8), 1);
     };
     graph.add_pass(std::move(desc));

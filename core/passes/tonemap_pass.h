@@ -3,17 +3,23 @@
 #pragma once
 
 #include "core/frame/frame_resources.h"
+#include "core/graph/binding_table.h"
 #include "core/vk/pipeline.h"
 
 namespace cs {
 
 class ParamRegistry;
 
+// The live tone-mapping parameters, read once a frame into FrameConstants::tonemap.
+struct TonemapSettings {
+    float exposure = 1.0f;
+    uint32_t operator_id = 0;  // TONEMAP_ACES, TONEMAP_REINHARD or TONEMAP_CLAMP
+    static TonemapSettings read(const ParamRegistry& params);
+};
+
 class TonemapPass {
 public:
     static void declare_params(ParamRegistry& params);
-    // Tone-curve id for FrameConstants::tonemap.y from the parameter's value.
-    static uint32_t operator_id(const ParamRegistry& params);
 
     TonemapPass(Context& ctx, FrameConstantsRing& constants, Image& radiance, Image& ldr);
     void add_to(PassGraph& graph);
@@ -23,8 +29,9 @@ private:
     FrameConstantsRing& constants_;
     Image& radiance_;
     Image& ldr_;
-    ComputePipeline pipeline_;
     UniqueHandle<VkSampler> sampler_;
+    BindingTable bindings_;
+    ComputePipeline pipeline_;
 };
 
 }  // namespace cs

@@ -4,11 +4,24 @@
 
 namespace cs {
 
+namespace {
+
+std::vector<VkDescriptorSetLayoutBinding> by_call_order(const std::vector<VkDescriptorType>& types,
+                                                        VkShaderStageFlags stages) {
+    std::vector<VkDescriptorSetLayoutBinding> bindings;
+    for (uint32_t i = 0; i < types.size(); ++i) bindings.push_back({i, types[i], 1, stages, nullptr});
+    return bindings;
+}
+
+}  // namespace
+
 PipelineLayout create_push_descriptor_layout(Context& ctx, const std::vector<VkDescriptorType>& bindings,
                                              VkShaderStageFlags stages, uint32_t push_constant_bytes) {
-    std::vector<VkDescriptorSetLayoutBinding> layout_bindings;
-    for (uint32_t i = 0; i < bindings.size(); ++i)
-        layout_bindings.push_back({i, bindings[i], 1, stages, nullptr});
+    return create_push_descriptor_layout(ctx, by_call_order(bindings, stages), stages, push_constant_bytes);
+}
+
+PipelineLayout create_push_descriptor_layout(Context& ctx, const std::vector<VkDescriptorSetLayoutBinding>& layout_bindings,
+                                             VkShaderStageFlags stages, uint32_t push_constant_bytes) {
     VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     set_info.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
     set_info.bindingCount = uint32_t(layout_bindings.size());
@@ -39,8 +52,14 @@ UniqueHandle<VkShaderModule> create_shader_module(Context& ctx, const Spirv& cod
 
 ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, const Spirv& code,
                                         const std::vector<VkDescriptorType>& bindings, uint32_t push_constant_bytes) {
+    return create_compute_pipeline(ctx, name, code, by_call_order(bindings, VK_SHADER_STAGE_COMPUTE_BIT),
+                                   push_constant_bytes);
+}
+
+ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, const Spirv& code,
+                                        const std::vector<VkDescriptorSetLayoutBinding>& bindings,
+                                        uint32_t push_constant_bytes) {
     ComputePipeline result;
-    result.bindings = bindings;
     result.layout = create_push_descriptor_layout(ctx, bindings, VK_SHADER_STAGE_COMPUTE_BIT, push_constant_bytes);
     auto module = create_shader_module(ctx, code);
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};

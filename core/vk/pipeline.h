@@ -21,7 +21,11 @@ struct PipelineLayout {
     UniqueHandle<VkPipelineLayout> layout;
 };
 
-// bindings[i] is the descriptor type of binding i of set 0.
+// The bindings of set 0 (a pass's binding table gives them, core/graph/binding_table.h).
+PipelineLayout create_push_descriptor_layout(Context& ctx, const std::vector<VkDescriptorSetLayoutBinding>& bindings,
+                                             VkShaderStageFlags stages, uint32_t push_constant_bytes);
+// bindings[i] is the descriptor type of binding i of set 0 (tests and one-off tools; passes
+// use a binding table).
 PipelineLayout create_push_descriptor_layout(Context& ctx, const std::vector<VkDescriptorType>& bindings,
                                              VkShaderStageFlags stages, uint32_t push_constant_bytes);
 
@@ -30,14 +34,17 @@ UniqueHandle<VkShaderModule> create_shader_module(Context& ctx, const Spirv& cod
 struct ComputePipeline {
     PipelineLayout layout;
     UniqueHandle<VkPipeline> pipeline;
-    std::vector<VkDescriptorType> bindings;
 };
 
+ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, const Spirv& code,
+                                        const std::vector<VkDescriptorSetLayoutBinding>& bindings,
+                                        uint32_t push_constant_bytes = 0);
 ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, const Spirv& code,
                                         const std::vector<VkDescriptorType>& bindings,
                                         uint32_t push_constant_bytes = 0);
 
-// Collects the descriptors of one dispatch or draw and pushes them (binding = call order).
+// Collects the descriptors of one dispatch and pushes them, binding = call order: for tests and
+// one-off tools whose pipelines are not passes (a pass pushes its binding table).
 class DescriptorPush {
 public:
     DescriptorPush& uniform(const Buffer& buffer);

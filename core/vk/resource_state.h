@@ -13,6 +13,12 @@ struct ResourceState {
     VkPipelineStageFlags2 stages = VK_PIPELINE_STAGE_2_NONE;
     VkAccessFlags2 access = VK_ACCESS_2_NONE;
     bool written = false;  // the last use wrote it (a later use must wait for it)
+    // The last write, and the stages and accesses it has been made visible to since: a later
+    // read by another stage (a copy after a shader read it, say) still needs a barrier from it.
+    VkPipelineStageFlags2 write_stages = VK_PIPELINE_STAGE_2_NONE;
+    VkAccessFlags2 write_access = VK_ACCESS_2_NONE;
+    VkPipelineStageFlags2 visible_stages = VK_PIPELINE_STAGE_2_NONE;
+    VkAccessFlags2 visible_access = VK_ACCESS_2_NONE;
 };
 
 }  // namespace cs

@@ -231,6 +231,16 @@ void transition_image(VkCommandBuffer cmd, Image& image, VkImageLayout layout, V
     image.state.access = access;
 }
 
+void clear_image_to_zero(VkCommandBuffer cmd, Image& image) {
+    transition_image(cmd, image, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    VkClearColorValue zero{};
+    VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdClearColorImage(cmd, image.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
+    image.state.written = true;
+    image.state.write_stages = VK_PIPELINE_STAGE_2_CLEAR_BIT;
+    image.state.write_access = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+}
+
 std::vector<std::byte> Image::read_back() {
     VK_CHECK(vkQueueWaitIdle(ctx_->queue()));
     const VkDeviceSize bytes = byte_size();
@@ -256,18 +266,6 @@ std::vector<std::byte> Image::read_back() {
     std::vector<std::byte> out(bytes);
     std::memcpy(out.data(), staging.mapped(), bytes);
     return out;
-}
-
-void memory_barrier_all(VkCommandBuffer cmd) {
-    VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    b.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    b.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-    b.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    b.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
 }
 
 UniqueHandle<VkSampler> create_sampler(Context& ctx, VkFilter filter, VkSamplerAddressMode address) {

@@ -146,9 +146,9 @@ bool format_is_depth(VkFormat format);
 void transition_image(VkCommandBuffer cmd, Image& image, VkImageLayout layout, VkPipelineStageFlags2 stages,
                       VkAccessFlags2 access);
 
-// A full memory barrier between the steps a pass orders itself (draw -> dispatch -> copy):
-// everything before, written, is visible to everything after.
-void memory_barrier_all(VkCommandBuffer cmd);
+// Clears the whole image to zero in GENERAL layout, outside any pass (set-up), and records in
+// its state that it was written there, so the graph's first use waits for the clear and keeps it.
+void clear_image_to_zero(VkCommandBuffer cmd, Image& image);
 
 UniqueHandle<VkSampler> create_sampler(Context& ctx, VkFilter filter, VkSamplerAddressMode address);
 

@@ -11,9 +11,10 @@ import unittest
 EXE = os.environ["CONESCOPE"]
 DATA = os.environ["CONESCOPE_TEST_DATA"]
 SMALL = ["--size", "160x90", "--frames", "3"]
-CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", "cascade-voxelize", "cascade-inject", "cascade-light",
+VOXELIZE_CHAIN = ["cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill", "cascade-resolve"]
+CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", *VOXELIZE_CHAIN, "cascade-inject", "cascade-light",
                   "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far"]
-SCREEN_PASSES = ["screen-trace", "upscale", "fail-trace", "combine"]
+SCREEN_PASSES = ["screen-trace", "fail-reset", "upscale", "fail-args", "fail-trace", "fail-count-readback", "combine"]
 
 
 def conescope(*args, timeout=300):
@@ -105,9 +106,15 @@ class RunWritesEverything(unittest.TestCase):
         events = [e for e in trace["traceEvents"] if e["ph"] == "X"]
         gpu = [e for e in events if e["cat"] == "gpu"]
         cpu = [e for e in events if e["cat"] == "cpu"]
-        passes_per_frame = len(CASCADE_PASSES) - 2 + 1 + len(SCREEN_PASSES) + 1  # no scroll, no preview
-        self.assertEqual(len(gpu), 3 * passes_per_frame)
-        self.assertEqual(len(cpu), 3 * passes_per_frame)
+        # One event per pass run. Frames 0, 1, 2 update levels 5, 0, 1 (ctz), each filled for the
+        # first time: the voxelize chain runs once a frame; propagation runs from the level
+        # below the updated one to the top: 1, 5 and 5 runs. No scroll, no preview-direct.
+        single = len(CASCADE_PASSES) - 2 - len(VOXELIZE_CHAIN) - 1 + 1 + len(SCREEN_PASSES) + 1
+        expected = sum(single + len(VOXELIZE_CHAIN) + propagate_runs for propagate_runs in (1, 5, 5))
+        self.assertEqual(len(gpu), expected)
+        self.assertEqual(len(cpu), expected)
+        propagate = [e for e in gpu if e["name"] == "cascade-propagate"]
+        self.assertEqual([e["args"]["run"] for e in propagate], [0, 0, 1, 2, 3, 4, 0, 1, 2, 3, 4])
         self.assertEqual({e["tid"] for e in gpu} & {e["tid"] for e in cpu}, set())
         self.assertTrue(all(e["dur"] > 0 for e in gpu))
         thread_names = {e["args"]["name"] for e in trace["traceEvents"] if e["ph"] == "M" and e["name"] == "thread_name"}

@@ -1,7 +1,10 @@
-// The pass graph orders passes, derives barriers (synchronization validation is on, so a
-// missing or wrong barrier is a validation error), times every pass and skips disabled ones.
+// The pass graph orders passes, derives barriers from their binding tables (synchronization
+// validation is on, so a missing or wrong barrier is a validation error), times every pass and
+// every run of a repeated chain, and skips disabled ones; a binding table that disagrees with
+// its shader is refused with a message naming the pass, the binding and both sides.
 #include <cstring>
 
+#include "core/graph/binding_table.h"
 #include "core/graph/pass_graph.h"
 #include "core/snapshot.h"
 #include "core/vk/pipeline.h"
@@ -33,6 +36,27 @@ void main() {
 }
 )";
 
+// a = a * 2 + 1 in place (a storage image read and written by one pass).
+const char* kAffineInPlaceShader = R"(#version 460
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0, rgba16f) uniform image2D image;
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    imageStore(image, p, imageLoad(image, p) * 2.0 + 1.0);
+}
+)";
+
+// b = a + 3.
+const char* kAddShader = R"(#version 460
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0, rgba16f) uniform readonly image2D a;
+layout(set = 0, binding = 1, rgba16f) uniform writeonly image2D b;
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    imageStore(b, p, imageLoad(a, p) + 3.0);
+}
+)";
+
 struct FillPush {
     float value;
     uint32_t work;
@@ -47,11 +71,20 @@ protected:
         d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
         return Image(ctx(), name, d);
     }
-    ComputePipeline pipeline(const char* source, const char* name, std::vector<VkDescriptorType> bindings,
-                             uint32_t push = 0) {
+    // A pipeline for `table`, checked against the shader's reflection as a pass's would be.
+    ComputePipeline pipeline(const char* source, const char* name, const BindingTable& table, uint32_t push = 0) {
         auto code = compile_glsl_source(source, std::string(name) + ".comp");
         EXPECT_TRUE(code.ok()) << (code.ok() ? "" : code.error().message);
-        return create_compute_pipeline(ctx(), name, *code, bindings, push);
+        auto reflected = reflect_shader_bindings(*code, name);
+        EXPECT_TRUE(reflected.ok());
+        auto checked = table.check_against_shader(*reflected, name, std::string(name) + ".comp");
+        EXPECT_TRUE(checked.ok()) << (checked.ok() ? "" : checked.error().message);
+        return create_compute_pipeline(ctx(), name, *code, table.layout_bindings(VK_SHADER_STAGE_COMPUTE_BIT), push);
+    }
+    void dispatch(PassContext& pc, const ComputePipeline& p) {
+        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, p.layout.layout);
+        vkCmdDispatch(pc.cmd, kSize / 8, kSize / 8, 1);
     }
 };
 
@@ -67,53 +100,43 @@ TEST(PassNames, KebabCase) {
 }
 
 TEST_F(PassGraphTest, ChainedPassesSeeEachOthersWritesAndAreTimed) {
-    Image a = make_image("test-a"), b = make_image("test-b"), c = make_image("test-c");
-    ComputePipeline fill = pipeline(kFillShader, "fill", {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}, sizeof(FillPush));
-    const auto sampled = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    ComputePipeline scale = pipeline(kScaleShader, "scale", {sampled, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
+    Image a = make_image("test-a"), b = make_image("test-b"), c = make_image("test-c"), d = make_image("test-d");
     auto sampler = create_sampler(ctx(), VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+    BindingTable fill_a, fill_d, a_to_b, b_to_c, disabled;
+    fill_a.storage_image(0, a, ImageAccess::StorageWrite);
+    fill_d.storage_image(0, d, ImageAccess::StorageWrite);
+    a_to_b.sampled_image(0, a, sampler).storage_image(1, b, ImageAccess::StorageWrite);
+    b_to_c.sampled_image(0, b, sampler).storage_image(1, c, ImageAccess::StorageWrite);
+    disabled.storage_image(0, c, ImageAccess::StorageWrite);
+    ComputePipeline fill = pipeline(kFillShader, "fill", fill_a, sizeof(FillPush));
+    ComputePipeline scale = pipeline(kScaleShader, "scale", a_to_b);
 
     PassGraph graph(ctx());
     float fill_value = 0.0f;
     bool extra_enabled = false;
-    graph.add_pass({"fill-a", BudgetGroup::CascadeUpdate, "", PassKind::Compute, {{&a, ImageAccess::StorageWrite}}, {},
-                    [&](PassContext& pc) {
-                        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fill.pipeline);
-                        DescriptorPush().storage_image(a).push(ctx(), pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
-                                                               fill.layout.layout);
-                        FillPush push{fill_value, 2000};
-                        vkCmdPushConstants(pc.cmd, fill.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-                        vkCmdDispatch(pc.cmd, kSize / 8, kSize / 8, 1);
-                    },
-                    {}});
-    auto add_scale = [&](const char* name, Image& in, Image& out, BudgetGroup group) {
-        graph.add_pass({name, group, "", PassKind::Compute,
-                        {{&in, ImageAccess::Sampled}, {&out, ImageAccess::StorageWrite}}, {},
-                        [&](PassContext& pc) {
-                            vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scale.pipeline);
-                            DescriptorPush().sampled_image(in, sampler).storage_image(out).push(
-                                ctx(), pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scale.layout.layout);
+    auto add_fill = [&](const char* name, const BindingTable& table, float* value, BudgetGroup group) {
+        graph.add_pass({name, group, "", PassKind::Compute, table, {}, {},
+                        [&, value](PassContext& pc) {
+                            vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fill.pipeline);
+                            pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, fill.layout.layout);
+                            FillPush push{value ? *value : 1.0f, 2000};
+                            vkCmdPushConstants(pc.cmd, fill.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push,
+                                               &push);
                             vkCmdDispatch(pc.cmd, kSize / 8, kSize / 8, 1);
                         },
                         {}});
     };
-    add_scale("scale-a-to-b", a, b, BudgetGroup::ScreenTrace);
-    add_scale("scale-b-to-c", b, c, BudgetGroup::UpscaleCombine);
-    graph.add_pass({"disabled-pass", BudgetGroup::Other, "", PassKind::Compute, {{&c, ImageAccess::StorageWrite}}, {},
+    add_fill("fill-a", fill_a, &fill_value, BudgetGroup::CascadeUpdate);
+    auto add_scale = [&](const char* name, const BindingTable& table, BudgetGroup group) {
+        graph.add_pass({name, group, "", PassKind::Compute, table, {}, {},
+                        [&](PassContext& pc) { dispatch(pc, scale); }, {}});
+    };
+    add_scale("scale-a-to-b", a_to_b, BudgetGroup::ScreenTrace);
+    add_scale("scale-b-to-c", b_to_c, BudgetGroup::UpscaleCombine);
+    graph.add_pass({"disabled-pass", BudgetGroup::Other, "", PassKind::Compute, disabled, {}, {},
                     [&](PassContext&) { ADD_FAILURE() << "a disabled pass was recorded"; }, [&] { return extra_enabled; }});
-
     // A busy pass at the end that nothing reads: its work must still be inside its timestamps.
-    Image d = make_image("test-d");
-    graph.add_pass({"fill-d-last", BudgetGroup::Other, "", PassKind::Compute, {{&d, ImageAccess::StorageWrite}}, {},
-                    [&](PassContext& pc) {
-                        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fill.pipeline);
-                        DescriptorPush().storage_image(d).push(ctx(), pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
-                                                               fill.layout.layout);
-                        FillPush push{1.0f, 2000};
-                        vkCmdPushConstants(pc.cmd, fill.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-                        vkCmdDispatch(pc.cmd, kSize / 8, kSize / 8, 1);
-                    },
-                    {}});
+    add_fill("fill-d-last", fill_d, nullptr, BudgetGroup::Other);
 
     const int frames = 5;
     for (int f = 0; f < frames; ++f) {
@@ -160,6 +183,143 @@ TEST_F(PassGraphTest, ChainedPassesSeeEachOthersWritesAndAreTimed) {
             EXPECT_LE(graph.frame_records()[r - 1].events.back().cpu_end_ns, record.events.front().cpu_begin_ns);
         }
     }
+}
+
+// A chain repeated three times a frame: each run's barriers make it read the previous run's
+// writes (a = a * 2 + 1 in place, then b = a + 3), every run is timed, and a pass's time in a
+// frame is the sum of its runs.
+TEST_F(PassGraphTest, RepeatedChainRunsInOrderAndSumsItsRuns) {
+    Image a = make_image("test-a"), b = make_image("test-b");
+    auto sampler = create_sampler(ctx(), VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+    BindingTable fill_table, affine_table, add_table;
+    fill_table.storage_image(0, a, ImageAccess::StorageWrite);
+    affine_table.storage_image(0, a, ImageAccess::StorageReadWrite);
+    add_table.storage_image(0, a, ImageAccess::StorageRead).storage_image(1, b, ImageAccess::StorageWrite);
+    ComputePipeline fill = pipeline(kFillShader, "fill", fill_table, sizeof(FillPush));
+    ComputePipeline affine = pipeline(kAffineInPlaceShader, "affine", affine_table);
+    ComputePipeline add = pipeline(kAddShader, "add", add_table);
+
+    PassGraph graph(ctx());
+    graph.add_pass({"fill", BudgetGroup::Other, "", PassKind::Compute, fill_table, {}, {},
+                    [&](PassContext& pc) {
+                        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fill.pipeline);
+                        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, fill.layout.layout);
+                        FillPush push{1.0f, 0};
+                        vkCmdPushConstants(pc.cmd, fill.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+                        vkCmdDispatch(pc.cmd, kSize / 8, kSize / 8, 1);
+                    },
+                    {}});
+    std::vector<uint32_t> seen;
+    std::vector<PassDesc> chain;
+    chain.push_back({"affine", BudgetGroup::Other, "", PassKind::Compute, affine_table, {}, {},
+                     [&](PassContext& pc) {
+                         seen.push_back(pc.iteration);
+                         dispatch(pc, affine);
+                     },
+                     {}});
+    chain.push_back({"add", BudgetGroup::Other, "", PassKind::Compute, add_table, {}, {},
+                     [&](PassContext& pc) { dispatch(pc, add); }, {}});
+    uint32_t runs = 3;
+    graph.add_repeated(std::move(chain), [&] { return runs; });
+
+    graph.begin_frame();
+    graph.execute();
+    graph.wait_idle();
+    // a: 1 -> 3 -> 7 -> 15; b = 15 + 3 after the third run (a read-after-write every run).
+    EXPECT_EQ(seen, (std::vector<uint32_t>{0, 1, 2}));
+    EXPECT_EQ(snapshot_image(a).at(3, 5, 0), 15.0f);
+    EXPECT_EQ(snapshot_image(b).at(3, 5, 0), 18.0f);
+
+    runs = 0;  // a chain that runs 0 times records nothing
+    graph.begin_frame();
+    graph.execute();
+    graph.wait_idle();
+    ASSERT_EQ(graph.frame_records().size(), 2u);
+    const FrameRecord& first = graph.frame_records()[0];
+    ASSERT_EQ(first.events.size(), 1u + 2u * 3u);
+    double affine_ns = 0.0;
+    for (size_t e = 1; e < first.events.size(); ++e) {
+        EXPECT_EQ(first.events[e].pass, e % 2 == 1 ? 1u : 2u);
+        EXPECT_EQ(first.events[e].iteration, uint32_t((e - 1) / 2));
+        if (first.events[e].pass == 1) affine_ns += first.events[e].gpu_end_ns - first.events[e].gpu_begin_ns;
+    }
+    EXPECT_EQ(graph.frame_records()[1].events.size(), 1u);
+    ASSERT_EQ(graph.gpu_ms(1).size(), 1u);  // one sample a frame it ran, the sum of its runs
+    EXPECT_NEAR(graph.gpu_ms(1).stats().max, affine_ns * 1e-6, 1e-6);
+}
+
+// A table that disagrees with its shader: every kind of disagreement is refused, naming the
+// pass, the shader file, the binding and both sides.
+TEST_F(PassGraphTest, BindingTableCheckedAgainstShaderReflection) {
+    Image image2d = make_image("test-image");
+    Image volume = create_image_3d(ctx(), "test-volume", VK_FORMAT_R16G16B16A16_SFLOAT, 8, 8, 8, VK_IMAGE_USAGE_STORAGE_BIT);
+    auto sampler = create_sampler(ctx(), VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+    auto code = compile_glsl_source(kScaleShader, "scale.comp");
+    ASSERT_TRUE(code.ok());
+    auto reflected = reflect_shader_bindings(*code, "scale.comp");
+    ASSERT_TRUE(reflected.ok()) << reflected.error().message;
+    ASSERT_EQ(reflected->size(), 2u);
+    EXPECT_EQ((*reflected)[0].name, "in_image");
+    EXPECT_EQ((*reflected)[0].kind, DescriptorKind::SampledImage);
+    EXPECT_EQ((*reflected)[1].kind, DescriptorKind::StorageImage);
+    EXPECT_EQ((*reflected)[1].image_dims, 2u);
+
+    auto message = [&](const BindingTable& table) {
+        auto s = table.check_against_shader(*reflected, "scale-pass", "scale.comp");
+        return s.ok() ? std::string("(accepted)") : s.error().message;
+    };
+    BindingTable right;
+    right.sampled_image(0, image2d, sampler).storage_image(1, image2d, ImageAccess::StorageWrite);
+    EXPECT_EQ(message(right), "(accepted)");
+
+    BindingTable wrong_type;
+    wrong_type.storage_image(0, image2d, ImageAccess::StorageRead).storage_image(1, image2d, ImageAccess::StorageWrite);
+    EXPECT_EQ(message(wrong_type), "pass 'scale-pass' (scale.comp): binding 0: the pass's table binds test-image as a "
+                                   "2D storage image, the shader declares 'in_image' as a 2D sampled image");
+    BindingTable wrong_dims;
+    wrong_dims.sampled_image(0, image2d, sampler).storage_image(1, volume, ImageAccess::StorageWrite);
+    EXPECT_EQ(message(wrong_dims), "pass 'scale-pass' (scale.comp): binding 1: the pass's table binds test-volume as a "
+                                   "3D storage image, the shader declares 'out_image' as a 2D storage image");
+    BindingTable missing_in_table;
+    missing_in_table.sampled_image(0, image2d, sampler);
+    EXPECT_EQ(message(missing_in_table), "pass 'scale-pass' (scale.comp): binding 1: the shader declares 'out_image' as "
+                                         "a 2D storage image, the pass's table has no binding 1");
+    BindingTable missing_in_shader = right;
+    missing_in_shader.sampled_image(2, image2d, sampler);
+    EXPECT_EQ(message(missing_in_shader), "pass 'scale-pass' (scale.comp): binding 2: the pass's table binds test-image "
+                                          "as a 2D sampled image, the shader declares no binding 2");
+
+    // A project pass made with a table that disagrees with its shader file is refused (the
+    // renderer's constructor throws; commands exit 1 with this message).
+    try {
+        create_pass_pipeline(ctx(), "tonemap", "tonemap.comp", wrong_type, 0);
+        ADD_FAILURE() << "a wrong table was accepted";
+    } catch (const SetupError& e) {
+        EXPECT_NE(std::string(e.what()).find("pass 'tonemap' (tonemap.comp): binding 0: the pass's table binds "
+                                             "test-image as a 2D storage image, the shader declares"),
+                  std::string::npos)
+            << e.what();
+    }
+    try {
+        create_pass_pipeline(ctx(), "no-such", "no_such_shader.comp", right, 0);
+        ADD_FAILURE() << "a missing shader was accepted";
+    } catch (const SetupError& e) {
+        EXPECT_NE(std::string(e.what()).find("no_such_shader.comp"), std::string::npos) << e.what();
+    }
+}
+
+// Every project shader reflects, and the voxelization and G-buffer stages agree on their bindings.
+TEST(ShaderReflection, EveryProjectShaderReflects) {
+    for (const auto& file : project_shader_files()) {
+        auto code = load_spirv(file);
+        ASSERT_TRUE(code.ok()) << code.error().message;
+        auto reflected = reflect_shader_bindings(*code, file);
+        EXPECT_TRUE(reflected.ok()) << (reflected.ok() ? "" : reflected.error().message);
+    }
+    auto garbage = reflect_shader_bindings(Spirv{0x07230203u, 1u, 2u}, "garbage.comp");
+    ASSERT_FALSE(garbage.ok());
+    EXPECT_NE(garbage.error().message.find("garbage.comp: shader reflection (SPIRV-Cross) failed"), std::string::npos)
+        << garbage.error().message;
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ class StructLayoutTest : public GpuTest {};
 TEST_F(StructLayoutTest, GlslAndCppAgreeOnEveryField) {
     auto code = load_spirv("layout_probe.comp");
     ASSERT_TRUE(code.ok()) << code.error().message;
-    ComputePipeline pipeline = create_compute_pipeline(ctx(), "layout-probe", *code, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    ComputePipeline pipeline = create_compute_pipeline(ctx(), "layout-probe", *code, std::vector<VkDescriptorType>{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     Buffer out(ctx(), "layout-probe-out", sizeof(Probe), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryKind::Readback);
     std::memset(out.mapped(), 0, sizeof(Probe));
     ctx().submit_and_wait([&](VkCommandBuffer cmd) {

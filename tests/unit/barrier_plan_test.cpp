@@ -42,6 +42,15 @@ TEST(BarrierPlan, ReadAfterReadInTheSameLayoutNeedsNoneButIsRemembered) {
     ResourceState s;
     (void)plan_image_use(s, ImageAccess::StorageWrite, PassKind::Compute);
     (void)plan_image_use(s, ImageAccess::Sampled, PassKind::Compute);
+    EXPECT_FALSE(plan_image_use(s, ImageAccess::Sampled, PassKind::Compute));  // the write is visible to it
+    // A reader in another stage still needs the compute write made visible to it.
+    auto raster = plan_image_use(s, ImageAccess::Sampled, PassKind::Graphics);
+    ASSERT_TRUE(raster);
+    EXPECT_EQ(raster->src_stages, kCompute);
+    EXPECT_EQ(raster->src_access, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    EXPECT_EQ(raster->dst_stages, kRaster);
+    EXPECT_EQ(raster->old_layout, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);  // no layout change
+    EXPECT_EQ(raster->new_layout, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     EXPECT_FALSE(plan_image_use(s, ImageAccess::Sampled, PassKind::Graphics));
     // A later writer waits for both readers (compute and raster), with no memory to flush.
     auto w = plan_image_use(s, ImageAccess::StorageWrite, PassKind::Compute);
@@ -49,6 +58,20 @@ TEST(BarrierPlan, ReadAfterReadInTheSameLayoutNeedsNoneButIsRemembered) {
     EXPECT_EQ(w->src_stages, kCompute | kRaster);
     EXPECT_EQ(w->src_access, VK_ACCESS_2_NONE);  // write after read: an execution dependency
     EXPECT_EQ(w->old_layout, VK_IMAGE_LAYOUT_UNDEFINED);  // whole-image write: contents discarded
+}
+
+// Found by synchronization validation: a buffer written by a shader, read by the next shader
+// and then copied; the copy must wait for the write although a read came between.
+TEST(BarrierPlan, BufferCopiedAfterAShaderReadStillWaitsForTheWrite) {
+    ResourceState s;
+    (void)plan_buffer_use(s, BufferAccess::StorageReadWrite, PassKind::Compute);
+    ASSERT_TRUE(plan_buffer_use(s, BufferAccess::StorageRead, PassKind::Compute));
+    auto copy = plan_buffer_use(s, BufferAccess::TransferSrc, PassKind::Transfer);
+    ASSERT_TRUE(copy);
+    EXPECT_EQ(copy->src_stages, kCompute);
+    EXPECT_EQ(copy->src_access, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    EXPECT_EQ(copy->dst_stages, VK_PIPELINE_STAGE_2_COPY_BIT);
+    EXPECT_EQ(copy->dst_access, VK_ACCESS_2_TRANSFER_READ_BIT);
 }
 
 TEST(BarrierPlan, ReadWriteKeepsTheContents) {
@@ -119,7 +142,14 @@ TEST(BarrierPlan, Buffers) {
     EXPECT_EQ(raw->src_access, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     EXPECT_EQ(raw->dst_stages, VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT);
     EXPECT_EQ(raw->dst_access, VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
-    EXPECT_FALSE(plan_buffer_use(s, BufferAccess::StorageRead, PassKind::Compute));  // read after read
+    // A shader read after the indirect read: the write was made visible to the indirect stage
+    // only, so this read needs its own barrier from the writer; a second one does not.
+    auto shader_read = plan_buffer_use(s, BufferAccess::StorageRead, PassKind::Compute);
+    ASSERT_TRUE(shader_read);
+    EXPECT_EQ(shader_read->src_stages, kCompute);
+    EXPECT_EQ(shader_read->src_access, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    EXPECT_EQ(shader_read->dst_access, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    EXPECT_FALSE(plan_buffer_use(s, BufferAccess::StorageRead, PassKind::Compute));
     auto war = plan_buffer_use(s, BufferAccess::TransferDst, PassKind::Transfer);
     ASSERT_TRUE(war);
     EXPECT_EQ(war->src_stages, VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute);

@@ -19,8 +19,9 @@ namespace {
 // left linear for display_rgba8's sRGB encoding.
 ImageSnapshot tonemapped(const ImageSnapshot& radiance, const ParamRegistry& params) {
     ImageSnapshot out = radiance;
-    const float exposure = float(params.get_float("tonemap.exposure"));
-    const uint32_t op = TonemapPass::operator_id(params);
+    const TonemapSettings tonemap = TonemapSettings::read(params);
+    const float exposure = tonemap.exposure;
+    const uint32_t op = tonemap.operator_id;
     for (size_t p = 0; p < size_t(out.width) * out.height; ++p) {
         float* px = &out.pixels[4 * p];
         const glm::vec3 c = gpu::tone_curve(glm::vec3(px[0], px[1], px[2]) * exposure, op);
