@@ -6,7 +6,10 @@ add_library(cs_workbench STATIC
   session.cpp
   bench_command.cpp
   camera_path.cpp
-  capture_commands.cpp
+  capture_command_common.cpp
+  capture_record_command.cpp
+  capture_replay_command.cpp
+  capture_compare_command.cpp
   capture_session.cpp
   shader_watcher.cpp
   reference_command.cpp

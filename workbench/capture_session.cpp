@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 
 #include "captures/scene_codec.h"
 #include "core/cascades/cascades.h"
+#include "core/scene/probe_scenes.h"
 #include "workbench/session.h"
 
 #ifndef CONESCOPE_VERSION
@@ -18,6 +20,11 @@ namespace cs {
 using nlohmann::ordered_json;
 
 const char* conescope_version() { return CONESCOPE_VERSION; }
+
+std::string capture_scene_source(const std::string& scene) {
+    if (scene == "demo" || scene == "cornell") return "builtin:" + scene;
+    return is_probe_scene_name(scene) ? scene : std::filesystem::absolute(scene).string();
+}
 
 CaptureHeader make_capture_header(const Context& ctx, const Scene& scene, const std::string& scene_source, bool embed,
                                   const ParamRegistry& params, uint32_t width, uint32_t height, uint32_t frames_planned,

@@ -19,6 +19,10 @@ namespace cs {
 // The version string captures record ("0.1").
 const char* conescope_version();
 
+// What a capture records as the source of the scene --scene named: "builtin:demo" or
+// "builtin:cornell", a probe scene's name, or the scene file's absolute path.
+std::string capture_scene_source(const std::string& scene_option);
+
 // The header of a new capture: provenance from the device, the scene (embedded when `embed`,
 // else named by `scene_source`, which must then be "builtin:demo" or "builtin:cornell") and
 // every parameter's value at frame 0.
