@@ -40,6 +40,7 @@ endif()
 add_library(cs_gui STATIC
   gui/gui_command.cpp
   gui/render_worker.cpp
+  gui/viewport_views.cpp
   gui/panels.cpp
   gui/views_panel.cpp
   gui/capture_panel.cpp

@@ -11,7 +11,10 @@
 
 namespace cs {
 
-bool shows_reference(const GuiState& s) { return s.controls.view == "reference" || s.controls.view == "error"; }
+bool shows_reference(const GuiState& s) {
+    const ViewportView* view = find_viewport_view(s.controls.view);
+    return view && view->compared_with_reference;
+}
 
 namespace {
 

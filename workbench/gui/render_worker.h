@@ -24,16 +24,9 @@
 #include "core/snapshot.h"
 #include "core/vk/context.h"
 #include "views/cascade_view.h"
+#include "workbench/gui/viewport_views.h"
 
 namespace cs {
-
-// Viewport debug views, by stable name (--view and the viewport's combo key on them).
-struct ViewportView {
-    const char* name;
-    const char* description;
-};
-const std::vector<ViewportView>& viewport_views();
-bool is_viewport_view(const std::string& name);
 
 struct PassTiming {
     std::string name;
@@ -129,6 +122,7 @@ public:
     RecordingStatus recording() const;
 
 private:
+    friend class RenderWorkerThread;  // run()'s loop, one function per job (render_worker.cpp)
     void run();
     Context* ctx() { return ctx_.get(); }
 

@@ -1,0 +1,161 @@
+#include "workbench/gui/viewport_views.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/cascades/cascades.h"
+#include "core/cascades/cone_footprint.h"
+#include "core/frame/renderer.h"
+#include "core/output/image_writer.h"
+#include "core/passes/screen_diffuse.h"
+#include "core/snapshot.h"
+#include "views/view.h"
+
+namespace cs {
+
+namespace {
+
+// Irradiance is W/m^2, far above display range under a sun: scale so the 95th percentile of the
+// luminance of pixels with geometry (alpha 1) shows at 0.8.
+std::vector<uint8_t> auto_exposed_rgba(ImageSnapshot image) {
+    std::vector<float> luminance;
+    for (size_t i = 0; i + 3 < image.pixels.size(); i += 4)
+        if (image.pixels[i + 3] > 0.0f)
+            luminance.push_back(0.2126f * image.pixels[i] + 0.7152f * image.pixels[i + 1] + 0.0722f * image.pixels[i + 2]);
+    if (!luminance.empty()) {
+        auto p95 = luminance.begin() + long(luminance.size() * 95 / 100);
+        std::nth_element(luminance.begin(), p95, luminance.end());
+        const float scale = *p95 > 0.0f ? 0.8f / *p95 : 1.0f;
+        for (size_t i = 0; i + 3 < image.pixels.size(); i += 4)
+            for (size_t c = 0; c < 3; ++c) image.pixels[i + c] *= scale;
+    }
+    return display_rgba8(image);
+}
+
+std::vector<uint8_t> normal_rgba(const ImageSnapshot& n) {
+    std::vector<uint8_t> out(size_t(n.width) * n.height * 4, 255);
+    for (size_t i = 0; i < size_t(n.width) * n.height; ++i) {
+        const bool geometry = n.pixels[i * 4 + 3] != 0.0f;
+        for (int c = 0; c < 3; ++c)
+            out[i * 4 + size_t(c)] = geometry ? uint8_t(std::clamp(n.pixels[i * 4 + size_t(c)] * 0.5f + 0.5f, 0.0f, 1.0f) * 255.0f) : 0;
+    }
+    return out;
+}
+
+std::vector<uint8_t> depth_rgba(const ImageSnapshot& d, const Camera& camera) {
+    std::vector<uint8_t> out(size_t(d.width) * d.height * 4, 255);
+    const float n = camera.near_m, f = camera.far_m;
+    for (size_t i = 0; i < size_t(d.width) * d.height; ++i) {
+        const float z = d.pixels[i];
+        uint8_t v = 0;
+        if (z < 1.0f) {
+            const float distance = f * n / (f - z * (f - n));  // inverse of perspectiveRH_ZO's depth
+            v = uint8_t(std::clamp(1.0f - std::log2(1.0f + distance) / std::log2(1.0f + f), 0.0f, 1.0f) * 255.0f);
+        }
+        out[i * 4] = out[i * 4 + 1] = out[i * 4 + 2] = v;
+    }
+    return out;
+}
+
+std::vector<uint8_t> start_level_rgba(const ImageSnapshot& depth, const ImageSnapshot& normal,
+                                      const glm::mat4& inv_view_proj, const CascadePlacement& placement) {
+    std::vector<uint8_t> out(size_t(depth.width) * depth.height * 4, 255);
+    for (uint32_t y = 0; y < depth.height; ++y)
+        for (uint32_t x = 0; x < depth.width; ++x) {
+            const size_t i = size_t(y) * depth.width + x;
+            double rgb[3] = {0, 0, 0};
+            if (normal.pixels[i * 4 + 3] != 0.0f) {
+                const glm::vec3 p = world_position_of_pixel(inv_view_proj, x, y, depth.width, depth.height, depth.pixels[i]);
+                const int level = start_level_for(placement, p);
+                if (level >= 0) level_colour(level, rgb);
+            }
+            for (int c = 0; c < 3; ++c) out[i * 4 + size_t(c)] = uint8_t(rgb[c] * 255.0);
+        }
+    return out;
+}
+
+DisplayImage albedo_display(const ViewSource& v) { return {display_rgba8(snapshot_image(v.renderer.gbuffer().albedo))}; }
+DisplayImage emission_display(const ViewSource& v) { return {display_rgba8(snapshot_image(v.renderer.gbuffer().emission))}; }
+DisplayImage normal_display(const ViewSource& v) { return {normal_rgba(snapshot_image(v.renderer.gbuffer().normal))}; }
+DisplayImage depth_display(const ViewSource& v) { return {depth_rgba(snapshot_image(v.renderer.gbuffer().depth), v.camera)}; }
+
+DisplayImage irradiance_display(const ViewSource& v) {
+    ScreenDiffuse* sd = v.renderer.screen_diffuse();
+    return sd ? DisplayImage{auto_exposed_rgba(snapshot_image(sd->irradiance()))} : DisplayImage{};
+}
+
+DisplayImage low_irradiance_display(const ViewSource& v) {
+    ScreenDiffuse* sd = v.renderer.screen_diffuse();
+    if (!sd) return {};
+    ImageSnapshot low = snapshot_image(sd->low_irradiance());
+    return {auto_exposed_rgba(low), low.width, low.height};
+}
+
+DisplayImage fail_mask_display(const ViewSource& v) {
+    ScreenDiffuse* sd = v.renderer.screen_diffuse();
+    return sd ? DisplayImage{display_rgba8(snapshot_image(sd->fail_mask()))} : DisplayImage{};
+}
+
+DisplayImage start_level_display(const ViewSource& v) {
+    Renderer& r = v.renderer;
+    if (!r.cascades()) return {};
+    return {start_level_rgba(snapshot_image(r.gbuffer().depth), snapshot_image(r.gbuffer().normal),
+                             r.frame_constants(v.time_s, 0).inv_view_proj, CascadePlacement::from(r.cascades()->constants()))};
+}
+
+// One row per view; everything else about views derives from it.
+const ViewDefinition kViews[] = {
+    {{"final", "tonemapped final image (pass tonemap)"}},
+    {{"albedo", "G-buffer diffuse reflectance"}, nullptr, nullptr, albedo_display},
+    {{"normal", "G-buffer world normal, xyz * 0.5 + 0.5"}, nullptr, nullptr, normal_display},
+    {{"depth", "G-buffer view distance, near bright, log scale"}, nullptr, nullptr, depth_display},
+    {{"emission", "G-buffer emitted radiance"}, nullptr, nullptr, emission_display},
+    // The final image of the preview-direct debug shading.
+    {{"direct", "unshadowed direct light only: the final image with view.shading=preview-direct"},
+     "view.shading", "preview-direct"},
+    {{"irradiance", "cone-traced irradiance (16 cones + sun), upscaled to full resolution; auto-exposed"},
+     nullptr, nullptr, irradiance_display},
+    {{"irradiance-low", "screen-trace output at 1/trace.scale resolution; auto-exposed"},
+     nullptr, nullptr, low_irradiance_display},
+    // The bounce views are the irradiance gathered from one light texture (trace.debug_light).
+    {{"bounce-1", "the first bounce alone: irradiance the cones gather from Direct Light (trace.debug_light=direct, "
+                  "no sun or sky); auto-exposed"},
+     "trace.debug_light", "direct", irradiance_display},
+    {{"bounce-2", "the second bounce alone: irradiance the cones gather from Bounce Light (trace.debug_light=bounce); "
+                  "auto-exposed"},
+     "trace.debug_light", "bounce", irradiance_display},
+    {{"fail-mask", "upscale fail cases, traced again at full resolution (pass fail-trace)"}, nullptr, nullptr,
+     fail_mask_display},
+    {{"start-level", "the cascade level each pixel's cones start in (P17), level colours"}, nullptr, nullptr,
+     start_level_display},
+    {{"reference", "the Embree path-traced reference of this camera (progressive, lowest priority; restarts when the "
+                   "camera or size changes), through the same tone curve", true}},
+    {{"error", "the final image against the reference: signed relative error of luminance, blue -100 %, white 0, "
+               "red +100 %", true}},
+};
+
+}  // namespace
+
+const ViewDefinition* find_view_definition(const std::string& name) {
+    for (const auto& d : kViews)
+        if (name == d.view.name) return &d;
+    return nullptr;
+}
+
+const std::vector<ViewportView>& viewport_views() {
+    static const std::vector<ViewportView> views = [] {
+        std::vector<ViewportView> out;
+        for (const auto& d : kViews) out.push_back(d.view);
+        return out;
+    }();
+    return views;
+}
+
+const ViewportView* find_viewport_view(const std::string& name) {
+    const ViewDefinition* d = find_view_definition(name);
+    return d ? &d->view : nullptr;
+}
+
+bool is_viewport_view(const std::string& name) { return find_viewport_view(name) != nullptr; }
+
+}  // namespace cs
