@@ -39,6 +39,7 @@ endif()
 # The workbench GUI: `conescope gui` (workbench/gui/).
 add_library(cs_gui STATIC
   gui/gui_command.cpp
+  gui/gui_layout.cpp
   gui/render_worker.cpp
   gui/viewport_views.cpp
   gui/panels.cpp

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -17,9 +16,10 @@
 
 #include "core/cascades/cascade_export.h"
 #include "core/output/image_writer.h"
-#include "core/scene/probe_scenes.h"
 #include "core/vk/context.h"
+#include "workbench/capture_session.h"
 #include "workbench/gui/capture_panel.h"
+#include "workbench/gui/gui_layout.h"
 #include "workbench/gui/gui_state.h"
 
 namespace cs {
@@ -50,18 +50,334 @@ std::string known_views() {
     return list + ", cascades, cones";
 }
 
-nlohmann::ordered_json rect_json(const PanelRect& r) { return {{"x", r.x}, {"y", r.y}, {"w", r.w}, {"h", r.h}}; }
+bool is_3d_view(const std::string& view) { return view == "cascades" || view == "cones"; }
 
-nlohmann::ordered_json stats_json(const TimingStats& t) {
-    return {{"median", t.median}, {"min", t.min}, {"max", t.max}, {"count", t.count}};
+// --screenshot: a .png in an existing folder, in a scripted run; it and its sidecar new (or --force).
+int check_screenshot_option(const GuiOptions& o) {
+    if (o.screenshot.empty()) return 0;
+    if (!o.scripted) return bad_input("--screenshot " + o.screenshot + ": needs --frames N (a scripted run)");
+    if (fs::path(o.screenshot).extension() != ".png") return bad_input("--screenshot " + o.screenshot + ": expected a .png file name");
+    const fs::path dir = fs::path(o.screenshot).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir))
+        return bad_input("--screenshot " + o.screenshot + ": directory " + dir.string() + " does not exist");
+    if (int code = refuse_existing_file(o.screenshot, "--screenshot", o.session.force, "gui")) return code;
+    return refuse_existing_file(layout_path_for(o.screenshot), "--screenshot (its layout sidecar)", o.session.force, "gui");
+}
+
+// The checks the options alone decide, before a device or a window is opened. 0 when they
+// pass, else the exit code. --record --force removes the old capture here.
+int check_gui_options(const GuiOptions& o, const CLI::App* cmd) {
+    if (!is_3d_view(o.view) && !is_viewport_view(o.view))
+        return bad_input("--view " + o.view + ": unknown view (known: " + known_views() + ")");
+    const auto& textures = cascade_texture_names();
+    if (std::find(textures.begin(), textures.end(), o.texture) == textures.end()) {
+        std::string known;
+        for (const auto& t : textures) known += (known.empty() ? "" : ", ") + t;
+        return bad_input("--texture " + o.texture + ": unknown cascade texture (known: " + known + ")");
+    }
+    if (o.cascade_mode != "cubes" && o.cascade_mode != "volume")
+        return bad_input("--cascade-mode " + o.cascade_mode + ": expected cubes or volume");
+    if (int code = check_screenshot_option(o)) return code;
+    if (!o.record.empty()) {
+        const fs::path dir = fs::path(o.record).parent_path();
+        if (!dir.empty() && !fs::is_directory(dir))
+            return bad_input("--record " + o.record + ": directory " + dir.string() + " does not exist");
+        if (int code = refuse_existing_file(o.record, "--record", o.session.force, "gui")) return code;
+        if (fs::exists(o.record)) fs::remove(o.record);  // --force: asked to overwrite it
+    }
+    if (cmd && cmd->get_option("--capture-frame")->count() > 0 && o.capture.empty())
+        return bad_input("--capture-frame: needs --capture FILE");
+    if (!o.capture.empty()) {
+        auto reader = CaptureReader::open(o.capture);
+        if (!reader) return bad_input(reader.error().message);
+        if (o.capture_frame < 0 || o.capture_frame >= int((*reader)->frame_count()))
+            return bad_input("--capture-frame " + std::to_string(o.capture_frame) + ": " + o.capture + " has frames 0.." +
+                             std::to_string(int((*reader)->frame_count()) - 1));
+    }
+    return 0;
+}
+
+// --pick X,Y: a pixel of the render, in a scripted run (default: the centre). 0 when it is
+// one, else the exit code.
+int parse_pick(const GuiOptions& o, const Session& session, uint32_t& pick_x, uint32_t& pick_y) {
+    pick_x = session.size.width / 2, pick_y = session.size.height / 2;
+    if (o.pick.empty()) return 0;
+    char rest = 0;
+    if (std::sscanf(o.pick.c_str(), "%u,%u%c", &pick_x, &pick_y, &rest) != 2 || pick_x >= session.size.width ||
+        pick_y >= session.size.height)
+        return bad_input("--pick " + o.pick + ": expected X,Y of a pixel of the " + std::to_string(session.size.width) + "x" +
+                         std::to_string(session.size.height) + " render");
+    if (!o.scripted) return bad_input("--pick " + o.pick + ": needs --frames N (a scripted run)");
+    return 0;
+}
+
+// The 1280x800 window with its GL 3.3 context current and ImGui on it; null (the reason
+// printed) when there is no display.
+GLFWwindow* open_window(const std::string& title) {
+    glfwSetErrorCallback(on_glfw_error);
+    if (!glfwInit()) {
+        const char* display = std::getenv("DISPLAY");
+        std::fprintf(stderr,
+                     "conescope gui: cannot open a window (%s; DISPLAY is %s). Run it on a desktop, or under a "
+                     "virtual X server: `xvfb-run -a conescope gui`; `conescope run` renders headless.\n",
+                     glfw_error.c_str(), display && *display ? display : "unset");
+        return nullptr;
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);  // the panels have a fixed layout (no docking in ImGui 1.86)
+    GLFWwindow* window = glfwCreateWindow(kWindowWidth, kWindowHeight, title.c_str(), nullptr, nullptr);
+    if (!window) {
+        std::fprintf(stderr, "conescope gui: cannot create an OpenGL 3.3 window (%s)\n", glfw_error.c_str());
+        glfwTerminate();
+        return nullptr;
+    }
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(0);  // pacing is ours (kUiFramePeriodMs); Xvfb has no vsync anyway
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    pin_loaded_libraries();  // the GL driver, for LeakSanitizer (core/vk/context.h)
+    return window;
+}
+
+void close_window(GLFWwindow* window) {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window);
+    glfwTerminate();
+}
+
+// The GUI's first controls and 3D view settings, from the session and the options.
+void init_gui_state(GuiState& s, GLFWwindow* window, const Session& session, const GuiOptions& o) {
+    s.make_gl_current = [window] { glfwMakeContextCurrent(window); };
+    {
+        // Record's default file: out/gui-<UTC time>.capture, a new name each session.
+        std::string stamp = utc_now_iso8601();
+        stamp.erase(std::remove(stamp.begin(), stamp.end(), ':'), stamp.end());
+        std::snprintf(s.record_path, sizeof s.record_path, "out/gui-%s.capture", stamp.c_str());
+    }
+    s.controls.params = session.params;
+    s.controls.camera = session.scene.camera;
+    s.controls.width = session.size.width;
+    s.controls.height = session.size.height;
+    s.controls.view = is_3d_view(o.view) ? "final" : o.view;
+    s.controls.max_frames = o.scripted ? uint64_t(o.session.frames) : 0;
+    s.view_tab = o.view == "cones" ? "cones" : "cascades";
+    s.cascade_texture = o.texture;
+    s.cascade_settings.as_volume = o.cascade_mode == "volume";
+    s.cascade_view.set_settings(s.cascade_settings);
+    const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
+    s.cascade_view.set_scene_mesh(mesh);
+    s.cone_view.set_scene_mesh(mesh);
+    s.cone_view.show_scene_mesh(true);
+}
+
+// --capture: the capture in the Capture panel, its --capture-frame shown.
+void show_capture_option(GuiState& s, const GuiOptions& o) {
+    Status shown = open_capture(s, o.capture);
+    if (shown) {
+        auto volumes = s.capture->volume_names(uint32_t(o.capture_frame));
+        shown = volumes ? show_capture_frame(s, o.capture_frame, volumes->empty() ? "" : volumes->front()) : Status(volumes.error());
+    }
+    if (!shown) s.capture_message = shown.error().message;
+    s.capture_in_viewport = s.capture_texture_frame == o.capture_frame;
+}
+
+// The scripted run's phases: the GI frames, then both 3D views filled, then a few UI frames to
+// settle; the frame that reaches Done is the screenshot.
+enum class Script { Frames, Views, Settle, Done };
+
+// What one UI frame does besides drawing: shows the worker's latest frame, keeps the live
+// cascade snapshot coming and moves a scripted run on.
+class WindowLoop {
+public:
+    WindowLoop(GuiState& s, RenderWorker& worker, const GuiOptions& o, uint32_t pick_x, uint32_t pick_y)
+        : s_(s), worker_(worker), o_(o), pick_x_(pick_x), pick_y_(pick_y) {}
+
+    double seconds_since_start() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    }
+
+    void show_latest_frame() {
+        auto r = worker_.latest();
+        if (!r || r == s_.report) return;
+        if (!s_.report) {
+            std::printf("gui: first frame shown\n");
+            std::fflush(stdout);  // input tests wait for this line before clicking
+        }
+        s_.report = r;
+        upload_rgba_texture(s_.viewport_texture, int(r->width), int(r->height), r->rgba.data(), true);
+        s_.reference_compared_to.reset();  // the reference views redraw over the new frame
+        if (!r->level_bounds.empty() && s_.capture_volume.empty()) {  // a capture's volume has its own
+            s_.cascade_view.set_level_bounds(r->level_bounds, r->updated_levels);
+            if (s_.view_tab == "cascades") s_.view_dirty = true;
+        }
+        if (!requested_initial_volume_ && !o_.scripted) {
+            worker_.request_cascade_volume(s_.cascade_texture);
+            requested_initial_volume_ = true;
+        }
+        if (s_.cascade_live && seconds_since_start() - s_.cascade_requested_at > 1.0) {
+            worker_.request_cascade_volume(s_.cascade_texture);
+            s_.cascade_requested_at = seconds_since_start();
+        }
+    }
+
+    // Moves a scripted run to its next phase when this one is done. False when it has run
+    // past kScriptTimeoutS.
+    bool advance_script() {
+        if (phase_ == Script::Frames && s_.report && s_.report->frames_total >= uint64_t(o_.session.frames)) {
+            // Fill both 3D views: the cascades' texture and the centre pixel's (or --pick's)
+            // cones, unless a click in the viewport picked a pixel already.
+            if (s_.capture_volume.empty()) worker_.request_cascade_volume(s_.cascade_texture);  // else the capture's
+            if (!s_.user_picked) worker_.request_pick(pick_x_, pick_y_);
+            phase_ = Script::Views;
+        } else if (phase_ == Script::Views) {
+            const bool cascades_on = s_.controls.params.get_bool("cascades.enabled");
+            if (!cascades_on || (s_.shown_volume && s_.shown_pick && !s_.view_dirty)) phase_ = Script::Settle;
+        } else if (phase_ == Script::Settle && ++settle_frames_ >= 3 && seconds_since_start() > kScriptMinimumS &&
+                   (!shows_reference(s_) || s_.reference_final)) {  // the reference views wait for its first pass
+            phase_ = Script::Done;  // this frame is the screenshot
+        }
+        return seconds_since_start() <= kScriptTimeoutS;
+    }
+
+    bool script_done() const { return phase_ == Script::Done; }
+
+private:
+    GuiState& s_;
+    RenderWorker& worker_;
+    const GuiOptions& o_;
+    const uint32_t pick_x_, pick_y_;
+    const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+    Script phase_ = Script::Frames;
+    int settle_frames_ = 0;
+    bool requested_initial_volume_ = false;
+};
+
+// Every panel, and the controls they changed handed to the worker.
+void draw_panels(GuiState& s, RenderWorker& worker) {
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    s.rects.clear();
+    draw_viewport_panel(s);
+    draw_timings_panel(s);
+    draw_views_panel(s);
+    draw_parameters_panel(s);
+    draw_memory_panel(s);
+    draw_capture_panel(s);
+    ImGui::Render();
+    if (s.controls_dirty) {
+        worker.set_controls(s.controls);
+        s.controls_dirty = false;
+    }
+}
+
+// The back buffer as a person would see it after the swap, top row first.
+ImageSnapshot window_image(int fb_w, int fb_h) {
+    std::vector<uint8_t> rgba(size_t(fb_w) * size_t(fb_h) * 4);
+    glReadBuffer(GL_BACK);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, fb_w, fb_h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    ImageSnapshot shot;
+    shot.name = "window";
+    shot.width = uint32_t(fb_w);
+    shot.height = uint32_t(fb_h);
+    shot.channels = 4;
+    shot.srgb_encoded = true;
+    shot.pixels.resize(rgba.size());
+    for (int y = 0; y < fb_h; ++y)  // GL reads bottom-up
+        for (size_t i = 0; i < size_t(fb_w) * 4; ++i)
+            shot.pixels[size_t(y) * size_t(fb_w) * 4 + i] =
+                i % 4 == 3 ? 1.0f : float(rgba[size_t(fb_h - 1 - y) * size_t(fb_w) * 4 + i]) / 255.0f;
+    return shot;
+}
+
+// What the window loop leaves for gui_command to write once the window is closed.
+struct WindowResult {
+    int exit_code = 0;
+    std::string scripted_error;  // why a scripted run stopped before its screenshot
+    nlohmann::ordered_json layout;
+};
+
+// Runs the window until it is closed or a scripted run has taken its screenshot.
+WindowResult run_window(GLFWwindow* window, Session& session, const GuiOptions& o, uint32_t pick_x, uint32_t pick_y) {
+    WindowResult result;
+    auto state = std::make_unique<GuiState>();
+    GuiState& s = *state;
+    init_gui_state(s, window, session, o);
+    const std::string device = session.ctx->info().name;
+    const Camera scene_camera = session.scene.camera;
+    RenderWorker worker(std::move(session.ctx), session.scene, s.controls, capture_scene_source(o.session.scene), o.record);
+    s.worker = &worker;
+    ReferenceWorker reference(session.scene);
+    s.reference = &reference;
+    if (!o.capture.empty()) show_capture_option(s, o);
+
+    WindowLoop loop(s, worker, o, pick_x, pick_y);
+    uint64_t ui_frames = 0;
+    while (!glfwWindowShouldClose(window)) {
+        const auto frame_begin = std::chrono::steady_clock::now();
+        glfwPollEvents();
+        loop.show_latest_frame();
+        update_reference_view(s);
+        const std::string worker_error = worker.error();
+        if (!worker_error.empty()) s.error = worker_error;
+        if (o.scripted && !loop.advance_script()) {
+            result.scripted_error = "the scripted run did not finish in " + std::to_string(int(kScriptTimeoutS)) + " s";
+            break;
+        }
+        draw_panels(s, worker);
+
+        int fb_w = 0, fb_h = 0;
+        glfwGetFramebufferSize(window, &fb_w, &fb_h);
+        glViewport(0, 0, fb_w, fb_h);
+        glClearColor(0.05f, 0.05f, 0.06f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        ++ui_frames;
+
+        if (loop.script_done()) {
+            if (!o.screenshot.empty())
+                if (auto st = write_png(o.screenshot, window_image(fb_w, fb_h)); !st) {
+                    std::fprintf(stderr, "conescope gui: --screenshot %s\n", st.error().message.c_str());
+                    result.exit_code = 2;
+                }
+            result.layout = scripted_layout(s, {fb_w, fb_h, device, ui_frames, o.capture, scene_camera});
+            glfwSwapBuffers(window);
+            break;
+        }
+        glfwSwapBuffers(window);
+
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_begin).count();
+        s.last_ui_ms = ms;
+        s.ui_ms.add(ms);
+        if (ms < kUiFramePeriodMs) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(kUiFramePeriodMs - ms));
+    }
+    const TimingStats ui = s.ui_ms.stats();
+    std::printf("gui: %llu UI frames, UI frame %.1f ms median (min %.1f, max %.1f), last 3D view render %.1f ms, "
+                "last GI frame %.1f ms on the worker\n",
+                (unsigned long long)ui_frames, ui.median, ui.min, ui.max, s.view_render_ms, s.report ? s.report->worker_ms : 0.0);
+    if (s.report && s.report->validation_errors > 0) {
+        std::fprintf(stderr, "conescope gui: %u Vulkan validation error(s), printed above\n", s.report->validation_errors);
+        result.exit_code = 1;
+    }
+    if (glfwGetCurrentContext() != window) glfwMakeContextCurrent(window);
+    if (s.viewport_texture) glDeleteTextures(1, &s.viewport_texture);
+    if (s.view_texture) glDeleteTextures(1, &s.view_texture);
+    s.worker = nullptr;
+    state.reset();  // the views' VTK windows, while X and the GL context are still up
+    return result;
 }
 
 }  // namespace
-
-std::string layout_path_for(const std::string& screenshot) {
-    fs::path p(screenshot);
-    return (p.parent_path() / (p.stem().string() + ".layout.json")).string();
-}
 
 void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
     o.session.out = "";  // the GUI writes no output directory
@@ -84,375 +400,31 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
 
 int gui_command(GuiOptions o, const CLI::App* cmd) {
     o.scripted = cmd && cmd->get_option("--frames")->count() > 0;
-    const bool view_3d = o.view == "cascades" || o.view == "cones";
-    if (!view_3d && !is_viewport_view(o.view)) return bad_input("--view " + o.view + ": unknown view (known: " + known_views() + ")");
-    const auto& textures = cascade_texture_names();
-    if (std::find(textures.begin(), textures.end(), o.texture) == textures.end()) {
-        std::string known;
-        for (const auto& t : textures) known += (known.empty() ? "" : ", ") + t;
-        return bad_input("--texture " + o.texture + ": unknown cascade texture (known: " + known + ")");
-    }
-    if (o.cascade_mode != "cubes" && o.cascade_mode != "volume")
-        return bad_input("--cascade-mode " + o.cascade_mode + ": expected cubes or volume");
-    if (!o.screenshot.empty()) {
-        if (!o.scripted) return bad_input("--screenshot " + o.screenshot + ": needs --frames N (a scripted run)");
-        if (fs::path(o.screenshot).extension() != ".png")
-            return bad_input("--screenshot " + o.screenshot + ": expected a .png file name");
-        const fs::path dir = fs::path(o.screenshot).parent_path();
-        if (!dir.empty() && !fs::is_directory(dir))
-            return bad_input("--screenshot " + o.screenshot + ": directory " + dir.string() + " does not exist");
-        if (int code = refuse_existing_file(o.screenshot, "--screenshot", o.session.force, "gui")) return code;
-        if (int code = refuse_existing_file(layout_path_for(o.screenshot), "--screenshot (its layout sidecar)",
-                                            o.session.force, "gui"))
-            return code;
-    }
-
-    if (!o.record.empty()) {
-        const fs::path dir = fs::path(o.record).parent_path();
-        if (!dir.empty() && !fs::is_directory(dir))
-            return bad_input("--record " + o.record + ": directory " + dir.string() + " does not exist");
-        if (int code = refuse_existing_file(o.record, "--record", o.session.force, "gui")) return code;
-        if (fs::exists(o.record)) fs::remove(o.record);  // --force: asked to overwrite it
-    }
-    if (cmd && cmd->get_option("--capture-frame")->count() > 0 && o.capture.empty())
-        return bad_input("--capture-frame: needs --capture FILE");
-    if (!o.capture.empty()) {
-        auto reader = CaptureReader::open(o.capture);
-        if (!reader) return bad_input(reader.error().message);
-        if (o.capture_frame < 0 || o.capture_frame >= int((*reader)->frame_count()))
-            return bad_input("--capture-frame " + std::to_string(o.capture_frame) + ": " + o.capture + " has frames 0.." +
-                             std::to_string(int((*reader)->frame_count()) - 1));
-    }
+    if (int code = check_gui_options(o, cmd)) return code;
 
     Session session;
     o.session.frame_count_used = o.scripted;
     if (int code = open_session(o.session, "gui", session)) return code;
-    uint32_t pick_x = session.size.width / 2, pick_y = session.size.height / 2;
-    if (!o.pick.empty()) {
-        char rest = 0;
-        if (std::sscanf(o.pick.c_str(), "%u,%u%c", &pick_x, &pick_y, &rest) != 2 || pick_x >= session.size.width ||
-            pick_y >= session.size.height)
-            return bad_input("--pick " + o.pick + ": expected X,Y of a pixel of the " + std::to_string(session.size.width) +
-                             "x" + std::to_string(session.size.height) + " render");
-        if (!o.scripted) return bad_input("--pick " + o.pick + ": needs --frames N (a scripted run)");
-    }
+    uint32_t pick_x = 0, pick_y = 0;
+    if (int code = parse_pick(o, session, pick_x, pick_y)) return code;
 
-    glfwSetErrorCallback(on_glfw_error);
-    if (!glfwInit()) {
-        const char* display = std::getenv("DISPLAY");
-        std::fprintf(stderr,
-                     "conescope gui: cannot open a window (%s; DISPLAY is %s). Run it on a desktop, or under a "
-                     "virtual X server: `xvfb-run -a conescope gui`; `conescope run` renders headless.\n",
-                     glfw_error.c_str(), display && *display ? display : "unset");
+    GLFWwindow* window = open_window("ConeScope - " + session.scene.name);
+    if (!window) return 1;
+    const WindowResult result = run_window(window, session, o, pick_x, pick_y);
+    close_window(window);
+
+    if (!result.scripted_error.empty()) {
+        std::fprintf(stderr, "conescope gui: %s\n", result.scripted_error.c_str());
         return 1;
     }
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);  // the panels have a fixed layout (no docking in ImGui 1.86)
-    GLFWwindow* window = glfwCreateWindow(kWindowWidth, kWindowHeight, ("ConeScope - " + session.scene.name).c_str(),
-                                          nullptr, nullptr);
-    if (!window) {
-        std::fprintf(stderr, "conescope gui: cannot create an OpenGL 3.3 window (%s)\n", glfw_error.c_str());
-        glfwTerminate();
-        return 1;
-    }
-    glfwMakeContextCurrent(window);
-    glfwSwapInterval(0);  // pacing is ours (kUiFramePeriodMs); Xvfb has no vsync anyway
-
-    IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
-    ImGui::StyleColorsDark();
-    ImGui_ImplGlfw_InitForOpenGL(window, true);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-    pin_loaded_libraries();  // the GL driver, for LeakSanitizer (core/vk/context.h)
-
-    int exit_code = 0;
-    std::string scripted_error;
-    nlohmann::ordered_json layout;
-    {
-        auto state = std::make_unique<GuiState>();
-        GuiState& s = *state;
-        s.make_gl_current = [window] { glfwMakeContextCurrent(window); };
-        {
-            // Record's default file: out/gui-<UTC time>.capture, a new name each session.
-            std::string stamp = utc_now_iso8601();
-            stamp.erase(std::remove(stamp.begin(), stamp.end(), ':'), stamp.end());
-            std::snprintf(s.record_path, sizeof s.record_path, "out/gui-%s.capture", stamp.c_str());
-        }
-        s.controls.params = session.params;
-        s.controls.camera = session.scene.camera;
-        s.controls.width = session.size.width;
-        s.controls.height = session.size.height;
-        s.controls.view = view_3d ? "final" : o.view;
-        s.controls.max_frames = o.scripted ? uint64_t(o.session.frames) : 0;
-        s.view_tab = o.view == "cones" ? "cones" : "cascades";
-        s.cascade_texture = o.texture;
-        s.cascade_settings.as_volume = o.cascade_mode == "volume";
-        s.cascade_view.set_settings(s.cascade_settings);
-        const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
-        s.cascade_view.set_scene_mesh(mesh);
-        s.cone_view.set_scene_mesh(mesh);
-        s.cone_view.show_scene_mesh(true);
-        const std::string device = session.ctx->info().name;
-        const Camera scene_camera = session.scene.camera;
-        const bool builtin = o.session.scene == "demo" || o.session.scene == "cornell";
-        RenderWorker worker(std::move(session.ctx), session.scene, s.controls,
-                            builtin ? "builtin:" + o.session.scene : (is_probe_scene_name(o.session.scene) ? o.session.scene : fs::absolute(o.session.scene).string()), o.record);
-        s.worker = &worker;
-        ReferenceWorker reference(session.scene);
-        s.reference = &reference;
-        if (!o.capture.empty()) {
-            Status shown = open_capture(s, o.capture);
-            if (shown) {
-                auto volumes = s.capture->volume_names(uint32_t(o.capture_frame));
-                shown = volumes ? show_capture_frame(s, o.capture_frame, volumes->empty() ? "" : volumes->front())
-                                : Status(volumes.error());
-            }
-            if (!shown) s.capture_message = shown.error().message;
-            s.capture_in_viewport = s.capture_texture_frame == o.capture_frame;
-        }
-
-        enum class Script { Frames, Views, Settle, Done } phase = Script::Frames;
-        int settle_frames = 0;
-        uint64_t ui_frames = 0;
-        const auto started = std::chrono::steady_clock::now();
-        auto seconds_since_start = [&] {
-            return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        };
-        bool requested_initial_volume = false;
-        while (!glfwWindowShouldClose(window)) {
-            const auto frame_begin = std::chrono::steady_clock::now();
-            glfwPollEvents();
-
-            if (auto r = worker.latest(); r && r != s.report) {
-                if (!s.report) {
-                    std::printf("gui: first frame shown\n");
-                    std::fflush(stdout);  // input tests wait for this line before clicking
-                }
-                s.report = r;
-                upload_rgba_texture(s.viewport_texture, int(r->width), int(r->height), r->rgba.data(), true);
-                s.reference_compared_to.reset();  // the reference views redraw over the new frame
-                if (!r->level_bounds.empty() && s.capture_volume.empty()) {  // a capture's volume has its own
-                    s.cascade_view.set_level_bounds(r->level_bounds, r->updated_levels);
-                    if (s.view_tab == "cascades") s.view_dirty = true;
-                }
-                if (!requested_initial_volume && !o.scripted) {
-                    worker.request_cascade_volume(s.cascade_texture);
-                    requested_initial_volume = true;
-                }
-                if (s.cascade_live && seconds_since_start() - s.cascade_requested_at > 1.0) {
-                    worker.request_cascade_volume(s.cascade_texture);
-                    s.cascade_requested_at = seconds_since_start();
-                }
-            }
-            update_reference_view(s);
-            const std::string worker_error = worker.error();
-            if (!worker_error.empty()) s.error = worker_error;
-
-            if (o.scripted) {
-                if (phase == Script::Frames && s.report && s.report->frames_total >= uint64_t(o.session.frames)) {
-                    // Fill both 3D views: the cascades' texture and the centre pixel's (or --pick's)
-                    // cones, unless a click in the viewport picked a pixel already.
-                    if (s.capture_volume.empty()) worker.request_cascade_volume(s.cascade_texture);  // else the capture's
-                    if (!s.user_picked) worker.request_pick(pick_x, pick_y);
-                    phase = Script::Views;
-                } else if (phase == Script::Views) {
-                    const bool cascades_on = s.controls.params.get_bool("cascades.enabled");
-                    if (!cascades_on || (s.shown_volume && s.shown_pick && !s.view_dirty)) phase = Script::Settle;
-                } else if (phase == Script::Settle && ++settle_frames >= 3 && seconds_since_start() > kScriptMinimumS &&
-                           (!shows_reference(s) || s.reference_final)) {  // the reference views wait for its first pass
-                    phase = Script::Done;  // this frame is the screenshot
-                }
-                if (seconds_since_start() > kScriptTimeoutS) {
-                    scripted_error = "the scripted run did not finish in " + std::to_string(int(kScriptTimeoutS)) + " s";
-                    break;
-                }
-            }
-
-            ImGui_ImplOpenGL3_NewFrame();
-            ImGui_ImplGlfw_NewFrame();
-            ImGui::NewFrame();
-            s.rects.clear();
-            draw_viewport_panel(s);
-            draw_timings_panel(s);
-            draw_views_panel(s);
-            draw_parameters_panel(s);
-            draw_memory_panel(s);
-            draw_capture_panel(s);
-            ImGui::Render();
-            if (s.controls_dirty) {
-                worker.set_controls(s.controls);
-                s.controls_dirty = false;
-            }
-
-            int fb_w = 0, fb_h = 0;
-            glfwGetFramebufferSize(window, &fb_w, &fb_h);
-            glViewport(0, 0, fb_w, fb_h);
-            glClearColor(0.05f, 0.05f, 0.06f, 1.0f);
-            glClear(GL_COLOR_BUFFER_BIT);
-            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-            ++ui_frames;
-
-            if (phase == Script::Done) {
-                if (!o.screenshot.empty()) {
-                    // The back buffer as a person would see it after the swap.
-                    std::vector<uint8_t> rgba(size_t(fb_w) * size_t(fb_h) * 4);
-                    glReadBuffer(GL_BACK);
-                    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-                    glReadPixels(0, 0, fb_w, fb_h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-                    ImageSnapshot shot;
-                    shot.name = "window";
-                    shot.width = uint32_t(fb_w);
-                    shot.height = uint32_t(fb_h);
-                    shot.channels = 4;
-                    shot.srgb_encoded = true;
-                    shot.pixels.resize(rgba.size());
-                    for (int y = 0; y < fb_h; ++y)  // GL reads bottom-up
-                        for (size_t i = 0; i < size_t(fb_w) * 4; ++i)
-                            shot.pixels[size_t(y) * size_t(fb_w) * 4 + i] =
-                                i % 4 == 3 ? 1.0f : float(rgba[size_t(fb_h - 1 - y) * size_t(fb_w) * 4 + i]) / 255.0f;
-                    if (auto st = write_png(o.screenshot, shot); !st) {
-                        std::fprintf(stderr, "conescope gui: --screenshot %s\n", st.error().message.c_str());
-                        exit_code = 2;
-                    }
-                }
-                layout["schema"] = "conescope-gui-layout/1";
-                layout["window"] = {{"w", kWindowWidth}, {"h", kWindowHeight}};
-                layout["framebuffer"] = {{"w", fb_w}, {"h", fb_h}};
-                nlohmann::ordered_json panels;
-                for (const auto& [name, rect] : s.rects) panels[name] = rect_json(rect);
-                layout["rects"] = panels;
-                layout["viewport_view"] = s.controls.view;
-                layout["view_tab"] = s.view_tab;
-                layout["render_size"] = {{"w", s.controls.width}, {"h", s.controls.height}};
-                layout["device"] = device;
-                layout["gi_frames"] = s.report ? s.report->frames_total : 0;
-                layout["gi_frame_worker_ms"] = s.report ? s.report->worker_ms : 0.0;
-                layout["ui_frames"] = ui_frames;
-                layout["ui_ms"] = stats_json(s.ui_ms.stats());
-                layout["view_render_ms"] = s.view_render_ms;
-                // A click on the cascades view, scripted: at the screen position of the first drawn
-                // voxel's centre (the view must have been rendered: it is the tab shown).
-                if (s.view_tab == "cascades" && s.shown_volume && !s.cascade_settings.as_volume) {
-                    const CascadeVolume& v = *s.shown_volume;
-                    const int l = s.cascade_settings.level, r = v.resolution;
-                    for (int i = 0; i < r * r * r; ++i) {
-                        const glm::ivec3 voxel(i % r, (i / r) % r, i / (r * r));
-                        const auto values = voxel_values(v, l, voxel);
-                        if (values.empty()) break;
-                        const glm::vec4& t = values[size_t(s.cascade_settings.slot)];
-                        if (0.2126f * t.r + 0.7152f * t.g + 0.0722f * t.b <= s.cascade_settings.threshold) continue;
-                        const CascadeLevelBounds& b = v.levels[size_t(l)];
-                        const glm::vec3 c = b.min + (glm::vec3(voxel) + 0.5f) * b.voxel;
-                        const double world[3] = {c.x, c.y, c.z};
-                        int px = 0, py = 0;
-                        if (!s.cascade_view.screen_position(world, px, py)) continue;
-                        nlohmann::ordered_json pick = {{"pixel", {px, py}}, {"aimed_at", {voxel.x, voxel.y, voxel.z}}};
-                        if (auto picked = s.cascade_view.pick(px, py)) {
-                            const glm::vec4 value = picked->values[size_t(s.cascade_settings.slot)];
-                            pick["level"] = picked->level;
-                            pick["voxel"] = {picked->voxel.x, picked->voxel.y, picked->voxel.z};
-                            pick["value"] = {value.r, value.g, value.b, value.a};
-                            // Where the picked voxel's centre and its neighbour's land: how far
-                            // the click may be from the centre (a voxel's size on screen).
-                            const double pc[3] = {picked->centre.x, picked->centre.y, picked->centre.z};
-                            const double pn[3] = {picked->centre.x + b.voxel, picked->centre.y, picked->centre.z};
-                            int cx = 0, cy = 0, nx = 0, ny = 0;
-                            s.cascade_view.screen_position(pc, cx, cy);
-                            s.cascade_view.screen_position(pn, nx, ny);
-                            pick["picked_centre_pixel"] = {cx, cy};
-                            pick["voxel_pixels"] = std::hypot(nx - cx, ny - cy);
-                            pick["threshold"] = s.cascade_settings.threshold;
-                        }
-                        layout["voxel_pick"] = pick;
-                        glfwMakeContextCurrent(window);
-                        break;
-                    }
-                }
-                if (s.capture) {
-                    nlohmann::ordered_json c = {{"path", o.capture}, {"frames", s.capture->frame_count()},
-                                                {"frame", s.capture_frame},
-                                                {"stored_image_in_viewport", s.capture_in_viewport},
-                                                {"cascade_texture", s.capture_volume}, {"message", s.capture_message}};
-                    if (s.capture_in_viewport) c["image_size"] = {{"w", s.capture_image_w}, {"h", s.capture_image_h}};
-                    layout["capture"] = c;
-                }
-                const RecordingStatus rec = worker.recording();
-                if (!rec.path.empty())
-                    layout["recording"] = {{"path", rec.path}, {"active", rec.active}, {"frames", rec.frames}, {"message", rec.message}};
-                layout["cone_pick"] = s.shown_pick && s.shown_pick->cones.hit;
-                layout["cone_picked_by"] = s.user_picked ? "click" : "script";
-                const Camera& cam = s.controls.camera;
-                layout["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
-                                    {"target", {cam.target.x, cam.target.y, cam.target.z}}};
-                layout["scene_camera"] = {{"eye", {scene_camera.eye.x, scene_camera.eye.y, scene_camera.eye.z}},
-                                          {"target", {scene_camera.target.x, scene_camera.target.y, scene_camera.target.z}}};
-                if (s.shown_pick) {
-                    const PixelCones& pc = s.shown_pick->cones;
-                    layout["cone_pixel"] = {pc.x, pc.y};
-                    layout["cone_start_level"] = pc.start_level;
-                    layout["cone_origin"] = {pc.origin.x, pc.origin.y, pc.origin.z};
-                }
-                if (shows_reference(s)) {
-                    nlohmann::ordered_json ref = {{"matches_frame", s.reference_matches}};
-                    if (s.shown_reference) ref["spp"] = s.shown_reference->spp;
-                    auto figures = [](const std::optional<ImageComparison>& c) {
-                        return c ? nlohmann::ordered_json{{"mean_ratio", c->mean_ratio}, {"relative_rmse", c->relative_rmse},
-                                                          {"matched_relative_rmse", c->matched_relative_rmse},
-                                                          {"noise_floor", c->noise_floor}}
-                                 : nlohmann::ordered_json(nullptr);
-                    };
-                    ref["final"] = figures(s.reference_final);
-                    ref["irradiance"] = figures(s.reference_irradiance);
-                    layout["reference"] = ref;
-                }
-                layout["validation_errors"] = s.report ? s.report->validation_errors : 0;
-                glfwSwapBuffers(window);
-                break;
-            }
-            glfwSwapBuffers(window);
-
-            const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_begin).count();
-            s.last_ui_ms = ms;
-            s.ui_ms.add(ms);
-            if (ms < kUiFramePeriodMs)
-                std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(kUiFramePeriodMs - ms));
-        }
-        const TimingStats ui = s.ui_ms.stats();
-        std::printf("gui: %llu UI frames, UI frame %.1f ms median (min %.1f, max %.1f), last 3D view render %.1f ms, "
-                    "last GI frame %.1f ms on the worker\n",
-                    (unsigned long long)ui_frames, ui.median, ui.min, ui.max, s.view_render_ms,
-                    s.report ? s.report->worker_ms : 0.0);
-        if (s.report && s.report->validation_errors > 0) {
-            std::fprintf(stderr, "conescope gui: %u Vulkan validation error(s), printed above\n", s.report->validation_errors);
-            exit_code = 1;
-        }
-        if (glfwGetCurrentContext() != window) glfwMakeContextCurrent(window);
-        if (s.viewport_texture) glDeleteTextures(1, &s.viewport_texture);
-        if (s.view_texture) glDeleteTextures(1, &s.view_texture);
-        s.worker = nullptr;
-        state.reset();  // the views' VTK windows, while X and the GL context are still up
-    }
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplGlfw_Shutdown();
-    ImGui::DestroyContext();
-    glfwDestroyWindow(window);
-    glfwTerminate();
-
-    if (!scripted_error.empty()) {
-        std::fprintf(stderr, "conescope gui: %s\n", scripted_error.c_str());
-        return 1;
-    }
-    if (!o.screenshot.empty() && exit_code == 0) {
-        if (auto st = write_text_file(layout_path_for(o.screenshot), layout.dump(2) + "\n"); !st) {
+    if (!o.screenshot.empty() && result.exit_code == 0) {
+        if (auto st = write_text_file(layout_path_for(o.screenshot), result.layout.dump(2) + "\n"); !st) {
             std::fprintf(stderr, "conescope gui: %s\n", st.error().message.c_str());
             return 2;
         }
         std::printf("wrote:\n  %s\n  %s\n", o.screenshot.c_str(), layout_path_for(o.screenshot).c_str());
     }
-    return exit_code;
+    return result.exit_code;
 }
 
 }  // namespace cs

@@ -1,7 +1,7 @@
 // `conescope gui`: the workbench window (panels: Viewport, Timings, Parameters, Memory, and the
 // 3D views Cascades and Cones). With --frames N it is a scripted run: N GI frames, then the
 // views are filled, a PNG of the whole window (--screenshot) and a layout sidecar are written
-// and it exits; this is what the tests and the README's screenshot use.
+// and it exits (gui_layout.h); this is what the tests and the README's screenshot use.
 #pragma once
 
 #include <string>
@@ -31,8 +31,5 @@ struct GuiOptions {
 void add_gui_flags(CLI::App& cmd, GuiOptions& options);
 // Runs the GUI. Exit codes: 0 done, 1 no display / no device / validation errors, 2 bad input.
 int gui_command(GuiOptions options, const CLI::App* cmd);
-
-// The layout sidecar of a screenshot: "shot.png" -> "shot.layout.json".
-std::string layout_path_for(const std::string& screenshot);
 
 }  // namespace cs

@@ -1,0 +1,126 @@
+#include "workbench/gui/gui_layout.h"
+
+#include <cmath>
+#include <filesystem>
+
+namespace cs {
+
+namespace {
+
+nlohmann::ordered_json rect_json(const PanelRect& r) { return {{"x", r.x}, {"y", r.y}, {"w", r.w}, {"h", r.h}}; }
+
+nlohmann::ordered_json stats_json(const TimingStats& t) {
+    return {{"median", t.median}, {"min", t.min}, {"max", t.max}, {"count", t.count}};
+}
+
+// A click on the cascades view, scripted: at the screen position of the first drawn voxel's
+// centre (the view must have been rendered: it is the tab shown). Null when no drawn voxel is
+// on screen.
+nlohmann::ordered_json scripted_voxel_pick(GuiState& s) {
+    const CascadeVolume& v = *s.shown_volume;
+    const int l = s.cascade_settings.level, r = v.resolution;
+    for (int i = 0; i < r * r * r; ++i) {
+        const glm::ivec3 voxel(i % r, (i / r) % r, i / (r * r));
+        const auto values = voxel_values(v, l, voxel);
+        if (values.empty()) break;
+        const glm::vec4& t = values[size_t(s.cascade_settings.slot)];
+        if (0.2126f * t.r + 0.7152f * t.g + 0.0722f * t.b <= s.cascade_settings.threshold) continue;
+        const CascadeLevelBounds& b = v.levels[size_t(l)];
+        const glm::vec3 c = b.min + (glm::vec3(voxel) + 0.5f) * b.voxel;
+        const double world[3] = {c.x, c.y, c.z};
+        int px = 0, py = 0;
+        if (!s.cascade_view.screen_position(world, px, py)) continue;
+        nlohmann::ordered_json pick = {{"pixel", {px, py}}, {"aimed_at", {voxel.x, voxel.y, voxel.z}}};
+        if (auto picked = s.cascade_view.pick(px, py)) {
+            const glm::vec4 value = picked->values[size_t(s.cascade_settings.slot)];
+            pick["level"] = picked->level;
+            pick["voxel"] = {picked->voxel.x, picked->voxel.y, picked->voxel.z};
+            pick["value"] = {value.r, value.g, value.b, value.a};
+            // Where the picked voxel's centre and its neighbour's land: how far
+            // the click may be from the centre (a voxel's size on screen).
+            const double pc[3] = {picked->centre.x, picked->centre.y, picked->centre.z};
+            const double pn[3] = {picked->centre.x + b.voxel, picked->centre.y, picked->centre.z};
+            int cx = 0, cy = 0, nx = 0, ny = 0;
+            s.cascade_view.screen_position(pc, cx, cy);
+            s.cascade_view.screen_position(pn, nx, ny);
+            pick["picked_centre_pixel"] = {cx, cy};
+            pick["voxel_pixels"] = std::hypot(nx - cx, ny - cy);
+            pick["threshold"] = s.cascade_settings.threshold;
+        }
+        s.make_gl_current();  // the pick rendered the view in VTK's own context
+        return pick;
+    }
+    return nullptr;
+}
+
+// The reference views' measurements of the frame shown.
+nlohmann::ordered_json reference_json(const GuiState& s) {
+    nlohmann::ordered_json ref = {{"matches_frame", s.reference_matches}};
+    if (s.shown_reference) ref["spp"] = s.shown_reference->spp;
+    auto figures = [](const std::optional<ImageComparison>& c) {
+        return c ? nlohmann::ordered_json{{"mean_ratio", c->mean_ratio}, {"relative_rmse", c->relative_rmse},
+                                          {"matched_relative_rmse", c->matched_relative_rmse},
+                                          {"noise_floor", c->noise_floor}}
+                 : nlohmann::ordered_json(nullptr);
+    };
+    ref["final"] = figures(s.reference_final);
+    ref["irradiance"] = figures(s.reference_irradiance);
+    return ref;
+}
+
+}  // namespace
+
+std::string layout_path_for(const std::string& screenshot) {
+    std::filesystem::path p(screenshot);
+    return (p.parent_path() / (p.stem().string() + ".layout.json")).string();
+}
+
+nlohmann::ordered_json scripted_layout(GuiState& s, const LayoutRun& run) {
+    nlohmann::ordered_json layout;
+    layout["schema"] = "conescope-gui-layout/1";
+    layout["window"] = {{"w", kWindowWidth}, {"h", kWindowHeight}};
+    layout["framebuffer"] = {{"w", run.framebuffer_w}, {"h", run.framebuffer_h}};
+    nlohmann::ordered_json panels;
+    for (const auto& [name, rect] : s.rects) panels[name] = rect_json(rect);
+    layout["rects"] = panels;
+    layout["viewport_view"] = s.controls.view;
+    layout["view_tab"] = s.view_tab;
+    layout["render_size"] = {{"w", s.controls.width}, {"h", s.controls.height}};
+    layout["device"] = run.device;
+    layout["gi_frames"] = s.report ? s.report->frames_total : 0;
+    layout["gi_frame_worker_ms"] = s.report ? s.report->worker_ms : 0.0;
+    layout["ui_frames"] = run.ui_frames;
+    layout["ui_ms"] = stats_json(s.ui_ms.stats());
+    layout["view_render_ms"] = s.view_render_ms;
+    if (s.view_tab == "cascades" && s.shown_volume && !s.cascade_settings.as_volume)
+        if (nlohmann::ordered_json pick = scripted_voxel_pick(s); !pick.is_null()) layout["voxel_pick"] = pick;
+    if (s.capture) {
+        nlohmann::ordered_json c = {{"path", run.capture_path}, {"frames", s.capture->frame_count()},
+                                    {"frame", s.capture_frame},
+                                    {"stored_image_in_viewport", s.capture_in_viewport},
+                                    {"cascade_texture", s.capture_volume}, {"message", s.capture_message}};
+        if (s.capture_in_viewport) c["image_size"] = {{"w", s.capture_image_w}, {"h", s.capture_image_h}};
+        layout["capture"] = c;
+    }
+    const RecordingStatus rec = s.worker->recording();
+    if (!rec.path.empty())
+        layout["recording"] = {{"path", rec.path}, {"active", rec.active}, {"frames", rec.frames}, {"message", rec.message}};
+    layout["cone_pick"] = s.shown_pick && s.shown_pick->cones.hit;
+    layout["cone_picked_by"] = s.user_picked ? "click" : "script";
+    const Camera& cam = s.controls.camera;
+    layout["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
+                        {"target", {cam.target.x, cam.target.y, cam.target.z}}};
+    layout["scene_camera"] = {{"eye", {run.scene_camera.eye.x, run.scene_camera.eye.y, run.scene_camera.eye.z}},
+                              {"target", {run.scene_camera.target.x, run.scene_camera.target.y, run.scene_camera.target.z}}};
+    if (s.shown_pick) {
+        const PixelCones& pc = s.shown_pick->cones;
+        layout["cone_pixel"] = {pc.x, pc.y};
+        layout["cone_start_level"] = pc.start_level;
+        layout["cone_origin"] = {pc.origin.x, pc.origin.y, pc.origin.z};
+    }
+    if (shows_reference(s)) layout["reference"] = reference_json(s);
+    layout["validation_errors"] = s.report ? s.report->validation_errors : 0;
+    return layout;
+}
+
+}  // namespace cs
