@@ -6,7 +6,10 @@ add_library(cs_workbench STATIC
   session.cpp
   bench_command.cpp
   camera_path.cpp
-  capture_commands.cpp
+  capture_command_common.cpp
+  capture_record_command.cpp
+  capture_replay_command.cpp
+  capture_compare_command.cpp
   capture_session.cpp
   shader_watcher.cpp
   reference_command.cpp
@@ -36,7 +39,9 @@ endif()
 # The workbench GUI: `conescope gui` (workbench/gui/).
 add_library(cs_gui STATIC
   gui/gui_command.cpp
+  gui/gui_layout.cpp
   gui/render_worker.cpp
+  gui/viewport_views.cpp
   gui/panels.cpp
   gui/views_panel.cpp
   gui/capture_panel.cpp
