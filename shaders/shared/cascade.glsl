@@ -1,5 +1,9 @@
 // Addressing and sampling of the voxel cascades (layout in cascade_types.h). The including
 // shader declares `cascade` (a CascadeConstants uniform) before including this file.
+// Also compiled as C++ (the cone view's CPU march, core/cascades/cone_footprint.cpp, includes it
+// inside a struct whose member `cascade` stands for the uniform), so it keeps to what GLSL and
+// C++ with prelude.h's aliases both read: float literals with an f, no swizzles, CS_OUT for
+// out parameters, no global constants.
 #ifndef CONESCOPE_SHADERS_SHARED_CASCADE_GLSL
 #define CONESCOPE_SHADERS_SHARED_CASCADE_GLSL
 
@@ -13,11 +17,11 @@
 int cascade_resolution() { return int(cascade.info.y); }
 int cascade_count() { return int(cascade.info.x); }
 float level_voxel(int l) { return cascade.levels[l].origin_voxel.w; }
-vec3 level_origin(int l) { return cascade.levels[l].origin_voxel.xyz; }
+vec3 level_origin(int l) { return vec3(cascade.levels[l].origin_voxel); }
 
 vec3 face_dir(int f) {
-    vec3 d = vec3(0.0);
-    d[f / 2] = (f % 2 == 0) ? 1.0 : -1.0;
+    vec3 d = vec3(0.0f);
+    d[f / 2] = (f % 2 == 0) ? 1.0f : -1.0f;
     return d;
 }
 
@@ -32,7 +36,7 @@ bool inside_level(int l, vec3 p, float margin) {
 }
 
 // World centre of voxel v of level l.
-vec3 voxel_centre(int l, ivec3 v) { return level_origin(l) + (vec3(v) + 0.5) * level_voxel(l); }
+vec3 voxel_centre(int l, ivec3 v) { return level_origin(l) + (vec3(v) + 0.5f) * level_voxel(l); }
 
 // Texel of voxel v, face (or direction) `slot` in a texture with `slots` slots across x.
 ivec3 cascade_texel(int slot, int l, ivec3 v) {
@@ -44,34 +48,34 @@ ivec3 cascade_texel(int slot, int l, ivec3 v) {
 // clamped half a texel inside the R^3 tile so filtering never bleeds between tiles (P3).
 vec3 cascade_uvw(int slot, int slots, int l, vec3 c) {
     float r = float(cascade_resolution());
-    vec3 cc = clamp(c, vec3(0.5), vec3(r - 0.5));
+    vec3 cc = clamp(c, vec3(0.5f), vec3(r - 0.5f));
     return vec3((float(slot) * r + cc.x) / (float(slots) * r), (float(l) * r + cc.y) / (float(cascade_count()) * r),
                 cc.z / r);
 }
 
 // The three faces a cone along d sees (those facing -d) and their weights, which sum to 1 so
 // diagonal directions are not brighter than axial ones (P13).
-void faces_seen(vec3 d, out ivec3 faces, out vec3 weights) {
-    faces = ivec3(d.x > 0.0 ? FACE_NX : FACE_PX, d.y > 0.0 ? FACE_NY : FACE_PY, d.z > 0.0 ? FACE_NZ : FACE_PZ);
+void faces_seen(vec3 d, CS_OUT(ivec3) faces, CS_OUT(vec3) weights) {
+    faces = ivec3(d.x > 0.0f ? FACE_NX : FACE_PX, d.y > 0.0f ? FACE_NY : FACE_PY, d.z > 0.0f ? FACE_NZ : FACE_PZ);
     vec3 a = abs(d);
-    weights = a / max(a.x + a.y + a.z, 1e-8);
+    weights = a / max(a.x + a.y + a.z, 1e-8f);
 }
 
 // Level whose voxels match a cone footprint of diameter `diameter` at p: the finest level
 // >= min_level that contains p (one voxel of margin), or -1 once the cone has left the top
 // level (P16: clamped to the top cascade, then the cone ends).
 int level_for_footprint(vec3 p, float diameter, int min_level) {
-    int l = max(min_level, int(floor(log2(max(diameter / level_voxel(0), 1.0)) * cascade.bounce.z)));
+    int l = max(min_level, int(floor(log2(max(diameter / level_voxel(0), 1.0f)) * cascade.bounce.z)));
     l = min(l, cascade_count() - 1);  // P16: a footprint wider than the top level's voxels samples the top level
     for (; l < cascade_count(); ++l)
-        if (cascade.levels[l].min_index.w != 0 && inside_level(l, p, 1.0)) return l;
+        if (cascade.levels[l].min_index.w != 0 && inside_level(l, p, 1.0f)) return l;
     return -1;
 }
 
 // Opacity of a sample taken over half a voxel (every trace steps half a voxel of the level it
 // samples) from a voxel whose opacity across its whole width is a: 1 - (1 - a)^(1/2).
 float opacity_for_half_voxel_step(float a) {
-    return 1.0 - sqrt(clamp(1.0 - a, 0.0, 1.0));
+    return 1.0f - sqrt(clamp(1.0f - a, 0.0f, 1.0f));
 }
 
 #endif
