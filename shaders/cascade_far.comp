@@ -15,15 +15,23 @@ layout(push_constant) uniform Push { CascadePush push; };
 #include "shared/cascade.glsl"
 #include "shared/cone_trace.glsl"
 
+ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {  // CONE_FETCH_PRECOMBINED only
+    vec4 s = textureLod(precombined, cascade_uvw(ray.direction_index, CASCADE_DIRECTIONS, at.level, at.coord), 0.0);
+    ConeFetch f = cone_fetch_occlusion(s.a);
+    f.radiance = s.rgb;
+    return f;
+}
+
 void main() {
     int r = cascade_resolution();
     int l = push.level.x;
     ivec3 v = ivec3(gl_GlobalInvocationID.xy, int(gl_GlobalInvocationID.z) % r);
     int dir = int(gl_GlobalInvocationID.z) / r;
     if (any(greaterThanEqual(v.xy, ivec2(r))) || dir >= CASCADE_DIRECTIONS) return;
-    bool escaped;
     float split = cascade.cone.z * level_voxel(l);
-    vec4 far = trace_precombined(voxel_centre(l, v), dir, cascade.cone.x, l, split, cascade.cone.w, escaped);
-    if (escaped) far.rgb += (1.0 - far.a) * cascade.sky_radiance.rgb;
-    imageStore(out_far, cascade_texel(dir, l, v), far);
+    vec3 origin = voxel_centre(l, v);
+    ConeResult far = cone_march(cone_ray(origin, cascade.directions[dir].xyz, dir, cascade.cone.x, l, split, cascade.cone.w),
+                                CONE_FETCH_PRECOMBINED);
+    if (far.escaped) far.radiance += (1.0 - far.opacity) * cascade.sky_radiance.rgb;
+    imageStore(out_far, cascade_texel(dir, l, v), vec4(far.radiance, far.opacity));
 }

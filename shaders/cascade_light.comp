@@ -32,59 +32,23 @@ layout(push_constant) uniform Push { CascadePush push; };
 
 const float PI = 3.14159265358979;
 
-struct ConeResult {
-    vec3 input_light;  // gathered Input Light, plus sky radiance times what is left of the cone
-    vec3 direct;
-    vec3 bounce;
-    float transmittance;
-};
+#include "shared/cone_trace.glsl"
 
-ConeResult trace(vec3 origin, vec3 d, float tan_half, int start_level, float start_distance) {
-    ConeResult res;
-    res.input_light = vec3(0.0);
-    res.direct = vec3(0.0);
-    res.bounce = vec3(0.0);
-    float transmittance = 1.0;
-    ivec3 faces;
-    vec3 weights;
-    faces_seen(d, faces, weights);
-    float t = start_distance;
-    float max_distance = cascade.cone.w;
-    bool escaped = false;
-    for (int step = 0; step < 256 && transmittance > 0.01; ++step) {
-        vec3 p = origin + d * t;
-        float diameter = max(2.0 * t * tan_half, level_voxel(start_level));
-        int l = level_for_footprint(p, diameter, start_level);
-        if (l < 0 || t > max_distance) {  // P16: past the top cascade the cone ends in the sky
-            escaped = true;
-            break;
+// What the light pass's cones sample per step (cone_trace.glsl's cone_march): the 3 faces seen,
+// of occlusion alone (the sun) or also of the three lights the step gathers (P10).
+ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
+    ConeFetch f = cone_fetch_occlusion(0.0);
+    for (int a = 0; a < 3; ++a) {
+        vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
+        float w = ray.face_weights[a];
+        f.occlusion += w * textureLod(tex_occlusion, uvw, 0.0).r;
+        if (what == CONE_FETCH_LIGHT) {
+            f.radiance += w * textureLod(tex_input, uvw, 0.0).rgb;
+            f.radiance1 += w * textureLod(tex_direct, uvw, 0.0).rgb;
+            f.radiance2 += w * textureLod(tex_bounce, uvw, 0.0).rgb;
         }
-        float voxel = level_voxel(l);
-        // Half a voxel of the level sampled: where the footprint outgrows the top level (P16) a
-        // longer step would jump over walls one voxel thick.
-        float step_length = 0.5 * voxel;
-        vec3 c = level_coord(l, p);
-        float occ = 0.0;
-        vec3 inp = vec3(0.0), dir = vec3(0.0), bnc = vec3(0.0);
-        for (int a = 0; a < 3; ++a) {
-            vec3 uvw = cascade_uvw(faces[a], 6, l, c);
-            occ += weights[a] * textureLod(tex_occlusion, uvw, 0.0).r;
-            inp += weights[a] * textureLod(tex_input, uvw, 0.0).rgb;
-            dir += weights[a] * textureLod(tex_direct, uvw, 0.0).rgb;
-            bnc += weights[a] * textureLod(tex_bounce, uvw, 0.0).rgb;
-        }
-        float alpha = opacity_for_half_voxel_step(occ);
-        // Radiance of a partly covered voxel is the covered part's: weight it by alpha / occ.
-        float k = occ > 1e-4 ? transmittance * alpha / occ : 0.0;
-        res.input_light += k * inp;
-        res.direct += k * dir;
-        res.bounce += k * bnc;
-        transmittance *= 1.0 - alpha;
-        t += step_length;
     }
-    if (escaped) res.input_light += transmittance * cascade.sky_radiance.rgb;
-    res.transmittance = transmittance;
-    return res;
+    return f;
 }
 
 void main() {
@@ -108,18 +72,23 @@ void main() {
     // Cones start one voxel out so a voxel does not shadow itself.
     float start = cascade.cone.y * voxel;
 
+    // Input Light gathered (plus the sky through what is left of a cone that escapes), Direct
+    // and Bounce Light of the previous step.
     vec3 gathered_input[CASCADE_DIRECTIONS];
     vec3 gathered_direct[CASCADE_DIRECTIONS];
     vec3 gathered_bounce[CASCADE_DIRECTIONS];
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
-        ConeResult cone = trace(p, cascade.directions[i].xyz, cascade.cone.x, l, start);
-        gathered_input[i] = cone.input_light;
-        gathered_direct[i] = cone.direct;
-        gathered_bounce[i] = cone.bounce;
+        ConeResult cone = cone_march(cone_ray(p, cascade.directions[i].xyz, i, cascade.cone.x, l, start, cascade.cone.w),
+                                     CONE_FETCH_LIGHT);
+        gathered_input[i] = cone.radiance;
+        if (cone.escaped) gathered_input[i] += cone.transmittance * cascade.sky_radiance.rgb;
+        gathered_direct[i] = cone.radiance1;
+        gathered_bounce[i] = cone.radiance2;
     }
     float sun_visibility = 0.0;
     if (cascade.sun_direction.w > 0.0)
-        sun_visibility = trace(p, cascade.sun_direction.xyz, 0.05, l, start).transmittance;
+        sun_visibility = cone_march(cone_ray(p, cascade.sun_direction.xyz, -1, 0.05, l, start, cascade.cone.w),
+                                    CONE_FETCH_TRANSMITTANCE).transmittance;
 
     for (int f = 0; f < 6; ++f) {
         vec3 n = face_dir(f);

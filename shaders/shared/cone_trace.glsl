@@ -1,98 +1,139 @@
-// Cone tracing through the pre-combined direction texture (P13), shared by the far-cone pass
-// (P14) and the screen-space trace (P17). The including shader declares `cascade` and a
-// sampler3D `precombined` first.
+// The one cone march through the cascades (P9, P10, P13, P14, P16, P17, P18, P25): every cone
+// ConeScope traces (the screen trace's 16 cones and its sun cone, the far-cone pass, the voxel
+// light pass's 16 cones and its sun cone, and the cone view's CPU mirror) steps, picks levels,
+// composites and ends here. What a step samples is the caller's: the including shader defines
+//   ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at)
+// after including this file, for the CONE_FETCH_* kinds it uses (`what` is a constant at every
+// call, so each kind compiles to its own loop). Needs cascade.glsl (and `cascade`) first.
+//
+// Also compiled as C++ (core/cascades/cone_footprint.cpp includes it inside a struct that holds
+// `cascade` and defines cone_fetch() with a CPU sampler), so it keeps to cascade.glsl's subset.
 #ifndef CONESCOPE_SHADERS_SHARED_CONE_TRACE_GLSL
 #define CONESCOPE_SHADERS_SHARED_CONE_TRACE_GLSL
 
-// Front-to-back accumulation along direction index `dir` from distance t0 to t1 (metres) from
-// `origin`, starting in level `start_level`. Returns rgb radiance and a = 1 - transmittance;
-// `escaped` tells whether the cone left the top cascade (then the sky shows through).
-vec4 trace_precombined(vec3 origin, int dir, float tan_half, int start_level, float t0, float t1, out bool escaped) {
-    vec3 d = cascade.directions[dir].xyz;
-    vec3 radiance = vec3(0.0);
-    float transmittance = 1.0;
-    float t = t0;
-    escaped = false;
-    for (int step = 0; step < 256 && transmittance > 0.01 && t < t1; ++step) {
-        vec3 p = origin + d * t;
-        float diameter = max(2.0 * t * tan_half, level_voxel(start_level));
-        int l = level_for_footprint(p, diameter, start_level);
-        if (l < 0) {
-            escaped = true;
-            break;
-        }
-        float voxel = level_voxel(l);
-        // Half a voxel of the level sampled: where the footprint outgrows the top level (P16) a
-        // longer step would jump over walls one voxel thick.
-        float step_length = 0.5 * voxel;
-        vec4 s = textureLod(precombined, cascade_uvw(dir, CASCADE_DIRECTIONS, l, level_coord(l, p)), 0.0);
-        float alpha = opacity_for_half_voxel_step(s.a);
-        if (s.a > 1e-4) radiance += transmittance * alpha / s.a * s.rgb;
-        transmittance *= 1.0 - alpha;
-        t += step_length;
-    }
-    if (t >= cascade.cone.w) escaped = true;
-    return vec4(radiance, 1.0 - transmittance);
-}
+// What a step samples (the `what` of cone_fetch()).
+#define CONE_FETCH_PRECOMBINED 0    // P13: direction ray.direction_index of the pre-combined texture
+#define CONE_FETCH_FACES 1          // the 3 faces seen, of Bounce-Bounce and occlusion (P13's reference)
+#define CONE_FETCH_TRANSMITTANCE 2  // the 3 faces seen, of occlusion alone (a light's visibility)
+#define CONE_FETCH_LIGHT 3          // the 3 faces seen, of occlusion and Input, Direct, Bounce Light (P10)
 
-#ifdef CONE_TRACE_FACES
-// Transmittance of a cone along d through the anisotropic occlusion alone (3 fetches a step):
-// visibility of a light, e.g. the sun. Needs the sampler `tex_occlusion`.
-float trace_transmittance(vec3 origin, vec3 d, float tan_half, int start_level, float t0, float t1) {
-    ivec3 faces;
-    vec3 weights;
-    faces_seen(d, faces, weights);
-    float transmittance = 1.0;
-    float t = t0;
-    for (int step = 0; step < 256 && transmittance > 0.01 && t < t1; ++step) {
-        vec3 p = origin + d * t;
-        float diameter = max(2.0 * t * tan_half, level_voxel(start_level));
-        int l = level_for_footprint(p, diameter, start_level);
-        if (l < 0) break;
-        vec3 c = level_coord(l, p);
-        float occ = 0.0;
-        for (int a = 0; a < 3; ++a) occ += weights[a] * textureLod(tex_occlusion, cascade_uvw(faces[a], 6, l, c), 0.0).r;
-        transmittance *= 1.0 - opacity_for_half_voxel_step(occ);
-        t += 0.5 * level_voxel(l);
-    }
-    return transmittance;
-}
+#define CONE_MAX_STEPS 256
+// A cone this opaque stops: what it would still gather is under 1 % and is dropped.
+#define CONE_MIN_TRANSMITTANCE 0.01f
 
-// The reference for P13: the same trace, but every step blends the 3 faces it sees from the
-// anisotropic Bounce-Bounce and occlusion textures (the including shader declares the
-// samplers `tex_bounce_bounce` and `tex_occlusion`).
-vec4 trace_faces(vec3 origin, vec3 d, float tan_half, int start_level, float t0, float t1, out bool escaped) {
-    ivec3 faces;
-    vec3 weights;
-    faces_seen(d, faces, weights);
-    vec3 radiance = vec3(0.0);
-    float transmittance = 1.0;
-    float t = t0;
-    escaped = false;
-    for (int step = 0; step < 256 && transmittance > 0.01 && t < t1; ++step) {
-        vec3 p = origin + d * t;
-        float diameter = max(2.0 * t * tan_half, level_voxel(start_level));
-        int l = level_for_footprint(p, diameter, start_level);
-        if (l < 0) {
-            escaped = true;
-            break;
-        }
-        float voxel = level_voxel(l);
-        float step_length = 0.5 * voxel;
-        vec3 c = level_coord(l, p);
-        vec4 s = vec4(0.0);
-        for (int a = 0; a < 3; ++a) {
-            vec3 uvw = cascade_uvw(faces[a], 6, l, c);
-            s += weights[a] * vec4(textureLod(tex_bounce_bounce, uvw, 0.0).rgb, textureLod(tex_occlusion, uvw, 0.0).r);
-        }
-        float alpha = opacity_for_half_voxel_step(s.a);
-        if (s.a > 1e-4) radiance += transmittance * alpha / s.a * s.rgb;
-        transmittance *= 1.0 - alpha;
-        t += step_length;
-    }
-    if (t >= cascade.cone.w) escaped = true;
-    return vec4(radiance, 1.0 - transmittance);
-}
+// One cone: from `start` to before `end` (m along the axis from `origin`), starting in level
+// `start_level`. Made by cone_ray().
+struct ConeRay {
+    vec3 origin;          // world, m
+    vec3 direction;       // unit axis
+    int direction_index;  // which of the 16 P15 directions the axis is (pre-combined fetch); -1: none
+    float tan_half;       // tan of the half aperture
+    int start_level;
+    float start;          // distance of the first sample, m
+    float end;            // no sample at or past this distance, m
+    ivec3 faces;          // faces_seen(direction): the 3 faces a step blends, and their weights
+    vec3 face_weights;
+};
+
+// Where one step samples.
+struct ConeStep {
+    vec3 position;   // world, m
+    float distance;  // along the axis, m
+    float diameter;  // the footprint its level was chosen for, m
+    int level;
+    vec3 coord;      // continuous voxel coordinate of `position` in `level`
+};
+
+// What one step sampled: the voxel's opacity across its width and up to three radiances
+// behind it (P10: one trace, several textures; unused ones are 0).
+struct ConeFetch {
+    float occlusion;
+    vec3 radiance;
+    vec3 radiance1;
+    vec3 radiance2;
+};
+
+// What the cone gathered, front to back.
+struct ConeResult {
+    vec3 radiance;  // sum over steps of transmittance in front * the step's opacity * its radiance
+    vec3 radiance1;
+    vec3 radiance2;
+    float transmittance;  // what the cone lets through
+    float opacity;        // 1 - transmittance (the far-cone texture's alpha)
+    bool escaped;         // the cone left the top cascade or reached its end: the sky shows through
+};
+
+#ifndef __cplusplus
+ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at);
 #endif
+
+ConeRay cone_ray(vec3 origin, vec3 direction, int direction_index, float tan_half, int start_level, float start,
+                 float end) {
+    ConeRay ray;
+    ray.origin = origin;
+    ray.direction = direction;
+    ray.direction_index = direction_index;
+    ray.tan_half = tan_half;
+    ray.start_level = start_level;
+    ray.start = start;
+    ray.end = end;
+    faces_seen(direction, ray.faces, ray.face_weights);
+    return ray;
+}
+
+ConeFetch cone_fetch_occlusion(float occlusion) {
+    ConeFetch f;
+    f.occlusion = occlusion;
+    f.radiance = vec3(0.0f);
+    f.radiance1 = vec3(0.0f);
+    f.radiance2 = vec3(0.0f);
+    return f;
+}
+
+// The march. Steps are half a voxel of the level sampled, and each sample's opacity is that of
+// half a voxel (opacity_for_half_voxel_step): where the footprint outgrows the top level (P16) a
+// longer step would jump over walls one voxel thick. The level is the one whose voxels match
+// the footprint, never finer than the start level (level_for_footprint).
+// The end of the cone: it stops before `ray.end`, when it leaves the top cascade (P16: then the
+// cone ends in the sky), or when it is nearly opaque. It has escaped, and the sky shows through
+// what it lets through, if it left the top cascade or reached the cones' end (cascade.cone.w),
+// whatever else stopped it at that step; a cone that stops at a nearer `end` (the near part of
+// P18) has not escaped.
+ConeResult cone_march(ConeRay ray, int what) {
+    ConeResult res;
+    res.radiance = vec3(0.0f);
+    res.radiance1 = vec3(0.0f);
+    res.radiance2 = vec3(0.0f);
+    res.escaped = false;
+    float transmittance = 1.0f;
+    float t = ray.start;
+    for (int i = 0; i < CONE_MAX_STEPS && transmittance > CONE_MIN_TRANSMITTANCE && t < ray.end; ++i) {
+        ConeStep at;
+        at.position = ray.origin + ray.direction * t;
+        at.distance = t;
+        at.diameter = max(2.0f * t * ray.tan_half, level_voxel(ray.start_level));
+        at.level = level_for_footprint(at.position, at.diameter, ray.start_level);
+        if (at.level < 0) {
+            res.escaped = true;
+            break;
+        }
+        at.coord = level_coord(at.level, at.position);
+        ConeFetch s = cone_fetch(what, ray, at);
+        float alpha = opacity_for_half_voxel_step(s.occlusion);
+        // Radiance of a partly covered voxel is the covered part's: weight it by alpha / occlusion.
+        if (s.occlusion > 1e-4f) {
+            float k = transmittance * alpha / s.occlusion;
+            res.radiance += k * s.radiance;
+            res.radiance1 += k * s.radiance1;
+            res.radiance2 += k * s.radiance2;
+        }
+        transmittance *= 1.0f - alpha;
+        t += 0.5f * level_voxel(at.level);
+    }
+    if (t >= cascade.cone.w) res.escaped = true;
+    res.transmittance = transmittance;
+    res.opacity = 1.0f - transmittance;
+    return res;
+}
 
 #endif

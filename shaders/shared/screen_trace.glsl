@@ -4,10 +4,32 @@
 #ifndef CONESCOPE_SHADERS_SHARED_SCREEN_TRACE_GLSL
 #define CONESCOPE_SHADERS_SHARED_SCREEN_TRACE_GLSL
 
-#define CONE_TRACE_FACES
 #include "cone_trace.glsl"
 
 const float SCREEN_PI = 3.14159265358979;
+
+// What the screen trace's cones sample per step (cone_trace.glsl's cone_march calls it).
+ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
+    if (what == CONE_FETCH_PRECOMBINED) {
+        vec4 s = textureLod(precombined, cascade_uvw(ray.direction_index, CASCADE_DIRECTIONS, at.level, at.coord), 0.0);
+        ConeFetch f = cone_fetch_occlusion(s.a);
+        f.radiance = s.rgb;
+        return f;
+    }
+    // CONE_FETCH_FACES, CONE_FETCH_TRANSMITTANCE: blend the 3 faces the cone sees.
+    vec4 s = vec4(0.0);
+    for (int a = 0; a < 3; ++a) {
+        vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
+        if (what == CONE_FETCH_FACES)
+            s += ray.face_weights[a] *
+                 vec4(textureLod(tex_bounce_bounce, uvw, 0.0).rgb, textureLod(tex_occlusion, uvw, 0.0).r);
+        else
+            s.a += ray.face_weights[a] * textureLod(tex_occlusion, uvw, 0.0).r;
+    }
+    ConeFetch f = cone_fetch_occlusion(s.a);
+    f.radiance = s.rgb;
+    return f;
+}
 
 // Radiance arriving at `origin` along direction `dir` through a cone starting in level l.
 vec3 cone_radiance(vec3 origin, int dir, int l, uint flags, float split_voxels) {
@@ -15,21 +37,23 @@ vec3 cone_radiance(vec3 origin, int dir, int l, uint flags, float split_voxels) 
     float end = cascade.cone.w;
     // The first sample one voxel out: nearer, the cone would sample its own surface's voxel.
     float start = level_voxel(l);
-    bool escaped;
     if ((flags & TRACE_NEAR_FAR) != 0u) {
         // P18: the near part from the pre-combined texture, the far part interpolated from the
         // far-cone texture (P14) at the cone's origin, behind what the near part let through.
         float split = split_voxels * level_voxel(l);
-        vec4 near = (flags & TRACE_PRECOMBINED) != 0u ? trace_precombined(origin, dir, tan_half, l, start, split, escaped)
-                                                      : trace_faces(origin, cascade.directions[dir].xyz, tan_half, l, start, split, escaped);
-        if (escaped) return near.rgb + (1.0 - near.a) * cascade.sky_radiance.rgb;
+        ConeRay ray = cone_ray(origin, cascade.directions[dir].xyz, dir, tan_half, l, start, split);
+        ConeResult near = (flags & TRACE_PRECOMBINED) != 0u ? cone_march(ray, CONE_FETCH_PRECOMBINED)
+                                                            : cone_march(ray, CONE_FETCH_FACES);
+        if (near.escaped) return near.radiance + (1.0 - near.opacity) * cascade.sky_radiance.rgb;
         vec4 far = textureLod(far_cones, cascade_uvw(dir, CASCADE_DIRECTIONS, l, level_coord(l, origin)), 0.0);
-        return near.rgb + (1.0 - near.a) * far.rgb;
+        return near.radiance + (1.0 - near.opacity) * far.rgb;
     }
-    vec4 full = (flags & TRACE_PRECOMBINED) != 0u ? trace_precombined(origin, dir, tan_half, l, start, end, escaped)
-                                                  : trace_faces(origin, cascade.directions[dir].xyz, tan_half, l, start, end, escaped);
-    if (escaped && (flags & TRACE_BOUNCE_ONLY) == 0u) full.rgb += (1.0 - full.a) * cascade.sky_radiance.rgb;
-    return full.rgb;
+    ConeRay ray = cone_ray(origin, cascade.directions[dir].xyz, dir, tan_half, l, start, end);
+    ConeResult full = (flags & TRACE_PRECOMBINED) != 0u ? cone_march(ray, CONE_FETCH_PRECOMBINED)
+                                                        : cone_march(ray, CONE_FETCH_FACES);
+    if (full.escaped && (flags & TRACE_BOUNCE_ONLY) == 0u)
+        full.radiance += (1.0 - full.opacity) * cascade.sky_radiance.rgb;
+    return full.radiance;
 }
 
 // Irradiance at surface point p with normal n from the 16 cones starting in level l, each
@@ -50,7 +74,8 @@ vec3 irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_voxels,
     // alone (the 16 wide cones would smear it over a quarter of the sky): E_sun * visibility * cos.
     float ndl = dot(n, cascade.sun_direction.xyz);
     if (cascade.sun_direction.w > 0.0 && ndl > 0.0 && (flags & TRACE_BOUNCE_ONLY) == 0u) {
-        float visibility = trace_transmittance(origin, cascade.sun_direction.xyz, 0.05, l, level_voxel(l), cascade.cone.w);
+        ConeRay sun = cone_ray(origin, cascade.sun_direction.xyz, -1, 0.05, l, level_voxel(l), cascade.cone.w);
+        float visibility = cone_march(sun, CONE_FETCH_TRANSMITTANCE).transmittance;
         e += cascade.sun_irradiance.rgb * visibility * ndl;
     }
     return e;
