@@ -2,32 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace cs {
 
 namespace {
 
-glm::vec3 level_coord(const CascadePlacement& pl, int l, const glm::vec3& p) {
-    return (p - pl.origin[size_t(l)]) / pl.voxel[size_t(l)];
-}
+using namespace cs::glsl;
 
-bool inside_level(const CascadePlacement& pl, int l, const glm::vec3& p, float margin) {
-    const glm::vec3 c = level_coord(pl, l, p);
-    const float r = float(pl.resolution);
-    return c.x >= margin && c.y >= margin && c.z >= margin && c.x <= r - margin && c.y <= r - margin &&
-           c.z <= r - margin;
-}
-
-// cascade.glsl level_for_footprint().
-int level_for_footprint(const CascadePlacement& pl, const glm::vec3& p, float diameter, int min_level) {
-    int l = std::max(min_level, int(std::floor(std::log2(std::max(diameter / pl.voxel[0], 1.0f)) * pl.inv_log2_ratio)));
-    l = std::min(l, pl.count - 1);
-    for (; l < pl.count; ++l)
-        if (pl.filled[size_t(l)] && inside_level(pl, l, p, 1.0f)) return l;
-    return -1;
-}
-
-float opacity_for_half_voxel_step(float a) { return 1.0f - std::sqrt(std::clamp(1.0f - a, 0.0f, 1.0f)); }
+// The GPU's cone march, compiled here: cascade.glsl and cone_trace.glsl are included as member
+// functions of this struct, whose `cascade` stands for the shaders' uniform, and the step's
+// fetch is a CPU callback. So the cone view steps, chooses levels, composites and ends its
+// cones with the very code the screen trace runs.
+struct SharedConeMarch {
+    gpu::CascadeConstants cascade;
+#include "shaders/shared/cascade.glsl"
+#include "shaders/shared/cone_trace.glsl"
+    std::function<ConeFetch(const ConeRay&, const ConeStep&)> fetch;
+    ConeFetch cone_fetch(int /*what: CONE_FETCH_PRECOMBINED*/, const ConeRay& ray, const ConeStep& at) {
+        return fetch(ray, at);
+    }
+};
 
 struct Accumulated {
     glm::vec3 radiance{0.0f};
@@ -36,38 +31,35 @@ struct Accumulated {
     float end = 0.0f;
 };
 
-// cone_trace.glsl trace_precombined(), recording every sample. `accumulate` false: positions
-// only (the far part, which the far-cone texture stands for), until t1.
-Accumulated march(const CascadePlacement& pl, const glm::vec3& origin, int dir, int start_level, float t0, float t1,
+// The shared march through the pre-combined texture (as the screen trace's near part and the
+// far-cone pass run it), recording every sample. `far`: positions only (the far part, which the
+// far-cone texture stands for): every sample is clear, so the march runs on to t1.
+Accumulated march(SharedConeMarch& shader, const glm::vec3& origin, int dir, int start_level, float t0, float t1,
                   bool far, const VolumeSnapshot* precombined, std::vector<ConeSample>& out) {
-    const glm::vec3 d = pl.directions[size_t(dir)];
+    using Ray = SharedConeMarch::ConeRay;
+    using Step = SharedConeMarch::ConeStep;
     Accumulated acc;
-    float t = t0;
-    for (int step = 0; step < 256 && (far || acc.transmittance > 0.01f) && t < t1; ++step) {
-        const glm::vec3 p = origin + d * t;
-        const float diameter = std::max(2.0f * t * pl.tan_half, pl.voxel[size_t(start_level)]);
-        const int l = level_for_footprint(pl, p, diameter, start_level);
-        if (l < 0) {
-            acc.escaped = true;
-            break;
-        }
+    shader.fetch = [&](const Ray& ray, const Step& at) {
         ConeSample s;
-        s.position = p;
-        s.distance = t;
-        s.diameter = diameter;
-        s.level = l;
+        s.position = at.position;
+        s.distance = at.distance;
+        s.diameter = at.diameter;
+        s.level = at.level;
         s.far = far;
-        if (precombined) s.value = sample_cascade(*precombined, pl.resolution, dir, l, level_coord(pl, l, p));
-        if (!far) {
-            const float alpha = opacity_for_half_voxel_step(s.value.a);
-            if (s.value.a > 1e-4f) acc.radiance += acc.transmittance * alpha / s.value.a * glm::vec3(s.value);
-            acc.transmittance *= 1.0f - alpha;
-        }
+        if (precombined)
+            s.value = sample_cascade(*precombined, shader.cascade_resolution(), ray.direction_index, at.level, at.coord);
         out.push_back(s);
-        acc.end = t;
-        t += 0.5f * pl.voxel[size_t(l)];
-    }
-    if (t >= pl.max_distance_m) acc.escaped = true;
+        acc.end = at.distance;
+        SharedConeMarch::ConeFetch f = shader.cone_fetch_occlusion(far ? 0.0f : s.value.a);
+        if (!far) f.radiance = glm::vec3(s.value);
+        return f;
+    };
+    const glm::vec3 axis(shader.cascade.directions[dir]);
+    const Ray ray = shader.cone_ray(origin, axis, dir, shader.cascade.cone.x, start_level, t0, t1);
+    const SharedConeMarch::ConeResult r = shader.cone_march(ray, CONE_FETCH_PRECOMBINED);
+    acc.radiance = r.radiance;
+    acc.transmittance = r.transmittance;
+    acc.escaped = r.escaped;
     return acc;
 }
 
@@ -90,12 +82,26 @@ CascadePlacement CascadePlacement::from(const gpu::CascadeConstants& c) {
     return pl;
 }
 
+gpu::CascadeConstants CascadePlacement::constants() const {
+    gpu::CascadeConstants c{};
+    c.info = glm::uvec4(uint32_t(count), uint32_t(resolution), 0u, 0u);
+    for (int l = 0; l < CASCADE_MAX_LEVELS; ++l) {
+        c.levels[l].origin_voxel = glm::vec4(origin[size_t(l)], voxel[size_t(l)]);
+        c.levels[l].min_index = glm::ivec4(0, 0, 0, filled[size_t(l)] ? 1 : 0);  // xyz: not read by the march
+    }
+    for (int i = 0; i < CASCADE_DIRECTIONS; ++i) c.directions[i] = glm::vec4(directions[size_t(i)], 0.0f);
+    c.cone = glm::vec4(tan_half, 0.0f, split_voxels, max_distance_m);
+    c.bounce = glm::vec4(0.0f, 0.0f, inv_log2_ratio, 0.0f);
+    return c;
+}
+
 int start_level_for(const CascadePlacement& pl, const glm::vec3& p, float margin_voxels) {
     bool any = false;
     for (int l = 0; l < pl.count; ++l) any = any || pl.filled[size_t(l)];
     if (!any) return -1;
+    SharedConeMarch shader{pl.constants(), {}};
     int l = 0;
-    while (l < pl.count - 1 && !(pl.filled[size_t(l)] && inside_level(pl, l, p, margin_voxels))) ++l;
+    while (l < pl.count - 1 && !(pl.filled[size_t(l)] && shader.inside_level(l, p, margin_voxels))) ++l;
     return l;
 }
 
@@ -135,6 +141,7 @@ PixelCones trace_cones(const CascadePlacement& pl, const ConeTraceSettings& sett
     pc.start_level = start_level_for(pl, position);
     if (pc.start_level < 0) return pc;
     pc.hit = true;
+    SharedConeMarch shader{pl.constants(), {}};
     const int l = pc.start_level;
     const float voxel = pl.voxel[size_t(l)];
     pc.origin = position + pc.normal * settings.bias_voxels * voxel;
@@ -149,7 +156,7 @@ PixelCones trace_cones(const CascadePlacement& pl, const ConeTraceSettings& sett
         const float start = voxel;
         const float split = settings.near_far ? pl.split_voxels * voxel : pl.max_distance_m;
         cone.split_distance = split;
-        const Accumulated near = march(pl, pc.origin, i, l, start, split, false, precombined, cone.samples);
+        const Accumulated near = march(shader, pc.origin, i, l, start, split, false, precombined, cone.samples);
         cone.occlusion = 1.0f - near.transmittance;
         cone.escaped = near.escaped;
         cone.end_distance = near.end;
@@ -159,12 +166,12 @@ PixelCones trace_cones(const CascadePlacement& pl, const ConeTraceSettings& sett
             continue;
         }
         if (far) {
-            const glm::vec4 f = sample_cascade(*far, pl.resolution, i, l, level_coord(pl, l, pc.origin));
+            const glm::vec4 f = sample_cascade(*far, pl.resolution, i, l, shader.level_coord(l, pc.origin));
             cone.radiance += near.transmittance * glm::vec3(f);
         }
         // Where the far part lies (P14 traced it from the origin's voxel; positions follow the
         // same step rules from the split on, so they show its reach, not its exact samples).
-        const Accumulated rest = march(pl, pc.origin, i, l, split, pl.max_distance_m, true, nullptr, cone.samples);
+        const Accumulated rest = march(shader, pc.origin, i, l, split, pl.max_distance_m, true, nullptr, cone.samples);
         cone.end_distance = std::max(cone.end_distance, rest.end);
     }
     return pc;

@@ -1,10 +1,12 @@
 // Cone footprints on the CPU: where the 16 diffuse cones of one pixel sample the cascades (P17,
-// P18, P25), for the workbench's cone view and its tests. This re-evaluates the step rules of
-// shaders/shared/screen_trace.glsl and cone_trace.glsl (level lookup, half-voxel steps, near/far
-// split, start level, bias) in C++ on a snapshot of the placement; values come from CPU
-// snapshots of the pre-combined and far-cone textures, sampled trilinearly as the GPU does.
-// It is a mirror of GLSL, not shared code: a change to those step rules must be made in both
-// (tests/views/cone_footprint_test.cpp pins the rules the view depends on).
+// P18, P25), for the workbench's cone view and its tests. Each cone is marched by the GPU's own
+// code: shaders/shared/cone_trace.glsl's cone_march and cascade.glsl's level lookup, compiled
+// here as C++ (start offset, half-voxel steps, level choice, compositing, end of the cone), on a
+// snapshot of the placement; values come from CPU snapshots of the pre-combined and far-cone
+// textures, sampled trilinearly as the GPU does. What this file still mirrors by hand is
+// screen_trace.glsl's per-pixel frame around the march (start level, bias, near/far split), which
+// tests/views/views_test.cpp pins; tests/gpu/cone_footprint_test.cpp checks the whole against
+// the screen-trace pass.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -31,6 +33,9 @@ struct CascadePlacement {
     float inv_log2_ratio = 1.0f;  // 1 / log2(cascades.ratio)
 
     static CascadePlacement from(const gpu::CascadeConstants& constants);
+    // The constants the shared march reads (levels, directions, cone, level lookup), back from
+    // this placement; what it does not read is 0.
+    gpu::CascadeConstants constants() const;
     glm::vec3 level_min(int l) const { return origin[size_t(l)]; }
     glm::vec3 level_max(int l) const { return origin[size_t(l)] + voxel[size_t(l)] * float(resolution); }
 };

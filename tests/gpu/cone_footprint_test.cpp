@@ -1,7 +1,9 @@
 // The cone view's CPU re-evaluation of the screen trace (core/cascades/cone_footprint) against
 // the GPU: the irradiance it gives a pixel from the same cascade state, pi sum(w L) / sum(w),
-// must match what the screen-trace pass wrote for that pixel. If the step rules in
-// shaders/shared/{cascade,cone_trace,screen_trace}.glsl change without the C++ mirror, this fails.
+// must match what the screen-trace pass wrote for that pixel. The march itself is one code
+// (shaders/shared/cone_trace.glsl, compiled as C++ too), so this checks what each side still
+// has of its own: the GPU's fetches and screen_trace.glsl's per-pixel frame against the CPU
+// sampler and trace_cones(); a change to one side alone fails it.
 #include <cmath>
 
 #include "core/cascades/cascades.h"

@@ -174,6 +174,7 @@ TEST(ConeView, SamplesFollowTheConeStepRules) {
         EXPECT_FLOAT_EQ(c.split_distance, pl.split_voxels * pl.voxel[0]);
         float previous = 0.0f;
         int previous_level = 0;
+        bool previous_far = false;
         for (const ConeSample& s : c.samples) {
             EXPECT_NEAR(glm::distance(s.position, cones.origin + c.axis * s.distance), 0.0f, 1e-4f);
             EXPECT_FLOAT_EQ(s.diameter, std::max(2.0f * s.distance * pl.tan_half, pl.voxel[0]));
@@ -181,9 +182,15 @@ TEST(ConeView, SamplesFollowTheConeStepRules) {
             EXPECT_EQ(s.far, s.distance >= c.split_distance);
             if (previous > 0.0f) {
                 EXPECT_GT(s.distance, previous);
+                // The shared march's step (cone_trace.glsl, which the GPU runs too): half a
+                // voxel of the level the previous sample took; the far part starts at the split.
+                const float expected = s.far == previous_far ? previous + 0.5f * pl.voxel[size_t(previous_level)]
+                                                             : c.split_distance;
+                EXPECT_NEAR(s.distance, expected, 1e-5f * expected);
             }
             previous = s.distance;
             previous_level = s.level;
+            previous_far = s.far;
             near_total += !s.far;
         }
     }
