@@ -65,6 +65,7 @@ std::optional<ShaderWatcher::Reload> ShaderWatcher::poll() {
     }
     failed_.clear();
     for (auto& [file, code] : compiled) {
+        if (auto before = load_spirv(file)) reload.previous.emplace_back(file, std::move(before).value());
         set_spirv_override(file, std::move(code));
         reload.compiled.push_back(file);
     }

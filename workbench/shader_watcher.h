@@ -8,7 +8,10 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "core/vk/shader_compiler.h"
 
 namespace cs {
 
@@ -20,6 +23,9 @@ public:
     struct Reload {
         std::vector<std::string> compiled;  // stage files now overridden, e.g. "tonemap.comp"
         std::string error;                  // "<file>:<line>: error: ..." when one failed; then nothing changed
+        // What load_spirv gave for each compiled file before: to put back when the new code
+        // compiles but a pass refuses it (its binding table disagrees; SetupError).
+        std::vector<std::pair<std::string, Spirv>> previous;
     };
     // Looks at modification times; nothing when no file changed since the last poll. A change
     // to a shared header (a file that is not a .comp/.vert/.frag) recompiles every stage file.

@@ -278,6 +278,34 @@ class ShaderHotReloadAndConeView(unittest.TestCase):
             v = layout["rects"]["view-image"]
             _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
             self.assertGreater(colours, 20, "cone view looks empty")
+            self.assertEqual(layout["shader_error"], "")
+            self.assertIn("reloaded 1 shader(s): tonemap.comp", layout["shader_status"])
+
+    def test_shader_whose_bindings_disagree_with_the_pass_is_refused_and_the_old_one_kept(self):
+        src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shaders")
+        with tempfile.TemporaryDirectory() as tmp:
+            shaders = os.path.join(tmp, "shaders")
+            shutil.copytree(src, shaders)
+            tonemap = os.path.join(shaders, "tonemap.comp")
+
+            def edit():
+                # Compiles, but declares a binding the tonemap pass's table does not have.
+                with open(tonemap) as f:
+                    text = f.read()
+                marker = "imageStore(out_ldr, pixel, vec4(linear_to_srgb(c), 1.0));"
+                self.assertIn(marker, text)
+                text = text.replace("void main()", "layout(set = 0, binding = 3) uniform sampler2D extra_input;\nvoid main()", 1)
+                text = text.replace(marker, "imageStore(out_ldr, pixel, vec4(1.0, 0.0, 1.0, 1.0) + texelFetch(extra_input, pixel, 0));")
+                with open(tonemap, "w") as f:
+                    f.write(text)
+            png, layout = self.run_editing(shaders, edit, frames="6")
+            self.assertIn("pass 'tonemap' (tonemap.comp): binding 3: the shader declares 'extra_input' as a 2D sampled "
+                          "image, the pass's table has no binding 3", layout["shader_error"])
+            self.assertIn("the shaders before the reload are kept", layout["shader_error"])
+            r = layout["rects"]["viewport-image"]
+            self.assertNotEqual(pixel(png, int(r["x"] + 0.5 * r["w"]), int(r["y"] + 0.5 * r["h"])), (255, 0, 255),
+                                "the refused tonemap must not be running")
+            self.assertEqual(layout["validation_errors"], 0)
 
 
 @unittest.skipIf(XVFB is None or XDOTOOL is None, "xvfb-run or xdotool is missing (.ci/install-deps installs both)")

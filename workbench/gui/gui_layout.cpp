@@ -120,6 +120,9 @@ nlohmann::ordered_json scripted_layout(GuiState& s, const LayoutRun& run) {
     }
     if (shows_reference(s)) layout["reference"] = reference_json(s);
     layout["validation_errors"] = s.report ? s.report->validation_errors : 0;
+    // The Shaders line of the status panel: the last hot reload's error or status.
+    layout["shader_error"] = s.worker->shader_error();
+    layout["shader_status"] = s.worker->shader_status();
     return layout;
 }
 

@@ -7,6 +7,7 @@
 
 #include "core/cascades/cascades.h"
 #include "core/frame/renderer.h"
+#include "core/graph/binding_table.h"
 #include "core/output/image_writer.h"
 #include "core/passes/screen_diffuse.h"
 #include "core/snapshot.h"
@@ -188,6 +189,7 @@ private:
     uint32_t capture_frame_ = 0, renderer_first_frame_ = 0;
     ParamRegistry recorded_params_;
     ShaderWatcher shaders_;
+    std::vector<std::pair<std::string, Spirv>> reverts_;  // the last reload's previous SPIR-V
     std::chrono::steady_clock::time_point last_shader_poll_;
 };
 
@@ -254,6 +256,7 @@ bool RenderWorkerThread::poll_shader_reload() {
     if (!reload->error.empty() || reload->compiled.empty()) return false;
     w_.shader_status_ = "reloaded " + std::to_string(reload->compiled.size()) + " shader(s): " + reload->compiled.front() +
                         (reload->compiled.size() > 1 ? ", ..." : "");
+    reverts_ = std::move(reload->previous);
     renderer_.reset();
     return true;
 }
@@ -305,7 +308,22 @@ void RenderWorkerThread::end_recording(const std::string& why) {
 // and renders at once: it has no frame to show.
 void RenderWorkerThread::ensure_renderer(Requests& r) {
     if (!renderer_) {
-        renderer_ = std::make_unique<Renderer>(*w_.ctx_, w_.scene_, params_, controls_.width, controls_.height);
+        try {
+            renderer_ = std::make_unique<Renderer>(*w_.ctx_, w_.scene_, params_, controls_.width, controls_.height);
+        } catch (const SetupError& e) {
+            // A reloaded shader compiled but a pass refuses it (its binding table disagrees):
+            // back to the shaders before the reload, and the message in the Shaders line.
+            if (reverts_.empty()) throw;  // the build's own shaders: a programming error
+            for (auto& [file, code] : reverts_) set_spirv_override(file, std::move(code));
+            reverts_.clear();
+            {
+                std::lock_guard lock(w_.mutex_);
+                w_.shader_error_ = std::string(e.what()) + " (the shaders before the reload are kept)";
+                w_.shader_status_.clear();
+            }
+            renderer_ = std::make_unique<Renderer>(*w_.ctx_, w_.scene_, params_, controls_.width, controls_.height);
+        }
+        reverts_.clear();
         time_s_ = 0.0;
         r.render = true;
         renderer_first_frame_ = capture_frame_;
