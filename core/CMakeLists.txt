@@ -22,8 +22,8 @@ add_library(cs_core STATIC
   passes/tonemap_pass.cpp
   passes/screen_diffuse.cpp
   frame/renderer.cpp
-  frame/scene_gpu.cpp
-  frame/mesh_pipeline.cpp
+  render/scene_gpu.cpp
+  render/mesh_pipeline.cpp
   output/image_writer.cpp
   output/vtk_xml.cpp
   snapshot.cpp

@@ -109,3 +109,9 @@ set_tests_properties(capture_fuzz PROPERTIES COST 190)
 set_tests_properties(quality_cli_tests PROPERTIES COST 165)
 set_tests_properties(gui_tests PROPERTIES COST 130)
 set_tests_properties(cli_tests PROPERTIES COST 95)
+
+# core/'s floors: what the passes share (render/, graph/, vk/) and the passes themselves
+# (passes/, cascades/) never include the renderer that composes them (frame/).
+add_test(NAME core_include_direction
+  COMMAND sh -c "if grep -rn '#include \"core/frame/' core/render core/graph core/vk core/passes core/cascades; then echo 'a lower floor of core/ includes core/frame/ (above it)'; exit 1; fi"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

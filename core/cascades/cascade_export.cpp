@@ -6,7 +6,7 @@
 #include <algorithm>
 
 #include "core/cascades/cascades.h"
-#include "core/frame/scene_gpu.h"
+#include "core/render/scene_gpu.h"
 #include "core/output/image_writer.h"
 #include "core/output/vtk_xml.h"
 #include "core/snapshot.h"

@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "core/check.h"
-#include "core/frame/mesh_pipeline.h"
+#include "core/render/mesh_pipeline.h"
 
 namespace cs {
 

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "core/cascades/cascade_config.h"
-#include "core/frame/frame_resources.h"
-#include "core/frame/scene_gpu.h"
+#include "core/render/frame_resources.h"
+#include "core/render/scene_gpu.h"
 #include "core/graph/pass_graph.h"
 #include "core/vk/pipeline.h"
 #include "shaders/shared/cascade_types.h"

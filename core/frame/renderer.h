@@ -7,8 +7,8 @@
 #include <memory>
 #include <utility>
 
-#include "core/frame/frame_resources.h"
-#include "core/frame/scene_gpu.h"
+#include "core/render/frame_resources.h"
+#include "core/render/scene_gpu.h"
 #include "core/graph/pass_graph.h"
 #include "core/params.h"
 #include "core/scene/scene.h"

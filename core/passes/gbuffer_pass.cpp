@@ -1,7 +1,7 @@
 #include "core/passes/gbuffer_pass.h"
 
 #include "core/check.h"
-#include "core/frame/mesh_pipeline.h"
+#include "core/render/mesh_pipeline.h"
 
 namespace cs {
 

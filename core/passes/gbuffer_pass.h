@@ -2,8 +2,8 @@
 // G-buffer (depth, world normal, albedo, emission) through a graphics pipeline.
 #pragma once
 
-#include "core/frame/frame_resources.h"
-#include "core/frame/scene_gpu.h"
+#include "core/render/frame_resources.h"
+#include "core/render/scene_gpu.h"
 #include "core/graph/binding_table.h"
 #include "core/vk/pipeline.h"
 

@@ -3,8 +3,8 @@
 // albedo / pi, plus emission. It knows nothing of occlusion or bounce light.
 #pragma once
 
-#include "core/frame/frame_resources.h"
-#include "core/frame/scene_gpu.h"
+#include "core/render/frame_resources.h"
+#include "core/render/scene_gpu.h"
 #include "core/graph/binding_table.h"
 #include "core/vk/pipeline.h"
 

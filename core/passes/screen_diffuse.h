@@ -14,7 +14,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/frame/frame_resources.h"
+#include "core/render/frame_resources.h"
 #include "core/graph/pass_graph.h"
 #include "core/vk/pipeline.h"
 

@@ -2,7 +2,7 @@
 // tone curve (`tonemap.operator`: aces | reinhard | clamp) -> sRGB-encoded RGBA8.
 #pragma once
 
-#include "core/frame/frame_resources.h"
+#include "core/render/frame_resources.h"
 #include "core/graph/binding_table.h"
 #include "core/vk/pipeline.h"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/frame/scene_gpu.h"  // tessellate_capsule: the capsule shape the G-buffer draws
+#include "core/render/scene_gpu.h"  // tessellate_capsule: the capsule shape the G-buffer draws
 
 namespace cs {
 
@@ -73,7 +73,7 @@ Result<std::unique_ptr<ReferenceScene>> ReferenceScene::build(const Scene& scene
         const uint32_t material = uint32_t(rs->materials_.size());
         rs->materials_.push_back({capsule.name, capsule.albedo, glm::vec3(0.0f)});
         const Mesh mesh = tessellate_capsule(capsule.radius, capsule.height, material, kCapsuleSegments, kCapsuleRings);
-        // As the G-buffer places it (core/frame/scene_gpu.cpp): rest at the base, then the path.
+        // As the G-buffer places it (core/render/scene_gpu.cpp): rest at the base, then the path.
         const glm::mat4 to_world = glm::translate(glm::mat4(1.0f), capsule.base) * capsule.path.transform_at(t);
         add_mesh(mesh, to_world, material, true);
     }

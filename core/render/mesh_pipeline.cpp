@@ -1,4 +1,4 @@
-#include "core/frame/mesh_pipeline.h"
+#include "core/render/mesh_pipeline.h"
 
 #include "core/check.h"
 

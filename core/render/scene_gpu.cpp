@@ -1,4 +1,4 @@
-#include "core/frame/scene_gpu.h"
+#include "core/render/scene_gpu.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 

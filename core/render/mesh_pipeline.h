@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/frame/scene_gpu.h"
+#include "core/render/scene_gpu.h"
 #include "core/vk/pipeline.h"
 
 namespace cs {
