@@ -6,6 +6,15 @@ add_library(cs_core STATIC
   params.cpp
   cascades/cascade_config.cpp
   cascades/cascades.cpp
+  cascades/cascade_scroll.cpp
+  cascades/cascade_voxelize.cpp
+  cascades/cascade_solid_fill.cpp
+  cascades/cascade_resolve.cpp
+  cascades/cascade_inject.cpp
+  cascades/cascade_light.cpp
+  cascades/cascade_propagate.cpp
+  cascades/cascade_precombine.cpp
+  cascades/cascade_far.cpp
   cascades/cascade_export.cpp
   cascades/cone_footprint.cpp
   vk/context.cpp
@@ -21,6 +30,11 @@ add_library(cs_core STATIC
   passes/preview_direct_pass.cpp
   passes/tonemap_pass.cpp
   passes/screen_diffuse.cpp
+  passes/screen_trace.cpp
+  passes/upscale.cpp
+  passes/fail_args.cpp
+  passes/fail_trace.cpp
+  passes/combine.cpp
   frame/renderer.cpp
   render/scene_gpu.cpp
   render/mesh_pipeline.cpp

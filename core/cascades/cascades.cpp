@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/cascades/cascade_passes.h"
 #include "core/check.h"
-#include "core/render/mesh_pipeline.h"
 
 namespace cs {
 
@@ -20,22 +20,13 @@ Image make_volume(Context& ctx, const std::string& name, uint32_t w, uint32_t h,
     return create_image_3d(ctx, name, format, w, h, d, VK_IMAGE_USAGE_STORAGE_BIT);
 }
 
-// The pass name of a compute shader: its file name in kebab case ("cascade_light.comp" is
-// pass "cascade-light").
-std::string pass_name_of(const std::string& shader_file) {
+}  // namespace
+
+void make_cascade_pipeline(Context& ctx, const std::string& shader_file, CascadeComputePass& pass) {
     std::string name = shader_file.substr(0, shader_file.find('.'));
     std::replace(name.begin(), name.end(), '_', '-');
-    return name;
+    pass.pipeline = create_pass_pipeline(ctx, name, shader_file, pass.bindings, sizeof(gpu::CascadePush));
 }
-
-ComputePipeline load_compute(Context& ctx, const std::string& file, const BindingTable& table) {
-    return create_pass_pipeline(ctx, pass_name_of(file), file, table, sizeof(gpu::CascadePush));
-}
-
-constexpr auto RW = ImageAccess::StorageReadWrite;  // a level's region of a shared volume
-constexpr auto R = ImageAccess::StorageRead;
-
-}  // namespace
 
 std::vector<std::pair<std::string, Image*>> CascadeTextures::inspectable() {
     return {{"albedo", &albedo},   {"normal", &normal},   {"occlusion", &occlusion},
@@ -44,76 +35,12 @@ std::vector<std::pair<std::string, Image*>> CascadeTextures::inspectable() {
             {"far", &far}};
 }
 
-struct Cascades::Pipelines {
-    BindingTable scroll_bindings, voxelize_bindings, solid_fill_bindings, resolve_bindings, inject_bindings,
-        light_bindings, propagate_bindings, precombine_bindings, far_bindings;
-    PipelineLayout voxelize_layout;
-    UniqueHandle<VkPipeline> voxelize;
-    ComputePipeline solid_fill, resolve, inject, light, propagate, precombine, far, scroll;
-};
-
 const std::vector<std::string>& Cascades::pass_names() {
     static const std::vector<std::string> names = {
         "cascade-scroll", "cascade-scroll-commit", "cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill",
         "cascade-resolve", "cascade-inject", "cascade-light", "cascade-light-commit", "cascade-propagate",
         "cascade-precombine", "cascade-far"};
     return names;
-}
-
-// One table per pass, binding for binding as its shader declares them (checked when its
-// pipeline is made).
-void Cascades::make_binding_tables() {
-    auto& t = textures_;
-    Pipelines& p = *pipelines_;
-    VkSampler linear = linear_;
-    p.scroll_bindings.uniform(0, constants_)
-        .sampled_image(1, t.direct, linear)
-        .sampled_image(2, t.bounce, linear)
-        .sampled_image(3, t.bounce_bounce, linear)
-        .storage_image(4, t.direct_next, RW)
-        .storage_image(5, t.bounce_next, RW)
-        .storage_image(6, t.bounce_bounce_next, RW);
-    p.voxelize_bindings.uniform(0, constants_)
-        .storage_buffer(1, scene_.materials(), BufferAccess::StorageRead)
-        .storage_image(2, t.voxel_accum, RW)
-        .storage_image(3, t.voxel_winding, RW);
-    p.solid_fill_bindings.uniform(0, constants_).storage_image(1, t.voxel_winding, RW);
-    p.resolve_bindings.uniform(0, constants_)
-        .storage_image(1, t.voxel_accum, RW)
-        .storage_image(2, t.voxel_winding, RW)
-        .storage_image(3, t.albedo, RW)
-        .storage_image(4, t.normal, RW)
-        .storage_image(5, t.occlusion, RW)
-        .storage_image(6, t.emission, RW);
-    p.inject_bindings.uniform(0, constants_)
-        .uniform(1, frame_constants_.slots)
-        .storage_buffer(2, scene_.lights(), BufferAccess::StorageRead)
-        .storage_image(3, t.albedo, R)
-        .storage_image(4, t.emission, R)
-        .storage_image(5, t.input, RW);
-    p.light_bindings.uniform(0, constants_)
-        .sampled_image(1, t.occlusion, linear)
-        .sampled_image(2, t.input, linear)
-        .sampled_image(3, t.direct, linear)
-        .sampled_image(4, t.bounce, linear)
-        .sampled_image(5, t.albedo, linear)
-        .sampled_image(6, t.normal, linear)
-        .storage_image(7, t.direct_next, RW)
-        .storage_image(8, t.bounce_next, RW)
-        .storage_image(9, t.bounce_bounce_next, RW);
-    // Reads the finer level's light (sampled) where it writes the coarser one's: GENERAL layout.
-    p.propagate_bindings.uniform(0, constants_)
-        .sampled_image(1, t.direct, linear)
-        .sampled_image(2, t.bounce, linear)
-        .sampled_image(3, t.bounce_bounce, linear)
-        .storage_image(4, t.direct, RW)
-        .storage_image(5, t.bounce, RW)
-        .storage_image(6, t.bounce_bounce, RW);
-    p.precombine_bindings.uniform(0, constants_)
-        .storage_image(1, t.bounce_bounce, R)
-        .storage_image(2, t.occlusion, R)
-        .storage_image(3, t.precombined, RW);
-    p.far_bindings.uniform(0, constants_).sampled_image(1, t.precombined, linear).storage_image(2, t.far, RW);
 }
 
 Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, const Scene& scene_desc,
@@ -153,29 +80,17 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     levels_.resize(size_t(config.count));
     linear_ = create_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
 
+    // Each pass's binding table and pipeline (its own file, named like its shader).
     pipelines_ = std::make_unique<Pipelines>();
-    make_binding_tables();
-    Pipelines& p = *pipelines_;
-    p.scroll = load_compute(ctx, "cascade_scroll.comp", p.scroll_bindings);
-    p.solid_fill = load_compute(ctx, "cascade_solid_fill.comp", p.solid_fill_bindings);
-    p.resolve = load_compute(ctx, "cascade_resolve.comp", p.resolve_bindings);
-    p.inject = load_compute(ctx, "cascade_inject.comp", p.inject_bindings);
-    p.light = load_compute(ctx, "cascade_light.comp", p.light_bindings);
-    p.propagate = load_compute(ctx, "cascade_propagate.comp", p.propagate_bindings);
-    p.precombine = load_compute(ctx, "cascade_precombine.comp", p.precombine_bindings);
-    p.far = load_compute(ctx, "cascade_far.comp", p.far_bindings);
-
-    // The voxelization pipeline: no attachments; the fragment shader writes with atomics.
-    const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    p.voxelize_layout = create_pass_layout(ctx, "cascade-voxelize", {"cascade_voxelize.vert", "cascade_voxelize.frag"},
-                                           p.voxelize_bindings, stages, sizeof(gpu::VoxelizePush));
-    MeshPipelineDesc desc;
-    desc.name = "cascade-voxelize";
-    desc.vertex_shader = "cascade_voxelize.vert";
-    desc.fragment_shader = "cascade_voxelize.frag";
-    desc.layout = p.voxelize_layout.layout;
-    desc.depth_clamp = true;  // keep crossings in front of the level (winding count)
-    p.voxelize = create_mesh_pipeline(ctx, desc);
+    make_scroll();
+    make_voxelize();
+    make_solid_fill();
+    make_resolve();
+    make_inject();
+    make_light();
+    make_propagate();
+    make_precombine();
+    make_far();
 }
 
 Cascades::~Cascades() = default;
@@ -251,40 +166,6 @@ void Cascades::record_commit(PassContext& pc, const std::vector<int>& levels, Im
     }
 }
 
-void Cascades::record_voxelize_clear(PassContext& pc) {
-    VkClearColorValue zero{};
-    VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(pc.cmd, textures_.voxel_accum.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
-    vkCmdClearColorImage(pc.cmd, textures_.voxel_winding.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
-}
-
-void Cascades::record_voxelize_raster(PassContext& pc) {
-    const uint32_t r = uint32_t(config_.resolution);
-    const int l = voxelized_[pc.iteration];
-    Pipelines& p = *pipelines_;
-    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    rendering.renderArea = {{0, 0}, {4 * r, 4 * r}};
-    rendering.layerCount = 1;
-    vkCmdBeginRendering(pc.cmd, &rendering);
-    VkViewport viewport{0.0f, 0.0f, float(4 * r), float(4 * r), 0.0f, 1.0f};
-    VkRect2D scissor{{0, 0}, {4 * r, 4 * r}};
-    vkCmdSetViewport(pc.cmd, 0, 1, &viewport);
-    vkCmdSetScissor(pc.cmd, 0, 1, &scissor);
-    vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.voxelize);
-    pc.push_bindings(VK_PIPELINE_BIND_POINT_GRAPHICS, p.voxelize_layout.layout);
-    for (int axis = 0; axis < 3; ++axis) {
-        for (size_t i = 0; i < scene_.meshes().size(); ++i) {
-            const GpuMesh& mesh = scene_.meshes()[i];
-            if (mesh.dynamic) continue;  // P7: static geometry only (dynamic objects: P21)
-            gpu::VoxelizePush push{scene_.transform(i, 0.0), glm::ivec4(l, axis, 0, 0)};
-            vkCmdPushConstants(pc.cmd, p.voxelize_layout.layout,
-                               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
-            draw_mesh(pc.cmd, mesh);
-        }
-    }
-    vkCmdEndRendering(pc.cmd);
-}
-
 void Cascades::record_level_dispatch(PassContext& pc, const ComputePipeline& pipeline, int level, glm::uvec3 groups) {
     gpu::CascadePush push{glm::ivec4(level, 0, 0, 0)};
     vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
@@ -310,80 +191,31 @@ void Cascades::add_commit_pass(PassGraph& graph, const char* name, const char* s
     graph.add_pass(std::move(desc));
 }
 
-PassDesc Cascades::per_level_pass(const char* name, const char* stages, const BindingTable& bindings,
-                                  const ComputePipeline& pipeline, uint32_t groups_z_per_level,
-                                  std::function<bool()> enabled) {
-    PassDesc desc{name, BudgetGroup::CascadeUpdate, stages, PassKind::Compute, bindings};
-    desc.record = [this, &pipeline, groups_z_per_level](PassContext& pc) {
-        record_per_level(pc, pipeline, updated_, groups_z_per_level);
+PassDesc Cascades::per_level_pass(const char* name, const char* stages, const CascadeComputePass& pass,
+                                  uint32_t groups_z_per_level, std::function<bool()> enabled) {
+    PassDesc desc{name, BudgetGroup::CascadeUpdate, stages, PassKind::Compute, pass.bindings};
+    desc.record = [this, &pass, groups_z_per_level](PassContext& pc) {
+        record_per_level(pc, pass.pipeline, updated_, groups_z_per_level);
     };
     desc.enabled = std::move(enabled);
     return desc;
 }
 
 void Cascades::add_passes(PassGraph& graph) {
-    auto& t = textures_;
-    Pipelines& p = *pipelines_;
-    using IA = ImageAccess;
-    const uint32_t r = uint32_t(config_.resolution);
     auto any_scrolled = [this] { return !scrolled_.empty(); };
     auto light_on = [this] { return !paused_ && !config_.debug_freeze_light; };
-    auto updating = [this] { return !paused_; };
-
-    PassDesc scroll{"cascade-scroll", BudgetGroup::CascadeUpdate, "P6 P12", PassKind::Compute, p.scroll_bindings};
-    scroll.record = [this, &p, r](PassContext& pc) { record_per_level(pc, p.scroll, scrolled_, r / 4); };
-    scroll.enabled = any_scrolled;
-    graph.add_pass(std::move(scroll));
+    graph.add_pass(scroll_pass());
     add_commit_pass(graph, "cascade-scroll-commit", "P6", scrolled_, any_scrolled);
-
     // P7/P8 for each level to voxelize, one level after another: they share the scratch volumes.
-    std::vector<PassDesc> voxelize;
-    {
-        PassDesc clear{"cascade-voxelize-clear", BudgetGroup::CascadeUpdate, "P7", PassKind::Transfer};
-        clear.images = {{&t.voxel_accum, IA::TransferDst}, {&t.voxel_winding, IA::TransferDst}};
-        clear.record = [this](PassContext& pc) { record_voxelize_clear(pc); };
-        voxelize.push_back(std::move(clear));
-
-        PassDesc raster{"cascade-voxelize", BudgetGroup::CascadeUpdate, "P7", PassKind::Graphics, p.voxelize_bindings};
-        for (const auto& mesh : scene_.meshes()) {
-            raster.buffers.push_back({const_cast<Buffer*>(&mesh.vertices), BufferAccess::Vertex});
-            raster.buffers.push_back({const_cast<Buffer*>(&mesh.indices), BufferAccess::Index});
-        }
-        raster.record = [this](PassContext& pc) { record_voxelize_raster(pc); };
-        voxelize.push_back(std::move(raster));
-
-        PassDesc fill{"cascade-solid-fill", BudgetGroup::CascadeUpdate, "P8", PassKind::Compute, p.solid_fill_bindings};
-        fill.record = [this, &p, r](PassContext& pc) {
-            record_level_dispatch(pc, p.solid_fill, voxelized_[pc.iteration],
-                                  {group_count(4 * r, 8), group_count(4 * r, 8), 3});
-        };
-        voxelize.push_back(std::move(fill));
-
-        PassDesc resolve{"cascade-resolve", BudgetGroup::CascadeUpdate, "P7 P8", PassKind::Compute, p.resolve_bindings};
-        resolve.record = [this, &p, r](PassContext& pc) {
-            record_level_dispatch(pc, p.resolve, voxelized_[pc.iteration], {r / 4, r / 4, r / 4});
-        };
-        voxelize.push_back(std::move(resolve));
-    }
-    graph.add_repeated(std::move(voxelize), [this] { return uint32_t(voxelized_.size()); });
-
-    graph.add_pass(per_level_pass("cascade-inject", "P9", p.inject_bindings, p.inject, r / 4, updating));
-    graph.add_pass(per_level_pass("cascade-light", "P9 P10 P11 P16", p.light_bindings, p.light, r / 4, light_on));
+    graph.add_repeated({voxelize_clear_pass(), voxelize_pass(), solid_fill_pass(), resolve_pass()},
+                       [this] { return uint32_t(voxelized_.size()); });
+    graph.add_pass(inject_pass());
+    graph.add_pass(light_pass());
     add_commit_pass(graph, "cascade-light-commit", "P10", updated_, light_on);
-
     // P12, one finer-to-coarser step a run: each reads what the previous run wrote.
-    PassDesc propagate{"cascade-propagate", BudgetGroup::CascadeUpdate, "P12", PassKind::Compute, p.propagate_bindings};
-    propagate.record = [this, &p, r](PassContext& pc) {
-        const int fine = propagate_from_ + int(pc.iteration);
-        if (!levels_[size_t(fine)].filled || !levels_[size_t(fine + 1)].filled) return;
-        record_level_dispatch(pc, p.propagate, fine, {r / 4, r / 4, r / 4});
-    };
-    propagate.enabled = [this] { return config_.count > 1 && !paused_ && !config_.debug_freeze_light; };
-    graph.add_repeated({std::move(propagate)},
-                       [this] { return uint32_t(std::max(0, config_.count - 1 - propagate_from_)); });
-
-    graph.add_pass(per_level_pass("cascade-precombine", "P13", p.precombine_bindings, p.precombine, r * 16 / 4, light_on));
-    graph.add_pass(per_level_pass("cascade-far", "P14", p.far_bindings, p.far, r * 16 / 4, light_on));
+    graph.add_repeated({propagate_pass()}, [this] { return uint32_t(std::max(0, config_.count - 1 - propagate_from_)); });
+    graph.add_pass(precombine_pass());
+    graph.add_pass(far_pass());
 }
 
 }  // namespace cs

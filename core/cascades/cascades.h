@@ -20,6 +20,8 @@
 
 namespace cs {
 
+struct CascadeComputePass;
+
 // Every 3D texture of the cascades. Attribute and light textures: (6R) x (CR) x R RGBA16F,
 // packed as in cascade_types.h; pre-combined and far: (16R) x (CR) x R.
 struct CascadeTextures {
@@ -70,16 +72,37 @@ public:
 
 private:
     struct Pipelines;
-    void make_binding_tables();
+    // Each pass's binding table and pipeline, and its PassDesc: in the file named like its
+    // shader (cascade_light.cpp: make_light, light_pass).
+    void make_scroll();
+    void make_voxelize();
+    void make_solid_fill();
+    void make_resolve();
+    void make_inject();
+    void make_light();
+    void make_propagate();
+    void make_precombine();
+    void make_far();
+    PassDesc scroll_pass();
+    PassDesc voxelize_clear_pass();
+    PassDesc voxelize_pass();
+    PassDesc solid_fill_pass();
+    PassDesc resolve_pass();
+    PassDesc inject_pass();
+    PassDesc light_pass();
+    PassDesc propagate_pass();
+    PassDesc precombine_pass();
+    PassDesc far_pass();
+    void record_voxelize(PassContext& pc);
+
+    // What several passes share (cascades.cpp).
     void record_commit(PassContext& pc, const std::vector<int>& levels, Image* const* from, Image* const* to);
     // Copies the `*_next` light tiles of `levels` back to the current textures.
     void add_commit_pass(PassGraph& graph, const char* name, const char* stages, const std::vector<int>& levels,
                          std::function<bool()> enabled);
     // A compute pass that dispatches once for each level updated this frame.
-    PassDesc per_level_pass(const char* name, const char* stages, const BindingTable& bindings,
-                            const ComputePipeline& pipeline, uint32_t groups_z_per_level, std::function<bool()> enabled);
-    void record_voxelize_clear(PassContext& pc);
-    void record_voxelize_raster(PassContext& pc);
+    PassDesc per_level_pass(const char* name, const char* stages, const CascadeComputePass& pass,
+                            uint32_t groups_z_per_level, std::function<bool()> enabled);
     void record_per_level(PassContext& pc, const ComputePipeline& pipeline, const std::vector<int>& levels,
                           uint32_t groups_z_per_level);
     void record_level_dispatch(PassContext& pc, const ComputePipeline& pipeline, int level, glm::uvec3 groups);

@@ -64,7 +64,22 @@ private:
     size_t gathered_light() const;
     // The bindings 0-7 the screen trace and the fail trace share (shaders/shared/screen_bindings.glsl).
     BindingTable screen_bindings();
-    void add_upscale_passes(PassGraph& graph, std::function<bool()> enabled);
+    // The trace's push constants for `target`'s size (the upscale and the fail passes read them too).
+    void push_trace_constants(PassContext& pc, const ComputePipeline& pipeline, const Image& target) const;
+    // Each pass's binding table and pipeline, and its PassDesc: in the file named like its
+    // shader (screen_trace.cpp, upscale.cpp, fail_args.cpp, fail_trace.cpp, combine.cpp).
+    void make_screen_trace();
+    void make_upscale();
+    void make_fail_args();
+    void make_fail_trace();
+    void make_combine();
+    PassDesc screen_trace_pass(std::function<bool()> enabled);
+    PassDesc fail_reset_pass(std::function<bool()> enabled);
+    PassDesc upscale_pass(std::function<bool()> enabled);
+    PassDesc fail_args_pass(std::function<bool()> enabled);
+    PassDesc fail_trace_pass(std::function<bool()> enabled);
+    PassDesc fail_count_readback_pass(std::function<bool()> enabled);
+    PassDesc combine_pass(std::function<bool()> enabled);
 
     Context& ctx_;
     Cascades& cascades_;

@@ -1,0 +1,35 @@
+// Private to core/cascades: what the cascade-update passes share. Each pass lives in the file
+// named like its shader (cascade_light.cpp beside shaders/cascade_light.comp): its binding
+// table, its pipeline, and the PassDesc it adds; Cascades (cascades.cpp) keeps the volumes,
+// their placement and the schedule, and adds the passes in pipeline order.
+#pragma once
+
+#include <string>
+
+#include "core/cascades/cascades.h"
+#include "core/graph/binding_table.h"
+
+namespace cs {
+
+// A level's region of a shared volume: read-write, never a whole-image write (which would
+// discard the other levels).
+inline constexpr ImageAccess kLevelRegion = ImageAccess::StorageReadWrite;
+inline constexpr ImageAccess kLevelRead = ImageAccess::StorageRead;
+
+struct CascadeComputePass {
+    BindingTable bindings;
+    ComputePipeline pipeline;
+};
+
+struct Cascades::Pipelines {
+    CascadeComputePass scroll, solid_fill, resolve, inject, light, propagate, precombine, far;
+    BindingTable voxelize_bindings;
+    PipelineLayout voxelize_layout;
+    UniqueHandle<VkPipeline> voxelize;
+};
+
+// The compute pipeline of `shader_file` (pass name: the file name in kebab case), checked
+// against `pass.bindings`, with the cascade passes' push constants (the level).
+void make_cascade_pipeline(Context& ctx, const std::string& shader_file, CascadeComputePass& pass);
+
+}  // namespace cs

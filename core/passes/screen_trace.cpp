@@ -1,0 +1,61 @@
+// Pass screen-trace (P17, P18, P25; shaders/screen_trace.comp): 16 cones per low-resolution
+// pixel and a sun cone, into screen-trace-irradiance. Its bindings 0-7 are shared with the
+// fail trace (shaders/shared/screen_bindings.glsl).
+#include "core/passes/screen_diffuse.h"
+
+#include "core/cascades/cascades.h"
+
+namespace cs {
+
+BindingTable ScreenDiffuse::screen_bindings() {
+    CascadeTextures& t = cascades_.textures();
+    BindingTable table;
+    // Direct and Bounce are read only by the trace.debug_light views; candidates of binding 6,
+    // so the graph orders whichever the frame binds.
+    table.uniform(0, frame_constants_.slots)
+        .uniform(1, cascades_.constants_ring())
+        .sampled_image(2, gbuffer_.depth, nearest_)
+        .sampled_image(3, gbuffer_.normal, nearest_)
+        .sampled_image(4, t.precombined, linear_)
+        .sampled_image(5, t.far, linear_)
+        .sampled_image_of(6, {&t.bounce_bounce, &t.direct, &t.bounce}, [this] { return gathered_light(); }, linear_)
+        .sampled_image(7, t.occlusion, linear_);
+    return table;
+}
+
+ScreenDiffuse::~ScreenDiffuse() = default;
+
+gpu::TracePush ScreenDiffuse::trace_push(uint32_t width, uint32_t height) const {
+    uint32_t flags = 0;
+    // The pre-combined and far-cone textures hold Bounce-Bounce only: a debug light takes the
+    // 3-face path over the whole cone, which reads the light texture bound in their place.
+    const bool debug_light = settings_.light != ScreenTraceSettings::Light::BounceBounce;
+    if (settings_.precombined && !debug_light) flags |= TRACE_PRECOMBINED;
+    if (settings_.near_far && !debug_light) flags |= TRACE_NEAR_FAR;
+    if (debug_light) flags |= TRACE_BOUNCE_ONLY;
+    gpu::TracePush p;
+    p.size = glm::uvec4(width, height, scale_, flags);
+    p.params = glm::vec4(settings_.bias_voxels, cascades_.config().far_split_voxels, settings_.upscale_depth_tolerance,
+                         settings_.upscale_normal_tolerance);
+    return p;
+}
+
+void ScreenDiffuse::make_screen_trace() {
+    trace_bindings_ = screen_bindings().storage_image(8, low_, ImageAccess::StorageWrite);
+    trace_ = create_pass_pipeline(ctx_, "screen-trace", "screen_trace.comp", trace_bindings_, sizeof(gpu::TracePush));
+}
+
+PassDesc ScreenDiffuse::screen_trace_pass(std::function<bool()> enabled) {
+    PassDesc desc{"screen-trace", BudgetGroup::ScreenTrace, "P17 P18 P25", PassKind::Compute, trace_bindings_};
+    desc.record = [this](PassContext& pc) {
+        const gpu::TracePush push = trace_push(low_.desc().width, low_.desc().height);
+        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, trace_.pipeline);
+        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, trace_.layout.layout);
+        vkCmdPushConstants(pc.cmd, trace_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        vkCmdDispatch(pc.cmd, group_count(push.size.x, 8), group_count(push.size.y, 8), 1);
+    };
+    desc.enabled = std::move(enabled);
+    return desc;
+}
+
+}  // namespace cs
