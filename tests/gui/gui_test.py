@@ -252,7 +252,10 @@ class ShaderHotReloadAndConeView(unittest.TestCase):
         self.assertIn("--force", again.stderr)
         return read_png(shot), layout
 
-    def test_saved_shader_replaces_the_running_one(self):
+    TONEMAP_STORE = "imageStore(out_ldr, pixel, vec4(linear_to_srgb(c), 1.0));"
+
+    def run_editing_tonemap(self, rewrite, frames="4"):
+        """run_editing on a copy of shaders/ whose tonemap.comp becomes rewrite(its text)."""
         src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shaders")
         with tempfile.TemporaryDirectory() as tmp:
             shaders = os.path.join(tmp, "shaders")
@@ -262,50 +265,42 @@ class ShaderHotReloadAndConeView(unittest.TestCase):
             def edit():
                 with open(tonemap) as f:
                     text = f.read()
-                marker = "imageStore(out_ldr, pixel, vec4(linear_to_srgb(c), 1.0));"
-                self.assertIn(marker, text)
+                self.assertIn(self.TONEMAP_STORE, text)
                 with open(tonemap, "w") as f:
-                    f.write(text.replace(marker, "imageStore(out_ldr, pixel, vec4(1.0, 0.0, 1.0, 1.0));"))
-            png, layout = self.run_editing(shaders, edit)
-            r = layout["rects"]["viewport-image"]
-            for fx, fy in ((0.2, 0.2), (0.5, 0.5), (0.8, 0.7)):
-                self.assertEqual(pixel(png, int(r["x"] + fx * r["w"]), int(r["y"] + fy * r["h"])), (255, 0, 255),
-                                 "the edited tonemap (all magenta) should be running")
-            # The cones tab: the centre pixel's cones were picked and drawn.
-            self.assertEqual(layout["view_tab"], "cones")
-            self.assertTrue(layout["cone_pick"], "pixel 60,70 (the ground) should hit the demo scene")
-            self.assertEqual(layout["cone_pixel"], [60, 70])
-            v = layout["rects"]["view-image"]
-            _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
-            self.assertGreater(colours, 20, "cone view looks empty")
-            self.assertEqual(layout["shader_error"], "")
-            self.assertIn("reloaded 1 shader(s): tonemap.comp", layout["shader_status"])
+                    f.write(rewrite(text))
+            return self.run_editing(shaders, edit, frames)
+
+    def test_saved_shader_replaces_the_running_one(self):
+        png, layout = self.run_editing_tonemap(
+            lambda text: text.replace(self.TONEMAP_STORE, "imageStore(out_ldr, pixel, vec4(1.0, 0.0, 1.0, 1.0));"))
+        r = layout["rects"]["viewport-image"]
+        for fx, fy in ((0.2, 0.2), (0.5, 0.5), (0.8, 0.7)):
+            self.assertEqual(pixel(png, int(r["x"] + fx * r["w"]), int(r["y"] + fy * r["h"])), (255, 0, 255),
+                             "the edited tonemap (all magenta) should be running")
+        # The cones tab: the centre pixel's cones were picked and drawn.
+        self.assertEqual(layout["view_tab"], "cones")
+        self.assertTrue(layout["cone_pick"], "pixel 60,70 (the ground) should hit the demo scene")
+        self.assertEqual(layout["cone_pixel"], [60, 70])
+        v = layout["rects"]["view-image"]
+        _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
+        self.assertGreater(colours, 20, "cone view looks empty")
+        self.assertEqual(layout["shader_error"], "")
+        self.assertIn("reloaded 1 shader(s): tonemap.comp", layout["shader_status"])
 
     def test_shader_whose_bindings_disagree_with_the_pass_is_refused_and_the_old_one_kept(self):
-        src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shaders")
-        with tempfile.TemporaryDirectory() as tmp:
-            shaders = os.path.join(tmp, "shaders")
-            shutil.copytree(src, shaders)
-            tonemap = os.path.join(shaders, "tonemap.comp")
-
-            def edit():
-                # Compiles, but declares a binding the tonemap pass's table does not have.
-                with open(tonemap) as f:
-                    text = f.read()
-                marker = "imageStore(out_ldr, pixel, vec4(linear_to_srgb(c), 1.0));"
-                self.assertIn(marker, text)
-                text = text.replace("void main()", "layout(set = 0, binding = 3) uniform sampler2D extra_input;\nvoid main()", 1)
-                text = text.replace(marker, "imageStore(out_ldr, pixel, vec4(1.0, 0.0, 1.0, 1.0) + texelFetch(extra_input, pixel, 0));")
-                with open(tonemap, "w") as f:
-                    f.write(text)
-            png, layout = self.run_editing(shaders, edit, frames="6")
-            self.assertIn("pass 'tonemap' (tonemap.comp): binding 3: the shader declares 'extra_input' as a 2D sampled "
-                          "image, the pass's table has no binding 3", layout["shader_error"])
-            self.assertIn("the shaders before the reload are kept", layout["shader_error"])
-            r = layout["rects"]["viewport-image"]
-            self.assertNotEqual(pixel(png, int(r["x"] + 0.5 * r["w"]), int(r["y"] + 0.5 * r["h"])), (255, 0, 255),
-                                "the refused tonemap must not be running")
-            self.assertEqual(layout["validation_errors"], 0)
+        # Compiles, but declares a binding the tonemap pass's table does not have.
+        def rewrite(text):
+            text = text.replace("void main()", "layout(set = 0, binding = 3) uniform sampler2D extra_input;\nvoid main()", 1)
+            return text.replace(self.TONEMAP_STORE,
+                                "imageStore(out_ldr, pixel, vec4(1.0, 0.0, 1.0, 1.0) + texelFetch(extra_input, pixel, 0));")
+        png, layout = self.run_editing_tonemap(rewrite, frames="6")
+        self.assertIn("pass 'tonemap' (tonemap.comp): binding 3: the shader declares 'extra_input' as a 2D sampled "
+                      "image, the pass's table has no binding 3", layout["shader_error"])
+        self.assertIn("the shaders before the reload are kept", layout["shader_error"])
+        r = layout["rects"]["viewport-image"]
+        self.assertNotEqual(pixel(png, int(r["x"] + 0.5 * r["w"]), int(r["y"] + 0.5 * r["h"])), (255, 0, 255),
+                            "the refused tonemap must not be running")
+        self.assertEqual(layout["validation_errors"], 0)
 
 
 @unittest.skipIf(XVFB is None or XDOTOOL is None, "xvfb-run or xdotool is missing (.ci/install-deps installs both)")
