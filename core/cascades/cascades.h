@@ -63,7 +63,6 @@ public:
     const std::vector<CascadeLevelState>& levels() const { return levels_; }
     // The constants of the most recent frame (placement of every level's data).
     const gpu::CascadeConstants& constants() const { return constants_cpu_; }
-    const Buffer& constants_buffer(uint32_t slot) const { return constants_[slot]; }
     using ConstantsRing = Buffer[kFramesInFlight];
     const ConstantsRing& constants_ring() const { return constants_; }
 

@@ -6,7 +6,7 @@
 namespace cs {
 
 GBufferPass::GBufferPass(Context& ctx, SceneGpu& scene, GBuffer& gbuffer, FrameConstantsRing& constants)
-    : ctx_(ctx), scene_(scene), gbuffer_(gbuffer), constants_(constants) {
+    : scene_(scene), gbuffer_(gbuffer) {
     bindings_.uniform(0, constants.slots).storage_buffer(1, scene.materials(), BufferAccess::StorageRead);
     layout_ = create_pass_layout(ctx, "gbuffer", {"gbuffer.vert", "gbuffer.frag"}, bindings_,
                                  VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, sizeof(gpu::DrawConstants));

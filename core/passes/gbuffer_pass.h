@@ -18,10 +18,8 @@ public:
 
 private:
     void record(PassContext& pc);
-    Context& ctx_;
     SceneGpu& scene_;
     GBuffer& gbuffer_;
-    FrameConstantsRing& constants_;
     BindingTable bindings_;
     PipelineLayout layout_;
     UniqueHandle<VkPipeline> pipeline_;

@@ -5,7 +5,7 @@ namespace cs {
 
 PreviewDirectPass::PreviewDirectPass(Context& ctx, SceneGpu& scene, GBuffer& gbuffer, FrameConstantsRing& constants,
                                      Image& radiance)
-    : ctx_(ctx), scene_(scene), gbuffer_(gbuffer), constants_(constants), radiance_(radiance) {
+    : radiance_(radiance) {
     sampler_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     bindings_.uniform(0, constants.slots)
         .storage_buffer(1, scene.lights(), BufferAccess::StorageRead)

@@ -18,10 +18,6 @@ public:
     void add_to(PassGraph& graph, std::function<bool()> enabled);
 
 private:
-    Context& ctx_;
-    SceneGpu& scene_;
-    GBuffer& gbuffer_;
-    FrameConstantsRing& constants_;
     Image& radiance_;
     UniqueHandle<VkSampler> sampler_;
     BindingTable bindings_;

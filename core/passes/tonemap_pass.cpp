@@ -26,7 +26,7 @@ TonemapSettings TonemapSettings::read(const ParamRegistry& params) {
 }
 
 TonemapPass::TonemapPass(Context& ctx, FrameConstantsRing& constants, Image& radiance, Image& ldr)
-    : ctx_(ctx), constants_(constants), radiance_(radiance), ldr_(ldr) {
+    : ldr_(ldr) {
     sampler_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     bindings_.uniform(0, constants.slots).sampled_image(1, radiance, sampler_).storage_image(2, ldr, ImageAccess::StorageWrite);
     pipeline_ = create_pass_pipeline(ctx, "tonemap", "tonemap.comp", bindings_, 0);

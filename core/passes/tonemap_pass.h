@@ -25,9 +25,6 @@ public:
     void add_to(PassGraph& graph);
 
 private:
-    Context& ctx_;
-    FrameConstantsRing& constants_;
-    Image& radiance_;
     Image& ldr_;
     UniqueHandle<VkSampler> sampler_;
     BindingTable bindings_;

@@ -9,7 +9,6 @@ namespace cs {
 
 struct FrameConstantsRing {
     Buffer slots[kFramesInFlight];  // host-visible, one per frame in flight
-    const Buffer& at(uint32_t slot) const { return slots[slot]; }
     void write(uint32_t slot, const gpu::FrameConstants& constants) {
         std::memcpy(slots[slot].mapped(), &constants, sizeof(constants));
     }
