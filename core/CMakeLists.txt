@@ -12,6 +12,7 @@ add_library(cs_core STATIC
   cascades/cascade_resolve.cpp
   cascades/cascade_inject.cpp
   cascades/cascade_light.cpp
+  cascades/cascade_light_fill.cpp
   cascades/cascade_propagate.cpp
   cascades/cascade_precombine.cpp
   cascades/cascade_far.cpp

@@ -14,6 +14,7 @@ set(CONESCOPE_SHADER_SOURCES
   cascade_resolve.comp
   cascade_inject.comp
   cascade_light.comp
+  cascade_light_fill.comp
   cascade_propagate.comp
   cascade_precombine.comp
   cascade_far.comp

@@ -2,17 +2,21 @@
 #extension GL_GOOGLE_include_directive : require
 // Pass `cascade-light` (P9, P10, P11, P16): one step of light transport inside the cascades.
 // From every surface voxel of the level, 16 cones (the P15 directions, covering the sphere)
-// march through the cascades, each sample blending the 3 faces it sees, and return several
+// march through the cascades, each sample seeing the 3 faces it faces, and return several
 // results from one trace (P10): the Input Light they gather (plus the sky where they escape),
-// the Direct Light and the Bounce Light of the previous step. A sun cone gives the sun's
-// visibility. Per face f, with irradiance E = pi * sum_i w_i L_i / sum_i w_i, w_i = max(0, d_i . f):
-//   direct       = albedo / pi * (E_sun + E[input + sky])
+// the Direct Light and the Bounce Light of the previous step. One narrow cone each towards the
+// sun and every point light gives their shadowed irradiance (direct_light.glsl; point lights
+// are lit here, not injected, so walls shadow them). Per face f, with irradiance
+// E = pi * sum_i w_i L_i / sum_i w_i, w_i = max(0, d_i . f):
+//   direct       = albedo / pi * (E_sun + E_points + E[input + sky])
 //   bounce       = albedo / pi * E[direct]            (first bounce)
 //   second       = albedo / pi * E[bounce]            (second bounce)
 //   boost        = min(scale * max(second - bounce, 0), limit * second)   (P11)
 //   bounce-bounce= input + direct + bounce + second + boost
-// Everything read is last step's (the `*_current` textures); results go to `*_next` and are
-// copied back afterwards, so a step never reads its own output (P10: no feedback).
+// Stored premultiplied by the face's occlusion (cascade_types.h). Everything read is last
+// step's (the `*_current` textures); results go to `*_next` and are copied back afterwards, so
+// a step never reads its own output (P10: no feedback).
+#include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
@@ -26,6 +30,8 @@ layout(set = 0, binding = 6) uniform sampler3D tex_normal;
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image3D out_direct;
 layout(set = 0, binding = 8, rgba16f) uniform writeonly image3D out_bounce;
 layout(set = 0, binding = 9, rgba16f) uniform writeonly image3D out_bounce_bounce;
+layout(set = 0, binding = 10) uniform Frame { FrameConstants frame; };
+layout(set = 0, binding = 11) readonly buffer Lights { GpuPointLight lights[]; };
 layout(push_constant) uniform Push { CascadePush push; };
 
 #include "shared/cascade.glsl"
@@ -33,20 +39,28 @@ layout(push_constant) uniform Push { CascadePush push; };
 const float PI = 3.14159265358979;
 
 #include "shared/cone_trace.glsl"
+#include "shared/direct_light.glsl"
 
 // What the light pass's cones sample per step (cone_trace.glsl's cone_march): the 3 faces seen,
 // of occlusion alone (the sun) or also of the three lights the step gathers (P10).
 ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
-    ConeFetch f = cone_fetch_occlusion(0.0);
+    // Each of the three lights goes through seen_through_faces() with the same occlusion; the
+    // returned opacity is the same for all three.
+    vec4 si[3], sd[3], sb[3];
     for (int a = 0; a < 3; ++a) {
         vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
-        float w = ray.face_weights[a];
-        f.occlusion += w * textureLod(tex_occlusion, uvw, 0.0).r;
-        if (what == CONE_FETCH_LIGHT) {
-            f.radiance += w * textureLod(tex_input, uvw, 0.0).rgb;
-            f.radiance1 += w * textureLod(tex_direct, uvw, 0.0).rgb;
-            f.radiance2 += w * textureLod(tex_bounce, uvw, 0.0).rgb;
-        }
+        float occlusion = textureLod(tex_occlusion, uvw, 0.0).r;
+        bool light = what == CONE_FETCH_LIGHT;
+        si[a] = vec4(light ? textureLod(tex_input, uvw, 0.0).rgb : vec3(0.0), occlusion);
+        sd[a] = vec4(light ? textureLod(tex_direct, uvw, 0.0).rgb : vec3(0.0), occlusion);
+        sb[a] = vec4(light ? textureLod(tex_bounce, uvw, 0.0).rgb : vec3(0.0), occlusion);
+    }
+    vec4 input_seen = seen_through_faces(ray.direction, ray.face_weights, si[0], si[1], si[2]);
+    ConeFetch f = cone_fetch_occlusion(input_seen.a);
+    if (what == CONE_FETCH_LIGHT) {
+        f.radiance = input_seen.rgb;
+        f.radiance1 = seen_through_faces(ray.direction, ray.face_weights, sd[0], sd[1], sd[2]).rgb;
+        f.radiance2 = seen_through_faces(ray.direction, ray.face_weights, sb[0], sb[1], sb[2]).rgb;
     }
     return f;
 }
@@ -58,7 +72,9 @@ void main() {
     if (any(greaterThanEqual(v, ivec3(r)))) return;
     vec3 c = vec3(v) + 0.5;
     float surface = textureLod(tex_normal, cascade_uvw(0, 6, l, c), 0.0).w;
-    if (surface < 1.0) {  // only surface voxels carry light
+    // Only surface voxels gather light; the first inner layer takes its surface neighbour's
+    // (cascade-light-fill, after this pass), the rest stays dark.
+    if (surface < 1.0) {
         for (int f = 0; f < 6; ++f) {
             ivec3 t = cascade_texel(f, l, v);
             imageStore(out_direct, t, vec4(0.0));
@@ -85,16 +101,26 @@ void main() {
         gathered_direct[i] = cone.radiance1;
         gathered_bounce[i] = cone.radiance2;
     }
-    float sun_visibility = 0.0;
-    if (cascade.sun_direction.w > 0.0)
-        sun_visibility = cone_march(cone_ray(p, cascade.sun_direction.xyz, -1, 0.05, l, start, cascade.cone.w),
-                                    CONE_FETCH_TRANSMITTANCE).transmittance;
+    // The sun and the point lights, each through one narrow cone (direct_light.glsl). A point
+    // light closer than half a voxel is taken at half a voxel (it lights the voxel, not a point).
+    float sun = sun_visibility(p, l, start);
+    vec3 e_lights[6];
+    for (int f = 0; f < 6; ++f) e_lights[f] = cascade.sun_irradiance.rgb * sun * max(dot(face_dir(f), cascade.sun_direction.xyz), 0.0);
+    for (uint i = 0u; i < point_light_count(); ++i) {
+        PointLightSeen light = point_light_seen(i, p, p, l, start, 0.5 * voxel);
+        for (int f = 0; f < 6; ++f) e_lights[f] += light.irradiance * max(dot(face_dir(f), light.direction), 0.0);
+    }
 
     for (int f = 0; f < 6; ++f) {
         vec3 n = face_dir(f);
         ivec3 t = cascade_texel(f, l, v);
-        vec3 albedo = textureLod(tex_albedo, cascade_uvw(f, 6, l, c), 0.0).rgb;
-        vec3 own_input = textureLod(tex_input, cascade_uvw(f, 6, l, c), 0.0).rgb;
+        vec3 uvw = cascade_uvw(f, 6, l, c);
+        vec3 albedo = textureLod(tex_albedo, uvw, 0.0).rgb;
+        // The light textures hold radiance premultiplied by the face's occlusion (the covered
+        // part of the voxel is what shines), as Input does; so the filtering of a surface
+        // voxel with the empty air beside it keeps the surface's radiance (cone_march).
+        float coverage = textureLod(tex_occlusion, uvw, 0.0).r;
+        vec3 own_input = textureLod(tex_input, uvw, 0.0).rgb;
         vec3 e_input = vec3(0.0), e_direct = vec3(0.0), e_bounce = vec3(0.0);
         float wsum = 0.0;
         for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
@@ -105,13 +131,12 @@ void main() {
             e_bounce += w * gathered_bounce[i];
         }
         float norm = wsum > 0.0 ? PI / wsum : 0.0;
-        vec3 e_sun = cascade.sun_irradiance.rgb * sun_visibility * max(dot(n, cascade.sun_direction.xyz), 0.0);
-        vec3 direct = albedo / PI * (e_sun + e_input * norm);
+        vec3 direct = albedo / PI * (e_lights[f] + e_input * norm);
         vec3 bounce = albedo / PI * (e_direct * norm);
         vec3 second = albedo / PI * (e_bounce * norm);
         vec3 boost = min(cascade.bounce.x * max(second - bounce, vec3(0.0)), cascade.bounce.y * second);
-        imageStore(out_direct, t, vec4(direct, 0.0));
-        imageStore(out_bounce, t, vec4(bounce, 0.0));
-        imageStore(out_bounce_bounce, t, vec4(own_input + direct + bounce + second + boost, 0.0));
+        imageStore(out_direct, t, vec4(coverage * direct, 0.0));
+        imageStore(out_bounce, t, vec4(coverage * bounce, 0.0));
+        imageStore(out_bounce_bounce, t, vec4(own_input + coverage * (direct + bounce + second + boost), 0.0));
     }
 }

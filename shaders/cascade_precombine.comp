@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Pass `cascade-precombine` (P13): for each of the 16 fixed directions, the blend of the 3
 // faces a cone along it sees, done once per voxel instead of at every trace step:
-// rgb = Bounce-Bounce radiance, a = occlusion, face weights normalised to sum to 1.
+// seen_through_faces() of Bounce-Bounce and occlusion: a = the opacity along the direction,
+// rgb = the radiance of the covered part times that opacity.
 #include "shared/cascade_types.h"
 
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
@@ -23,10 +24,11 @@ void main() {
     ivec3 faces;
     vec3 weights;
     faces_seen(cascade.directions[dir].xyz, faces, weights);
-    vec4 sum = vec4(0.0);
+    vec4 s[3];
     for (int a = 0; a < 3; ++a) {
         ivec3 t = cascade_texel(faces[a], l, v);
-        sum += weights[a] * vec4(imageLoad(in_bounce_bounce, t).rgb, imageLoad(in_occlusion, t).r);
+        s[a] = vec4(imageLoad(in_bounce_bounce, t).rgb, imageLoad(in_occlusion, t).r);
     }
-    imageStore(out_precombined, cascade_texel(dir, l, v), sum);
+    imageStore(out_precombined, cascade_texel(dir, l, v),
+               seen_through_faces(cascade.directions[dir].xyz, weights, s[0], s[1], s[2]));
 }

@@ -1,5 +1,5 @@
 // Pass cascade-inject (P9; shaders/cascade_inject.comp): Input Light of each updated level,
-// emission plus point-light radiance per face.
+// the emission per face, premultiplied by the face's occlusion.
 #include "core/cascades/cascade_passes.h"
 
 namespace cs {
@@ -8,11 +8,9 @@ void Cascades::make_inject() {
     auto& t = textures_;
     CascadeComputePass& pass = pipelines_->inject;
     pass.bindings.uniform(0, constants_)
-        .uniform(1, frame_constants_.slots)
-        .storage_buffer(2, scene_.lights(), BufferAccess::StorageRead)
-        .storage_image(3, t.albedo, kLevelRead)
-        .storage_image(4, t.emission, kLevelRead)
-        .storage_image(5, t.input, kLevelRegion);
+        .storage_image(1, t.occlusion, kLevelRead)
+        .storage_image(2, t.emission, kLevelRead)
+        .storage_image(3, t.input, kLevelRegion);
     make_cascade_pipeline(ctx_, "cascade_inject.comp", pass);
 }
 

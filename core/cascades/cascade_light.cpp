@@ -1,5 +1,5 @@
 // Pass cascade-light (P9, P10, P11, P16; shaders/cascade_light.comp): from every surface voxel
-// of each updated level, 16 cones and a sun cone; Direct, Bounce and Bounce-Bounce Light of
+// of each updated level, 16 cones and a cone to the sun and to each point light; Direct, Bounce and Bounce-Bounce Light of
 // this step into the *_next textures (no feedback within a step; cascade-light-commit copies
 // them back).
 #include "core/cascades/cascade_passes.h"
@@ -18,7 +18,9 @@ void Cascades::make_light() {
         .sampled_image(6, t.normal, linear_)
         .storage_image(7, t.direct_next, kLevelRegion)
         .storage_image(8, t.bounce_next, kLevelRegion)
-        .storage_image(9, t.bounce_bounce_next, kLevelRegion);
+        .storage_image(9, t.bounce_bounce_next, kLevelRegion)
+        .uniform(10, frame_constants_.slots)
+        .storage_buffer(11, scene_.lights(), BufferAccess::StorageRead);
     make_cascade_pipeline(ctx_, "cascade_light.comp", pass);
 }
 

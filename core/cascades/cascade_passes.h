@@ -22,7 +22,7 @@ struct CascadeComputePass {
 };
 
 struct Cascades::Pipelines {
-    CascadeComputePass scroll, solid_fill, resolve, inject, light, propagate, precombine, far;
+    CascadeComputePass scroll, solid_fill, resolve, inject, light, light_fill, propagate, precombine, far;
     BindingTable voxelize_bindings;
     PipelineLayout voxelize_layout;
     UniqueHandle<VkPipeline> voxelize;

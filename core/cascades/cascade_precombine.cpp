@@ -1,5 +1,6 @@
 // Pass cascade-precombine (P13; shaders/cascade_precombine.comp): per direction, the normalised
-// 3-face blend of Bounce-Bounce and occlusion of each updated level.
+// 3-face view of Bounce-Bounce and occlusion of each level whose light changed this frame (the
+// updated levels and those propagation rewrote, so no level's copy lags its light).
 #include "core/cascades/cascade_passes.h"
 
 namespace cs {
@@ -16,7 +17,7 @@ void Cascades::make_precombine() {
 
 PassDesc Cascades::precombine_pass() {
     return per_level_pass("cascade-precombine", "P13", pipelines_->precombine, uint32_t(config_.resolution) * 16 / 4,
-                          [this] { return !paused_ && !config_.debug_freeze_light; });
+                          [this] { return !paused_ && !config_.debug_freeze_light; }, &relit_);
 }
 
 }  // namespace cs

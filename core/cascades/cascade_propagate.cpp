@@ -1,6 +1,6 @@
 // Pass cascade-propagate (P12; shaders/cascade_propagate.comp): filters Direct, Bounce and
 // Bounce-Bounce up the chain, one finer-to-coarser step a run; each coarse voxel inside the
-// finer level takes the mean of 8 trilinear samples of it.
+// finer level takes 8 trilinear samples of it, composited per face along its axis.
 #include "core/cascades/cascade_passes.h"
 
 namespace cs {
@@ -15,7 +15,8 @@ void Cascades::make_propagate() {
         .sampled_image(3, t.bounce_bounce, linear_)
         .storage_image(4, t.direct, kLevelRegion)
         .storage_image(5, t.bounce, kLevelRegion)
-        .storage_image(6, t.bounce_bounce, kLevelRegion);
+        .storage_image(6, t.bounce_bounce, kLevelRegion)
+        .sampled_image(7, t.occlusion, linear_);
     make_cascade_pipeline(ctx_, "cascade_propagate.comp", pass);
 }
 

@@ -38,7 +38,7 @@ std::vector<std::pair<std::string, Image*>> CascadeTextures::inspectable() {
 const std::vector<std::string>& Cascades::pass_names() {
     static const std::vector<std::string> names = {
         "cascade-scroll", "cascade-scroll-commit", "cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill",
-        "cascade-resolve", "cascade-inject", "cascade-light", "cascade-light-commit", "cascade-propagate",
+        "cascade-resolve", "cascade-inject", "cascade-light", "cascade-light-fill", "cascade-light-commit", "cascade-propagate",
         "cascade-precombine", "cascade-far"};
     return names;
 }
@@ -88,6 +88,7 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     make_resolve();
     make_inject();
     make_light();
+    make_light_fill();
     make_propagate();
     make_precombine();
     make_far();
@@ -101,6 +102,7 @@ void Cascades::prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& cam
     gpu::CascadeConstants& c = constants_cpu_;
     if (paused_) {  // nothing moves, nothing updates; the screen passes still need the constants
         updated_.clear();
+        relit_.clear();
         propagate_from_ = config_.count;
         for (int l = 0; l < CASCADE_MAX_LEVELS; ++l) c.previous[l] = c.levels[l];
         std::memcpy(constants_[slot].mapped(), &c, sizeof(c));
@@ -127,6 +129,9 @@ void Cascades::prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& cam
     // Propagation (P12) runs from the level below the lowest updated one (its finer light
     // replaces the fresh coarse trace in the middle of the updated level) up the whole chain.
     propagate_from_ = updated_.empty() ? config_.count : std::max(0, *std::min_element(updated_.begin(), updated_.end()) - 1);
+    relit_ = updated_;
+    for (int l = propagate_from_ + 1; l < config_.count; ++l)
+        if (levels_[size_t(l)].filled && std::find(relit_.begin(), relit_.end(), l) == relit_.end()) relit_.push_back(l);
     const auto& dirs = cascade_directions();
     for (int i = 0; i < kCascadeDirections; ++i) c.directions[i] = glm::vec4(dirs[size_t(i)], 4.0f * kPi / 16.0f);
     c.info = glm::uvec4(uint32_t(config_.count), uint32_t(config_.resolution), 0u, uint32_t(frame));
@@ -135,7 +140,8 @@ void Cascades::prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& cam
     const Sun& sun = scene_desc_.sun;
     const bool sun_on = glm::length(sun.direction) > 0.0f && glm::length(sun.irradiance) > 0.0f;
     c.sun_direction = glm::vec4(sun_on ? glm::normalize(sun.direction) : glm::vec3(0, 1, 0), sun_on ? 1.0f : 0.0f);
-    c.sun_irradiance = glm::vec4(sun.irradiance, 0.0f);
+    // w: tan of the sun's angular radius, the aperture of every sun cone (direct_light.glsl).
+    c.sun_irradiance = glm::vec4(sun.irradiance, std::tan(0.5f * sun.angular_diameter_deg * kPi / 180.0f));
     c.sky_radiance = glm::vec4(scene_desc_.sky.radiance, 0.0f);
     std::memcpy(constants_[slot].mapped(), &c, sizeof(c));
 }
@@ -192,10 +198,12 @@ void Cascades::add_commit_pass(PassGraph& graph, const char* name, const char* s
 }
 
 PassDesc Cascades::per_level_pass(const char* name, const char* stages, const CascadeComputePass& pass,
-                                  uint32_t groups_z_per_level, std::function<bool()> enabled) {
+                                  uint32_t groups_z_per_level, std::function<bool()> enabled,
+                                  const std::vector<int>* levels) {
     PassDesc desc{name, BudgetGroup::CascadeUpdate, stages, PassKind::Compute, pass.bindings};
-    desc.record = [this, &pass, groups_z_per_level](PassContext& pc) {
-        record_per_level(pc, pass.pipeline, updated_, groups_z_per_level);
+    const std::vector<int>* which = levels ? levels : &updated_;
+    desc.record = [this, &pass, groups_z_per_level, which](PassContext& pc) {
+        record_per_level(pc, pass.pipeline, *which, groups_z_per_level);
     };
     desc.enabled = std::move(enabled);
     return desc;
@@ -211,6 +219,7 @@ void Cascades::add_passes(PassGraph& graph) {
                        [this] { return uint32_t(voxelized_.size()); });
     graph.add_pass(inject_pass());
     graph.add_pass(light_pass());
+    graph.add_pass(light_fill_pass());
     add_commit_pass(graph, "cascade-light-commit", "P10", updated_, light_on);
     // P12, one finer-to-coarser step a run: each reads what the previous run wrote.
     graph.add_repeated({propagate_pass()}, [this] { return uint32_t(std::max(0, config_.count - 1 - propagate_from_)); });

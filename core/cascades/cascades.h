@@ -59,6 +59,8 @@ public:
     // Live: `cascades.paused` skips every cascade pass and leaves the cascades as they are.
     void set_paused(bool paused) { paused_ = paused; }
     CascadeTextures& textures() { return textures_; }
+    // The scene's point lights (GpuPointLight[]), which the light pass and the screen trace shadow.
+    Buffer& point_lights() { return scene_.lights(); }
     const std::vector<int>& updated_levels() const { return updated_; }
     const std::vector<CascadeLevelState>& levels() const { return levels_; }
     // The constants of the most recent frame (placement of every level's data).
@@ -79,6 +81,7 @@ private:
     void make_resolve();
     void make_inject();
     void make_light();
+    void make_light_fill();
     void make_propagate();
     void make_precombine();
     void make_far();
@@ -89,6 +92,7 @@ private:
     PassDesc resolve_pass();
     PassDesc inject_pass();
     PassDesc light_pass();
+    PassDesc light_fill_pass();
     PassDesc propagate_pass();
     PassDesc precombine_pass();
     PassDesc far_pass();
@@ -99,9 +103,11 @@ private:
     // Copies the `*_next` light tiles of `levels` back to the current textures.
     void add_commit_pass(PassGraph& graph, const char* name, const char* stages, const std::vector<int>& levels,
                          std::function<bool()> enabled);
-    // A compute pass that dispatches once for each level updated this frame.
+    // A compute pass that dispatches once for each level of `levels` (by default the levels
+    // updated this frame).
     PassDesc per_level_pass(const char* name, const char* stages, const CascadeComputePass& pass,
-                            uint32_t groups_z_per_level, std::function<bool()> enabled);
+                            uint32_t groups_z_per_level, std::function<bool()> enabled,
+                            const std::vector<int>* levels = nullptr);
     void record_per_level(PassContext& pc, const ComputePipeline& pipeline, const std::vector<int>& levels,
                           uint32_t groups_z_per_level);
     void record_level_dispatch(PassContext& pc, const ComputePipeline& pipeline, int level, glm::uvec3 groups);
@@ -118,6 +124,8 @@ private:
     UniqueHandle<VkSampler> linear_;
     std::vector<CascadeLevelState> levels_;
     std::vector<int> updated_, scrolled_, voxelized_;
+    // Levels whose light changes this frame: the updated ones and those propagation rewrites.
+    std::vector<int> relit_;
     int propagate_from_ = 0;  // the finest level cascade-propagate reads this frame
     bool paused_ = false;
 };

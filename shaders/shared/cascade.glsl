@@ -61,6 +61,27 @@ void faces_seen(vec3 d, CS_OUT(ivec3) faces, CS_OUT(vec3) weights) {
     weights = a / max(a.x + a.y + a.z, 1e-8f);
 }
 
+// What a cone along d sees of a voxel through the 3 faces it sees (faces_seen: `weights`), from
+// each face's (premultiplied radiance, occlusion) sample s0, s1, s2 in face order x, y, z.
+// Radiance: the face blend of P13, premultiplied radiance over occlusion, so the light of the
+// covered part. Opacity: each face's occlusion is what blocks rays along its axis, and a
+// diagonal ray crosses the blockers of every axis it moves along, so the transmittances
+// multiply with exponents |d_a| (optical depths add): a roof opaque only to vertical rays is
+// opaque to a diagonal cone too, where a blend of occlusions would let half through (the
+// leak into covered spaces). Returns (radiance * opacity, opacity): premultiplied again by the
+// opacity the march composites with.
+vec4 seen_through_faces(vec3 d, vec3 weights, vec4 s0, vec4 s1, vec4 s2) {
+    float occlusion = weights.x * s0.w + weights.y * s1.w + weights.z * s2.w;
+    vec3 premultiplied = weights.x * vec3(s0) + weights.y * vec3(s1) + weights.z * vec3(s2);
+    // Clamped so pow() never sees 0^0 (an axis the cone does not move along).
+    float transmittance = pow(clamp(1.0f - s0.w, 1e-4f, 1.0f), abs(d.x)) *
+                          pow(clamp(1.0f - s1.w, 1e-4f, 1.0f), abs(d.y)) *
+                          pow(clamp(1.0f - s2.w, 1e-4f, 1.0f), abs(d.z));
+    float opacity = 1.0f - transmittance;
+    vec3 radiance = occlusion > 1e-4f ? premultiplied / occlusion : vec3(0.0f);
+    return vec4(radiance * opacity, opacity);
+}
+
 // Level whose voxels match a cone footprint of diameter `diameter` at p: the finest level
 // >= min_level that contains p (one voxel of margin), or -1 once the cone has left the top
 // level (P16: clamped to the top cascade, then the cone ends).

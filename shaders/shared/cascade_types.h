@@ -7,6 +7,10 @@
 // face: (16 R) x (C R) x R, x = direction * R + i.
 // Faces (P2): 0 +X, 1 -X, 2 +Y, 3 -Y, 4 +Z, 5 -Z. A face value describes the voxel as seen from
 // that side: e.g. the light a +X face stores leaves the voxel towards +X.
+// The light textures (Input, Direct, Bounce, Bounce-Bounce) hold radiance premultiplied by the
+// face's occlusion: the radiance of the covered part times the covered fraction, so filtering
+// (trilinear, P12's propagation, P13's pre-combine) mixes light and coverage alike, and a cone
+// divides one by the other to get the covered part's radiance back (seen_through_faces()).
 #ifndef CONESCOPE_SHADERS_SHARED_CASCADE_TYPES_H
 #define CONESCOPE_SHADERS_SHARED_CASCADE_TYPES_H
 
@@ -31,7 +35,7 @@ struct CascadeConstants {
     vec4 cone;           // x: tan(half aperture) of the 16 cones, y: trace bias (voxels), z: near/far split (voxels), w: max distance (m)
     vec4 bounce;         // x: P11 boost scale (10), y: P11 boost limit (0.5), z: 1 / log2(cascades.ratio) (level lookup), w: unused
     vec4 sun_direction;  // xyz: towards the sun; w: 1 if the sun is on
-    vec4 sun_irradiance; // rgb: W/m^2 at normal incidence
+    vec4 sun_irradiance; // rgb: W/m^2 at normal incidence; w: tan of the sun's angular radius (the sun cones' aperture)
     vec4 sky_radiance;   // rgb
 };
 

@@ -9,5 +9,6 @@ layout(set = 0, binding = 4) uniform sampler3D precombined;
 layout(set = 0, binding = 5) uniform sampler3D far_cones;
 layout(set = 0, binding = 6) uniform sampler3D tex_bounce_bounce;
 layout(set = 0, binding = 7) uniform sampler3D tex_occlusion;
+layout(set = 0, binding = 10) readonly buffer Lights { GpuPointLight lights[]; };
 layout(push_constant) uniform Push { TracePush push; };
 #endif

@@ -5,6 +5,7 @@
 #define CONESCOPE_SHADERS_SHARED_SCREEN_TRACE_GLSL
 
 #include "cone_trace.glsl"
+#include "direct_light.glsl"
 
 const float SCREEN_PI = 3.14159265358979;
 
@@ -16,18 +17,16 @@ ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
         f.radiance = s.rgb;
         return f;
     }
-    // CONE_FETCH_FACES, CONE_FETCH_TRANSMITTANCE: blend the 3 faces the cone sees.
-    vec4 s = vec4(0.0);
+    // CONE_FETCH_FACES, CONE_FETCH_TRANSMITTANCE: the 3 faces the cone sees.
+    vec4 s[3];
     for (int a = 0; a < 3; ++a) {
         vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
-        if (what == CONE_FETCH_FACES)
-            s += ray.face_weights[a] *
-                 vec4(textureLod(tex_bounce_bounce, uvw, 0.0).rgb, textureLod(tex_occlusion, uvw, 0.0).r);
-        else
-            s.a += ray.face_weights[a] * textureLod(tex_occlusion, uvw, 0.0).r;
+        s[a] = vec4(what == CONE_FETCH_FACES ? textureLod(tex_bounce_bounce, uvw, 0.0).rgb : vec3(0.0),
+                    textureLod(tex_occlusion, uvw, 0.0).r);
     }
-    ConeFetch f = cone_fetch_occlusion(s.a);
-    f.radiance = s.rgb;
+    vec4 seen = seen_through_faces(ray.direction, ray.face_weights, s[0], s[1], s[2]);
+    ConeFetch f = cone_fetch_occlusion(seen.a);
+    f.radiance = seen.rgb;
     return f;
 }
 
@@ -70,13 +69,13 @@ vec3 irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_voxels,
         wsum += w;
     }
     vec3 e = wsum > 0.0 ? SCREEN_PI * sum / wsum : vec3(0.0);
-    // The sun: one narrow cone (about 6 degrees across) through the anisotropic occlusion
-    // alone (the 16 wide cones would smear it over a quarter of the sky): E_sun * visibility * cos.
+    if ((flags & TRACE_BOUNCE_ONLY) != 0u) return e;
+    // The sun and the point lights, each through one narrow cone (direct_light.glsl).
     float ndl = dot(n, cascade.sun_direction.xyz);
-    if (cascade.sun_direction.w > 0.0 && ndl > 0.0 && (flags & TRACE_BOUNCE_ONLY) == 0u) {
-        ConeRay sun = cone_ray(origin, cascade.sun_direction.xyz, -1, 0.05, l, level_voxel(l), cascade.cone.w);
-        float visibility = cone_march(sun, CONE_FETCH_TRANSMITTANCE).transmittance;
-        e += cascade.sun_irradiance.rgb * visibility * ndl;
+    if (ndl > 0.0) e += cascade.sun_irradiance.rgb * sun_visibility(origin, l, level_voxel(l)) * ndl;
+    for (uint i = 0u; i < point_light_count(); ++i) {
+        PointLightSeen light = point_light_seen(i, p, origin, l, level_voxel(l), 0.0);
+        e += light.irradiance * max(dot(n, light.direction), 0.0);
     }
     return e;
 }
