@@ -60,6 +60,7 @@ add_library(cs_reference STATIC
   reference/reference_scene.cpp
   reference/path_tracer.cpp
   reference/image_error.cpp
+  reference/probe_regions.cpp
 )
 target_compile_options(cs_reference PRIVATE ${CS_WARNINGS})
 target_link_libraries(cs_reference PUBLIC cs_core embree PRIVATE Threads::Threads)

@@ -87,8 +87,9 @@ set_tests_properties(gui_capture_tests PROPERTIES
   ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;CONESCOPE_SAMPLES=${CMAKE_SOURCE_DIR}/captures/samples"
   LABELS gui TIMEOUT 600)
 
-# The reference path tracer (Embree, CPU only): against exact answers, determinism, error figures.
-add_executable(reference_tests reference/reference_test.cpp)
+# The reference path tracer (Embree, CPU only): against exact answers, determinism, error figures;
+# the courtyard probe's regions.
+add_executable(reference_tests reference/reference_test.cpp reference/probe_regions_test.cpp)
 target_compile_options(reference_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(reference_tests PRIVATE cs_reference GTest::gtest_main)
 gtest_discover_tests(reference_tests PROPERTIES LABELS reference TIMEOUT 300)

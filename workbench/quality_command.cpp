@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <tuple>
 
 #include "core/frame/renderer.h"
@@ -14,6 +15,7 @@
 #include "core/passes/screen_diffuse.h"
 #include "core/reference/image_error.h"
 #include "core/reference/path_tracer.h"
+#include "core/reference/probe_regions.h"
 #include "core/scene/probe_scenes.h"
 #include "workbench/reference_command.h"
 
@@ -69,6 +71,21 @@ double mean_luminance(const ImageSnapshot& img, const std::vector<uint8_t>& mask
             ++n;
         }
     return n ? sum / double(n) : 0.0;
+}
+
+// The standard error of the mean luminance over the mask's pixels, from the reference's per-pixel
+// standard errors: a pixel's channels come from the same paths, so their errors add (an upper
+// bound, exact where the light is grey); pixels are independent, so those add in quadrature.
+double mean_luminance_standard_error(const ImageSnapshot& se, const std::vector<uint8_t>& mask) {
+    double se2 = 0;
+    size_t n = 0;
+    for (size_t p = 0; p < size_t(se.width) * se.height; ++p)
+        if (mask[p]) {
+            const double s = luminance(se.pixels[4 * p], se.pixels[4 * p + 1], se.pixels[4 * p + 2]);
+            se2 += s * s;
+            ++n;
+        }
+    return n ? std::sqrt(se2) / double(n) : 0.0;
 }
 
 ordered_json comparison_json(const ImageComparison& c) {
@@ -310,7 +327,7 @@ int quality_command(const QualityOptions& o) {
     }
     j["stages"] = stages;
 
-    // The probe scenes' exact answer, at the image centre.
+    // The probe scenes' exact answer, at the image centre; the courtyard's regions.
     if (is_probe_scene_name(o.session.scene)) {
         auto probe = make_probe_scene(o.session.scene);
         if (probe) {
@@ -318,17 +335,22 @@ int quality_command(const QualityOptions& o) {
             double se = 0;
             const double at_ref = centre_value(ref_final, &ref_se, &se);
             const double at_cs = centre_value(conescope.at("final"), nullptr, nullptr);
-            ordered_json pj = {{"exact_radiance", probe->exact_radiance},
+            const std::optional<double>& exact = probe->exact_radiance;
+            ordered_json pj = {{"exact_radiance", exact ? ordered_json(*exact) : ordered_json(nullptr)},
                                {"exact_formula", probe->exact_formula},
                                {"reference_radiance", at_ref},
                                {"reference_standard_error", se},
                                {"conescope_radiance", at_cs},
-                               {"conescope_ratio", probe->exact_radiance > 0 ? ordered_json(at_cs / probe->exact_radiance)
-                                                                             : ordered_json(nullptr)}};
-            std::printf("\nprobe %s: exact %.4g (%s); reference %.4g +- %.2g; ConeScope %.4g", o.session.scene.c_str(),
-                        probe->exact_radiance, probe->exact_formula.c_str(), at_ref, se, at_cs);
-            if (probe->exact_radiance > 0) std::printf(" (%.3f of exact)", at_cs / probe->exact_radiance);
-            std::printf("\n");
+                               {"conescope_ratio", exact && *exact > 0 ? ordered_json(at_cs / *exact) : ordered_json(nullptr)}};
+            if (exact) {
+                std::printf("\nprobe %s: exact %.4g (%s); reference %.4g +- %.2g; ConeScope %.4g", o.session.scene.c_str(),
+                            *exact, probe->exact_formula.c_str(), at_ref, se, at_cs);
+                if (*exact > 0) std::printf(" (%.3f of exact)", at_cs / *exact);
+                std::printf("\n");
+            } else {
+                std::printf("\nprobe %s: no exact answer (%s); at the image centre: reference %.4g +- %.2g; ConeScope %.4g\n",
+                            o.session.scene.c_str(), probe->exact_formula.c_str(), at_ref, se, at_cs);
+            }
             if (probe->sealed_wall_voxels) {
                 // The leak probe: the irradiance inside against what an open surface outside gets.
                 const double voxel = session.params.get_float("cascades.voxel_size");
@@ -343,6 +365,48 @@ int quality_command(const QualityOptions& o) {
                               {"fraction_reference", ref_leak}};
                 std::printf("leak: walls %.2g level-0 voxels thick: ConeScope lets %.4f of the outside irradiance in, "
                             "the reference %.4f\n", wall_voxels, cs_leak, ref_leak);
+            }
+            if (!probe->regions.empty()) {
+                // Per region of the image (classified on the reference's geometry, on its camera):
+                // the final radiance's mean luminance, ConeScope against the reference.
+                auto built = ReferenceScene::build(session.scene, settings.time_seconds);
+                if (!built) {
+                    std::fprintf(stderr, "conescope quality: %s\n", built.error().message.c_str());
+                    return 1;
+                }
+                const ProbeRegionMask regions = classify_probe_regions(**built, settings, *probe);
+                const ImageSnapshot& cs_final = conescope.at("final");
+                std::printf("\nregions (final radiance, mean luminance; pixels near a region's edge left out):\n");
+                std::printf("%-15s %7s %10s %10s %9s %7s %7s\n", "region", "pixels", "ConeScope", "reference", "ref.s.e.",
+                            "ratio", "target");
+                ordered_json rows = ordered_json::array();
+                for (size_t r = 0; r < probe->regions.size(); ++r) {
+                    const ProbeRegion& region = probe->regions[r];
+                    std::vector<uint8_t> mask = regions.mask(r);
+                    for (size_t p = 0; p < mask.size(); ++p) mask[p] = mask[p] && radiance_mask[p];
+                    const size_t n = size_t(std::count(mask.begin(), mask.end(), uint8_t(1)));
+                    const double cs_mean = mean_luminance(cs_final, mask), ref_mean = mean_luminance(ref_final, mask);
+                    const double ref_sem = mean_luminance_standard_error(ref_se, mask);
+                    const bool defined = n > 0 && ref_mean > 0;
+                    auto figure = [&](double v) { return n > 0 ? ordered_json(v) : ordered_json(nullptr); };
+                    rows.push_back({{"name", region.name},
+                                    {"description", region.description},
+                                    {"pixels", n},
+                                    {"mean_luminance_conescope", figure(cs_mean)},
+                                    {"mean_luminance_reference", figure(ref_mean)},
+                                    {"ratio", defined ? ordered_json(cs_mean / ref_mean) : ordered_json(nullptr)},
+                                    {"reference_standard_error", figure(ref_sem)},
+                                    {"tolerance", region.tolerance}});
+                    if (defined)
+                        std::printf("%-15s %7zu %10.4g %10.4g %9.2g %7.3f %6.0f%%\n", region.name.c_str(), n, cs_mean,
+                                    ref_mean, ref_sem, cs_mean / ref_mean, 100.0 * region.tolerance);
+                    else
+                        std::printf("%-15s %7zu %10s %10s %9s %7s %6.0f%%\n", region.name.c_str(), n, "-", "-", "-", "-",
+                                    100.0 * region.tolerance);
+                }
+                std::printf("(target: |ratio - 1| within it, issue 12; the classification: %s/regions.png)\n", out.c_str());
+                pj["regions"] = rows;
+                if (!write(out + "/regions.png", probe_region_image(regions, &ref_final), true)) return 2;
             }
             j["probe"] = pj;
         }

@@ -144,20 +144,32 @@ ReferenceRenderer::ReferenceRenderer(const ReferenceScene& scene, const Referenc
     epsilon_ = 3e-5f * scene.extent();
 }
 
+glm::vec3 ReferenceRenderer::camera_direction(float fx, float fy) const {
+    const float px = fx / float(settings_.width) * 2.0f - 1.0f;
+    const float py = 1.0f - fy / float(settings_.height) * 2.0f;
+    return glm::normalize(forward_ + px * tan_half_fov_ * aspect_ * right_ + py * tan_half_fov_ * up_);
+}
+
+ReferenceHit ReferenceRenderer::primary_hit_along(glm::vec3 dir) const {
+    // Near and far are planes (the G-buffer's depth range), not distances along the ray.
+    const Camera& cam = settings_.camera;
+    const float cos_forward = glm::dot(dir, forward_);
+    return scene_.intersect(cam.eye, dir, cam.near_m / cos_forward, cam.far_m / cos_forward);
+}
+
+ReferenceHit ReferenceRenderer::primary_hit(float fx, float fy) const { return primary_hit_along(camera_direction(fx, fy)); }
+
 bool ReferenceRenderer::trace_sample(uint32_t x, uint32_t y, uint32_t index, float* est, RayCounts& counts) const {
     std::fill(est, est + ReferenceAccumulator::kValues, 0.0f);
     const uint64_t pixel = uint64_t(y) * settings_.width + x;
     Rng rng(mix64(settings_.seed ^ mix64(pixel * 0x100000001b3ull + index)), mix64(settings_.seed + index));
 
     // The pixel's footprint: a uniform jitter over the pixel (a box filter).
-    const float px = (float(x) + rng.uniform()) / float(settings_.width) * 2.0f - 1.0f;
-    const float py = 1.0f - (float(y) + rng.uniform()) / float(settings_.height) * 2.0f;
-    const glm::vec3 dir =
-        glm::normalize(forward_ + px * tan_half_fov_ * aspect_ * right_ + py * tan_half_fov_ * up_);
-    const Camera& cam = settings_.camera;
-    const float cos_forward = glm::dot(dir, forward_);
+    const float fx = float(x) + rng.uniform();
+    const float fy = float(y) + rng.uniform();
+    const glm::vec3 dir = camera_direction(fx, fy);
     ++counts.camera;
-    ReferenceHit hit = scene_.intersect(cam.eye, dir, cam.near_m / cos_forward, cam.far_m / cos_forward);
+    ReferenceHit hit = primary_hit_along(dir);
     const Scene& scene = scene_.scene();
     if (!hit.hit) {
         for (int s = 0; s < 4; ++s)  // radiance stages see the sky; irradiance stages have no surface

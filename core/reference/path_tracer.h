@@ -119,7 +119,16 @@ public:
     };
     bool trace_sample(uint32_t x, uint32_t y, uint32_t index, float* estimate, RayCounts& counts) const;
 
+    // The camera ray through image point (fx, fy) in pixels (row 0 at the top; pixel (x, y)
+    // covers [x, x + 1) x [y, y + 1)), exactly as trace_sample shoots it: its unit direction,
+    // and its first hit between the near and far planes. For per-pixel geometry (G-buffer-like
+    // classification, core/reference/probe_regions.h).
+    glm::vec3 camera_direction(float fx, float fy) const;
+    ReferenceHit primary_hit(float fx, float fy) const;
+
 private:
+    ReferenceHit primary_hit_along(glm::vec3 dir) const;
+
     const ReferenceScene& scene_;
     ReferenceSettings settings_;
     glm::vec3 forward_, right_, up_;

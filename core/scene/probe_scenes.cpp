@@ -1,5 +1,6 @@
-// Analytic probe scenes ("probe:NAME"): small scenes whose light has an exact answer, so the
-// reference path tracer and ConeScope can both be measured against it (docs/quality.md).
+// Probe scenes ("probe:NAME"): small scenes whose light has an exact answer, so the reference
+// path tracer and ConeScope can both be measured against it; and the courtyard, measured per
+// region against the reference.
 #include "core/scene/probe_scenes.h"
 
 #include <array>
@@ -65,11 +66,68 @@ double corner_form_factor(double x, double y) {
     return (x / a * std::atan(y / a) + y / b * std::atan(x / b)) / (2.0 * 3.14159265358979323846);
 }
 
+// The courtyard (issue 12's enclosed space with sun and sky): an open court of 12 x 12 m, x and
+// z from -6 to 6, floor at y = 0. On its north (+z) and south (-z) sides an arcade: a covered
+// walkway 3 m deep under a roof slab whose underside is 4 m up, carried by a front of piers
+// with four arch-like openings (2.4 m wide, 3 m high, corners stepped in by 0.4 m) toward the
+// court; its back wall is closed. East (+x) a 10 m building wall, west a wall as high as the
+// roofs; the two close the walkways' ends. Every wall, pier front, roof and the floor slab is
+// 0.8 m thick (two level-0 voxels of 0.4 m): leaks through thin walls are the sealed boxes'
+// question, not this one's. The sun, 62 degrees high, comes from the east and 30 degrees
+// south of it: the east building and the south arcade shade a strip of the floor (about 40 %),
+// the rest is in sun, and it never reaches the walkways' back walls.
+Scene courtyard_scene(const std::string& name) {
+    Scene s;
+    s.name = name;
+    const uint32_t white = add_material(s, "courtyard", glm::vec3(0.75f));
+    Mesh m;
+    m.name = "courtyard";
+    const float court = 6.0f, t = 0.8f, walkway = 3.0f;
+    const float roof_y = 4.0f, spandrel_y = 3.0f, step = 0.4f;
+    const float z_front = court + t, z_back = z_front + walkway, z_out = z_back + t;  // 6.8, 9.8, 10.6
+    add_box(m, {-court - t, -t, -z_out}, {court + t, 0.0f, z_out}, white);              // floor slab
+    add_box(m, {court, 0.0f, -z_out}, {court + t, 10.0f, z_out}, white);                // east building wall
+    add_box(m, {-court - t, 0.0f, -z_out}, {-court, roof_y + t, z_out}, white);        // west wall
+    for (const float side : {1.0f, -1.0f}) {  // the north (+z) and south (-z) arcades
+        // Boxes given by their z extent on the north side, mirrored for the south.
+        auto box = [&](float x0, float y0, float z0, float x1, float y1, float z1) {
+            if (side > 0) add_box(m, {x0, y0, z0}, {x1, y1, z1}, white);
+            else add_box(m, {x0, y0, -z1}, {x1, y1, -z0}, white);
+        };
+        box(-court, 0.0f, z_back, court, roof_y, z_out);                // back wall
+        box(-court, roof_y, court, court, roof_y + t, z_out);          // roof slab
+        box(-court, spandrel_y, court, court, roof_y, z_front);        // front above the arches
+        const float piers[3] = {-3.6f, -0.4f, 2.8f};                    // west edges, 0.8 m wide
+        for (const float x : piers) box(x, 0.0f, court, x + t, spandrel_y, z_front);
+        const float openings[4][2] = {{-court, -3.6f}, {-2.8f, -0.4f}, {0.4f, 2.8f}, {3.6f, court}};
+        for (const auto& o : openings) {  // the stepped corners that make the openings arch-like
+            box(o[0], spandrel_y - step, court, o[0] + step, spandrel_y, z_front);
+            box(o[1] - step, spandrel_y - step, court, o[1], spandrel_y, z_front);
+        }
+    }
+    s.meshes.push_back(std::move(m));
+    const float elevation = glm::radians(62.0f), azimuth = glm::radians(30.0f);  // from +x towards -z
+    s.sun.direction = glm::normalize(glm::vec3(std::cos(elevation) * std::cos(azimuth), std::sin(elevation),
+                                               -std::cos(elevation) * std::sin(azimuth)));
+    s.sun.irradiance = glm::vec3(3.0f);
+    s.sky.radiance = glm::vec3(0.5f);
+    // Standing in the east building's shadow, looking north at the north arcade: the shadowed
+    // floor in front and to the left (east), the sunlit floor to the right (west), the
+    // walkway's back wall through the arches.
+    s.camera.eye = {3.0f, 1.7f, -4.5f};
+    s.camera.target = {-0.5f, 0.9f, 7.0f};
+    s.camera.fov_y_deg = 70.0f;
+    s.camera.near_m = 0.05f;
+    s.camera.far_m = 100.0f;
+    return s;
+}
+
 }  // namespace
 
 std::vector<std::string> probe_scene_names() {
     return {"probe:sun", "probe:sky", "probe:area-light", "probe:point-light", "probe:furnace",
-            "probe:sealed-box-0.5", "probe:sealed-box-1", "probe:sealed-box-2", "probe:sealed-box-4"};
+            "probe:sealed-box-0.5", "probe:sealed-box-1", "probe:sealed-box-2", "probe:sealed-box-4",
+            "probe:courtyard"};
 }
 
 double area_light_probe_exact_radiance() {
@@ -190,6 +248,18 @@ Result<ProbeScene> make_probe_scene(const std::string& name) {
         // What an open, upward-facing surface outside receives: the leak is measured against it.
         probe.outside_irradiance = double(s.sun.irradiance.x) * double(s.sun.direction.y) +
                                    3.14159265358979323846 * double(s.sky.radiance.x);
+    } else if (name == "probe:courtyard") {
+        s = courtyard_scene(name);
+        probe.exact_formula = "none (measured per region against the reference)";
+        probe.floor_height = 0.0f;
+        // Issue 12's targets for the courtyard.
+        probe.regions = {
+            {"sunlit-floor", ProbeSurface::SunlitOpenFloor, 0.10, "the court's floor in the sun"},
+            {"shadowed-floor", ProbeSurface::ShadowedOpenFloor, 0.25,
+             "the court's floor in the shadow of the east building and the south arcade"},
+            {"covered-walls", ProbeSurface::CoveredShadedWall, 0.25,
+             "walls under the walkway roofs, out of the sun (the back walls, seen through the arches)"},
+        };
     } else {
         std::string list;
         for (const auto& n : probe_scene_names()) list += (list.empty() ? "" : ", ") + n;

@@ -50,7 +50,7 @@ Estimate centre_radiance(const std::string& probe_name, uint32_t paths, int max_
 }
 
 void expect_exact(const std::string& probe_name, uint32_t paths) {
-    const double exact = make_probe_scene(probe_name)->exact_radiance;
+    const double exact = *make_probe_scene(probe_name)->exact_radiance;
     const Estimate e = centre_radiance(probe_name, paths);
     const double bound = 4.0 * e.standard_error + 1e-4 * exact;
     EXPECT_NEAR(e.mean, exact, bound) << probe_name << ": " << paths << " paths, standard error " << e.standard_error;
