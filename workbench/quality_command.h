@@ -1,7 +1,8 @@
 // `conescope quality`: ConeScope's stages against the Embree reference on the same camera and
 // scene time. Per stage: mean luminance ratio, relative RMSE, exposure-matched relative RMSE
-// and the reference's own noise floor; error maps; on the probe scenes the exact answer, and
-// on the sealed boxes the fraction of outside light that leaks in. Schema conescope-quality/1.
+// and the reference's own noise floor; error maps; on the probe scenes the exact answer, on
+// the sealed boxes the fraction of outside light that leaks in, and on the courtyard the
+// figures per image region (core/reference/probe_regions.h). Schema conescope-quality/1.
 #pragma once
 
 #include <string>

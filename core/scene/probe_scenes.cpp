@@ -74,7 +74,7 @@ double corner_form_factor(double x, double y) {
 // roofs; the two close the walkways' ends. Every wall, pier front, roof and the floor slab is
 // 0.8 m thick (two level-0 voxels of 0.4 m): leaks through thin walls are the sealed boxes'
 // question, not this one's. The sun, 62 degrees high, comes from the east and 30 degrees
-// south of it: the east building and the south arcade shade a strip of the floor (about 40 %),
+// south of it: the east building and the south arcade shade an L of the floor (about 45 %),
 // the rest is in sun, and it never reaches the walkways' back walls.
 Scene courtyard_scene(const std::string& name) {
     Scene s;
@@ -250,7 +250,7 @@ Result<ProbeScene> make_probe_scene(const std::string& name) {
                                    3.14159265358979323846 * double(s.sky.radiance.x);
     } else if (name == "probe:courtyard") {
         s = courtyard_scene(name);
-        probe.exact_formula = "none (measured per region against the reference)";
+        probe.exact_formula = "measured per region against the reference";
         probe.floor_height = 0.0f;
         // Issue 12's targets for the courtyard.
         probe.regions = {

@@ -1,7 +1,9 @@
 """`conescope reference` and `conescope quality` driven as a user would: what they write, their
 figures against the exact answers, and how they refuse bad input. Small sizes keep this quick."""
 import json
+import math
 import os
+import struct
 import subprocess
 import tempfile
 import unittest
@@ -146,6 +148,45 @@ class LeakProbe(unittest.TestCase):
             self.assertAlmostEqual(leak["wall_thickness_m"], 0.4, places=5)
 
 
+class CourtyardRegions(unittest.TestCase):
+    """probe:courtyard: no exact answer, three regions measured against the reference. Only the
+    figures' presence is asserted here, not ConeScope's ratios against the targets (issue 12's
+    light-transport work adds those)."""
+
+    def test_regions_in_json_table_and_mask(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = conescope("quality", "--scene", "probe:courtyard", "--frames", "4", "--spp", "4", "--out", tmp, "--force")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("probe probe:courtyard: no exact answer", r.stdout)
+            for word in ["regions (final radiance", "sunlit-floor", "shadowed-floor", "covered-walls", "ref.s.e."]:
+                self.assertIn(word, r.stdout)
+            with open(os.path.join(tmp, "quality.json")) as f:
+                j = json.load(f)
+            self.assertEqual(j["size"], {"width": 160, "height": 90})
+            p = j["probe"]
+            self.assertIsNone(p["exact_radiance"])
+            self.assertIsNone(p["conescope_ratio"])
+            regions = p["regions"]
+            self.assertEqual([(g["name"], g["tolerance"]) for g in regions],
+                             [("sunlit-floor", 0.10), ("shadowed-floor", 0.25), ("covered-walls", 0.25)])
+            for g in regions:
+                self.assertGreater(g["pixels"], 0, g["name"])
+                for field in ["mean_luminance_conescope", "mean_luminance_reference", "ratio", "reference_standard_error"]:
+                    self.assertIsInstance(g[field], float, (g["name"], field))
+                    self.assertTrue(math.isfinite(g[field]), (g["name"], field))
+                self.assertGreater(g["mean_luminance_reference"], 0.0, g["name"])
+                self.assertGreater(g["reference_standard_error"], 0.0, g["name"])
+            # In the reference the sun makes the sunlit floor the brightest of the three.
+            ref = {g["name"]: g["mean_luminance_reference"] for g in regions}
+            self.assertGreater(ref["sunlit-floor"], 2 * ref["shadowed-floor"])
+            self.assertGreater(ref["sunlit-floor"], 2 * ref["covered-walls"])
+            # The region mask, at the image's size: a PNG's IHDR holds width and height.
+            with open(os.path.join(tmp, "regions.png"), "rb") as f:
+                head = f.read(24)
+            self.assertEqual(head[:8], b"\x89PNG\r\n\x1a\n")
+            self.assertEqual(struct.unpack(">II", head[16:24]), (160, 90))
+
+
 class FlickerProbe(unittest.TestCase):
     def test_pan_reports_frame_to_frame_change(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -221,7 +262,7 @@ class Baseline(unittest.TestCase):
 
     def test_recorded_reference_matches_the_exact_answers(self):
         for scene, r in self.by_scene.items():
-            if "probe" not in r:
+            if "probe" not in r or r["probe"]["exact_radiance"] is None:  # the courtyard has none
                 continue
             p = r["probe"]
             self.assertLessEqual(abs(p["reference_radiance"] - p["exact_radiance"]),

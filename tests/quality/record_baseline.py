@@ -15,7 +15,8 @@ import sys
 import tempfile
 
 SCENES = ["probe:sun", "probe:sky", "probe:area-light", "probe:point-light", "probe:furnace",
-          "probe:sealed-box-0.5", "probe:sealed-box-1", "probe:sealed-box-2", "probe:sealed-box-4", "cornell"]
+          "probe:sealed-box-0.5", "probe:sealed-box-1", "probe:sealed-box-2", "probe:sealed-box-4", "probe:courtyard",
+          "cornell"]
 
 
 def main():
