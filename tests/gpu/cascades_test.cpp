@@ -1,5 +1,6 @@
 // Phase A, the voxel cascades (P1-P16), read back from the GPU and checked against numbers
 // worked out from the test scenes. Scenes are built here from boxes with known extents.
+#include <algorithm>
 #include <cmath>
 
 #include "core/cascades/cascades.h"
@@ -229,9 +230,14 @@ TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
     EXPECT_LT(thin, 0.10);
 }
 
-TEST_F(CascadesTest, PrecombinedEqualsTheThreeFaceBlend) {
+// The pre-combined texture (P13) against its definition, worked out here from the face
+// textures: per direction d, the radiance is the face blend of premultiplied light over the
+// face blend of occlusion, and the opacity is 1 - prod_a (1 - occlusion_a)^|d_a| (optical
+// depths add along a diagonal), with the radiance premultiplied by that opacity again.
+TEST_F(CascadesTest, PrecombinedIsEachDirectionsViewOfItsThreeFaces) {
     Scene s = empty_scene(glm::vec3(1.605f));
     add_room(s, 0);
+    add_box(s, "block", {1.03f, 0.4f, 1.11f}, {1.77f, 1.52f, 1.98f}, 0);  // surfaces inside voxels
     s.sky.radiance = glm::vec3(0.3f);
     s.sun.direction = glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f));
     s.sun.irradiance = glm::vec3(3.0f);
@@ -241,24 +247,130 @@ TEST_F(CascadesTest, PrecombinedEqualsTheThreeFaceBlend) {
                          pre = snapshot_volume(t.precombined);
     const auto& dirs = cascade_directions();
     double max_err = 0.0;
-    int checked = 0;
+    int checked = 0, unlike_a_blend = 0;
     for (int d = 0; d < kCascadeDirections; ++d) {
         const glm::vec3 dir = dirs[size_t(d)];
         const glm::vec3 w = glm::abs(dir) / (std::abs(dir.x) + std::abs(dir.y) + std::abs(dir.z));
         const int faces[3] = {dir.x > 0 ? 1 : 0, dir.y > 0 ? 3 : 2, dir.z > 0 ? 5 : 4};
-        for (int k = 0; k < kR; k += 2)
-            for (int j = 0; j < kR; j += 2)
-                for (int i = 0; i < kR; i += 2)
+        for (int k = 0; k < kR; ++k)
+            for (int j = 0; j < kR; ++j)
+                for (int i = 0; i < kR; ++i) {
+                    double occlusion = 0, transmittance = 1;
+                    glm::dvec3 premultiplied(0.0);
+                    for (int a = 0; a < 3; ++a) {
+                        const double o = at(occ, faces[a], 0, i, j, k, 0);
+                        occlusion += w[a] * o;
+                        transmittance *= std::pow(std::clamp(1.0 - o, 1e-4, 1.0), std::abs(dir[a]));
+                        for (int c = 0; c < 3; ++c) premultiplied[c] += w[a] * at(bb, faces[a], 0, i, j, k, c);
+                    }
+                    const double opacity = 1.0 - transmittance;
+                    if (std::abs(opacity - occlusion) > 0.05) ++unlike_a_blend;
                     for (int c = 0; c < 4; ++c) {
-                        double want = 0;
-                        for (int a = 0; a < 3; ++a)
-                            want += w[a] * (c < 3 ? at(bb, faces[a], 0, i, j, k, c) : at(occ, faces[a], 0, i, j, k, 0));
+                        const double want = c == 3 ? opacity : (occlusion > 1e-4 ? premultiplied[c] / occlusion * opacity : 0.0);
                         const double got = at(pre, d, 0, i, j, k, c);
                         max_err = std::max(max_err, std::abs(got - want) / std::max(1.0, std::abs(want)));
                         ++checked;
                     }
+                }
     }
-    EXPECT_LT(max_err, 2e-3) << "relative to max(1, value), over " << checked << " values (RGBA16F storage)";
+    EXPECT_LT(max_err, 3e-3) << "relative to max(1, value), over " << checked << " values (RGBA16F storage)";
+    // The block's partly covered surface voxels are where the rule differs from a blend of the
+    // faces' occlusion (which let the sky through roofs along diagonals).
+    EXPECT_GT(unlike_a_blend, 1000) << "voxel-directions whose opacity differs from the occlusion blend by > 0.05";
+}
+
+// P12 with premultiplied light: a one-voxel emitter keeps its power in every level. The power
+// leaving downwards (the -Y faces' radiance times the face area, summed) is the same in each
+// level and equals the emitter's (radiance 10 x 0.94 x 0.94 m). Averaging the 8 children
+// instead of compositing them halved it per level (issue 12: the area light at 1/30).
+TEST_F(CascadesTest, EmittedPowerIsKeptUpTheLevels) {
+    Scene s = empty_scene(glm::vec3(1.605f));
+    s.materials.push_back({"emitter", glm::vec3(0.0f), glm::vec3(10.0f)});
+    Mesh quad;
+    quad.name = "emitter";
+    for (glm::vec2 c : {glm::vec2(1.13f, 1.13f), glm::vec2(1.13f, 2.07f), glm::vec2(2.07f, 2.07f), glm::vec2(2.07f, 1.13f)})
+        quad.vertices.push_back({glm::vec3(c.x, 2.05f, c.y), glm::vec3(0, -1, 0), 1});
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    s.meshes.push_back(quad);
+    auto r = render(s, {"cascades.count=3", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 3);
+    const VolumeSnapshot bb = snapshot_volume(r->cascades()->textures().bounce_bounce);
+    const VolumeSnapshot normal = snapshot_volume(r->cascades()->textures().normal);
+    const double exact = 10.0 * 0.94 * 0.94;
+    double power[3] = {0, 0, 0};
+    for (int l = 0; l < 3; ++l) {
+        const double area = std::pow(0.1 * std::pow(2.0, l), 2.0);
+        for (int k = 0; k < kR; ++k)
+            for (int j = 0; j < kR; ++j)
+                for (int i = 0; i < kR; ++i)
+                    // Surface voxels only: the solid fill (P8) takes a lone quad facing down for
+                    // the lid of a solid above it, and the first inner layer, which lends the
+                    // surface's light (P8), is hidden behind the surface from below.
+                    if (at(normal, 0, l, i, j, k, 3) == 1.0f) power[l] += area * at(bb, 3 /* -Y */, l, i, j, k, 0);
+    }
+    std::printf("emitted power downwards: exact %.3f, level 0 %.3f, level 1 %.3f, level 2 %.3f\n", exact, power[0], power[1],
+                power[2]);
+    // Each level the same within 2 %; against the quad's own power 15 %: the solid fill makes
+    // the edge voxels solid (opaque) where the quad covers 70 % of them, so level 0 counts
+    // 10 x 10 voxels of 0.1 m for a 0.94 m square (+13 %), and the coarser levels inherit that.
+    for (int l = 1; l < 3; ++l) EXPECT_NEAR(power[l], power[0], 0.02 * power[0]) << "level " << l;
+    EXPECT_NEAR(power[0], exact, 0.15 * exact);
+}
+
+// P8 for light: the first inner layer of a solid takes its surface neighbour's light (unpremultiplied,
+// the solid is opaque), so a trilinear sample between them does not blend in black.
+TEST_F(CascadesTest, TheFirstInnerLayerTakesTheSurfaceLight) {
+    Scene s = empty_scene(glm::vec3(1.605f));
+    s.materials[0].albedo = glm::vec3(0.5f);
+    s.sky.radiance = glm::vec3(1.0f);
+    add_box(s, "block", {1.03f, 0.43f, 1.03f}, {2.17f, 1.65f, 2.17f}, 0);  // top inside voxel row 16
+    auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 2);
+    auto& t = r->cascades()->textures();
+    const VolumeSnapshot direct = snapshot_volume(t.direct), occ = snapshot_volume(t.occlusion),
+                         normal = snapshot_volume(t.normal);
+    int checked = 0;
+    for (int k = 13; k <= 19; ++k)
+        for (int i = 13; i <= 19; ++i) {
+            ASSERT_EQ(at(normal, 0, 0, i, 16, k, 3), 1.0f) << "surface voxel";
+            ASSERT_EQ(at(normal, 0, 0, i, 15, k, 3), 0.5f) << "solid interior below it";
+            const float surface = at(direct, 2 /* +Y */, 0, i, 16, k, 1) / at(occ, 2, 0, i, 16, k, 0);
+            const float inner = at(direct, 2, 0, i, 15, k, 1);
+            EXPECT_GT(surface, 0.1f);
+            EXPECT_NEAR(inner, surface, 0.01f * surface) << "voxel " << i << ", 15, " << k;
+            ++checked;
+        }
+    EXPECT_EQ(checked, 49);
+}
+
+// Point lights light the voxels through shadow cones: one inside a sealed room lights its floor
+// by I cos / d^2 (albedo / pi of it), one outside it lights nothing inside. Injected unshadowed
+// (before issue 12) the outside one lit the room through its roof.
+TEST_F(CascadesTest, PointLightsAreShadowedInTheVoxels) {
+    auto floor_radiance = [&](glm::vec3 light, float* farthest_inside) {
+        Scene s = empty_scene(glm::vec3(1.605f));
+        add_room(s, 0);  // inner [0.4, 2.8]^3, walls 0.2 m
+        s.point_lights.push_back({light, glm::vec3(10.0f), 0.05f});
+        auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 2);
+        const VolumeSnapshot direct = snapshot_volume(r->cascades()->textures().direct);
+        // The brightest +Y face in the middle of the room's floor (the floor at 0.4 m lies on a
+        // voxel boundary: row 3 or 4 holds it), and its voxel's centre height.
+        float best = 0.0f, centre_y = 0.0f;
+        for (int j = 2; j <= 5; ++j)
+            if (at(direct, 2, 0, 16, j, 16, 0) > best) {
+                best = at(direct, 2, 0, 16, j, 16, 0);
+                centre_y = (float(j) + 0.5f) * 0.1f;
+            }
+        *farthest_inside = centre_y;
+        return best;
+    };
+    float y = 0.0f;
+    const float lit = floor_radiance({1.65f, 2.0f, 1.65f}, &y);
+    const glm::vec3 to_light = glm::vec3(1.65f, 2.0f, 1.65f) - glm::vec3(1.65f, y, 1.65f);
+    const float want = 0.8f / 3.14159265f * 10.0f / glm::dot(to_light, to_light);
+    std::printf("point light inside: floor radiance %.4f, I / d^2 albedo / pi from the voxel centre %.4f\n", lit, want);
+    EXPECT_NEAR(lit, want, 0.05f * want);
+    const float dark = floor_radiance({1.65f, 3.12f, 1.65f}, &y);  // above the roof (3.0 m outside)
+    std::printf("point light above the roof: floor radiance inside %.5f\n", dark);
+    EXPECT_LT(dark, 0.01f * want);
 }
 
 Scene floor_scene(glm::vec3 eye) {

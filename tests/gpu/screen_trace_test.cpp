@@ -127,13 +127,17 @@ double optimized_vs_reference(ScreenTraceTest& t, const Scene& s, std::vector<st
 TEST_F(ScreenTraceTest, CornellOptimizedMatchesReference) {
     const double e = optimized_vs_reference(*this, make_cornell_scene(), {"cascades.count=4"}, 2);
     std::printf("cornell 160x90: relative RMSE optimized vs reference = %.4f\n", e);
-    EXPECT_LT(e, 0.01);  // measured 0.2%
+    // Measured 0.2% before the light-transport fix (issue 12), 1.7% after: the indirect light is
+    // about five times brighter, and a direction's opacity is no longer linear in its 3 faces'
+    // occlusion (seen_through_faces), so pre-combining before the trilinear filter (P13) and
+    // filtering before combining (the 3-face path) differ more.
+    EXPECT_LT(e, 0.025);
 }
 
 TEST_F(ScreenTraceTest, DemoOptimizedMatchesReference) {
     const double e = optimized_vs_reference(*this, make_demo_scene(), {"cascades.count=4"}, 2);
     std::printf("demo 160x90: relative RMSE optimized vs reference = %.4f\n", e);
-    EXPECT_LT(e, 0.05);  // measured 2.9%
+    EXPECT_LT(e, 0.07);  // measured 2.9% before the light-transport fix, 5.4% after (see above)
 }
 
 // The per-bounce debug views (trace.debug_light): on one frozen cascade state, the irradiance
