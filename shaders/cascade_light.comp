@@ -5,10 +5,11 @@
 // march through the cascades, each sample seeing the 3 faces it faces, and return several
 // results from one trace (P10): the Input Light they gather (plus the sky where they escape),
 // the Direct Light and the Bounce Light of the previous step. One narrow cone each towards the
-// sun and every point light gives their shadowed irradiance (direct_light.glsl; point lights
-// are lit here, not injected, so walls shadow them). Per face f, with irradiance
+// sun, every point light and every emitter cluster gives their shadowed irradiance
+// (direct_light.glsl; point lights are lit here, not injected, so walls shadow them; where the
+// emissive surfaces are lights, E[input] and the voxel's own emission are left out). Per face f, with irradiance
 // E = pi * sum_i w_i L_i / sum_i w_i, w_i = max(0, d_i . f):
-//   direct       = albedo / pi * (E_sun + E_points + E[input + sky])
+//   direct       = albedo / pi * (E_sun + E_points + E_emitters + E[input + sky])
 //   bounce       = albedo / pi * E[direct]            (first bounce)
 //   second       = albedo / pi * E[bounce]            (second bounce)
 //   boost        = min(scale * max(second - bounce, 0), limit * second)   (P11)
@@ -32,6 +33,8 @@ layout(set = 0, binding = 8, rgba16f) uniform writeonly image3D out_bounce;
 layout(set = 0, binding = 9, rgba16f) uniform writeonly image3D out_bounce_bounce;
 layout(set = 0, binding = 10) uniform Frame { FrameConstants frame; };
 layout(set = 0, binding = 11) readonly buffer Lights { GpuPointLight lights[]; };
+layout(set = 0, binding = 12) readonly buffer EmitterClusters { uvec4 emitter_header; GpuEmitterCluster emitter_clusters[]; };
+layout(set = 0, binding = 13) readonly buffer EmitterTriangles { GpuEmitterTriangle emitter_triangles[]; };
 layout(push_constant) uniform Push { CascadePush push; };
 
 #include "shared/cascade.glsl"
@@ -96,7 +99,9 @@ void main() {
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
         ConeResult cone = cone_march(cone_ray(p, cascade.directions[i].xyz, i, cascade.cone.x, l, start, cascade.cone.w),
                                      CONE_FETCH_LIGHT);
-        gathered_input[i] = cone.radiance;
+        // Emitters that are lights come in below, each through its own cone: their voxels' Input
+        // is not gathered too.
+        gathered_input[i] = emitters_are_lights() ? vec3(0.0) : cone.radiance;
         if (cone.escaped) gathered_input[i] += cone.transmittance * cascade.sky_radiance.rgb;
         gathered_direct[i] = cone.radiance1;
         gathered_bounce[i] = cone.radiance2;
@@ -110,6 +115,18 @@ void main() {
         PointLightSeen light = point_light_seen(i, p, p, l, start, 0.5 * voxel);
         for (int f = 0; f < 6; ++f) e_lights[f] += light.irradiance * max(dot(face_dir(f), light.direction), 0.0);
     }
+    // Emitters: nothing from a triangle within the voxel (its own emitter's voxel).
+    for (uint i = 0u; i < emitter_cluster_count(); ++i) {
+        vec3 unshadowed[6];
+        float brightest = 0.0;
+        for (int f = 0; f < 6; ++f) {
+            unshadowed[f] = emitter_irradiance(i, p, face_dir(f), 0.87 * voxel);
+            brightest = max(brightest, max(unshadowed[f].r, max(unshadowed[f].g, unshadowed[f].b)));
+        }
+        if (brightest <= 0.0) continue;
+        float visibility = emitter_visibility(i, p, l, start);
+        for (int f = 0; f < 6; ++f) e_lights[f] += visibility * unshadowed[f];
+    }
 
     for (int f = 0; f < 6; ++f) {
         vec3 n = face_dir(f);
@@ -120,7 +137,8 @@ void main() {
         // part of the voxel is what shines), as Input does; so the filtering of a surface
         // voxel with the empty air beside it keeps the surface's radiance (cone_march).
         float coverage = textureLod(tex_occlusion, uvw, 0.0).r;
-        vec3 own_input = textureLod(tex_input, uvw, 0.0).rgb;
+        // Its own emission, unless emitters are lights (then the pixel adds it directly).
+        vec3 own_input = emitters_are_lights() ? vec3(0.0) : textureLod(tex_input, uvw, 0.0).rgb;
         vec3 e_input = vec3(0.0), e_direct = vec3(0.0), e_bounce = vec3(0.0);
         float wsum = 0.0;
         for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {

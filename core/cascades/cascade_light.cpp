@@ -20,7 +20,9 @@ void Cascades::make_light() {
         .storage_image(8, t.bounce_next, kLevelRegion)
         .storage_image(9, t.bounce_bounce_next, kLevelRegion)
         .uniform(10, frame_constants_.slots)
-        .storage_buffer(11, scene_.lights(), BufferAccess::StorageRead);
+        .storage_buffer(11, scene_.lights(), BufferAccess::StorageRead)
+        .storage_buffer(12, scene_.emitter_clusters(), BufferAccess::StorageRead)
+        .storage_buffer(13, scene_.emitter_triangles(), BufferAccess::StorageRead);
     make_cascade_pipeline(ctx_, "cascade_light.comp", pass);
 }
 

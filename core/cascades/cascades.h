@@ -59,8 +59,8 @@ public:
     // Live: `cascades.paused` skips every cascade pass and leaves the cascades as they are.
     void set_paused(bool paused) { paused_ = paused; }
     CascadeTextures& textures() { return textures_; }
-    // The scene's point lights (GpuPointLight[]), which the light pass and the screen trace shadow.
-    Buffer& point_lights() { return scene_.lights(); }
+    // The scene's point lights and emitters, which the light pass and the screen trace shadow.
+    SceneGpu& scene_gpu() { return scene_; }
     const std::vector<int>& updated_levels() const { return updated_; }
     const std::vector<CascadeLevelState>& levels() const { return levels_; }
     // The constants of the most recent frame (placement of every level's data).

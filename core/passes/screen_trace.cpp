@@ -1,5 +1,5 @@
 // Pass screen-trace (P17, P18, P25; shaders/screen_trace.comp): 16 cones per low-resolution
-// pixel, a sun cone and a cone per point light, into screen-trace-irradiance. Its bindings 0-7 and 10 are shared with the
+// pixel, a sun cone and a cone per point light, into screen-trace-irradiance. Its bindings 0-7 and 10-12 are shared with the
 // fail trace (shaders/shared/screen_bindings.glsl).
 #include "core/passes/screen_diffuse.h"
 
@@ -20,7 +20,9 @@ BindingTable ScreenDiffuse::screen_bindings() {
         .sampled_image(5, t.far, linear_)
         .sampled_image_of(6, {&t.bounce_bounce, &t.direct, &t.bounce}, [this] { return gathered_light(); }, linear_)
         .sampled_image(7, t.occlusion, linear_)
-        .storage_buffer(10, cascades_.point_lights(), BufferAccess::StorageRead);
+        .storage_buffer(10, cascades_.scene_gpu().lights(), BufferAccess::StorageRead)
+        .storage_buffer(11, cascades_.scene_gpu().emitter_clusters(), BufferAccess::StorageRead)
+        .storage_buffer(12, cascades_.scene_gpu().emitter_triangles(), BufferAccess::StorageRead);
     return table;
 }
 

@@ -2,6 +2,12 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <tuple>
+
 #include "core/check.h"
 #include "shaders/shared/gpu_types.h"
 
@@ -83,6 +89,72 @@ SceneGpu::SceneGpu(Context& ctx, const Scene& scene) {
     lights_ = Buffer(ctx, "scene-point-lights", lights.size() * sizeof(gpu::GpuPointLight),
                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryKind::DeviceLocal);
     lights_.upload(lights.data(), lights.size() * sizeof(gpu::GpuPointLight));
+
+    EmitterLights emitters = emitter_lights(scene);
+    emitter_cluster_count_ = uint32_t(emitters.clusters.size());
+    // The header (uvec4: x = cluster count, y = triangle count) and the clusters, in one buffer
+    // (std430: the array starts 16 bytes in).
+    const glm::uvec4 header(emitter_cluster_count_, uint32_t(emitters.triangles.size()), 0u, 0u);
+    if (emitters.clusters.empty()) emitters.clusters.push_back({});
+    std::vector<uint8_t> header_and_clusters(sizeof(header) + emitters.clusters.size() * sizeof(gpu::GpuEmitterCluster));
+    std::memcpy(header_and_clusters.data(), &header, sizeof(header));
+    std::memcpy(header_and_clusters.data() + sizeof(header), emitters.clusters.data(),
+                emitters.clusters.size() * sizeof(gpu::GpuEmitterCluster));
+    if (emitters.triangles.empty()) emitters.triangles.push_back({});
+    const VkDeviceSize cluster_bytes = header_and_clusters.size();
+    emitter_clusters_ = Buffer(ctx, "scene-emitter-clusters", cluster_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                               MemoryKind::DeviceLocal);
+    emitter_clusters_.upload(header_and_clusters.data(), cluster_bytes);
+    const VkDeviceSize triangle_bytes = emitters.triangles.size() * sizeof(gpu::GpuEmitterTriangle);
+    emitter_triangles_ = Buffer(ctx, "scene-emitter-triangles", triangle_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                MemoryKind::DeviceLocal);
+    emitter_triangles_.upload(emitters.triangles.data(), triangle_bytes);
+}
+
+EmitterLights emitter_lights(const Scene& scene) {
+    EmitterLights out;
+    // Cluster key: mesh, material, 2 m cell of the triangle's centroid.
+    constexpr float kCell = 2.0f;
+    std::map<std::tuple<size_t, uint32_t, int, int, int>, std::vector<gpu::GpuEmitterTriangle>> clusters;
+    for (size_t m = 0; m < scene.meshes.size(); ++m) {
+        const Mesh& mesh = scene.meshes[m];
+        for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+            const Vertex& a = mesh.vertices[mesh.indices[i]];
+            const Vertex& b = mesh.vertices[mesh.indices[i + 1]];
+            const Vertex& c = mesh.vertices[mesh.indices[i + 2]];
+            if (a.material >= scene.materials.size()) continue;
+            const glm::vec3 emission = scene.materials[a.material].emission;
+            if (glm::max(emission.x, glm::max(emission.y, emission.z)) <= 0.0f) continue;
+            if (mesh.dynamic) return {};  // moving emitters: the voxels carry their light
+            glm::vec3 n = glm::cross(b.position - a.position, c.position - a.position);
+            if (glm::length(n) < 1e-12f) continue;
+            n = glm::normalize(n);
+            // The emitting side is the side the shading normals face (as the voxelizer weighs faces).
+            if (glm::dot(n, a.normal + b.normal + c.normal) < 0.0f) n = -n;
+            const glm::vec3 centroid = (a.position + b.position + c.position) / 3.0f;
+            const glm::ivec3 cell(glm::floor(centroid / kCell));
+            clusters[{m, a.material, cell.x, cell.y, cell.z}].push_back(
+                {glm::vec4(a.position, 0.0f), glm::vec4(b.position, 0.0f), glm::vec4(c.position, 0.0f), glm::vec4(n, 0.0f)});
+        }
+    }
+    for (auto& [key, tris] : clusters) {
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (const auto& t : tris)
+            for (const glm::vec4& p : {t.a, t.b, t.c}) {
+                lo = glm::min(lo, glm::vec3(p));
+                hi = glm::max(hi, glm::vec3(p));
+            }
+        const glm::vec3 centre = 0.5f * (lo + hi);
+        float radius = 0.0f;
+        for (const auto& t : tris)
+            for (const glm::vec4& p : {t.a, t.b, t.c}) radius = std::max(radius, glm::length(glm::vec3(p) - centre));
+        const glm::vec3 emission = scene.materials[std::get<1>(key)].emission;
+        out.clusters.push_back({glm::vec4(centre, radius), glm::vec4(emission, 0.0f),
+                                glm::uvec4(uint32_t(out.triangles.size()), uint32_t(tris.size()), 0u, 0u)});
+        out.triangles.insert(out.triangles.end(), tris.begin(), tris.end());
+    }
+    if (out.clusters.size() > kMaxEmitterClusters || out.triangles.size() > kMaxEmitterTriangles) return {};
+    return out;
 }
 
 glm::mat4 SceneGpu::transform(size_t mesh, double t_seconds) const {

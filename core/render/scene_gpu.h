@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/scene/scene.h"
+#include "shaders/shared/gpu_types.h"
 #include "core/vk/resources.h"
 
 namespace cs {
@@ -31,6 +32,11 @@ public:
     Buffer& materials() { return materials_; }
     Buffer& lights() { return lights_; }
     uint32_t light_count() const { return light_count_; }
+    // The emissive surfaces as lights: a uvec4 header (x: cluster count, 0 when emission lights
+    // the scene through the voxels only) then GpuEmitterCluster[]; and their GpuEmitterTriangle[].
+    Buffer& emitter_clusters() { return emitter_clusters_; }
+    Buffer& emitter_triangles() { return emitter_triangles_; }
+    uint32_t emitter_cluster_count() const { return emitter_cluster_count_; }
     // Object-to-world transform of mesh i at time t (seconds).
     glm::mat4 transform(size_t mesh, double t_seconds) const;
 
@@ -39,7 +45,22 @@ private:
     Buffer materials_;
     Buffer lights_;
     uint32_t light_count_ = 0;
+    Buffer emitter_clusters_, emitter_triangles_;
+    uint32_t emitter_cluster_count_ = 0;
 };
+
+// The scene's emissive triangles as light clusters (per mesh, material and 2 m cell), for the
+// direct light of emissive surfaces at pixels and voxels (direct_light.glsl). Empty when the
+// scene has none, or when they cannot all be lights: more than kMaxEmitterClusters clusters or
+// kMaxEmitterTriangles triangles, or emission on a moving mesh; then emission lights the scene
+// through the voxels alone (P9), as in the talk.
+inline constexpr size_t kMaxEmitterClusters = 64;
+inline constexpr size_t kMaxEmitterTriangles = 4096;
+struct EmitterLights {
+    std::vector<gpu::GpuEmitterCluster> clusters;
+    std::vector<gpu::GpuEmitterTriangle> triangles;
+};
+EmitterLights emitter_lights(const Scene& scene);
 
 // A capsule as a triangle mesh in its own space: bottom sphere centre at the origin, top at
 // (0, height, 0). `rings` and `segments` set the tessellation.

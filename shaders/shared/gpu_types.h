@@ -32,6 +32,21 @@ struct GpuPointLight {
     vec4 intensity;        // rgb: radiant intensity W/sr; a: unused
 };
 
+// Emissive surfaces as lights (direct_light.glsl): the static emissive triangles of the scene,
+// grouped into clusters (per mesh, material and 2 m cell), each seen through one shadow cone.
+struct GpuEmitterCluster {
+    vec4 centre_radius;  // xyz: centre of the cluster's bounding sphere (m); w: its radius (m)
+    vec4 radiance;       // rgb: emitted radiance of its triangles; a: unused
+    uvec4 triangles;     // x: first triangle in the triangle buffer; y: count; zw: unused
+};
+
+struct GpuEmitterTriangle {
+    vec4 a;       // xyz: world corners (m)
+    vec4 b;
+    vec4 c;
+    vec4 normal;  // xyz: unit normal of the side that emits
+};
+
 // Push constants of the G-buffer draw: one per mesh instance.
 struct DrawConstants {
     mat4 model;  // object -> world; rigid (rotation + translation), so it also maps normals
@@ -61,6 +76,8 @@ CS_GPU_ASSERT_OFFSET(FrameConstants, tonemap, 336);
 CS_GPU_ASSERT_SIZE(GpuMaterial, 32);
 CS_GPU_ASSERT_SIZE(GpuPointLight, 32);
 CS_GPU_ASSERT_SIZE(DrawConstants, 64);
+CS_GPU_ASSERT_SIZE(GpuEmitterCluster, 48);
+CS_GPU_ASSERT_SIZE(GpuEmitterTriangle, 64);
 CS_GPU_ASSERT_SIZE(TracePush, 32);
 
 #endif

@@ -10,5 +10,7 @@ layout(set = 0, binding = 5) uniform sampler3D far_cones;
 layout(set = 0, binding = 6) uniform sampler3D tex_bounce_bounce;
 layout(set = 0, binding = 7) uniform sampler3D tex_occlusion;
 layout(set = 0, binding = 10) readonly buffer Lights { GpuPointLight lights[]; };
+layout(set = 0, binding = 11) readonly buffer EmitterClusters { uvec4 emitter_header; GpuEmitterCluster emitter_clusters[]; };
+layout(set = 0, binding = 12) readonly buffer EmitterTriangles { GpuEmitterTriangle emitter_triangles[]; };
 layout(push_constant) uniform Push { TracePush push; };
 #endif

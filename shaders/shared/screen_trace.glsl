@@ -70,12 +70,17 @@ vec3 irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_voxels,
     }
     vec3 e = wsum > 0.0 ? SCREEN_PI * sum / wsum : vec3(0.0);
     if ((flags & TRACE_BOUNCE_ONLY) != 0u) return e;
-    // The sun and the point lights, each through one narrow cone (direct_light.glsl).
+    // The sun, the point lights and the emitters, each through one narrow cone (direct_light.glsl).
     float ndl = dot(n, cascade.sun_direction.xyz);
     if (ndl > 0.0) e += cascade.sun_irradiance.rgb * sun_visibility(origin, l, level_voxel(l)) * ndl;
     for (uint i = 0u; i < point_light_count(); ++i) {
         PointLightSeen light = point_light_seen(i, p, origin, l, level_voxel(l), 0.0);
         e += light.irradiance * max(dot(n, light.direction), 0.0);
+    }
+    for (uint i = 0u; i < emitter_cluster_count(); ++i) {
+        vec3 unshadowed = emitter_irradiance(i, p, n, 1e-4);
+        if (max(unshadowed.r, max(unshadowed.g, unshadowed.b)) > 0.0)
+            e += unshadowed * emitter_visibility(i, origin, l, level_voxel(l));
     }
     return e;
 }
