@@ -88,8 +88,12 @@ void main() {
     }
     vec3 p = voxel_centre(l, v);
     float voxel = level_voxel(l);
-    // Cones start one voxel out so a voxel does not shadow itself.
+    // Cones start one voxel out so a voxel does not shadow itself, from a point half a voxel off
+    // its surface along the voxel's mean normal (as the screen trace's trace.bias, P25), so a
+    // cone that leaves at a grazing angle does not run along its own surface's voxels.
     float start = cascade.cone.y * voxel;
+    vec3 surface_normal = textureLod(tex_normal, cascade_uvw(0, 6, l, c), 0.0).xyz;
+    vec3 origin = p + (length(surface_normal) > 1e-3 ? normalize(surface_normal) : vec3(0.0)) * 0.5 * voxel;
 
     // Input Light gathered (plus the sky through what is left of a cone that escapes), Direct
     // and Bounce Light of the previous step.
@@ -97,7 +101,7 @@ void main() {
     vec3 gathered_direct[CASCADE_DIRECTIONS];
     vec3 gathered_bounce[CASCADE_DIRECTIONS];
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
-        ConeResult cone = cone_march(cone_ray(p, cascade.directions[i].xyz, i, cascade.cone.x, l, start, cascade.cone.w),
+        ConeResult cone = cone_march(cone_ray(origin, cascade.directions[i].xyz, i, cascade.cone.x, l, start, cascade.cone.w),
                                      CONE_FETCH_LIGHT);
         // Emitters that are lights come in below, each through its own cone: their voxels' Input
         // is not gathered too.
@@ -108,11 +112,11 @@ void main() {
     }
     // The sun and the point lights, each through one narrow cone (direct_light.glsl). A point
     // light closer than half a voxel is taken at half a voxel (it lights the voxel, not a point).
-    float sun = sun_visibility(p, l, start);
+    float sun = sun_visibility(origin, l, start);
     vec3 e_lights[6];
     for (int f = 0; f < 6; ++f) e_lights[f] = cascade.sun_irradiance.rgb * sun * max(dot(face_dir(f), cascade.sun_direction.xyz), 0.0);
     for (uint i = 0u; i < point_light_count(); ++i) {
-        PointLightSeen light = point_light_seen(i, p, p, l, start, 0.5 * voxel);
+        PointLightSeen light = point_light_seen(i, p, origin, l, start, 0.5 * voxel);
         for (int f = 0; f < 6; ++f) e_lights[f] += light.irradiance * max(dot(face_dir(f), light.direction), 0.0);
     }
     // Emitters: nothing from a triangle within the voxel (its own emitter's voxel).
@@ -124,7 +128,7 @@ void main() {
             brightest = max(brightest, max(unshadowed[f].r, max(unshadowed[f].g, unshadowed[f].b)));
         }
         if (brightest <= 0.0) continue;
-        float visibility = emitter_visibility(i, p, l, start);
+        float visibility = emitter_visibility(i, origin, l, start);
         for (int f = 0; f < 6; ++f) e_lights[f] += visibility * unshadowed[f];
     }
 

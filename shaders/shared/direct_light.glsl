@@ -98,9 +98,9 @@ float emitter_visibility(uint i, vec3 origin, int level, float start) {
     vec3 to_centre = emitter_clusters[i].centre_radius.xyz - origin;
     float d = length(to_centre);
     float radius = emitter_clusters[i].centre_radius.w;
-    float end = d - radius - level_voxel(level);
+    float end = d - radius - 2.0 * level_voxel(level);
     if (end <= start) return 1.0;
-    ConeRay ray = cone_ray(origin, to_centre / d, -1, min(radius / d, 1.0), level, start, end);
+    ConeRay ray = cone_ray(origin, to_centre / d, -1, min(0.5 * radius / d, 1.0), level, start, end);
     return cone_march(ray, CONE_FETCH_TRANSMITTANCE).transmittance;
 }
 
