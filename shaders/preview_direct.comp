@@ -2,8 +2,9 @@
 #extension GL_GOOGLE_include_directive : require
 // Pass `preview-direct`: a clearly named PREVIEW shading until the cone-traced lighting exists.
 // Unshadowed direct light only: the sun (irradiance E_sun * cos), the uniform sky as if the
-// whole hemisphere were open (irradiance pi * L_sky), and point lights (I * cos / d^2), times
-// albedo / pi, plus emission. No occlusion, no bounce: not the pipeline's answer.
+// whole hemisphere were open (irradiance pi * L_sky), point lights (I * cos / d^2) and the
+// emitters that are lights (Lambert's polygon irradiance, direct_light.glsl), times albedo / pi,
+// plus emission. No occlusion, no bounce: not the pipeline's answer.
 #include "shared/gpu_types.h"
 #include "shared/common.glsl"
 
@@ -16,6 +17,10 @@ layout(set = 0, binding = 3) uniform sampler2D gbuffer_normal;
 layout(set = 0, binding = 4) uniform sampler2D gbuffer_albedo;
 layout(set = 0, binding = 5) uniform sampler2D gbuffer_emission;
 layout(set = 0, binding = 6, rgba16f) uniform writeonly image2D out_radiance;
+layout(set = 0, binding = 7) readonly buffer EmitterClusters { uvec4 emitter_header; GpuEmitterCluster emitter_clusters[]; };
+layout(set = 0, binding = 8) readonly buffer EmitterTriangles { GpuEmitterTriangle emitter_triangles[]; };
+
+#include "shared/emitters.glsl"
 
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
@@ -40,5 +45,6 @@ void main() {
         float d2 = max(dot(to_light, to_light), lights[i].position_radius.w * lights[i].position_radius.w);
         irradiance += lights[i].intensity.rgb * max(dot(n, normalize(to_light)), 0.0) / d2;
     }
+    for (uint i = 0u; i < emitter_cluster_count(); ++i) irradiance += emitter_irradiance(i, p, n, 1e-4);
     imageStore(out_radiance, pixel, vec4(albedo / PI * irradiance + emission, 1.0));
 }

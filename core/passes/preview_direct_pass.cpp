@@ -13,7 +13,9 @@ PreviewDirectPass::PreviewDirectPass(Context& ctx, SceneGpu& scene, GBuffer& gbu
         .sampled_image(3, gbuffer.normal, sampler_)
         .sampled_image(4, gbuffer.albedo, sampler_)
         .sampled_image(5, gbuffer.emission, sampler_)
-        .storage_image(6, radiance, ImageAccess::StorageWrite);
+        .storage_image(6, radiance, ImageAccess::StorageWrite)
+        .storage_buffer(7, scene.emitter_clusters(), BufferAccess::StorageRead)
+        .storage_buffer(8, scene.emitter_triangles(), BufferAccess::StorageRead);
     pipeline_ = create_pass_pipeline(ctx, "preview-direct", "preview_direct.comp", bindings_, 0);
 }
 
