@@ -13,7 +13,7 @@ DATA = os.environ["CONESCOPE_TEST_DATA"]
 SMALL = ["--size", "160x90", "--frames", "3"]
 VOXELIZE_CHAIN = ["cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill", "cascade-resolve"]
 CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", *VOXELIZE_CHAIN, "cascade-inject", "cascade-light",
-                  "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far"]
+                  "cascade-light-fill", "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far"]
 SCREEN_PASSES = ["screen-trace", "fail-reset", "upscale", "fail-args", "fail-trace", "fail-count-readback", "combine"]
 
 

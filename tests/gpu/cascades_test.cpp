@@ -279,23 +279,34 @@ TEST_F(CascadesTest, PrecombinedIsEachDirectionsViewOfItsThreeFaces) {
     EXPECT_GT(unlike_a_blend, 1000) << "voxel-directions whose opacity differs from the occlusion blend by > 0.05";
 }
 
-// P12 with premultiplied light: a one-voxel emitter keeps its power in every level. The power
-// leaving downwards (the -Y faces' radiance times the face area, summed) is the same in each
-// level and equals the emitter's (radiance 10 x 0.94 x 0.94 m). Averaging the 8 children
-// instead of compositing them halved it per level (issue 12: the area light at 1/30).
-TEST_F(CascadesTest, EmittedPowerIsKeptUpTheLevels) {
+// P12 with premultiplied light: a lit one-voxel surface keeps its power in every level. A white
+// quad facing down, lit from below by a point light: the power of its Direct Light leaving
+// downwards (the -Y faces' radiance times the face area, summed) is the same in each level, and
+// level 0's is what the quad reflects (albedo / pi * I cos / d^2 integrated over it). Averaging
+// the 8 children instead of compositing them halved it per level (issue 12: the area light at
+// 1/30 of exact).
+TEST_F(CascadesTest, ReflectedPowerIsKeptUpTheLevels) {
     Scene s = empty_scene(glm::vec3(1.605f));
-    s.materials.push_back({"emitter", glm::vec3(0.0f), glm::vec3(10.0f)});
+    s.materials[0].albedo = glm::vec3(1.0f);
     Mesh quad;
-    quad.name = "emitter";
-    for (glm::vec2 c : {glm::vec2(1.13f, 1.13f), glm::vec2(1.13f, 2.07f), glm::vec2(2.07f, 2.07f), glm::vec2(2.07f, 1.13f)})
-        quad.vertices.push_back({glm::vec3(c.x, 2.05f, c.y), glm::vec3(0, -1, 0), 1});
+    quad.name = "ceiling";
+    const float lo = 1.13f, hi = 2.07f, y = 2.05f;
+    for (glm::vec2 c : {glm::vec2(lo, lo), glm::vec2(lo, hi), glm::vec2(hi, hi), glm::vec2(hi, lo)})
+        quad.vertices.push_back({glm::vec3(c.x, y, c.y), glm::vec3(0, -1, 0), 0});
     quad.indices = {0, 1, 2, 0, 2, 3};
     s.meshes.push_back(quad);
+    const glm::vec3 light(1.6f, 1.05f, 1.6f);
+    s.point_lights.push_back({light, glm::vec3(10.0f), 0.05f});
     auto r = render(s, {"cascades.count=3", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 3);
-    const VolumeSnapshot bb = snapshot_volume(r->cascades()->textures().bounce_bounce);
+    const VolumeSnapshot direct = snapshot_volume(r->cascades()->textures().direct);
     const VolumeSnapshot normal = snapshot_volume(r->cascades()->textures().normal);
-    const double exact = 10.0 * 0.94 * 0.94;
+    // Exact: albedo / pi * I h / d^3 over the square (midpoint rule, 1 mm cells).
+    double exact = 0.0;
+    for (float x = lo + 0.0005f; x < hi; x += 0.001f)
+        for (float z = lo + 0.0005f; z < hi; z += 0.001f) {
+            const glm::vec3 d = glm::vec3(x, y, z) - light;
+            exact += 1e-6 * 10.0 / 3.14159265 * double(y - light.y) / std::pow(double(glm::length(d)), 3.0);
+        }
     double power[3] = {0, 0, 0};
     for (int l = 0; l < 3; ++l) {
         const double area = std::pow(0.1 * std::pow(2.0, l), 2.0);
@@ -305,13 +316,13 @@ TEST_F(CascadesTest, EmittedPowerIsKeptUpTheLevels) {
                     // Surface voxels only: the solid fill (P8) takes a lone quad facing down for
                     // the lid of a solid above it, and the first inner layer, which lends the
                     // surface's light (P8), is hidden behind the surface from below.
-                    if (at(normal, 0, l, i, j, k, 3) == 1.0f) power[l] += area * at(bb, 3 /* -Y */, l, i, j, k, 0);
+                    if (at(normal, 0, l, i, j, k, 3) == 1.0f) power[l] += area * at(direct, 3 /* -Y */, l, i, j, k, 0);
     }
-    std::printf("emitted power downwards: exact %.3f, level 0 %.3f, level 1 %.3f, level 2 %.3f\n", exact, power[0], power[1],
-                power[2]);
-    // Each level the same within 2 %; against the quad's own power 15 %: the solid fill makes
-    // the edge voxels solid (opaque) where the quad covers 70 % of them, so level 0 counts
-    // 10 x 10 voxels of 0.1 m for a 0.94 m square (+13 %), and the coarser levels inherit that.
+    std::printf("reflected power downwards: exact %.4f, level 0 %.4f, level 1 %.4f, level 2 %.4f\n", exact, power[0],
+                power[1], power[2]);
+    // Each level the same within 2 %. Against the exact power 15 %: the solid fill makes the edge
+    // voxels solid (opaque) where the quad covers 70 % of them, so level 0 counts 10 x 10
+    // voxels of 0.1 m for a 0.94 m square, and the light is taken at voxel centres.
     for (int l = 1; l < 3; ++l) EXPECT_NEAR(power[l], power[0], 0.02 * power[0]) << "level " << l;
     EXPECT_NEAR(power[0], exact, 0.15 * exact);
 }
