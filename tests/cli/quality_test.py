@@ -134,6 +134,56 @@ class QualityOnProbes(unittest.TestCase):
         self.assertIn("exists", r.stderr)
 
 
+class LightAgainstTheExactAnswers(unittest.TestCase):
+    """Issue 12's figures, each against the exact answer or the reference, at 64x36 and 40
+    frames (the ctz schedule has filled all 6 levels by frame 32). Each assert fails if the fix
+    behind it is undone (the figure before the fix in brackets)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.q = {}
+        for scene in ["probe:sun", "probe:sky", "probe:point-light", "probe:area-light", "probe:sealed-box-2", "cornell"]:
+            out = os.path.join(cls.tmp.name, scene.replace(":", "-"))
+            r = conescope("quality", "--scene", scene, "--size", "64x36", "--frames", "40", "--spp", "16", "--out", out)
+            assert r.returncode == 0, f"{scene}: {r.stderr}"
+            with open(os.path.join(out, "quality.json")) as f:
+                cls.q[scene] = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def ratio_to_exact(self, scene):
+        p = self.q[scene]["probe"]
+        return p["conescope_radiance"] / p["exact_radiance"]
+
+    def stage(self, scene, view):
+        return next(s for s in self.q[scene]["stages"] if s["view"] == view)
+
+    def test_sun_sky_point_and_area_light_within_5_percent(self):
+        # sun 0.999 (0.999), sky 0.958 (0.991: the diagonal opacity rule costs 3 %), point light
+        # 0.991 (0), area light 0.990 (0.237), at 160x90.
+        for scene in ["probe:sun", "probe:sky", "probe:point-light", "probe:area-light"]:
+            self.assertAlmostEqual(self.ratio_to_exact(scene), 1.0, delta=0.05, msg=scene)
+
+    def test_area_light_image_matches_the_reference(self):
+        # The whole floor, not only its centre: mean 0.998 and relative RMSE 0.064 of the
+        # reference at 160x90 (0.285 and 0.728 before); 10 % and 0.15 here.
+        irr = self.stage("probe:area-light", "irradiance")
+        self.assertAlmostEqual(irr["mean_ratio"], 1.0, delta=0.10)
+        self.assertLess(irr["relative_rmse"], 0.15)
+
+    def test_leak_through_two_voxel_walls(self):
+        # 2.5 % at 160x90 (3.3 % before). The target, 1 %, is not met (README "Quality").
+        self.assertLess(self.q["probe:sealed-box-2"]["probe"]["leak"]["fraction_conescope"], 0.03)
+
+    def test_cornell_irradiance(self):
+        # 0.74 of the reference at 160x90 (0.10 before). The target, within 5 %, is not met.
+        self.assertGreater(self.stage("cornell", "irradiance")["mean_ratio"], 0.6)
+        self.assertLess(self.stage("cornell", "irradiance")["mean_ratio"], 1.05)
+
+
 class LeakProbe(unittest.TestCase):
     def test_sealed_box_reports_the_leak(self):
         with tempfile.TemporaryDirectory() as tmp:
