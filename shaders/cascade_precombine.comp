@@ -2,8 +2,9 @@
 #extension GL_GOOGLE_include_directive : require
 // Pass `cascade-precombine` (P13): for each of the 16 fixed directions, the blend of the 3
 // faces a cone along it sees, done once per voxel instead of at every trace step:
-// seen_through_faces() of Bounce-Bounce and occlusion: a = the opacity along the direction,
-// rgb = the radiance of the covered part times that opacity.
+// seen_through_faces() of Bounce-Bounce and occlusion: a = the rate at which a cone along the
+// direction crosses the voxel's surfaces per voxel of length, rgb = the radiance of the covered
+// part times that rate.
 #include "shared/cascade_types.h"
 
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;

@@ -16,6 +16,9 @@ namespace {
 
 const BoolParam kCascadesEnabled{"cascades.enabled", true,
                                  "run Phase A, the voxel cascade update (P1-P16), every frame"};
+const BoolParam kEmittersAsLights{"lights.emitters", true,
+                                  "emissive surfaces are lights, each cluster seen through a shadow cone at pixels and "
+                                  "voxels (false: they light the scene through the voxels only, as in the talk's P9)"};
 // The order of the choices is cone_traced()'s test.
 const ChoiceParam kShading{"view.shading", "cone-traced", {"cone-traced", "preview-direct"},
                            "final image: cone-traced diffuse (P17), or the preview-direct debug view "
@@ -26,6 +29,7 @@ const ChoiceParam kShading{"view.shading", "cone-traced", {"cone-traced", "previ
 
 void Renderer::declare_params(ParamRegistry& params) {
     kCascadesEnabled.declare(params);
+    kEmittersAsLights.declare(params);
     declare_cascade_params(params);
     ScreenDiffuse::declare_params(params);
     kShading.declare(params);
@@ -34,7 +38,7 @@ void Renderer::declare_params(ParamRegistry& params) {
 
 Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint32_t width, uint32_t height)
     : ctx_(ctx), scene_(std::move(scene)), params_(params), width_(width), height_(height), camera_(scene_.camera),
-      scene_gpu_(ctx, scene_) {
+      scene_gpu_(ctx, scene_, kEmittersAsLights.read(params)) {
     for (uint32_t i = 0; i < kFramesInFlight; ++i)
         constants_.slots[i] = Buffer(ctx, "frame-constants", sizeof(gpu::FrameConstants),
                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryKind::Upload);

@@ -42,7 +42,7 @@ Mesh tessellate_capsule(float radius, float height, uint32_t material, uint32_t 
     return mesh;
 }
 
-SceneGpu::SceneGpu(Context& ctx, const Scene& scene) {
+SceneGpu::SceneGpu(Context& ctx, const Scene& scene, bool emitters_as_lights) {
     std::vector<gpu::GpuMaterial> materials;
     for (const auto& m : scene.materials)
         materials.push_back({glm::vec4(m.albedo, 0.0f), glm::vec4(m.emission, 0.0f)});
@@ -90,7 +90,7 @@ SceneGpu::SceneGpu(Context& ctx, const Scene& scene) {
                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryKind::DeviceLocal);
     lights_.upload(lights.data(), lights.size() * sizeof(gpu::GpuPointLight));
 
-    EmitterLights emitters = emitter_lights(scene);
+    EmitterLights emitters = emitters_as_lights ? emitter_lights(scene) : EmitterLights{};
     emitter_cluster_count_ = uint32_t(emitters.clusters.size());
     // The header (uvec4: x = cluster count, y = triangle count) and the clusters, in one buffer
     // (std430: the array starts 16 bytes in).

@@ -26,7 +26,8 @@ struct GpuMesh {
 
 class SceneGpu {
 public:
-    SceneGpu(Context& ctx, const Scene& scene);
+    // `emitters_as_lights` false: no emitter clusters (emission lights through the voxels only).
+    SceneGpu(Context& ctx, const Scene& scene, bool emitters_as_lights = true);
 
     const std::vector<GpuMesh>& meshes() const { return meshes_; }
     Buffer& materials() { return materials_; }

@@ -64,22 +64,19 @@ void faces_seen(vec3 d, CS_OUT(ivec3) faces, CS_OUT(vec3) weights) {
 // What a cone along d sees of a voxel through the 3 faces it sees (faces_seen: `weights`), from
 // each face's (premultiplied radiance, occlusion) sample s0, s1, s2 in face order x, y, z.
 // Radiance: the face blend of P13, premultiplied radiance over occlusion, so the light of the
-// covered part. Opacity: each face's occlusion is what blocks rays along its axis, and a
-// diagonal ray crosses the blockers of every axis it moves along, so the transmittances
-// multiply with exponents |d_a| (optical depths add): a roof opaque only to vertical rays is
-// opaque to a diagonal cone too, where a blend of occlusions would let half through (the
-// leak into covered spaces). Returns (radiance * opacity, opacity): premultiplied again by the
-// opacity the march composites with.
+// covered part. Occlusion: a face's occlusion is the fraction of rays along its axis that cross
+// a surface in the voxel, and a ray travelling a voxel along d moves |d_a| of a voxel along axis
+// a, so it crosses surfaces at the rate sum_a |d_a| occlusion_a per voxel of length (what
+// cone_march accumulates). A roof opaque to vertical rays is so to a diagonal cone too (rate
+// |d_y| per voxel, for the 1 / |d_y| voxels it takes to cross it), where a blend of occlusions
+// by |d_a| / sum |d| let up to 1 - 1 / sqrt 3 through: the leak into covered spaces. Returns
+// (radiance * rate, rate), the premultiplied form the march divides back.
 vec4 seen_through_faces(vec3 d, vec3 weights, vec4 s0, vec4 s1, vec4 s2) {
     float occlusion = weights.x * s0.w + weights.y * s1.w + weights.z * s2.w;
     vec3 premultiplied = weights.x * vec3(s0) + weights.y * vec3(s1) + weights.z * vec3(s2);
-    // Clamped so pow() never sees 0^0 (an axis the cone does not move along).
-    float transmittance = pow(clamp(1.0f - s0.w, 1e-4f, 1.0f), abs(d.x)) *
-                          pow(clamp(1.0f - s1.w, 1e-4f, 1.0f), abs(d.y)) *
-                          pow(clamp(1.0f - s2.w, 1e-4f, 1.0f), abs(d.z));
-    float opacity = 1.0f - transmittance;
+    float rate = abs(d.x) * s0.w + abs(d.y) * s1.w + abs(d.z) * s2.w;
     vec3 radiance = occlusion > 1e-4f ? premultiplied / occlusion : vec3(0.0f);
-    return vec4(radiance * opacity, opacity);
+    return vec4(radiance * rate, rate);
 }
 
 // Level whose voxels match a cone footprint of diameter `diameter` at p: the finest level
@@ -91,12 +88,6 @@ int level_for_footprint(vec3 p, float diameter, int min_level) {
     for (; l < cascade_count(); ++l)
         if (cascade.levels[l].min_index.w != 0 && inside_level(l, p, 1.0f)) return l;
     return -1;
-}
-
-// Opacity of a sample taken over half a voxel (every trace steps half a voxel of the level it
-// samples) from a voxel whose opacity across its whole width is a: 1 - (1 - a)^(1/2).
-float opacity_for_half_voxel_step(float a) {
-    return 1.0f - sqrt(clamp(1.0f - a, 0.0f, 1.0f));
 }
 
 #endif

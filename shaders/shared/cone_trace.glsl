@@ -44,8 +44,9 @@ struct ConeStep {
     vec3 coord;      // continuous voxel coordinate of `position` in `level`
 };
 
-// What one step sampled: the voxel's opacity across its width and up to three radiances
-// behind it (P10: one trace, several textures; unused ones are 0).
+// What one step sampled: the rate at which the cone crosses the voxel's surfaces per voxel of
+// length (`occlusion`, seen_through_faces()) and up to three radiances premultiplied by it
+// (P10: one trace, several textures; unused ones are 0).
 struct ConeFetch {
     float occlusion;
     vec3 radiance;
@@ -90,9 +91,15 @@ ConeFetch cone_fetch_occlusion(float occlusion) {
     return f;
 }
 
-// The march. Steps are half a voxel of the level sampled, and each sample's opacity is that of
-// half a voxel (opacity_for_half_voxel_step): where the footprint outgrows the top level (P16) a
-// longer step would jump over walls one voxel thick. The level is the one whose voxels match
+// The march. Steps are half a voxel of the level sampled: where the footprint outgrows the top
+// level (P16) a longer step would jump over walls one voxel thick. Occlusion accumulates
+// linearly: a sample's `occlusion` is the rate at which the cone crosses the voxel's surfaces
+// per voxel of length (seen_through_faces), the cone has crossed the sum of rate x step, and
+// lets through 1 - that. A surface is one plane in its voxel, so the chance a ray meets it grows
+// with the distance it travels across the plane's axis, and is certain once it has crossed the
+// voxel: a wall one voxel thick, smeared over two by the trilinear filter, still adds up to one
+// crossing whatever the sampling phase (with opacities compounded per step it let 10-25 %
+// through), and a cone running alongside a wall crosses it only as fast as it closes on it. The level is the one whose voxels match
 // the footprint, never finer than the start level (level_for_footprint).
 // The end of the cone: it stops before `ray.end`, when it leaves the top cascade (P16: then the
 // cone ends in the sky), or when it is nearly opaque. It has escaped, and the sky shows through
@@ -106,6 +113,7 @@ ConeResult cone_march(ConeRay ray, int what) {
     res.radiance2 = vec3(0.0f);
     res.escaped = false;
     float transmittance = 1.0f;
+    float crossed = 0.0f;  // surfaces crossed so far (sum of rate x step in voxels)
     float t = ray.start;
     for (int i = 0; i < CONE_MAX_STEPS && transmittance > CONE_MIN_TRANSMITTANCE && t < ray.end; ++i) {
         ConeStep at;
@@ -119,15 +127,17 @@ ConeResult cone_march(ConeRay ray, int what) {
         }
         at.coord = level_coord(at.level, at.position);
         ConeFetch s = cone_fetch(what, ray, at);
-        float alpha = opacity_for_half_voxel_step(s.occlusion);
-        // Radiance of a partly covered voxel is the covered part's: weight it by alpha / occlusion.
+        float before = transmittance;
+        crossed += 0.5f * s.occlusion;
+        transmittance = max(0.0f, 1.0f - crossed);
+        // What this step stopped shines with the radiance of the voxel's covered part
+        // (radiance premultiplied by the rate, over the rate).
         if (s.occlusion > 1e-4f) {
-            float k = transmittance * alpha / s.occlusion;
+            float k = (before - transmittance) / s.occlusion;
             res.radiance += k * s.radiance;
             res.radiance1 += k * s.radiance1;
             res.radiance2 += k * s.radiance2;
         }
-        transmittance *= 1.0f - alpha;
         t += 0.5f * level_voxel(at.level);
     }
     if (t >= cascade.cone.w) res.escaped = true;

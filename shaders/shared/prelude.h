@@ -42,7 +42,6 @@ using glm::max;
 using glm::min;
 using glm::mix;
 using glm::normalize;
-using glm::pow;
 using glm::sqrt;
 }  // namespace cs::glsl
 #else

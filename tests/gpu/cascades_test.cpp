@@ -150,7 +150,7 @@ TEST_F(CascadesTest, BouncesInAClosedWhiteBoxEachAddLess) {
     add_box(s, "lamp", {1.3f, 2.72f, 1.3f}, {1.9f, 2.78f, 1.9f}, 1);
     auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all", "bounce.boost_scale=0"}, 6);
     auto& t = r->cascades()->textures();
-    const VolumeSnapshot input = snapshot_volume(t.input), direct = snapshot_volume(t.direct),
+    const VolumeSnapshot direct = snapshot_volume(t.direct),
                          bounce = snapshot_volume(t.bounce), bb = snapshot_volume(t.bounce_bounce);
     double d = 0, b = 0, second = 0;
     for (int f = 0; f < 6; ++f)
@@ -160,8 +160,8 @@ TEST_F(CascadesTest, BouncesInAClosedWhiteBoxEachAddLess) {
                     for (int c = 0; c < 3; ++c) {
                         d += at(direct, f, 0, i, j, k, c);
                         b += at(bounce, f, 0, i, j, k, c);
-                        second += at(bb, f, 0, i, j, k, c) - at(input, f, 0, i, j, k, c) - at(direct, f, 0, i, j, k, c) -
-                                  at(bounce, f, 0, i, j, k, c);
+                        // The lamp is a light (lights.emitters): Bounce-Bounce leaves its emission out.
+                        second += at(bb, f, 0, i, j, k, c) - at(direct, f, 0, i, j, k, c) - at(bounce, f, 0, i, j, k, c);
                     }
     std::printf("closed white box (albedo 0.8): direct %.2f, first bounce %.2f, second bounce %.2f\n", d, b, second);
     EXPECT_GT(d, 0.0);
@@ -232,8 +232,8 @@ TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
 
 // The pre-combined texture (P13) against its definition, worked out here from the face
 // textures: per direction d, the radiance is the face blend of premultiplied light over the
-// face blend of occlusion, and the opacity is 1 - prod_a (1 - occlusion_a)^|d_a| (optical
-// depths add along a diagonal), with the radiance premultiplied by that opacity again.
+// face blend of occlusion, and the alpha is the rate at which a ray along d crosses surfaces,
+// sum_a |d_a| occlusion_a per voxel of length, with the radiance premultiplied by that rate.
 TEST_F(CascadesTest, PrecombinedIsEachDirectionsViewOfItsThreeFaces) {
     Scene s = empty_scene(glm::vec3(1.605f));
     add_room(s, 0);
@@ -255,18 +255,17 @@ TEST_F(CascadesTest, PrecombinedIsEachDirectionsViewOfItsThreeFaces) {
         for (int k = 0; k < kR; ++k)
             for (int j = 0; j < kR; ++j)
                 for (int i = 0; i < kR; ++i) {
-                    double occlusion = 0, transmittance = 1;
+                    double occlusion = 0, rate = 0;
                     glm::dvec3 premultiplied(0.0);
                     for (int a = 0; a < 3; ++a) {
                         const double o = at(occ, faces[a], 0, i, j, k, 0);
                         occlusion += w[a] * o;
-                        transmittance *= std::pow(std::clamp(1.0 - o, 1e-4, 1.0), std::abs(dir[a]));
+                        rate += std::abs(dir[a]) * o;
                         for (int c = 0; c < 3; ++c) premultiplied[c] += w[a] * at(bb, faces[a], 0, i, j, k, c);
                     }
-                    const double opacity = 1.0 - transmittance;
-                    if (std::abs(opacity - occlusion) > 0.05) ++unlike_a_blend;
+                    if (std::abs(rate - occlusion) > 0.05) ++unlike_a_blend;
                     for (int c = 0; c < 4; ++c) {
-                        const double want = c == 3 ? opacity : (occlusion > 1e-4 ? premultiplied[c] / occlusion * opacity : 0.0);
+                        const double want = c == 3 ? rate : (occlusion > 1e-4 ? premultiplied[c] / occlusion * rate : 0.0);
                         const double got = at(pre, d, 0, i, j, k, c);
                         max_err = std::max(max_err, std::abs(got - want) / std::max(1.0, std::abs(want)));
                         ++checked;
@@ -276,7 +275,7 @@ TEST_F(CascadesTest, PrecombinedIsEachDirectionsViewOfItsThreeFaces) {
     EXPECT_LT(max_err, 3e-3) << "relative to max(1, value), over " << checked << " values (RGBA16F storage)";
     // The block's partly covered surface voxels are where the rule differs from a blend of the
     // faces' occlusion (which let the sky through roofs along diagonals).
-    EXPECT_GT(unlike_a_blend, 1000) << "voxel-directions whose opacity differs from the occlusion blend by > 0.05";
+    EXPECT_GT(unlike_a_blend, 1000) << "voxel-directions whose rate differs from the occlusion blend by > 0.05";
 }
 
 // P12 with premultiplied light: a lit one-voxel surface keeps its power in every level. A white

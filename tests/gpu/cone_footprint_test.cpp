@@ -29,7 +29,10 @@ TEST_F(ConeFootprintGpuTest, CpuConesGiveTheScreenTracesIrradiance) {
     Renderer::declare_params(params);
     for (const auto& [name, value] : scene.params) ASSERT_TRUE(params.set(name, value).ok());
     // Full resolution, so the screen trace's pixel is the picked pixel (no upscale).
-    for (const char* s : {"trace.scale=1", "cascades.schedule=all", "cascades.count=4", "cascades.resolution=16"}) ASSERT_TRUE(params.set_assignment(s).ok());
+    // lights.emitters=false: the Cornell light lights through the voxels, so the 16 cones are the
+    // whole irradiance (the cone view shows cones, not the emitters' own shadow cones).
+    for (const char* s : {"trace.scale=1", "cascades.schedule=all", "cascades.count=4", "cascades.resolution=16", "lights.emitters=false"})
+        ASSERT_TRUE(params.set_assignment(s).ok());
     const uint32_t w = 64, h = 48;
     Renderer renderer(ctx(), scene, params, w, h);
     for (int f = 0; f < 3; ++f) renderer.render_frame(f / 30.0);
