@@ -162,8 +162,8 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         return next(s for s in self.q[scene]["stages"] if s["view"] == view)
 
     def test_sun_sky_point_and_area_light_within_5_percent(self):
-        # sun 0.999 (0.999), sky 0.958 (0.991: the diagonal opacity rule costs 3 %), point light
-        # 0.991 (0), area light 0.990 (0.237), at 160x90.
+        # sun 0.999 (0.999), sky 0.987 (0.991), point light 0.991 (0), area light 0.990 (0.237),
+        # at 160x90.
         for scene in ["probe:sun", "probe:sky", "probe:point-light", "probe:area-light"]:
             self.assertAlmostEqual(self.ratio_to_exact(scene), 1.0, delta=0.05, msg=scene)
 
@@ -175,11 +175,11 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         self.assertLess(irr["relative_rmse"], 0.15)
 
     def test_leak_through_two_voxel_walls(self):
-        # 2.5 % at 160x90 (3.3 % before). The target, 1 %, is not met (README "Quality").
-        self.assertLess(self.q["probe:sealed-box-2"]["probe"]["leak"]["fraction_conescope"], 0.03)
+        # 1.3 % at 160x90 (3.3 % before). The target, 1 %, is not met (README "Quality").
+        self.assertLess(self.q["probe:sealed-box-2"]["probe"]["leak"]["fraction_conescope"], 0.02)
 
     def test_cornell_irradiance(self):
-        # 0.74 of the reference at 160x90 (0.10 before). The target, within 5 %, is not met.
+        # 0.735 of the reference at 160x90 (0.10 before). The target, within 5 %, is not met.
         self.assertGreater(self.stage("cornell", "irradiance")["mean_ratio"], 0.6)
         self.assertLess(self.stage("cornell", "irradiance")["mean_ratio"], 1.05)
 

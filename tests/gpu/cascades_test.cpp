@@ -219,15 +219,16 @@ double sealed_room_leak(CascadesTest& t, float wall) {
 }
 
 TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
-    // Walls two voxels of level 1 thick (0.4 m): the light stays out.
+    // Walls two voxels of level 1 thick (0.4 m): the light stays out (measured 0.0000; 0.0013
+    // with opacities compounded per step, before issue 12's linear crossing count).
     const double thick = sealed_room_leak(*this, 0.4f);
     std::printf("sealed box, 0.4 m walls: leaked fraction (inside / outside radiance) = %.4f\n", thick);
-    EXPECT_LT(thick, 0.02);
-    // Walls one voxel of level 1 thick (0.2 m): trilinear samples of a one-voxel wall never
-    // reach full opacity with half-voxel steps, so some light gets through. Reported, bounded.
+    EXPECT_LT(thick, 0.001);
+    // Walls one voxel of level 1 thick (0.2 m): the trilinear smear of a one-voxel wall still adds
+    // up to one crossing (cone_march), so little gets through: measured 0.0093 (0.0216 before).
     const double thin = sealed_room_leak(*this, 0.2f);
     std::printf("sealed box, 0.2 m walls: leaked fraction (inside / outside radiance) = %.4f\n", thin);
-    EXPECT_LT(thin, 0.10);
+    EXPECT_LT(thin, 0.015);
 }
 
 // The pre-combined texture (P13) against its definition, worked out here from the face
