@@ -40,8 +40,10 @@ test: build
 # Skipped (SANITIZE_SKIP, a ctest -E regex):
 #   capture_fuzz: it builds and runs its own clang ASan+UBSan fuzzer; a second copy adds
 #                 minutes and checks nothing new.
+#   quality_light_tests: six 40-frame quality runs whose figures `make test` checks; under
+#                 ASan they outrun any timeout, and quality_cli_tests runs the same code.
 SANITIZE_DIR ?= build-sanitize
-SANITIZE_SKIP ?= ^capture_fuzz$$
+SANITIZE_SKIP ?= ^(capture_fuzz|quality_light_tests)$$
 SANITIZE_EXITCODE ?= 86
 SANITIZE_ENV = \
   ASAN_OPTIONS=halt_on_error=1:exitcode=$(SANITIZE_EXITCODE) \

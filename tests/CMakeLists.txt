@@ -101,13 +101,23 @@ add_test(NAME quality_cli_tests
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(quality_cli_tests PROPERTIES
   ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_QUALITY_BASELINE=${CMAKE_SOURCE_DIR}/docs/quality-baseline.json"
-  LABELS cli TIMEOUT 1500)
+  LABELS cli TIMEOUT 900)
+
+# Issue 12's light against the exact answers (quality_test.LightAgainstTheExactAnswers, six
+# 40-frame quality runs): its own entry, so it runs beside the rest (make test-sanitize skips it).
+add_test(NAME quality_light_tests
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v quality_test.LightAgainstTheExactAnswers
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(quality_light_tests PROPERTIES
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_QUALITY_BASELINE=${CMAKE_SOURCE_DIR}/docs/quality-baseline.json;CONESCOPE_QUALITY_LIGHT=1"
+  LABELS cli TIMEOUT 900)
 
 # The longest tests start first (ctest -j orders by COST; a clean clone has no timing history),
 # so they overlap the many short ones instead of running alone at the end. Seconds seen here.
 set_tests_properties(capture_cli_tests PROPERTIES COST 190)
 set_tests_properties(capture_fuzz PROPERTIES COST 190)
-set_tests_properties(quality_cli_tests PROPERTIES COST 540)
+set_tests_properties(quality_cli_tests PROPERTIES COST 250)
+set_tests_properties(quality_light_tests PROPERTIES COST 300)
 set_tests_properties(gui_tests PROPERTIES COST 130)
 set_tests_properties(cli_tests PROPERTIES COST 95)
 

@@ -134,6 +134,7 @@ class QualityOnProbes(unittest.TestCase):
         self.assertIn("exists", r.stderr)
 
 
+@unittest.skipUnless(os.environ.get("CONESCOPE_QUALITY_LIGHT") == "1", "the quality_light_tests ctest entry runs it")
 class LightAgainstTheExactAnswers(unittest.TestCase):
     """Issue 12's figures, each against the exact answer or the reference, at 64x36 and 40
     frames (the ctz schedule has filled all 6 levels by frame 32). Each assert fails if the fix
