@@ -79,11 +79,23 @@ vec4 seen_through_faces(vec3 d, vec3 weights, vec4 s0, vec4 s1, vec4 s2) {
     return vec4(radiance * rate, rate);
 }
 
-// Level whose voxels match a cone footprint of diameter `diameter` at p: the finest level
-// >= min_level that contains p (one voxel of margin), or -1 once the cone has left the top
-// level (P16: clamped to the top cascade, then the cone ends).
+// A cone samples the level whose voxels are a quarter to a half of its footprint's diameter, not
+// a half to the whole of it: a trilinear sample reaches a voxel to each side, so one of voxels
+// as wide as the footprint sees twice the cone's width, and with the 16 cones' aperture (the
+// footprint is 1.1 x the distance) back to the cone's own start. Measured on probe:courtyard
+// (issue 12): the court's floor in shadow got 0.19 of the path tracer's light with voxels of
+// the footprint's size and 0.42 with half of it; the 2-voxel sealed box leaked 1.3 % and 0.15 %;
+// an open floor under the sky 0.987 and 0.997. The march steps one of these voxels (as many
+// steps as before), see cone_march.
+#define CONE_FOOTPRINT_IN_VOXELS 2.0f
+
+// Level for a cone footprint of diameter `diameter` at p: the finest level >= min_level whose
+// voxels are at most diameter / CONE_FOOTPRINT_IN_VOXELS and that contains p (one voxel of
+// margin), or -1 once the cone has left the top level (P16: clamped to the top cascade, then
+// the cone ends).
 int level_for_footprint(vec3 p, float diameter, int min_level) {
-    int l = max(min_level, int(floor(log2(max(diameter / level_voxel(0), 1.0f)) * cascade.bounce.z)));
+    int l = max(min_level,
+                int(floor(log2(max(diameter / (CONE_FOOTPRINT_IN_VOXELS * level_voxel(0)), 1.0f)) * cascade.bounce.z)));
     l = min(l, cascade_count() - 1);  // P16: a footprint wider than the top level's voxels samples the top level
     for (; l < cascade_count(); ++l)
         if (cascade.levels[l].min_index.w != 0 && inside_level(l, p, 1.0f)) return l;

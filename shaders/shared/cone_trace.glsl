@@ -91,16 +91,17 @@ ConeFetch cone_fetch_occlusion(float occlusion) {
     return f;
 }
 
-// The march. Steps are half a voxel of the level sampled: where the footprint outgrows the top
-// level (P16) a longer step would jump over walls one voxel thick. Occlusion accumulates
-// linearly: a sample's `occlusion` is the rate at which the cone crosses the voxel's surfaces
-// per voxel of length (seen_through_faces), the cone has crossed the sum of rate x step, and
-// lets through 1 - that. A surface is one plane in its voxel, so the chance a ray meets it grows
-// with the distance it travels across the plane's axis, and is certain once it has crossed the
-// voxel: a wall one voxel thick, smeared over two by the trilinear filter, still adds up to one
-// crossing whatever the sampling phase (with opacities compounded per step it let 10-25 %
-// through), and a cone running alongside a wall crosses it only as fast as it closes on it. The level is the one whose voxels match
-// the footprint, never finer than the start level (level_for_footprint).
+// The march. Steps are one voxel of the level sampled, whose voxels are half the footprint or
+// less (level_for_footprint); a longer step would jump over walls one voxel thick, where the
+// footprint outgrows the top level (P16) too. Occlusion accumulates linearly: a sample's
+// `occlusion` is the rate at which the cone crosses the voxel's surfaces per voxel of length
+// (seen_through_faces), the cone has crossed the sum of rate x step, and lets through 1 - that.
+// A surface is one plane in its voxel, so the chance a ray meets it grows with the distance it
+// travels across the plane's axis, and is certain once it has crossed the voxel: a wall one
+// voxel thick, smeared over two by the trilinear filter, still adds up to one crossing whatever
+// the sampling phase (the trilinear weights of samples a voxel apart sum to one; with opacities
+// compounded per step it let 10-25 % through), and a cone running alongside a wall crosses it
+// only as fast as it closes on it. The level is never finer than the start level.
 // The end of the cone: it stops before `ray.end`, when it leaves the top cascade (P16: then the
 // cone ends in the sky), or when it is nearly opaque. It has escaped, and the sky shows through
 // what it lets through, if it left the top cascade or reached the cones' end (cascade.cone.w),
@@ -128,7 +129,7 @@ ConeResult cone_march(ConeRay ray, int what) {
         at.coord = level_coord(at.level, at.position);
         ConeFetch s = cone_fetch(what, ray, at);
         float before = transmittance;
-        crossed += 0.5f * s.occlusion;
+        crossed += s.occlusion;
         transmittance = max(0.0f, 1.0f - crossed);
         // What this step stopped shines with the radiance of the voxel's covered part
         // (radiance premultiplied by the rate, over the rate).
@@ -138,7 +139,7 @@ ConeResult cone_march(ConeRay ray, int what) {
             res.radiance1 += k * s.radiance1;
             res.radiance2 += k * s.radiance2;
         }
-        t += 0.5f * level_voxel(at.level);
+        t += level_voxel(at.level);
     }
     if (t >= cascade.cone.w) res.escaped = true;
     res.transmittance = transmittance;

@@ -150,6 +150,12 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
             assert r.returncode == 0, f"{scene}: {r.stderr}"
             with open(os.path.join(out, "quality.json")) as f:
                 cls.q[scene] = json.load(f)
+        # The courtyard's regions need more pixels than 64x36 leaves them (their edges are cut).
+        out = os.path.join(cls.tmp.name, "probe-courtyard")
+        r = conescope("quality", "--scene", "probe:courtyard", "--size", "96x54", "--frames", "40", "--spp", "16", "--out", out)
+        assert r.returncode == 0, f"probe:courtyard: {r.stderr}"
+        with open(os.path.join(out, "quality.json")) as f:
+            cls.q["probe:courtyard"] = json.load(f)
 
     @classmethod
     def tearDownClass(cls):
@@ -176,8 +182,22 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         self.assertLess(irr["relative_rmse"], 0.15)
 
     def test_leak_through_two_voxel_walls(self):
-        # 1.3 % at 160x90 (3.3 % before). The target, 1 %, is not met (README "Quality").
-        self.assertLess(self.q["probe:sealed-box-2"]["probe"]["leak"]["fraction_conescope"], 0.02)
+        # The target: under 1 %. 0.15 % at 160x90 with cones sampling voxels half their footprint
+        # (1.3 % with voxels of the footprint's size, 3.3 % before the linear crossing count).
+        self.assertLess(self.q["probe:sealed-box-2"]["probe"]["leak"]["fraction_conescope"], 0.01)
+
+    def test_courtyard_regions(self):
+        # Against the reference, at 96x54 (160x90 in brackets): sunlit floor 0.842 (0.838),
+        # shadowed floor 0.419 (0.416), covered walls 0.119 (0.125). The targets (within 10, 25
+        # and 25 %) are not met (README "Quality"); these bounds fail if cones go back to voxels
+        # of their footprint's size (0.77, 0.19, 0.19) or light gets lost on the way.
+        ratio = {g["name"]: g["ratio"] for g in self.q["probe:courtyard"]["probe"]["regions"]}
+        self.assertGreater(ratio["sunlit-floor"], 0.80)
+        self.assertLess(ratio["sunlit-floor"], 1.10)
+        self.assertGreater(ratio["shadowed-floor"], 0.35)
+        self.assertLess(ratio["shadowed-floor"], 1.25)
+        self.assertGreater(ratio["covered-walls"], 0.08)
+        self.assertLess(ratio["covered-walls"], 1.25)
 
     def test_cornell_irradiance(self):
         # 0.735 of the reference at 160x90 (0.10 before). The target, within 5 %, is not met.
