@@ -29,6 +29,7 @@ add_executable(unit_tests
   unit/camera_path_test.cpp
   unit/shader_watcher_test.cpp
   unit/barrier_plan_test.cpp
+  unit/progress_line_test.cpp
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)

@@ -14,6 +14,7 @@ add_library(cs_workbench STATIC
   shader_watcher.cpp
   reference_command.cpp
   quality_command.cpp
+  progress_line.cpp
 )
 target_include_directories(cs_workbench PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(cs_workbench PRIVATE ${CS_WARNINGS})

@@ -10,6 +10,7 @@
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
 #include "core/snapshot.h"
+#include "workbench/progress_line.h"
 
 #include <cmath>
 
@@ -63,11 +64,13 @@ int bench_cascades_command(const BenchOptions& o) {
         variants.push_back(std::move(v));
     }
     std::printf("bench: %d warm-up + %d measured frames per variant, interleaved\n", warmup, measured);
+    ProgressLine progress("bench", "frame", warmup + measured);
     for (int f = 0; f < warmup + measured; ++f) {
         for (auto& v : variants) {
             v.renderer->render_frame(f * kFrameSeconds);
             v.renderer->finish();  // one variant at a time on the device: no overlap between them
         }
+        progress.update(f + 1);
     }
     for (auto& v : variants) {
         const PassGraph& graph = v.renderer->graph();
@@ -225,9 +228,18 @@ int bench_trace_command(const BenchOptions& o) {
     std::fflush(stdout);
     // Both ctz renderers see the same frames, so their cascades are bit-identical; the `all`
     // renderer converges to the same state of a static scene.
-    for (int f = 0; f < warmup; ++f)
-        for (int i = 0; i < 2; ++i) renderers[size_t(i)]->render_frame(f * kFrameSeconds);
-    for (int f = 0; f < (1 << (count - 1)); ++f) renderers[2]->render_frame(f * kFrameSeconds);
+    {
+        const int all_frames = 1 << (count - 1);
+        ProgressLine progress("bench: warm-up", "frame", 2 * warmup + all_frames);
+        for (int f = 0; f < warmup; ++f) {
+            for (int i = 0; i < 2; ++i) renderers[size_t(i)]->render_frame(f * kFrameSeconds);
+            progress.update(2 * (f + 1));
+        }
+        for (int f = 0; f < all_frames; ++f) {
+            renderers[2]->render_frame(f * kFrameSeconds);
+            progress.update(2 * warmup + f + 1);
+        }
+    }
     for (int i = 0; i < 3; ++i) {
         renderers[size_t(i)]->finish();
         (void)params[size_t(i)]->set("cascades.paused", "true");
@@ -238,6 +250,7 @@ int bench_trace_command(const BenchOptions& o) {
     // variants interleave frame by frame, one at a time on the device.
     const double t = (warmup - 1) * kFrameSeconds;
     // One unmeasured frame per variant first: lavapipe compiles a pipeline at its first dispatch.
+    ProgressLine measuring("bench: measured", "frame", o.session.frames + 1);
     for (int f = -1; f < o.session.frames; ++f) {
         for (auto& v : variants) {
             ParamRegistry& p = *params[size_t(v.renderer)];
@@ -252,6 +265,7 @@ int bench_trace_command(const BenchOptions& o) {
             if (f + 1 == o.session.frames) v.image = snapshot_image(r.radiance());
             for (const auto& [name, value] : v.params) p.reset(name);
         }
+        measuring.update(f + 2);
     }
     // The schedule: the amortized cascade update of ctz against all, over one ctz cycle.
     const int cycle = 1 << (count - 1);

@@ -11,6 +11,7 @@
 #include "workbench/capture_command_common.h"
 #include "workbench/capture_commands.h"
 #include "workbench/capture_session.h"
+#include "workbench/progress_line.h"
 
 namespace cs {
 
@@ -144,6 +145,7 @@ int record_frames(const RecordOptions& o, Session& session, const CaptureHeader&
     auto writer = CaptureWriter::create(o.output, header);
     if (!writer) return fail(writer.error().message);
     std::printf("recording %d frames to %s\n", o.session.frames, o.output.c_str());
+    const auto started = std::chrono::steady_clock::now();
     for (int f = 0; f < o.session.frames; ++f) {
         const CaptureFrame inputs = frame_inputs(f, cameras, changes);
         auto rebuild = apply_param_changes(session.params, inputs);
@@ -164,8 +166,9 @@ int record_frames(const RecordOptions& o, Session& session, const CaptureHeader&
         // A write that fails now (a full disk) is trouble on the way, not bad input: exit 1;
         // the frames before it are in the file.
         if (auto s = writer.value()->write_frame(rendered->frame, images, volumes); !s) return fail(s.error().message, 1);
-        std::printf("  frame %d: %.1f ms, %zu outputs hashed, %zu images and %zu volumes stored\n", f,
-                    rendered->frame.cpu_frame_ms, rendered->frame.outputs.size(), images.size(), volumes.size());
+        std::printf("  frame %d/%d: %.1f ms, %zu outputs hashed, %zu images and %zu volumes stored%s\n", f + 1,
+                    o.session.frames, rendered->frame.cpu_frame_ms, rendered->frame.outputs.size(), images.size(),
+                    volumes.size(), time_left(started, f + 1, o.session.frames).c_str());
         std::fflush(stdout);
     }
     if (auto s = writer.value()->finish(utc_now_iso8601()); !s) return fail(s.error().message, 1);

@@ -12,6 +12,7 @@
 #include "workbench/capture_commands.h"
 #include "workbench/capture_session.h"
 #include "workbench/output_dir.h"
+#include "workbench/progress_line.h"
 
 namespace cs {
 
@@ -216,6 +217,7 @@ Status replay_frames(const ReplayOptions& o, const CaptureReader& capture, const
                      Context& ctx, bool same_dev, int from, int to, CaptureWriter* updater, ReplayTally& tally) {
     const CaptureHeader& h = capture.header();
     CaptureRenderer cr;
+    const auto started = std::chrono::steady_clock::now();
     for (int f = 0; f <= to; ++f) {
         const CaptureFrame& recorded = capture.frame(uint32_t(f));
         auto rebuild = apply_param_changes(params, recorded);
@@ -233,7 +235,8 @@ Status replay_frames(const ReplayOptions& o, const CaptureReader& capture, const
         if (updater)
             if (Status s = write_updated_frame(*updater, capture, f, *rendered, *cr.renderer); !s) return s;
         if (Status s = check_frame(capture, f, recorded, *rendered, same_dev, o.check, tally); !s) return s;
-        std::printf("  frame %d: %.1f ms\n", f, rendered->frame.cpu_frame_ms);
+        std::printf("  frame %d (%d of %d): %.1f ms%s\n", f, f - from + 1, to - from + 1, rendered->frame.cpu_frame_ms,
+                    time_left(started, f + 1, to + 1).c_str());
         std::fflush(stdout);
         if (!o.out.empty() && f == to) {
             if (auto s = write_exr(o.out + "/final.exr", rendered->images.at("final")); !s) return s;

@@ -17,6 +17,7 @@
 #include "core/reference/path_tracer.h"
 #include "core/reference/probe_regions.h"
 #include "core/scene/probe_scenes.h"
+#include "workbench/progress_line.h"
 #include "workbench/reference_command.h"
 
 namespace cs {
@@ -233,7 +234,11 @@ int quality_command(const QualityOptions& o) {
     std::map<std::string, ImageSnapshot> conescope;
     {
         Renderer renderer(ctx, session.scene, session.params, session.size.width, session.size.height);
-        for (int f = 0; f < o.session.frames; ++f) renderer.render_frame(f * kFrameSeconds);
+        ProgressLine progress("quality: ConeScope", "frame", o.session.frames);
+        for (int f = 0; f < o.session.frames; ++f) {
+            renderer.render_frame(f * kFrameSeconds);
+            progress.update(f + 1);
+        }
         renderer.finish();
         std::printf("conescope: %d frames rendered\n", o.session.frames);
         if (!renderer.cone_traced()) {

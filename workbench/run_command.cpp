@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/cascades/cascade_export.h"
+#include "workbench/progress_line.h"
 #include "core/cascades/cascades.h"
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
@@ -88,8 +89,13 @@ int run_command(const RunOptions& o) {
     {
         Renderer renderer(ctx, session.scene, session.params, session.size.width, session.size.height);
         const auto start = std::chrono::steady_clock::now();
+        // --progress N: a plain line with the memory every N frames (the soak tests read it);
+        // otherwise the one progress line.
+        ProgressLine progress("run", "frame", o.session.frames,
+                              o.progress_every > 0 ? ProgressLine::Mode::Off : ProgressLine::Mode::Auto);
         for (int f = 0; f < o.session.frames; ++f) {
             renderer.render_frame(f * kFrameSeconds);
+            progress.update(f + 1);
             if (o.progress_every > 0 && ((f + 1) % o.progress_every == 0 || f + 1 == o.session.frames)) {
                 const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                 std::fprintf(stderr, "run: frame %d/%d, %.1f s, rss %.1f MiB\n", f + 1, o.session.frames, s, resident_mib());
@@ -134,7 +140,11 @@ int export_cascades_command(const ExportOptions& o) {
     std::vector<std::string> written;
     {
         Renderer renderer(ctx, session.scene, session.params, session.size.width, session.size.height);
-        for (int f = 0; f < o.session.frames; ++f) renderer.render_frame(f * kFrameSeconds);
+        ProgressLine progress("export", "frame", o.session.frames);
+        for (int f = 0; f < o.session.frames; ++f) {
+            renderer.render_frame(f * kFrameSeconds);
+            progress.update(f + 1);
+        }
         renderer.finish();
         const double last_time = (o.session.frames - 1) * kFrameSeconds;
         if (auto s = export_cascades(*renderer.cascades(), session.scene, last_time, o.session.out, o.only, written); !s)

@@ -204,6 +204,40 @@ class ExportCascades(unittest.TestCase):
             self.assertIn("cascades.resolution", r.stderr)
 
 
+class ProgressOnATerminal(unittest.TestCase):
+    """Long work shows progress (workbench/progress_line.h): on a terminal one line rewritten in
+    place with frames done, the rate and the time left; into a pipe nothing for short work."""
+
+    def test_run_rewrites_one_line_on_a_terminal(self):
+        import pty
+        master, slave = pty.openpty()
+        with tempfile.TemporaryDirectory() as tmp:
+            p = subprocess.Popen([EXE, "run", "--scene", "probe:sun", "--frames", "3", "--size", "32x18",
+                                  "--out", tmp, "--force"], stdout=subprocess.DEVNULL, stderr=slave)
+            os.close(slave)
+            err = b""
+            while True:
+                try:
+                    chunk = os.read(master, 4096)
+                except OSError:  # the child closed the terminal
+                    break
+                if not chunk:
+                    break
+                err += chunk
+            self.assertEqual(p.wait(timeout=300), 0, err)
+            os.close(master)
+        text = err.decode(errors="replace")
+        self.assertIn("\rrun: frame 3/3", text)
+        self.assertIn(", done", text)
+        self.assertTrue(text.rstrip(" ").endswith("\n"), repr(text[-80:]))
+
+    def test_short_run_into_a_pipe_prints_no_progress(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = conescope("run", "--scene", "probe:sun", "--frames", "2", "--size", "32x18", "--out", tmp, "--force")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertNotIn("run: frame", r.stderr)
+
+
 class Help(unittest.TestCase):
     def test_help_everywhere(self):
         for args in (["--help"], ["run", "--help"], ["devices", "--help"], ["params", "--help"],
