@@ -15,7 +15,8 @@ layout(set = 0, binding = 2) uniform sampler2D gbuffer_normal;
 layout(set = 0, binding = 3) uniform sampler2D low_irradiance;
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D out_irradiance;
 layout(set = 0, binding = 5, rgba8) uniform writeonly image2D out_fail_mask;
-layout(set = 0, binding = 6) buffer Fails { uint fail_count; uint pad0, pad1, pad2; uvec2 fail_pixels[]; };
+layout(set = 0, binding = 6) buffer Fails { uint fail_count; uint pad0, pad1, pad2; uint fail_pixels[]; };
+#include "shared/fail_list.glsl"
 layout(push_constant) uniform Push { TracePush push; };
 
 float view_depth(ivec2 pixel) {
@@ -60,6 +61,6 @@ void main() {
         return;
     }
     uint slot = atomicAdd(fail_count, 1u);
-    fail_pixels[slot] = uvec2(pixel);
+    fail_pixels[slot] = pack_fail_pixel(pixel);
     imageStore(out_fail_mask, pixel, vec4(1.0, 0.0, 1.0, 1.0));
 }

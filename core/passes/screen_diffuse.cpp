@@ -66,7 +66,8 @@ ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades
                    (h + scale_ - 1) / scale_, VK_IMAGE_USAGE_STORAGE_BIT);
     full_ = create_image_2d(ctx, "upscaled-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, scale_ == 1 ? 1 : w, scale_ == 1 ? 1 : h, VK_IMAGE_USAGE_STORAGE_BIT);
     fail_mask_ = create_image_2d(ctx, "fail-mask", VK_FORMAT_R8G8B8A8_UNORM, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
-    fails_ = Buffer(ctx, "fail-pixels", 16 + 8 * VkDeviceSize(w) * h, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+    // A count (16 bytes with padding), then a packed 32-bit pixel per fail case (shaders/shared/fail_list.glsl).
+    fails_ = Buffer(ctx, "fail-pixels", 16 + 4 * VkDeviceSize(w) * h, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                     MemoryKind::DeviceLocal);
     args_ = Buffer(ctx, "fail-dispatch-args", 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                    MemoryKind::DeviceLocal);
