@@ -85,7 +85,7 @@ vec4 seen_through_faces(vec3 d, vec3 weights, vec4 s0, vec4 s1, vec4 s2) {
 // footprint is 1.1 x the distance) back to the cone's own start. Measured on probe:courtyard
 // (issue 12): the court's floor in shadow got 0.19 of the path tracer's light with voxels of
 // the footprint's size and 0.42 with half of it; the 2-voxel sealed box leaked 1.3 % and 0.15 %;
-// an open floor under the sky 0.987 and 0.997. The march steps one of these voxels (as many
+// an open floor under the sky 0.987 and 0.997. A wide cone steps one of these voxels (as many
 // steps as before), see cone_march.
 #define CONE_FOOTPRINT_IN_VOXELS 2.0f
 

@@ -91,16 +91,21 @@ ConeFetch cone_fetch_occlusion(float occlusion) {
     return f;
 }
 
-// The march. Steps are one voxel of the level sampled, whose voxels are half the footprint or
-// less (level_for_footprint); a longer step would jump over walls one voxel thick, where the
-// footprint outgrows the top level (P16) too. Occlusion accumulates linearly: a sample's
+// The march. A step is half the footprint, within half a voxel and a voxel of the level
+// sampled (whose voxels are half the footprint or less, level_for_footprint): a wide cone
+// steps a voxel, as many steps as before the level rule changed; a narrow one (a light's
+// shadow cone, a cone near its start) keeps the half-voxel step it had, since along an oblique
+// path the sum of trilinear weights is only phase-free for steps a whole fraction of a voxel
+// across each axis. Measured against a voxel step for all: courtyard 0.843 / 0.427 / 0.141
+// against 0.838 / 0.416 / 0.125, the rest unchanged. A longer step would jump over walls one
+// voxel thick, where the footprint outgrows the top level (P16) too. Occlusion accumulates linearly: a sample's
 // `occlusion` is the rate at which the cone crosses the voxel's surfaces per voxel of length
 // (seen_through_faces), the cone has crossed the sum of rate x step, and lets through 1 - that.
 // A surface is one plane in its voxel, so the chance a ray meets it grows with the distance it
 // travels across the plane's axis, and is certain once it has crossed the voxel: a wall one
 // voxel thick, smeared over two by the trilinear filter, still adds up to one crossing whatever
-// the sampling phase (the trilinear weights of samples a voxel apart sum to one; with opacities
-// compounded per step it let 10-25 % through), and a cone running alongside a wall crosses it
+// the sampling phase (the trilinear weights of samples a voxel apart along an axis sum to one;
+// with opacities compounded per step it let 10-25 % through), and a cone running alongside a wall crosses it
 // only as fast as it closes on it. The level is never finer than the start level.
 // The end of the cone: it stops before `ray.end`, when it leaves the top cascade (P16: then the
 // cone ends in the sky), or when it is nearly opaque. It has escaped, and the sky shows through
@@ -129,7 +134,9 @@ ConeResult cone_march(ConeRay ray, int what) {
         at.coord = level_coord(at.level, at.position);
         ConeFetch s = cone_fetch(what, ray, at);
         float before = transmittance;
-        crossed += s.occlusion;
+        // Half the footprint, between half a voxel and a voxel of the level sampled.
+        float step_voxels = clamp(0.5f * at.diameter / level_voxel(at.level), 0.5f, 1.0f);
+        crossed += step_voxels * s.occlusion;
         transmittance = max(0.0f, 1.0f - crossed);
         // What this step stopped shines with the radiance of the voxel's covered part
         // (radiance premultiplied by the rate, over the rate).
@@ -139,7 +146,7 @@ ConeResult cone_march(ConeRay ray, int what) {
             res.radiance1 += k * s.radiance1;
             res.radiance2 += k * s.radiance2;
         }
-        t += level_voxel(at.level);
+        t += step_voxels * level_voxel(at.level);
     }
     if (t >= cascade.cone.w) res.escaped = true;
     res.transmittance = transmittance;

@@ -172,7 +172,7 @@ TEST(ConeView, SamplesFollowTheConeStepRules) {
         ASSERT_FALSE(c.samples.empty());
         EXPECT_FLOAT_EQ(c.samples.front().distance, pl.voxel[0]);  // first sample one voxel out
         EXPECT_FLOAT_EQ(c.split_distance, pl.split_voxels * pl.voxel[0]);
-        float previous = 0.0f;
+        float previous = 0.0f, previous_diameter = 0.0f;
         int previous_level = 0;
         bool previous_far = false;
         for (const ConeSample& s : c.samples) {
@@ -191,13 +191,16 @@ TEST(ConeView, SamplesFollowTheConeStepRules) {
             EXPECT_EQ(s.far, s.distance >= c.split_distance);
             if (previous > 0.0f) {
                 EXPECT_GT(s.distance, previous);
-                // The shared march's step (cone_trace.glsl, which the GPU runs too): one voxel
-                // of the level the previous sample took; the far part starts at the split.
-                const float expected = s.far == previous_far ? previous + pl.voxel[size_t(previous_level)]
-                                                             : c.split_distance;
+                // The shared march's step (cone_trace.glsl, which the GPU runs too): half the
+                // previous sample's footprint, within half a voxel and a voxel of its level; the
+                // far part starts at the split.
+                const float voxel = pl.voxel[size_t(previous_level)];
+                const float step = std::clamp(0.5f * previous_diameter / voxel, 0.5f, 1.0f) * voxel;
+                const float expected = s.far == previous_far ? previous + step : c.split_distance;
                 EXPECT_NEAR(s.distance, expected, 1e-5f * expected);
             }
             previous = s.distance;
+            previous_diameter = s.diameter;
             previous_level = s.level;
             previous_far = s.far;
             near_total += !s.far;
