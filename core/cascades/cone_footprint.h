@@ -1,7 +1,7 @@
 // Cone footprints on the CPU: where the 16 diffuse cones of one pixel sample the cascades (P17,
 // P18, P25), for the workbench's cone view and its tests. Each cone is marched by the GPU's own
 // code: shaders/shared/cone_trace.glsl's cone_march and cascade.glsl's level lookup, compiled
-// here as C++ (start offset, one-voxel steps, level choice, compositing, end of the cone), on a
+// here as C++ (start offset, steps, level choice, compositing, end of the cone), on a
 // snapshot of the placement; values come from CPU snapshots of the pre-combined and far-cone
 // textures, sampled trilinearly as the GPU does. What this file still mirrors by hand is
 // screen_trace.glsl's per-pixel frame around the march (start level, bias, near/far split), which

@@ -98,15 +98,17 @@ ConeFetch cone_fetch_occlusion(float occlusion) {
 // path the sum of trilinear weights is only phase-free for steps a whole fraction of a voxel
 // across each axis. Measured against a voxel step for all: courtyard 0.843 / 0.427 / 0.141
 // against 0.838 / 0.416 / 0.125, the rest unchanged. A longer step would jump over walls one
-// voxel thick, where the footprint outgrows the top level (P16) too. Occlusion accumulates linearly: a sample's
-// `occlusion` is the rate at which the cone crosses the voxel's surfaces per voxel of length
-// (seen_through_faces), the cone has crossed the sum of rate x step, and lets through 1 - that.
-// A surface is one plane in its voxel, so the chance a ray meets it grows with the distance it
-// travels across the plane's axis, and is certain once it has crossed the voxel: a wall one
-// voxel thick, smeared over two by the trilinear filter, still adds up to one crossing whatever
-// the sampling phase (the trilinear weights of samples a voxel apart along an axis sum to one;
-// with opacities compounded per step it let 10-25 % through), and a cone running alongside a wall crosses it
-// only as fast as it closes on it. The level is never finer than the start level.
+// voxel thick, where the footprint outgrows the top level (P16) too. The level is never finer
+// than the start level.
+// Occlusion accumulates linearly: a sample's `occlusion` is the rate at which the cone crosses
+// the voxel's surfaces per voxel of length (seen_through_faces), the cone has crossed the sum
+// of rate x step, and lets through 1 - that. A surface is one plane in its voxel, so the chance
+// a ray meets it grows with the distance it travels across the plane's axis, and is certain
+// once it has crossed the voxel: a wall one voxel thick, smeared over two by the trilinear
+// filter, still adds up to one crossing whatever the sampling phase (the trilinear weights of
+// samples a voxel apart along an axis sum to one; with opacities compounded per step it let
+// 10-25 % through), and a cone running alongside a wall crosses it only as fast as it closes
+// on it.
 // The end of the cone: it stops before `ray.end`, when it leaves the top cascade (P16: then the
 // cone ends in the sky), or when it is nearly opaque. It has escaped, and the sky shows through
 // what it lets through, if it left the top cascade or reached the cones' end (cascade.cone.w),
