@@ -4,6 +4,8 @@
 #include <vtkCellData.h>
 #include <vtkCellDataToPointData.h>
 #include <vtkColorTransferFunction.h>
+#include <vtkConeSource.h>
+#include <vtkDataArray.h>
 #include <vtkDataSetMapper.h>
 #include <vtkExtractVOI.h>
 #include <vtkFloatArray.h>
@@ -16,6 +18,7 @@
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkSmartVolumeMapper.h>
+#include <vtkSphereSource.h>
 #include <vtkTextProperty.h>
 #include <vtkThreshold.h>
 #include <vtkVolume.h>
@@ -138,11 +141,59 @@ CascadeView::CascadeView() {
 
 CascadeView::~CascadeView() = default;
 
+namespace {
+
+// Voxels of `image` above `threshold`: their count and the world bounds of those cells.
+int drawn_bounds(vtkImageData* image, float threshold, double bounds[6]) {
+    int extent[6];
+    image->GetExtent(extent);
+    double origin[3], spacing[3];
+    image->GetOrigin(origin);
+    image->GetSpacing(spacing);
+    vtkDataArray* values = image->GetCellData()->GetScalars();
+    const int nx = extent[1] - extent[0], ny = extent[3] - extent[2], nz = extent[5] - extent[4];
+    int count = 0;
+    int lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
+    if (!values) return 0;
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i)
+                if (values->GetTuple1((vtkIdType(k) * ny + j) * nx + i) > threshold) {
+                    ++count;
+                    const int c[3] = {i, j, k};
+                    for (int a = 0; a < 3; ++a) {
+                        lo[a] = std::min(lo[a], c[a]);
+                        hi[a] = std::max(hi[a], c[a]);
+                    }
+                }
+    for (int a = 0; a < 3 && count > 0; ++a) {
+        bounds[a * 2] = origin[a] + spacing[a] * (extent[a * 2] + lo[a]);
+        bounds[a * 2 + 1] = origin[a] + spacing[a] * (extent[a * 2] + hi[a] + 1);
+    }
+    return count;
+}
+
+}  // namespace
+
 void CascadeView::set_volume(std::shared_ptr<const CascadeVolume> volume) {
     volume_ = std::move(volume);
     if (volume_ && !level_chosen_) {
         level_chosen_ = true;
-        for (int l = 0; l < volume_->level_count(); ++l) {
+        int first = 0;
+        if (has_camera_) {
+            // P17's rule for the eye: the finest filled level with 2 voxels of room around it.
+            first = volume_->level_count() - 1;
+            for (int l = 0; l < volume_->level_count(); ++l) {
+                const CascadeLevelBounds& b = volume_->levels[size_t(l)];
+                const glm::vec3 lo = b.min + 2.0f * b.voxel, hi = b.min + (float(volume_->resolution) - 2.0f) * b.voxel;
+                if (b.filled && glm::all(glm::greaterThanEqual(eye_, lo)) && glm::all(glm::lessThanEqual(eye_, hi))) {
+                    first = l;
+                    break;
+                }
+            }
+        }
+        settings_.level = first;
+        for (int l = first; l < volume_->level_count(); ++l) {
             vtkSmartPointer<vtkImageData> image = make_level_image(*volume_, l, settings_.slot, settings_.component);
             double range[2];
             image->GetCellData()->GetScalars()->GetRange(range);
@@ -159,6 +210,75 @@ void CascadeView::set_volume(std::shared_ptr<const CascadeVolume> volume) {
     rebuild();
 }
 
+void CascadeView::set_camera(const glm::vec3& eye, const glm::vec3& target) {
+    has_camera_ = true;
+    eye_ = eye;
+    target_ = target;
+    rebuild_camera();
+}
+
+void CascadeView::rebuild_camera() {
+    vtkRenderer* ren = renderer();
+    for (auto& a : camera_actors_) ren->RemoveActor(a);
+    camera_actors_.clear();
+    if (!has_camera_ || !settings_.show_camera || !volume_ || volume_->level_count() == 0) return;
+    // A pyramid from the eye along the view direction, 3 voxels of the shown level long.
+    const float size = 3.0f * volume_->levels[size_t(std::clamp(settings_.level, 0, volume_->level_count() - 1))].voxel;
+    const glm::vec3 dir = glm::length(target_ - eye_) > 0.0f ? glm::normalize(target_ - eye_) : glm::vec3(0, 0, -1);
+    vtkNew<vtkConeSource> pyramid;
+    pyramid->SetResolution(4);
+    pyramid->SetHeight(size);
+    pyramid->SetRadius(size * 0.6);
+    const glm::vec3 centre = eye_ + dir * (size * 0.5f);
+    pyramid->SetCenter(centre.x, centre.y, centre.z);
+    pyramid->SetDirection(-dir.x, -dir.y, -dir.z);  // apex at the eye
+    vtkNew<vtkSphereSource> ball;
+    ball->SetCenter(eye_.x, eye_.y, eye_.z);
+    ball->SetRadius(size * 0.15);
+    for (vtkAlgorithm* source : {static_cast<vtkAlgorithm*>(pyramid), static_cast<vtkAlgorithm*>(ball)}) {
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetInputConnection(source->GetOutputPort());
+        auto actor = vtkSmartPointer<vtkActor>::New();
+        actor->SetMapper(mapper);
+        actor->PickableOff();
+        actor->GetProperty()->SetColor(1.0, 0.2, 0.9);
+        actor->GetProperty()->SetOpacity(source == static_cast<vtkAlgorithm*>(pyramid) ? 0.6 : 1.0);
+        ren->AddActor(actor);
+        camera_actors_.push_back(actor);
+    }
+}
+
+ViewLegend CascadeView::legend() const {
+    ViewLegend l;
+    if (volume_) {
+        l.ramp_label = volume_->texture + " " + voxel_component_name(settings_.component) + (settings_.all_levels ? ", every level" : "");
+        auto f = colour_map(settings_.colour_map, 1.0);
+        for (int i = 0; i < 5; ++i) {
+            double rgb[3];
+            f->GetColor(i / 4.0, rgb);
+            l.ramp.push_back({rgb[0], rgb[1], rgb[2]});
+        }
+        l.ramp_min = 0.0;
+        l.ramp_max = value_max_;
+        if (settings_.show_bounds)
+            for (int level = 0; level < volume_->level_count(); ++level) {
+                if (!volume_->levels[size_t(level)].filled) continue;
+                LegendEntry e;
+                e.label = "level " + std::to_string(level) + " box";
+                level_colour(level, e.rgb.data());
+                l.entries.push_back(e);
+            }
+        if (settings_.show_bounds) l.entries.push_back({"updated this frame", {1, 1, 1}});
+    }
+    if (has_camera_ && settings_.show_camera) l.entries.push_back({"camera", {1.0, 0.2, 0.9}});
+    return l;
+}
+
+double CascadeView::voxel_coverage() {
+    std::vector<vtkProp*> props(cubes_.begin(), cubes_.end());
+    return props.empty() ? 0.0 : coverage_of(props);
+}
+
 void CascadeView::set_settings(const CascadeViewSettings& settings) {
     settings_ = settings;
     rebuild();
@@ -167,79 +287,125 @@ void CascadeView::set_settings(const CascadeViewSettings& settings) {
 void CascadeView::reset_camera() {
     View::reset_camera();
     if (!volume_ || settings_.level >= volume_->level_count()) return;
-    // Frame the chosen level, not the whole top-level box.
+    // Frame the shown level's drawn voxels and the camera, not the whole (mostly empty) box.
     const CascadeLevelBounds& b = volume_->levels[size_t(settings_.level)];
     const double extent = b.voxel * volume_->resolution;
-    renderer()->ResetCamera(b.min.x, b.min.x + extent, b.min.y, b.min.y + extent, b.min.z, b.min.z + extent);
-    orbit(35.0, 30.0);  // oblique: the level's box reads as a box, not as nested squares
+    double bounds[6] = {b.min.x, b.min.x + extent, b.min.y, b.min.y + extent, b.min.z, b.min.z + extent};
+    vtkSmartPointer<vtkImageData> image = make_level_image(*volume_, settings_.level, settings_.slot, settings_.component);
+    double drawn[6];
+    if (drawn_bounds(image, settings_.threshold, drawn) > 0) {
+        std::copy(drawn, drawn + 6, bounds);
+        if (has_camera_ && settings_.show_camera)
+            for (int a = 0; a < 3; ++a) {
+                bounds[a * 2] = std::min(bounds[a * 2], double(eye_[a]));
+                bounds[a * 2 + 1] = std::max(bounds[a * 2 + 1], double(eye_[a]));
+            }
+    }
+    renderer()->ResetCamera(bounds);
+    orbit(35.0, 30.0);  // oblique: the voxels read as boxes, not as squares
+    // ResetCamera fits the bounds' sphere; boxes fill less than it: move a little closer.
+    dolly(1.25);
 }
 
 void CascadeView::rebuild() {
     vtkRenderer* ren = renderer();
-    if (cubes_) ren->RemoveActor(cubes_);
+    for (auto& c : cubes_) ren->RemoveActor(c);
     if (volume_prop_) ren->RemoveVolume(volume_prop_);
-    cubes_ = nullptr;
+    cubes_.clear();
     volume_prop_ = nullptr;
+    drawn_voxels_ = 0;
     show_scene_mesh(settings_.show_mesh);
     if (!volume_ || volume_->level_count() == 0) return;
     const CascadeViewSettings& s = settings_;
+    const bool every_level = s.all_levels && !s.as_volume;
 
-    vtkSmartPointer<vtkImageData> image = make_level_image(*volume_, s.level, s.slot, s.component);
-    double range[2];
-    image->GetCellData()->GetScalars()->GetRange(range);
-    value_max_ = std::max(range[1], 1e-6);
+    // The levels drawn: the chosen one, or all filled ones, each without the part a finer
+    // filled level covers (nested, as the clipmap is: where a finer level exists it is the one used).
+    std::vector<std::pair<int, vtkSmartPointer<vtkImageData>>> images;
+    value_max_ = 1e-6;
+    for (int l = 0; l < volume_->level_count(); ++l) {
+        if (every_level ? !volume_->levels[size_t(l)].filled : l != s.level) continue;
+        vtkSmartPointer<vtkImageData> image = make_level_image(*volume_, l, s.slot, s.component);
+        if (every_level && l > 0) {
+            int finer = -1;
+            for (int f = l - 1; f >= 0 && finer < 0; --f)
+                if (volume_->levels[size_t(f)].filled) finer = f;
+            if (finer >= 0) {
+                const CascadeLevelBounds &b = volume_->levels[size_t(l)], &fb = volume_->levels[size_t(finer)];
+                const glm::vec3 flo = fb.min, fhi = fb.min + fb.voxel * float(volume_->resolution);
+                vtkDataArray* values = image->GetCellData()->GetScalars();
+                const int r = volume_->resolution;
+                for (int k = 0; k < r; ++k)
+                    for (int j = 0; j < r; ++j)
+                        for (int i = 0; i < r; ++i) {
+                            const glm::vec3 c = b.min + (glm::vec3(i, j, k) + 0.5f) * b.voxel;
+                            if (glm::all(glm::greaterThan(c, flo)) && glm::all(glm::lessThan(c, fhi)))
+                                values->SetTuple1((vtkIdType(k) * r + j) * r + i, 0.0);
+                        }
+            }
+        }
+        double range[2];
+        image->GetCellData()->GetScalars()->GetRange(range);
+        value_max_ = std::max(value_max_, range[1]);
+        double unused[6];
+        drawn_voxels_ += drawn_bounds(image, s.threshold, unused);
+        images.push_back({l, image});
+    }
     auto colours = colour_map(s.colour_map, value_max_);
     legend_->SetLookupTable(colours);
     legend_->SetTitle((volume_->texture + "\n" + voxel_component_name(s.component)).c_str());
 
-    vtkSmartPointer<vtkAlgorithm> source;
-    vtkNew<vtkExtractVOI> slab;
-    if (s.slice) {
-        int voi[6] = {0, volume_->resolution, 0, volume_->resolution, 0, volume_->resolution};
-        const int k = std::clamp(s.slice_index, 0, volume_->resolution - 1);
-        voi[s.slice_axis * 2] = k;
-        voi[s.slice_axis * 2 + 1] = k + 1;
-        slab->SetInputData(image);
-        slab->SetVOI(voi);
-    }
-    if (s.as_volume) {
-        vtkNew<vtkCellDataToPointData> to_points;
-        if (s.slice) to_points->SetInputConnection(slab->GetOutputPort());
-        else to_points->SetInputData(image);
-        vtkNew<vtkSmartVolumeMapper> mapper;
-        mapper->SetInputConnection(to_points->GetOutputPort());
-        vtkNew<vtkPiecewiseFunction> opacity;
-        opacity->AddPoint(0.0, 0.0);
-        opacity->AddPoint(std::min<double>(s.threshold, value_max_ * 0.999), 0.0);
-        opacity->AddPoint(value_max_, 0.8);
-        vtkNew<vtkVolumeProperty> property;
-        property->SetColor(colours);
-        property->SetScalarOpacity(opacity);
-        property->SetInterpolationTypeToLinear();
-        volume_prop_ = vtkSmartPointer<vtkVolume>::New();
-        volume_prop_->SetMapper(mapper);
-        volume_prop_->SetProperty(property);
-        ren->AddVolume(volume_prop_);
-    } else {
-        vtkNew<vtkThreshold> threshold;
-        if (s.slice) threshold->SetInputConnection(slab->GetOutputPort());
-        else threshold->SetInputData(image);
-        threshold->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "value");
-        threshold->SetThresholdFunction(vtkThreshold::THRESHOLD_BETWEEN);
-        threshold->SetLowerThreshold(std::nextafter(double(s.threshold), 1e30));
-        threshold->SetUpperThreshold(1e30);
-        vtkNew<vtkDataSetMapper> mapper;
-        mapper->SetInputConnection(threshold->GetOutputPort());
-        mapper->SetLookupTable(colours);
-        mapper->SetScalarModeToUseCellData();
-        mapper->SetScalarRange(0.0, value_max_);
-        cubes_ = vtkSmartPointer<vtkActor>::New();
-        cubes_->SetMapper(mapper);
-        cubes_->GetProperty()->EdgeVisibilityOn();  // voxel edges: count voxels, see their size
-        cubes_->GetProperty()->SetEdgeColor(0.1, 0.1, 0.1);
-        ren->AddActor(cubes_);
+    for (auto& [level, image] : images) {
+        vtkNew<vtkExtractVOI> slab;
+        if (s.slice) {
+            int voi[6] = {0, volume_->resolution, 0, volume_->resolution, 0, volume_->resolution};
+            const int k = std::clamp(s.slice_index, 0, volume_->resolution - 1);
+            voi[s.slice_axis * 2] = k;
+            voi[s.slice_axis * 2 + 1] = k + 1;
+            slab->SetInputData(image);
+            slab->SetVOI(voi);
+        }
+        if (s.as_volume) {
+            vtkNew<vtkCellDataToPointData> to_points;
+            if (s.slice) to_points->SetInputConnection(slab->GetOutputPort());
+            else to_points->SetInputData(image);
+            vtkNew<vtkSmartVolumeMapper> mapper;
+            mapper->SetInputConnection(to_points->GetOutputPort());
+            vtkNew<vtkPiecewiseFunction> opacity;
+            opacity->AddPoint(0.0, 0.0);
+            opacity->AddPoint(std::min<double>(s.threshold, value_max_ * 0.999), 0.0);
+            opacity->AddPoint(value_max_, 0.8);
+            vtkNew<vtkVolumeProperty> property;
+            property->SetColor(colours);
+            property->SetScalarOpacity(opacity);
+            property->SetInterpolationTypeToLinear();
+            volume_prop_ = vtkSmartPointer<vtkVolume>::New();
+            volume_prop_->SetMapper(mapper);
+            volume_prop_->SetProperty(property);
+            ren->AddVolume(volume_prop_);
+        } else {
+            vtkNew<vtkThreshold> threshold;
+            if (s.slice) threshold->SetInputConnection(slab->GetOutputPort());
+            else threshold->SetInputData(image);
+            threshold->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "value");
+            threshold->SetThresholdFunction(vtkThreshold::THRESHOLD_BETWEEN);
+            threshold->SetLowerThreshold(std::nextafter(double(s.threshold), 1e30));
+            threshold->SetUpperThreshold(1e30);
+            vtkNew<vtkDataSetMapper> mapper;
+            mapper->SetInputConnection(threshold->GetOutputPort());
+            mapper->SetLookupTable(colours);
+            mapper->SetScalarModeToUseCellData();
+            mapper->SetScalarRange(0.0, value_max_);
+            auto cubes = vtkSmartPointer<vtkActor>::New();
+            cubes->SetMapper(mapper);
+            cubes->GetProperty()->EdgeVisibilityOn();  // voxel edges: count voxels, see their size
+            cubes->GetProperty()->SetEdgeColor(0.1, 0.1, 0.1);
+            ren->AddActor(cubes);
+            cubes_.push_back(cubes);
+        }
     }
 
+    rebuild_camera();
     rebuild_bounds();
     if (!camera_set_) {
         reset_camera();
@@ -291,17 +457,24 @@ std::optional<PickedVoxel> CascadeView::pick(int x, int y) {
     if (!volume_ || settings_.as_volume) return std::nullopt;  // volumes have no surface to pick
     double world[3], normal[3];
     if (!pick_world(x, y, world, normal)) return std::nullopt;
-    const CascadeLevelBounds& b = volume_->levels[size_t(settings_.level)];
-    // The pick lands on a cube's face: step a tenth of a voxel into the cube.
-    const glm::vec3 inside = glm::vec3(world[0], world[1], world[2]) - 0.1f * b.voxel * glm::vec3(normal[0], normal[1], normal[2]);
-    auto v = voxel_at(b, volume_->resolution, inside);
-    if (!v) return std::nullopt;
-    PickedVoxel p;
-    p.level = settings_.level;
-    p.voxel = *v;
-    p.centre = b.min + (glm::vec3(*v) + 0.5f) * b.voxel;
-    p.values = voxel_values(*volume_, settings_.level, *v);
-    return p;
+    // The level drawn there: the chosen one, or with every level shown the finest filled level
+    // holding the point (the coarser ones are cut away where it is).
+    for (int l = 0; l < volume_->level_count(); ++l) {
+        if (settings_.all_levels ? !volume_->levels[size_t(l)].filled : l != settings_.level) continue;
+        const CascadeLevelBounds& b = volume_->levels[size_t(l)];
+        // The pick lands on a cube's face: step a tenth of a voxel into the cube.
+        const glm::vec3 inside =
+            glm::vec3(world[0], world[1], world[2]) - 0.1f * b.voxel * glm::vec3(normal[0], normal[1], normal[2]);
+        auto v = voxel_at(b, volume_->resolution, inside);
+        if (!v) continue;
+        PickedVoxel p;
+        p.level = l;
+        p.voxel = *v;
+        p.centre = b.min + (glm::vec3(*v) + 0.5f) * b.voxel;
+        p.values = voxel_values(*volume_, l, *v);
+        return p;
+    }
+    return std::nullopt;
 }
 
 }  // namespace cs

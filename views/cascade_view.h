@@ -77,6 +77,8 @@ struct CascadeViewSettings {
     int slice_index = 16;
     bool show_bounds = true;
     bool show_mesh = true;
+    bool show_camera = true;      // the render camera's eye and view direction
+    bool all_levels = false;      // cubes of every level nested, each at its own voxel size
 };
 
 struct PickedVoxel {
@@ -92,9 +94,12 @@ public:
     ~CascadeView() override;
     const char* name() const override { return "cascades"; }
 
-    // The first volume also picks the level: the finest with a voxel above the threshold (the
-    // camera's own level is often all air).
+    // The first volume also picks the level: the level around the camera (the finest holding
+    // the eye with 2 voxels of room, as P17 picks a pixel's), or the next coarser one that has a
+    // voxel above the threshold when that one is all air; without a camera the finest such level.
     void set_volume(std::shared_ptr<const CascadeVolume> volume);
+    // The render camera, drawn as a small pyramid from the eye along the view direction.
+    void set_camera(const glm::vec3& eye, const glm::vec3& target);
     const CascadeVolume* volume() const { return volume_.get(); }
     // Every frame's placement of the levels and the levels it updated: the boxes follow the
     // camera and flash on the frame a level updates, between (costly) voxel snapshots. The
@@ -103,7 +108,14 @@ public:
     // Rebuilds the pipeline for new settings (cheap when only the threshold changes).
     void set_settings(const CascadeViewSettings& settings);
     const CascadeViewSettings& settings() const { return settings_; }
+    // Frames the shown level's drawn voxels and the camera, obliquely.
     void reset_camera() override;
+    ViewLegend legend() const override;
+    // Fraction of the last render's pixels covered by voxel cubes (View::coverage_of); 0 for
+    // the volume mode (a volume has no surface).
+    double voxel_coverage();
+    // Voxels drawn (above the threshold) in the last rebuild.
+    int drawn_voxels() const { return drawn_voxels_; }
     // Voxel under pixel (x, y) of the last render, top-left origin.
     std::optional<PickedVoxel> pick(int x, int y);
     // Range of the shown values (for the legend), after the last rebuild.
@@ -116,7 +128,12 @@ private:
     std::vector<CascadeLevelBounds> live_levels_;
     std::vector<int> live_updated_;
     CascadeViewSettings settings_;
-    vtkSmartPointer<vtkActor> cubes_;
+    void rebuild_camera();
+    std::vector<vtkSmartPointer<vtkActor>> cubes_;  // one per level drawn
+    std::vector<vtkSmartPointer<vtkActor>> camera_actors_;
+    bool has_camera_ = false;
+    glm::vec3 eye_{0.0f}, target_{0.0f, 0.0f, -1.0f};
+    int drawn_voxels_ = 0;
     vtkSmartPointer<vtkVolume> volume_prop_;
     vtkSmartPointer<vtkScalarBarActor> legend_;
     std::vector<vtkSmartPointer<vtkActor>> bounds_;

@@ -1,6 +1,8 @@
 #include "views/view.h"
 
 #include <vtkActor.h>
+#include <vtkMapper.h>
+#include <vtkPropCollection.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -11,11 +13,13 @@
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
+#include <vtkRenderStepsPass.h>
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 
 #include "core/cascades/cascade_export.h"
@@ -25,6 +29,13 @@ namespace cs {
 View::View() {
     renderer_ = vtkSmartPointer<vtkRenderer>::New();
     renderer_->SetBackground(0.08, 0.09, 0.11);
+    // VTK 9.1 draws translucent geometry through its order-independent pass when depth peeling
+    // is off, and on llvmpipe that pass turns overlapping translucent surfaces black (seen: the
+    // cone view's spheres); depth peeling is right but costs 1.8 s a render at 1264x685 there.
+    // The plain render steps blend translucent geometry in drawing order instead: colours right,
+    // overlaps not sorted.
+    vtkNew<vtkRenderStepsPass> steps;
+    renderer_->SetPass(steps);
     mesh_actor_ = vtkSmartPointer<vtkActor>::New();
     mesh_actor_->PickableOff();  // picks go to the view's own data, through the walls
     mesh_actor_->GetProperty()->SetOpacity(0.25);
@@ -46,9 +57,11 @@ void View::render(int width, int height, std::vector<uint8_t>& rgba) {
         window_->SetMultiSamples(0);  // 8x MSAA costs several times the frame on llvmpipe
         window_->AddRenderer(renderer_);
     }
-    if (width != width_ || height != height_) window_->SetSize(width, height);
+    const bool resized = width != width_ || height != height_;
+    if (resized) window_->SetSize(width, height);
     width_ = width;
     height_ = height;
+    if (resized && framed_) reset_camera();  // the framing depends on the image's aspect
     window_->Render();
     rgba.resize(size_t(width) * size_t(height) * 4);
     // VTK reads bottom-up; the GUI wants the top row first.
@@ -74,6 +87,7 @@ void View::dolly(double factor) {
 }
 
 void View::reset_camera() {
+    framed_ = true;
     renderer_->GetActiveCamera()->SetViewUp(0, 1, 0);
     renderer_->ResetCamera();
 }
@@ -85,6 +99,106 @@ void View::set_scene_mesh(const SceneTriangles& mesh) {
 }
 
 void View::show_scene_mesh(bool show) { mesh_actor_->SetVisibility(show && mesh_actor_->GetMapper() ? 1 : 0); }
+
+double View::coverage_of(const std::vector<vtkProp*>& props) {
+    if (!window_ || width_ <= 0 || height_ <= 0) return 0.0;
+    struct Saved {
+        vtkActor* actor;
+        double colour[3], opacity;
+        int lighting, edges, scalars;
+    };
+    std::vector<std::pair<vtkProp*, int>> visibility;
+    vtkPropCollection* all = renderer_->GetViewProps();
+    all->InitTraversal();
+    while (vtkProp* p = all->GetNextProp()) {
+        visibility.push_back({p, p->GetVisibility()});
+        p->VisibilityOff();
+    }
+    std::vector<Saved> saved;
+    for (vtkProp* p : props) {
+        p->VisibilityOn();
+        if (auto* a = vtkActor::SafeDownCast(p)) {
+            Saved s{a, {}, a->GetProperty()->GetOpacity(), a->GetProperty()->GetLighting() ? 1 : 0,
+                    a->GetProperty()->GetEdgeVisibility(), a->GetMapper() ? a->GetMapper()->GetScalarVisibility() : 0};
+            a->GetProperty()->GetColor(s.colour);
+            saved.push_back(s);
+            a->GetProperty()->SetColor(1, 1, 1);
+            a->GetProperty()->SetOpacity(1.0);
+            a->GetProperty()->LightingOff();
+            a->GetProperty()->EdgeVisibilityOff();
+            if (a->GetMapper()) a->GetMapper()->ScalarVisibilityOff();
+        }
+    }
+    double background[3];
+    renderer_->GetBackground(background);
+    renderer_->SetBackground(0, 0, 0);
+    window_->Render();
+    unsigned char* pixels = window_->GetRGBACharPixelData(0, 0, width_ - 1, height_ - 1, 0);
+    size_t covered = 0;
+    for (size_t i = 0; i < size_t(width_) * size_t(height_); ++i) covered += pixels[i * 4] > 127 ? 1 : 0;
+    delete[] pixels;
+    renderer_->SetBackground(background);
+    for (const Saved& s : saved) {
+        s.actor->GetProperty()->SetColor(s.colour[0], s.colour[1], s.colour[2]);
+        s.actor->GetProperty()->SetOpacity(s.opacity);
+        s.actor->GetProperty()->SetLighting(s.lighting != 0);
+        s.actor->GetProperty()->SetEdgeVisibility(s.edges);
+        if (s.actor->GetMapper()) s.actor->GetMapper()->SetScalarVisibility(s.scalars);
+    }
+    for (auto& [p, v] : visibility) p->SetVisibility(v);
+    return double(covered) / (double(width_) * double(height_));
+}
+
+void View::frame_sphere(const glm::vec3& centre, float radius, const glm::vec3& from, const glm::vec3& up) {
+    vtkCamera* camera = renderer_->GetActiveCamera();
+    const double aspect = height_ > 0 ? double(width_) / double(height_) : 1.6;
+    // The vertical view angle covers the height; on a tall image the width is the smaller side.
+    const double half = glm::radians(camera->GetViewAngle() * 0.5);
+    const double half_small = aspect >= 1.0 ? half : std::atan(std::tan(half) * aspect);
+    const double distance = double(radius) / std::sin(half_small);
+    const glm::vec3 dir = glm::normalize(from);
+    const glm::vec3 eye = centre + dir * float(distance);
+    camera->SetFocalPoint(centre.x, centre.y, centre.z);
+    camera->SetPosition(eye.x, eye.y, eye.z);
+    camera->SetViewUp(up.x, up.y, up.z);
+    camera->OrthogonalizeViewUp();
+    renderer_->ResetCameraClippingRange();
+}
+
+void View::frame_points(const std::vector<glm::vec3>& points, const glm::vec3& from, const glm::vec3& up, float margin) {
+    if (points.empty()) return;
+    vtkCamera* camera = renderer_->GetActiveCamera();
+    const glm::vec3 dir = glm::normalize(from);
+    const glm::vec3 right = glm::normalize(glm::cross(up, dir));
+    const glm::vec3 true_up = glm::cross(dir, right);
+    const double aspect = height_ > 0 ? double(width_) / double(height_) : 1.6;
+    const double tan_y = std::tan(glm::radians(camera->GetViewAngle() * 0.5)) * (1.0 - margin);
+    const double tan_x = tan_y * aspect;
+    // Centre on the points across the view, then back off until the outermost fits.
+    glm::vec3 centre(0.0f);
+    float lo_x = 1e30f, hi_x = -1e30f, lo_y = 1e30f, hi_y = -1e30f;
+    for (const glm::vec3& p : points) {
+        lo_x = std::min(lo_x, glm::dot(p, right));
+        hi_x = std::max(hi_x, glm::dot(p, right));
+        lo_y = std::min(lo_y, glm::dot(p, true_up));
+        hi_y = std::max(hi_y, glm::dot(p, true_up));
+        centre += p;
+    }
+    centre /= float(points.size());
+    centre += right * ((lo_x + hi_x) * 0.5f - glm::dot(centre, right)) + true_up * ((lo_y + hi_y) * 0.5f - glm::dot(centre, true_up));
+    double distance = 1e-3;
+    for (const glm::vec3& p : points) {
+        const glm::vec3 q = p - centre;
+        // The point's depth from the eye is distance - dot(q, dir): |x| <= tan_x * depth.
+        distance = std::max(distance, std::abs(double(glm::dot(q, right))) / tan_x + double(glm::dot(q, dir)));
+        distance = std::max(distance, std::abs(double(glm::dot(q, true_up))) / tan_y + double(glm::dot(q, dir)));
+    }
+    const glm::vec3 eye = centre + dir * float(distance);
+    camera->SetFocalPoint(centre.x, centre.y, centre.z);
+    camera->SetPosition(eye.x, eye.y, eye.z);
+    camera->SetViewUp(true_up.x, true_up.y, true_up.z);
+    renderer_->ResetCameraClippingRange();
+}
 
 bool View::pick_world(int x, int y, double world[3], double normal[3]) {
     if (!window_ || x < 0 || y < 0 || x >= width_ || y >= height_) return false;
@@ -139,6 +253,42 @@ vtkSmartPointer<vtkPolyData> make_triangle_mesh(const SceneTriangles& mesh) {
     poly->SetPolys(cells);
     poly->GetCellData()->SetScalars(colours);
     return poly;
+}
+
+SceneTriangles clip_triangles_to_box(const SceneTriangles& mesh, const glm::vec3& lo, const glm::vec3& hi) {
+    SceneTriangles out;
+    std::vector<glm::vec3> polygon, next;
+    for (size_t t = 0; t * 3 + 2 < mesh.triangles.size(); ++t) {
+        polygon = {mesh.points[mesh.triangles[t * 3]], mesh.points[mesh.triangles[t * 3 + 1]],
+                   mesh.points[mesh.triangles[t * 3 + 2]]};
+        // Sutherland-Hodgman against each of the six planes: keep the side inside the box.
+        for (int plane = 0; plane < 6 && !polygon.empty(); ++plane) {
+            const int axis = plane / 2;
+            const bool is_max = plane % 2 == 1;
+            const float bound = is_max ? hi[axis] : lo[axis];
+            auto inside = [&](const glm::vec3& p) { return is_max ? p[axis] <= bound : p[axis] >= bound; };
+            next.clear();
+            for (size_t i = 0; i < polygon.size(); ++i) {
+                const glm::vec3& a = polygon[i];
+                const glm::vec3& b = polygon[(i + 1) % polygon.size()];
+                if (inside(a)) next.push_back(a);
+                if (inside(a) != inside(b)) {
+                    const float f = (bound - a[axis]) / (b[axis] - a[axis]);
+                    next.push_back(a + (b - a) * f);
+                }
+            }
+            polygon.swap(next);
+        }
+        if (polygon.size() < 3) continue;
+        const uint32_t base = uint32_t(out.points.size());
+        out.points.insert(out.points.end(), polygon.begin(), polygon.end());
+        const glm::vec3 albedo = t < mesh.albedo.size() ? mesh.albedo[t] : glm::vec3(0.7f);
+        for (uint32_t i = 1; i + 1 < polygon.size(); ++i) {
+            out.triangles.insert(out.triangles.end(), {base, base + i, base + i + 1});
+            out.albedo.push_back(albedo);
+        }
+    }
+    return out;
 }
 
 }  // namespace cs

@@ -9,6 +9,9 @@
 
 #include <vtkSmartPointer.h>
 
+#include <glm/glm.hpp>
+
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,10 +20,25 @@ class vtkRenderer;
 class vtkRenderWindow;
 class vtkActor;
 class vtkPolyData;
+class vtkProp;
 
 namespace cs {
 
 struct SceneTriangles;
+
+// What a view's colours mean, for the GUI to draw beside its image: every colour a view uses
+// has an entry (the rule for every 3D view). Entries are named colours (levels, the camera,
+// the normal); a ramp is a continuous map from `ramp_min` to `ramp_max` of `ramp_label`.
+struct LegendEntry {
+    std::string label;
+    std::array<double, 3> rgb{};
+};
+struct ViewLegend {
+    std::vector<LegendEntry> entries;
+    std::string ramp_label;  // "" when the view has no continuous colour map
+    std::vector<std::array<double, 3>> ramp;  // evenly spaced from ramp_min to ramp_max
+    double ramp_min = 0.0, ramp_max = 1.0;
+};
 
 class View {
 public:
@@ -41,7 +59,13 @@ public:
     // Camera: orbit about the focal point (degrees), dolly (factor > 1 moves closer).
     void orbit(double azimuth_deg, double elevation_deg);
     void dolly(double factor);
+    // Back to the view's framing on open (every view frames its data; the GUI's "reset camera").
+    // Until the user moves the camera (release_framing()), a render at a new size frames again,
+    // so a view stays framed when its panel is enlarged or a split is dragged.
     virtual void reset_camera();
+    void release_framing() { framed_ = false; }
+    // Every colour the view draws, named (see ViewLegend).
+    virtual ViewLegend legend() const { return {}; }
 
     // Pixel (top-left origin) of the last render where world point p lands; false when it is
     // behind the camera or outside the image, or before the first render.
@@ -51,8 +75,24 @@ public:
     void set_scene_mesh(const SceneTriangles& mesh);
     void show_scene_mesh(bool show);
 
+    // Size of the last render (0 before the first).
+    int width() const { return width_; }
+    int height() const { return height_; }
+
 protected:
     vtkRenderer* renderer();
+    // Fraction of the last render's pixels that `props` cover, on their own (every other prop
+    // hidden, these drawn opaque white without lighting), at the same size and camera. For the
+    // GUI tests' measures of what a view shows; 0 before the first render. Leaves the view as it was.
+    double coverage_of(const std::vector<vtkProp*>& props);
+    // Points the camera at `centre` from direction `from` (towards the camera), `up` as view-up,
+    // at the distance where a sphere of `radius` fills the smaller side of the image.
+    void frame_sphere(const glm::vec3& centre, float radius, const glm::vec3& from, const glm::vec3& up);
+    // Looks along -`from` (`up` as view-up) at the points, centred on them and as close as keeps
+    // every one inside the image with `margin` (a fraction of each side) to spare, for the
+    // image's aspect (the last render's, 1.6 before the first).
+    void frame_points(const std::vector<glm::vec3>& points, const glm::vec3& from, const glm::vec3& up, float margin);
+
     // World point under pixel (x, y) of the last render (top-left origin) on `actor` (or any
     // pickable actor when null); false when nothing is there. `normal` gets the surface normal.
     bool pick_world(int x, int y, double world[3], double normal[3]);
@@ -63,6 +103,7 @@ private:
     vtkSmartPointer<vtkActor> mesh_actor_;
     int width_ = 0, height_ = 0;
     double last_render_ms_ = 0.0;
+    bool framed_ = true;  // the camera is the view's own framing (no user orbit or zoom since)
 };
 
 // A colour per cascade level, shared by every view so a level looks the same everywhere.
@@ -70,5 +111,10 @@ void level_colour(int level, double rgb[3]);
 
 // vtkPolyData of triangles with per-cell RGB (unsigned char "albedo").
 vtkSmartPointer<vtkPolyData> make_triangle_mesh(const SceneTriangles& mesh);
+
+// The parts of the mesh's triangles inside the box [lo, hi] (each triangle clipped exactly to the
+// box's six planes and fanned back into triangles; albedo kept): the scene around a point, for
+// context, however large its triangles are.
+SceneTriangles clip_triangles_to_box(const SceneTriangles& mesh, const glm::vec3& lo, const glm::vec3& hi);
 
 }  // namespace cs

@@ -46,6 +46,7 @@ add_library(cs_gui STATIC
   gui/views_panel.cpp
   gui/capture_panel.cpp
   gui/reference_worker.cpp
+  gui/window_layout.cpp
   gui/reference_view.cpp
 )
 target_compile_options(cs_gui PRIVATE ${CS_WARNINGS})

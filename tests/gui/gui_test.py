@@ -1,7 +1,10 @@
 """GUI tests: drive `conescope gui` (path in $CONESCOPE). The scripted runs need an X server and
 run under `xvfb-run -a`; the bad-input and no-display checks need none. The screenshot is checked
 pixel by pixel: not blank, every panel at its place with its title bar, the viewport showing the
-same image `conescope run` renders, and the 3D view drawn."""
+same image `conescope run` renders, and the 3D views drawn; what the 3D views show is measured on
+their images (the sidecar's cone_view and cascade_view). Every run gets a config folder of its own
+(XDG_CONFIG_HOME), so the user's remembered layout never changes a test and a test never changes it."""
+import atexit
 import json
 import os
 import shutil
@@ -13,20 +16,44 @@ import zlib
 
 EXE = os.environ["CONESCOPE"]
 RENDER = ["--size", "160x90"]
-# panel_layout() in workbench/gui/panels.cpp: the fixed 1280x800 layout.
+# The default layout (WindowLayout in workbench/gui/window_layout.h) of the 1280x800 window.
 PANELS = {"Viewport": (0, 0, 640, 430), "Timings": (0, 430, 640, 370), "3D views": (640, 0, 640, 470),
           "Parameters": (640, 470, 340, 330), "Memory": (980, 470, 300, 120), "Capture": (980, 590, 300, 210)}
 XVFB = shutil.which("xvfb-run")
 XDOTOOL = shutil.which("xdotool")
 
 
+CONFIG_ROOT = tempfile.mkdtemp(prefix="conescope-gui-test-config-")
+atexit.register(shutil.rmtree, CONFIG_ROOT, True)
+LAYOUT_FILE = os.path.join("conescope", "gui-layout.json")  # under XDG_CONFIG_HOME
+
+
+def isolated_env(env=None, config_home=None):
+    """The environment of a GUI run: XDG_CONFIG_HOME a fresh folder (or `config_home`)."""
+    env = dict(os.environ if env is None else env)
+    env["XDG_CONFIG_HOME"] = config_home or tempfile.mkdtemp(dir=CONFIG_ROOT)
+    return env
+
+
 def conescope(*args, env=None, timeout=600):
-    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=timeout, env=env)
+    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=timeout,
+                          env=env if env is not None else isolated_env())
 
 
-def under_xvfb(*args):
+def under_xvfb(*args, config_home=None):
     return subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, *args], capture_output=True, text=True,
-                          timeout=600)
+                          timeout=600, env=isolated_env(config_home=config_home))
+
+
+def distinguishable_cones(cone_view, min_pixels=8.0):
+    """The cones whose projected axis end lies on the image and at least `min_pixels` from every
+    other cone's axis end."""
+    ends = [(a["direction"], a["end"]) for a in cone_view["axes"] if a["on_screen"]]
+    apart = []
+    for d, (x, y) in ends:
+        if all(((x - ox) ** 2 + (y - oy) ** 2) ** 0.5 >= min_pixels for od, (ox, oy) in ends if od != d):
+            apart.append(d)
+    return apart
 
 
 def read_png(path):
@@ -137,9 +164,12 @@ class ScriptedScreenshot(unittest.TestCase):
             r = rects[name]
             self.assertEqual((r["x"], r["y"], r["w"], r["h"]), (x, y, w, h), name)
             # Its title bar: a flat band across the top of the panel (ImGui's dark style), unlike
-            # the panel body below it.
-            band = [pixel(self.png, xx, y + 4) for xx in range(x + 120, x + w - 20, 8)]
+            # the panel body below it, left of the enlarge button at its right end.
+            band = [pixel(self.png, xx, y + 4) for xx in range(x + 120, x + w - 80, 8)]
             self.assertLessEqual(len(set(band)), 2, f"{name}: no title bar at y={y + 4}")
+            button = rects[name + "/enlarge"]
+            self.assertTrue(x + w - 80 <= button["x"] and button["x"] + button["w"] <= x + w and button["y"] < y + 19,
+                            f"{name}: no enlarge button at the right end of its title bar: {button}")
         # Inner rects sit inside their panels.
         def inside(inner, outer):
             return (inner["x"] >= outer["x"] and inner["y"] >= outer["y"] and
@@ -180,6 +210,17 @@ class ScriptedScreenshot(unittest.TestCase):
         dy = pick["picked_centre_pixel"][1] - pick["pixel"][1]
         self.assertLessEqual((dx * dx + dy * dy) ** 0.5, 1.8 * pick["voxel_pixels"] + 1, pick)
 
+    def test_cascades_view_opens_on_the_camera_level_with_voxels_filling_the_image(self):
+        view = self.layout["cascade_view"]
+        # At least 5 % of the view image is voxel cubes (rendered alone at the same camera and size).
+        self.assertGreaterEqual(view["voxel_coverage"], 0.05, view)
+        self.assertEqual(view["texture"], "occlusion", "opens on occupancy unless --texture says otherwise")
+        self.assertGreater(view["drawn_voxels"], 0)
+        # A legend entry for every colour: the ramp, the level boxes, the camera.
+        self.assertIn("occlusion", view["legend"]["ramp"])
+        self.assertIn("camera", view["legend"]["entries"])
+        self.assertIn(f"level {view['level']} box", view["legend"]["entries"])
+
     def test_3d_view_is_drawn(self):
         r = self.layout["rects"]["view-image"]
         self.assertGreater(r["w"], 300)
@@ -187,6 +228,176 @@ class ScriptedScreenshot(unittest.TestCase):
         _, spread, colours = region_stats(self.png, int(r["x"]), int(r["y"]), int(r["w"]), int(r["h"]))
         self.assertGreater(colours, 20, "3D view looks empty")
         self.assertGreater(self.layout["view_render_ms"], 0.0)
+
+
+def check_cone_view(test, layout):
+    """The cone view as the issue asks, measured on its image: the cones cover at least a fifth of
+    it, and at least 12 of the 16 can be told apart (their axis ends at least 8 pixels apart)."""
+    view = layout["cone_view"]
+    test.assertGreaterEqual(view["cone_coverage"], 0.2, view)
+    apart = distinguishable_cones(view)
+    test.assertGreaterEqual(len(apart), 12, f"only cones {apart} can be told apart: {view['axes']}")
+    # A legend for every colour: the levels (the default colouring), the cone kinds, the normal.
+    entries = view["legend"]["entries"]
+    test.assertTrue(any(e.startswith("level ") for e in entries), entries)
+    test.assertIn("normal, hemisphere", entries)
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class ConeViewOnCornell(unittest.TestCase):
+    """The cone view of the centre pixel of the Cornell box (the back wall), started with a damaged
+    layout file: the file is named and ignored, the default layout used and rewritten on exit."""
+
+    def test_cones_are_framed_and_told_apart_and_a_damaged_layout_is_ignored(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            config = os.path.join(tmp, "config")
+            layout_file = os.path.join(config, LAYOUT_FILE)
+            os.makedirs(os.path.dirname(layout_file))
+            with open(layout_file, "w") as f:
+                f.write('{"schema": "conescope-gui-window/1", "splits": {"columns": 0.5')  # cut off
+            shot = os.path.join(tmp, "cones.png")
+            r = under_xvfb("gui", "--scene", "cornell", *RENDER, "--frames", "3", "--view", "cones", "--screenshot", shot,
+                           config_home=config)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(tmp, "cones.layout.json")) as f:
+                layout = json.load(f)
+            with open(layout_file) as f:
+                rewritten = json.load(f)
+        self.assertIn(f"layout file {layout_file}: not valid JSON", r.stderr)
+        self.assertIn("ignored", r.stderr)
+        self.assertFalse(layout["window_layout"]["read"])
+        self.assertIn(layout_file, layout["window_layout"]["message"])
+        r3 = layout["rects"]["3D views"]
+        self.assertEqual((r3["x"], r3["y"], r3["w"], r3["h"]), PANELS["3D views"])
+        self.assertEqual(rewritten["schema"], "conescope-gui-window/1")
+        self.assertTrue(layout["cone_pick"])
+        check_cone_view(self, layout)
+
+
+@unittest.skipIf(XVFB is None or XDOTOOL is None, "xvfb-run or xdotool is missing (.ci/install-deps installs both)")
+class RoomAndRememberedLayout(unittest.TestCase):
+    """Through the X server: dragging the split between the columns moves it, the enlarge button in
+    the 3D views' title bar gives that panel the whole window; the layout file written on exit
+    holds both and the next start reads it."""
+
+    def test_drag_enlarge_and_the_next_start_remembers(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            config = os.path.join(tmp, "config")
+            shot = os.path.join(tmp, "room.png")
+            proc = subprocess.Popen(
+                [XVFB, "-a", "-s", "-screen 0 1280x1024x24", "sh", "-c",
+                 'echo "X $DISPLAY $XAUTHORITY"; exec "$0" "$@"', EXE, "gui", *RENDER, "--frames", "10",
+                 "--screenshot", shot], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                env=isolated_env(config_home=config))
+            env = dict(os.environ)
+            for line in proc.stdout:
+                if line.startswith("X "):
+                    _, env["DISPLAY"], env["XAUTHORITY"] = line.split()
+                if "first frame shown" in line:
+                    break
+
+            def xdo(*args):
+                return subprocess.run([XDOTOOL, *args], env=env, capture_output=True, text=True, timeout=30)
+            window = xdo("search", "--sync", "--name", "ConeScope").stdout.split()[0]
+            xdo("windowfocus", "--sync", window)
+            # The split between the columns (x = 640 by default), dragged to x = 768 below the
+            # viewport's split; then the 3D views' enlarge button, at the right end of its title bar.
+            xdo("mousemove", "--window", window, "640", "700")
+            xdo("sleep", "0.3")
+            xdo("mousedown", "1")
+            for x in (660, 700, 740, 768):
+                xdo("sleep", "0.15")
+                xdo("mousemove", "--window", window, str(x), "700")
+            xdo("sleep", "0.3")
+            xdo("mouseup", "1")
+            xdo("sleep", "0.3")
+            button = (1280 - 6 - 28, 9)
+            xdo("mousemove", "--window", window, str(button[0]), str(button[1]))
+            xdo("sleep", "0.3")
+            xdo("click", "1")
+            out, err = proc.communicate(timeout=600)
+            self.assertEqual(proc.returncode, 0, out + err)
+            with open(os.path.join(tmp, "room.layout.json")) as f:
+                first = json.load(f)
+            with open(os.path.join(config, LAYOUT_FILE)) as f:
+                saved = json.load(f)
+
+            # The next start reads the file.
+            again = os.path.join(tmp, "again.png")
+            r = under_xvfb("gui", *RENDER, "--frames", "1", "--screenshot", again, config_home=config)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(tmp, "again.layout.json")) as f:
+                second = json.load(f)
+            png = read_png(again)
+
+        b = first["rects"]["3D views/enlarge"]
+        self.assertTrue(b["x"] <= button[0] < b["x"] + b["w"] and b["y"] <= button[1] < b["y"] + b["h"],
+                        f"the click at {button} missed the button at {b}")
+        self.assertAlmostEqual(saved["splits"]["columns"], 768 / 1280, delta=0.02, msg=saved)
+        self.assertEqual(saved["enlarged"], "3D views", saved)
+        for layout in (first, second):
+            self.assertEqual(layout["window_layout"]["enlarged"], "3D views")
+            self.assertEqual([k for k in layout["rects"] if k in PANELS], ["3D views"], "only the enlarged panel is drawn")
+            image = layout["rects"]["view-image"]
+            self.assertGreaterEqual(image["w"], 1000, image)
+            self.assertGreaterEqual(image["h"], 600, image)
+        self.assertTrue(second["window_layout"]["read"], second["window_layout"])
+        self.assertEqual(second["window_layout"]["splits"]["columns"], saved["splits"]["columns"])
+        # The enlarged 3D view is drawn, not an empty panel.
+        v = second["rects"]["view-image"]
+        _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]), step=4)
+        self.assertGreater(colours, 20)
+
+
+class DamagedLayoutFiles(unittest.TestCase):
+    """Each kind of bad layout file is named, said what is wrong with it and ignored: never a
+    crash. Without a display (the file is read before the window opens), so each run is short."""
+
+    CASES = {
+        "not JSON": ("{splits", "not valid JSON"),
+        "not an object": ("[1, 2]", "expected a JSON object"),
+        "no schema": ('{"splits": {}}', "schema is not conescope-gui-window/1 (missing)"),
+        "other schema": ('{"schema": "conescope-gui-window/9"}', 'schema is not conescope-gui-window/1 (it is "conescope-gui-window/9")'),
+        "split out of range": ('{"schema": "conescope-gui-window/1", "splits": {"columns": 2.0}}', "split 'columns' is 2.0, outside 0.15..0.85"),
+        "split not a number": ('{"schema": "conescope-gui-window/1", "splits": {"memory": "wide"}}', "split 'memory' must be a number"),
+        "unknown split": ('{"schema": "conescope-gui-window/1", "splits": {"diagonal": 0.5}}', "unknown split 'diagonal'"),
+        "unknown panel": ('{"schema": "conescope-gui-window/1", "enlarged": "Console"}', "'enlarged' is \"Console\", not a panel"),
+        "bad flag": ('{"schema": "conescope-gui-window/1", "cone_table_open": "yes"}', "'cone_table_open' must be true or false"),
+        "empty": ("", "not valid JSON"),
+    }
+
+    def run_without_display(self, env):
+        env = {k: v for k, v in env.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+        return conescope("gui", *RENDER, "--frames", "1", env=env)
+
+    def test_each_damage_is_named_and_ignored(self):
+        for case, (text, message) in self.CASES.items():
+            with self.subTest(case), tempfile.TemporaryDirectory() as config:
+                path = os.path.join(config, LAYOUT_FILE)
+                os.makedirs(os.path.dirname(path))
+                with open(path, "w") as f:
+                    f.write(text)
+                r = self.run_without_display(isolated_env(config_home=config))
+                self.assertEqual(r.returncode, 1, r.stdout + r.stderr)  # no window: not a crash
+                self.assertIn(f"layout file {path}: {message}", r.stderr)
+                self.assertIn("ignored: the default layout is used", r.stderr)
+
+    def test_a_folder_in_its_place_and_the_xdg_rules(self):
+        with tempfile.TemporaryDirectory() as config:
+            path = os.path.join(config, LAYOUT_FILE)
+            os.makedirs(path)  # a folder where the file should be
+            r = self.run_without_display(isolated_env(config_home=config))
+            self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+            self.assertIn(f"layout file {path}: not a regular file", r.stderr)
+        # A relative XDG_CONFIG_HOME is not valid (XDG base directory rules): ~/.config is used.
+        with tempfile.TemporaryDirectory() as home:
+            path = os.path.join(home, ".config", LAYOUT_FILE)
+            os.makedirs(os.path.dirname(path))
+            with open(path, "w") as f:
+                f.write("nonsense")
+            env = dict(os.environ, HOME=home, XDG_CONFIG_HOME="relative/config")
+            r = self.run_without_display(env)
+            self.assertIn(f"layout file {path}: not valid JSON", r.stderr)
 
 
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
@@ -235,7 +446,7 @@ class ShaderHotReloadAndConeView(unittest.TestCase):
         """A scripted run on a copy of shaders/ that applies `edit` once the watcher is up."""
         tmp = os.path.dirname(shaders)
         shot = os.path.join(tmp, "shot.png")
-        env = dict(os.environ, CONESCOPE_SHADER_DIR=shaders)
+        env = isolated_env(dict(os.environ, CONESCOPE_SHADER_DIR=shaders))
         proc = subprocess.Popen([XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, "gui", *RENDER, "--frames", frames,
                                  "--screenshot", shot, "--view", "cones", "--pick", "60,70"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
         for line in proc.stdout:
@@ -284,6 +495,7 @@ class ShaderHotReloadAndConeView(unittest.TestCase):
         v = layout["rects"]["view-image"]
         _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]))
         self.assertGreater(colours, 20, "cone view looks empty")
+        check_cone_view(self, layout)
         self.assertEqual(layout["shader_error"], "")
         self.assertIn("reloaded 1 shader(s): tonemap.comp", layout["shader_status"])
 
@@ -314,7 +526,7 @@ class MouseAndKeys(unittest.TestCase):
             proc = subprocess.Popen(
                 [XVFB, "-a", "-s", "-screen 0 1280x1024x24", "sh", "-c",
                  'echo "X $DISPLAY $XAUTHORITY"; exec "$0" "$@"', EXE, "gui", *RENDER, "--frames", "5",
-                 "--screenshot", shot], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                 "--screenshot", shot], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=isolated_env())
             env = dict(os.environ)
             for line in proc.stdout:
                 if line.startswith("X "):
@@ -386,7 +598,7 @@ class GuiRefusals(unittest.TestCase):
             self.expect_refused(["--size", "tiny"], "--size tiny")
 
     def test_no_display_says_so(self):
-        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+        env = {k: v for k, v in isolated_env().items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
         r = conescope("gui", *RENDER, "--frames", "1", env=env)
         self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
         self.assertIn("cannot open a window", r.stderr)

@@ -21,6 +21,7 @@
 #include "workbench/gui/capture_panel.h"
 #include "workbench/gui/gui_layout.h"
 #include "workbench/gui/gui_state.h"
+#include "workbench/gui/window_layout.h"
 
 namespace cs {
 
@@ -138,7 +139,7 @@ GLFWwindow* open_window(const std::string& title) {
 
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
+    ImGui::GetIO().IniFilename = nullptr;  // the layout is ours (window_layout.h), not ImGui's ini
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
@@ -175,8 +176,7 @@ void init_gui_state(GuiState& s, GLFWwindow* window, const Session& session, con
     s.cascade_view.set_settings(s.cascade_settings);
     const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
     s.cascade_view.set_scene_mesh(mesh);
-    s.cone_view.set_scene_mesh(mesh);
-    s.cone_view.show_scene_mesh(true);
+    s.cone_view.set_context_mesh(mesh);
 }
 
 // --capture: the capture in the Capture panel, its --capture-frame shown.
@@ -261,23 +261,68 @@ private:
     bool requested_initial_volume_ = false;
 };
 
-// Every panel, and the controls they changed handed to the worker.
+// F11 enlarges the panel under the mouse to the whole window or restores the split layout;
+// Esc restores it. (ImGui 1.86's GLFW backend indexes keys by GLFW key code.)
+void layout_keys(GuiState& s) {
+    ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false) && !s.layout.enlarged.empty()) toggle_enlarged(s, s.layout.enlarged);
+    if (!ImGui::IsKeyPressed(GLFW_KEY_F11, false)) return;
+    for (const auto& [name, r] : s.panel_rects)
+        if (io.MousePos.x >= r.x && io.MousePos.y >= r.y && io.MousePos.x < r.x + r.w && io.MousePos.y < r.y + r.h) {
+            toggle_enlarged(s, name);
+            return;
+        }
+}
+
+// Every panel shown (all, or the enlarged one), the split handles, and the controls they
+// changed handed to the worker.
 void draw_panels(GuiState& s, RenderWorker& worker) {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     s.rects.clear();
-    draw_viewport_panel(s);
-    draw_timings_panel(s);
-    draw_views_panel(s);
-    draw_parameters_panel(s);
-    draw_memory_panel(s);
-    draw_capture_panel(s);
+    layout_keys(s);
+    s.panel_rects = panel_rects(s.layout, float(kWindowWidth), float(kWindowHeight));
+    take_view_snapshots(s);
+    const std::pair<const char*, void (*)(GuiState&)> panels[] = {
+        {"Viewport", draw_viewport_panel},     {"Timings", draw_timings_panel}, {"3D views", draw_views_panel},
+        {"Parameters", draw_parameters_panel}, {"Memory", draw_memory_panel},   {"Capture", draw_capture_panel}};
+    for (const auto& [name, draw] : panels)
+        if (s.panel_rects.count(name)) draw(s);
+    draw_split_handles(s);
     ImGui::Render();
     if (s.controls_dirty) {
         worker.set_controls(s.controls);
         s.controls_dirty = false;
     }
+}
+
+// The window layout the GUI starts with: the layout file's, or the default one (with a
+// message, printed, when the file is damaged or has wrong values).
+struct StartLayout {
+    WindowLayout layout;
+    std::string path;
+    bool read = false;
+    std::string message;
+};
+
+StartLayout read_window_layout() {
+    StartLayout start;
+    start.path = default_layout_path();
+    if (start.path.empty()) {
+        start.message = "no layout file (neither XDG_CONFIG_HOME nor HOME is set): the layout is not remembered";
+        return start;
+    }
+    auto read = read_layout_file(start.path);
+    if (!read) {
+        start.message = read.error().message + "; ignored: the default layout is used (and written there on exit)";
+        std::fprintf(stderr, "conescope gui: %s\n", start.message.c_str());
+    } else if (read->has_value()) {
+        start.layout = **read;
+        start.read = true;
+    }
+    return start;
 }
 
 // The back buffer as a person would see it after the swap, top row first.
@@ -308,11 +353,16 @@ struct WindowResult {
 };
 
 // Runs the window until it is closed or a scripted run has taken its screenshot.
-WindowResult run_window(GLFWwindow* window, Session& session, const GuiOptions& o, uint32_t pick_x, uint32_t pick_y) {
+WindowResult run_window(GLFWwindow* window, Session& session, const GuiOptions& o, const StartLayout& start_layout,
+                        uint32_t pick_x, uint32_t pick_y) {
     WindowResult result;
     auto state = std::make_unique<GuiState>();
     GuiState& s = *state;
     init_gui_state(s, window, session, o);
+    s.layout = start_layout.layout;
+    s.layout_path = start_layout.path;
+    s.layout_read = start_layout.read;
+    s.layout_message = start_layout.message;
     const std::string device = session.ctx->info().name;
     const Camera scene_camera = session.scene.camera;
     RenderWorker worker(std::move(session.ctx), session.scene, s.controls, capture_scene_source(o.session.scene), o.record);
@@ -369,6 +419,10 @@ WindowResult run_window(GLFWwindow* window, Session& session, const GuiOptions& 
         std::fprintf(stderr, "conescope gui: %u Vulkan validation error(s), printed above\n", s.report->validation_errors);
         result.exit_code = 1;
     }
+    if (!s.layout_path.empty()) {
+        if (auto st = write_layout_file(s.layout_path, s.layout); !st)
+            std::fprintf(stderr, "conescope gui: %s (the layout is not remembered)\n", st.error().message.c_str());
+    }
     if (glfwGetCurrentContext() != window) glfwMakeContextCurrent(window);
     if (s.viewport_texture) glDeleteTextures(1, &s.viewport_texture);
     if (s.view_texture) glDeleteTextures(1, &s.view_texture);
@@ -401,6 +455,8 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
 int gui_command(GuiOptions o, const CLI::App* cmd) {
     o.scripted = cmd && cmd->get_option("--frames")->count() > 0;
     if (int code = check_gui_options(o, cmd)) return code;
+    // Before the device and the window, so a damaged layout file is reported even without a display.
+    const StartLayout start_layout = read_window_layout();
 
     Session session;
     o.session.frame_count_used = o.scripted;
@@ -410,7 +466,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
 
     GLFWwindow* window = open_window("ConeScope - " + session.scene.name);
     if (!window) return 1;
-    const WindowResult result = run_window(window, session, o, pick_x, pick_y);
+    const WindowResult result = run_window(window, session, o, start_layout, pick_x, pick_y);
     close_window(window);
 
     if (!result.scripted_error.empty()) {

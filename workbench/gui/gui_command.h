@@ -19,7 +19,7 @@ struct GuiOptions {
     bool scripted = false;   // --frames given
     std::string screenshot;  // PNG of the window after a scripted run; "" none
     std::string view = "final";  // a viewport view (see viewport_views()) or a 3D view: cascades, cones
-    std::string texture = "albedo";  // the cascade texture the cascades view opens on
+    std::string texture = "occlusion";  // the cascade texture the cascades view opens on (occupancy: every voxel with geometry)
     std::string cascade_mode = "cubes";  // cubes | volume
     std::string pick;  // "X,Y": the render pixel a scripted run picks for the cone view ("": the centre)
     std::string record;   // record the session to this capture from the first frame ("" none)

@@ -9,6 +9,12 @@ namespace {
 
 nlohmann::ordered_json rect_json(const PanelRect& r) { return {{"x", r.x}, {"y", r.y}, {"w", r.w}, {"h", r.h}}; }
 
+nlohmann::ordered_json legend_json(const ViewLegend& legend) {
+    nlohmann::ordered_json entries = nlohmann::ordered_json::array();
+    for (const LegendEntry& e : legend.entries) entries.push_back(e.label);
+    return {{"entries", entries}, {"ramp", legend.ramp_label}};
+}
+
 nlohmann::ordered_json stats_json(const TimingStats& t) {
     return {{"median", t.median}, {"min", t.min}, {"max", t.max}, {"count", t.count}};
 }
@@ -53,6 +59,53 @@ nlohmann::ordered_json scripted_voxel_pick(GuiState& s) {
     return nullptr;
 }
 
+// What the cone view showed, measured on its image (the cones tab was drawn): the image size,
+// the cones' share of it and where every cone's axis ends on it.
+nlohmann::ordered_json cone_view_json(GuiState& s) {
+    ConeView& view = s.cone_view;
+    nlohmann::ordered_json j = {{"image", {view.width(), view.height()}},
+                                {"colouring", cone_colouring_name(view.colouring())}};
+    j["cone_coverage"] = view.cone_coverage(false);
+    j["traced_cone_coverage"] = view.cone_coverage(true);
+    s.make_gl_current();  // the coverage renders in VTK's own context
+    nlohmann::ordered_json axes = nlohmann::ordered_json::array();
+    for (const ConeView::ProjectedAxis& a : view.projected_axes())
+        axes.push_back({{"direction", a.direction},
+                        {"traced", view.cones().cones[size_t(a.direction)].weight > 0.0f},
+                        {"apex", {a.x0, a.y0}},
+                        {"end", {a.x1, a.y1}},
+                        {"on_screen", a.on_screen}});
+    j["axes"] = axes;
+    j["legend"] = legend_json(view.legend());
+    return j;
+}
+
+// What the cascades view showed, measured on its image (the cascades tab was drawn).
+nlohmann::ordered_json cascade_view_json(GuiState& s) {
+    CascadeView& view = s.cascade_view;
+    const CascadeViewSettings& st = view.settings();
+    nlohmann::ordered_json j = {{"image", {view.width(), view.height()}},
+                                {"texture", view.volume() ? view.volume()->texture : ""},
+                                {"level", st.level},
+                                {"all_levels", st.all_levels},
+                                {"drawn_voxels", view.drawn_voxels()}};
+    j["voxel_coverage"] = view.voxel_coverage();
+    s.make_gl_current();
+    j["legend"] = legend_json(view.legend());
+    return j;
+}
+
+// The window layout in use and where it came from.
+nlohmann::ordered_json window_layout_json(const GuiState& s) {
+    return {{"path", s.layout_path},
+            {"read", s.layout_read},
+            {"message", s.layout_message},
+            {"enlarged", s.layout.enlarged},
+            {"splits", {{"columns", s.layout.columns}, {"left_rows", s.layout.left_rows}, {"right_rows", s.layout.right_rows},
+                        {"bottom", s.layout.bottom}, {"memory", s.layout.memory}}},
+            {"cone_table_open", s.layout.cone_table_open}};
+}
+
 // The reference views' measurements of the frame shown.
 nlohmann::ordered_json reference_json(const GuiState& s) {
     nlohmann::ordered_json ref = {{"matches_frame", s.reference_matches}};
@@ -92,7 +145,11 @@ nlohmann::ordered_json scripted_layout(GuiState& s, const LayoutRun& run) {
     layout["ui_frames"] = run.ui_frames;
     layout["ui_ms"] = stats_json(s.ui_ms.stats());
     layout["view_render_ms"] = s.view_render_ms;
-    if (s.view_tab == "cascades" && s.shown_volume && !s.cascade_settings.as_volume)
+    layout["window_layout"] = window_layout_json(s);
+    const bool views_shown = s.panel_rects.count("3D views") > 0;
+    if (views_shown && s.view_tab == "cascades" && s.shown_volume) layout["cascade_view"] = cascade_view_json(s);
+    if (views_shown && s.view_tab == "cones" && s.shown_pick && s.shown_pick->cones.hit) layout["cone_view"] = cone_view_json(s);
+    if (views_shown && s.view_tab == "cascades" && s.shown_volume && !s.cascade_settings.as_volume)
         if (nlohmann::ordered_json pick = scripted_voxel_pick(s); !pick.is_null()) layout["voxel_pick"] = pick;
     if (s.capture) {
         nlohmann::ordered_json c = {{"path", run.capture_path}, {"frames", s.capture->frame_count()},

@@ -19,13 +19,9 @@
 #include "core/reference/image_error.h"
 #include "workbench/gui/reference_worker.h"
 #include "workbench/gui/render_worker.h"
+#include "workbench/gui/window_layout.h"
 
 namespace cs {
-
-// A window rect as drawn (screen pixels, top-left origin): the layout sidecar and tests read them.
-struct PanelRect {
-    float x = 0, y = 0, w = 0, h = 0;
-};
 
 struct GuiState {
     RenderWorker* worker = nullptr;
@@ -36,7 +32,16 @@ struct GuiState {
     // Viewport
     unsigned viewport_texture = 0;
     int selected_pass = -1;        // for the history plot; -1: the whole GI frame
-    std::map<std::string, PanelRect> rects;  // panel and image rects of this frame
+    std::map<std::string, PanelRect> rects;  // panel and image rects of this frame (as drawn)
+
+    // The window's layout (workbench/gui/window_layout.h): splits, the enlarged panel, the cone
+    // table; read from layout_path at start (layout_message: why a file was ignored), written back
+    // when the window closes.
+    WindowLayout layout;
+    std::map<std::string, PanelRect> panel_rects;  // this frame's, from `layout`
+    std::string layout_path;
+    bool layout_read = false;
+    std::string layout_message;
 
     // 3D views
     std::string view_tab = "cascades";
@@ -57,6 +62,9 @@ struct GuiState {
     std::vector<uint8_t> view_pixels;
     bool show_far = false;
     int highlight_cone = -1;
+    int table_hover_cone = -1;     // the cone table's row under the mouse last frame
+    bool cascade_camera_set = false;  // the render camera handed to the cascades view
+    glm::vec3 cascade_camera_eye{0.0f}, cascade_camera_target{0.0f};
 
     std::function<void()> make_gl_current;  // VTK renders make their own context current
     double view_render_ms = 0.0;            // last 3D view render, for the UI's own numbers
@@ -88,8 +96,14 @@ struct GuiState {
     std::string error;             // shown in red in the viewport
 };
 
-// Begins the ImGui window of panel `name` at its fixed place and records its rect.
+// Begins the ImGui window of panel `name` at its place in s.panel_rects, with the enlarge /
+// restore button in its title bar, and records its rect. Call only for a panel in
+// s.panel_rects, and ImGui::End() after it whatever it returns.
 bool begin_panel(GuiState& s, const char* name);
+// The draggable bars between the panels (none while one is enlarged); call after the panels.
+void draw_split_handles(GuiState& s);
+// Enlarges panel `name` to the whole window, or restores the split layout when it is enlarged.
+void toggle_enlarged(GuiState& s, const std::string& name);
 // Records the last item's rect as `name` (for the layout sidecar and tests).
 void record_item_rect(GuiState& s, const std::string& name);
 ImTextureID as_id(unsigned texture);
@@ -100,6 +114,8 @@ void draw_timings_panel(GuiState& s);
 void draw_parameters_panel(GuiState& s);
 void draw_memory_panel(GuiState& s);
 void draw_views_panel(GuiState& s);
+// The worker's new cascade and cone snapshots into the 3D views (every UI frame, drawn or not).
+void take_view_snapshots(GuiState& s);
 // Asks the reference worker for the frame shown, and while the `reference` or `error` view is
 // on, puts its image (or the error map) in the viewport texture and measures the frame against
 // it. Returns true when the viewport texture was replaced.
@@ -112,8 +128,6 @@ void draw_reference_status(GuiState& s);
 // magnify without filtering, so the render's own pixels show.
 void upload_rgba_texture(unsigned& texture, int width, int height, const uint8_t* rgba, bool nearest);
 
-// Fixed layout of the 1280x800 window (no docking in ImGui 1.86): name -> rect.
-const std::map<std::string, PanelRect>& panel_layout();
 inline constexpr int kWindowWidth = 1280, kWindowHeight = 800;
 
 }  // namespace cs

@@ -1,4 +1,5 @@
-// The workbench's panels. Each draws one ImGui window at its fixed place (panel_layout()) and
+// The workbench's panels. Each draws one ImGui window at its place in the window layout
+// (window_layout.h: s.panel_rects) and
 // records the rects it drew into GuiState::rects for the layout sidecar.
 #include <GL/gl.h>
 #include <imgui.h>
@@ -74,16 +75,72 @@ bool over_share(const GroupTotals& t, BudgetGroup g) {
 }  // namespace
 
 bool begin_panel(GuiState& s, const char* name) {
-    const PanelRect& r = panel_layout().at(name);
+    const PanelRect& r = s.panel_rects.at(name);
     ImGui::SetNextWindowPos(ImVec2(r.x, r.y), ImGuiCond_Always);
     ImGui::SetNextWindowSize(ImVec2(r.w, r.h), ImGuiCond_Always);
+    // NoBringToFrontOnFocus: the tiled panels never cover the split handles drawn after them.
     const bool open = ImGui::Begin(name, nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                                      ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings);
+                                                      ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
+                                                      ImGuiWindowFlags_NoBringToFrontOnFocus);
     const ImVec2 p = ImGui::GetWindowPos(), sz = ImGui::GetWindowSize();
     s.rects[name] = {p.x, p.y, sz.x, sz.y};
+    // The enlarge / restore button at the right end of the title bar: drawn outside the content
+    // region, so under a clip rect of the title bar and with the cursor put back afterwards.
+    const bool enlarged = s.layout.enlarged == name;
+    const char* label = enlarged ? "restore" : "enlarge";
+    const float title_h = ImGui::GetFontSize() + ImGui::GetStyle().FramePadding.y * 2.0f;
+    const float button_w = ImGui::CalcTextSize(label).x + ImGui::GetStyle().FramePadding.x * 2.0f;
+    const ImVec2 cursor = ImGui::GetCursorScreenPos();
+    ImGui::PushClipRect(p, ImVec2(p.x + sz.x, p.y + title_h), false);
+    ImGui::SetCursorScreenPos(ImVec2(p.x + sz.x - button_w - 6.0f, p.y + (title_h - ImGui::GetFontSize()) * 0.5f));
+    ImGui::PushID("title");
+    if (ImGui::SmallButton(label)) toggle_enlarged(s, name);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(enlarged ? "back to the split layout (F11 or Esc)" : "this panel over the whole window (F11 over it)");
+    ImGui::PopID();
+    record_item_rect(s, std::string(name) + "/enlarge");
+    ImGui::PopClipRect();
+    ImGui::SetCursorScreenPos(cursor);
     return open;
 }
 
+void toggle_enlarged(GuiState& s, const std::string& name) {
+    s.layout.enlarged = s.layout.enlarged == name ? "" : name;
+    s.view_dirty = true;  // the 3D view image changes size
+}
+
+void draw_split_handles(GuiState& s) {
+    constexpr float kThickness = 6.0f;
+    ImGuiIO& io = ImGui::GetIO();
+    for (const SplitHandle& h : split_handles(s.layout, io.DisplaySize.x, io.DisplaySize.y, kThickness)) {
+        ImGui::SetNextWindowPos(ImVec2(h.bar.x, h.bar.y), ImGuiCond_Always);
+        ImGui::SetNextWindowSize(ImVec2(h.bar.w, h.bar.h), ImGuiCond_Always);
+        ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+        ImGui::PushStyleVar(ImGuiStyleVar_WindowMinSize, ImVec2(1, 1));
+        ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0.0f);
+        const std::string id = std::string("##split-") + h.name;
+        ImGui::Begin(id.c_str(), nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoBackground |
+                                              ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoNav |
+                                              ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoFocusOnAppearing);
+        ImGui::InvisibleButton("bar", ImVec2(h.bar.w, h.bar.h));
+        record_item_rect(s, std::string("split/") + h.name);
+        const bool active = ImGui::IsItemActive();
+        if (active || ImGui::IsItemHovered()) {
+            ImGui::SetMouseCursor(h.vertical ? ImGuiMouseCursor_ResizeEW : ImGuiMouseCursor_ResizeNS);
+            ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(h.bar.x, h.bar.y), ImVec2(h.bar.x + h.bar.w, h.bar.y + h.bar.h),
+                                                      IM_COL32(120, 160, 230, active ? 200 : 120));
+        }
+        if (active && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
+            const float along = h.vertical ? io.MousePos.x : io.MousePos.y;
+            if (float* v = split_value(s.layout, h.name)) {
+                *v = std::clamp((along - h.region_start) / std::max(h.region_size, 1.0f), kMinSplit, kMaxSplit);
+                s.view_dirty = true;
+            }
+        }
+        ImGui::End();
+        ImGui::PopStyleVar(3);
+    }
+}
 void record_item_rect(GuiState& s, const std::string& name) {
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     s.rects[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
@@ -99,15 +156,6 @@ void upload_rgba_texture(unsigned& texture, int width, int height, const uint8_t
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, nearest ? GL_NEAREST : GL_LINEAR);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
-}
-
-const std::map<std::string, PanelRect>& panel_layout() {
-    static const std::map<std::string, PanelRect> layout = {
-        {"Viewport", {0, 0, 640, 430}},     {"Timings", {0, 430, 640, 370}},
-        {"3D views", {640, 0, 640, 470}},   {"Parameters", {640, 470, 340, 330}},
-        {"Memory", {980, 470, 300, 120}},   {"Capture", {980, 590, 300, 210}},
-    };
-    return layout;
 }
 
 void draw_viewport_panel(GuiState& s) {

@@ -17,8 +17,9 @@ const ImVec4 kDim(0.6f, 0.6f, 0.6f, 1.0f);
 ImTextureID as_id(unsigned texture) { return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture)); }
 
 // Draws the view's image at `size`, re-rendering it first when dirty; orbit on left drag,
-// dolly on the wheel. Returns the pixel clicked (no drag), or (-1, -1).
-std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size) {
+// dolly on the wheel. Returns the pixel clicked (no drag), or (-1, -1); `hovered` gets the
+// pixel under the mouse, or (-1, -1).
+std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size, std::pair<int, int>* hovered = nullptr) {
     const int w = std::max(int(size.x), 16), h = std::max(int(size.y), 16);
     if (w != s.view_width || h != s.view_height) s.view_dirty = true;
     if (s.view_dirty) {
@@ -34,10 +35,13 @@ std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size) {
     const ImVec2 a = ImGui::GetItemRectMin();
     s.rects["view-image"] = {a.x, a.y, float(w), float(h)};
     std::pair<int, int> clicked{-1, -1};
+    if (hovered) *hovered = {-1, -1};
     if (!ImGui::IsItemHovered()) return clicked;
     ImGuiIO& io = ImGui::GetIO();
+    if (hovered) *hovered = {int(io.MousePos.x - a.x), int(io.MousePos.y - a.y)};
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
         view.orbit(-io.MouseDelta.x * 0.4, io.MouseDelta.y * 0.4);
+        view.release_framing();
         s.view_dirty = true;
     } else if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
         // A release without a drag past 2 px is a click (the drag delta stays 0 below that).
@@ -46,10 +50,88 @@ std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size) {
     }
     if (io.MouseWheel != 0.0f) {
         view.dolly(io.MouseWheel > 0 ? 1.15 : 1.0 / 1.15);
+        view.release_framing();
         s.view_dirty = true;
     }
-    ImGui::SetTooltip("left drag: orbit; wheel: zoom; click: %s", view.name() == std::string("cascades") ? "read a voxel" : "-");
+    ImGui::SetTooltip("left drag: orbit; wheel: zoom; click: %s",
+                      view.name() == std::string("cascades") ? "read a voxel" : "show only that cone (again: all)");
     return clicked;
+}
+
+// Before a widget `width` wide: on the same line when it fits, else on the next.
+void flow(float width) {
+    ImGui::SameLine();
+    if (ImGui::GetCursorPosX() + width > ImGui::GetWindowContentRegionMax().x) ImGui::NewLine();
+}
+float labelled_width(float item, const char* label) {
+    return item + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label).x;
+}
+float checkbox_width(const char* label) { return labelled_width(ImGui::GetFrameHeight(), label); }
+float button_width(const char* label) { return ImGui::CalcTextSize(label).x + ImGui::GetStyle().FramePadding.x * 2.0f; }
+
+ImU32 to_u32(const std::array<double, 3>& c) {
+    return ImGui::ColorConvertFloat4ToU32(ImVec4(float(c[0]), float(c[1]), float(c[2]), 1.0f));
+}
+
+// The view's legend: its colour ramp (a bar with its range) and every named colour, wrapping at
+// the panel's width. Every colour a 3D view draws has an entry here.
+void draw_legend(const ViewLegend& legend) {
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    const float line = ImGui::GetTextLineHeight();
+    const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    bool first = true;
+    auto place = [&](float width) {
+        if (!first) {
+            ImGui::SameLine(0.0f, 14.0f);
+            if (ImGui::GetCursorScreenPos().x + width > right) ImGui::NewLine();
+        }
+        first = false;
+    };
+    if (!legend.ramp.empty()) {
+        char range[64];
+        std::snprintf(range, sizeof(range), "%.3g", legend.ramp_min);
+        const float bar = 110.0f;
+        const float width = ImGui::CalcTextSize(range).x + bar + 200.0f;
+        place(width);
+        ImGui::TextUnformatted(range);
+        ImGui::SameLine();
+        const ImVec2 p = ImGui::GetCursorScreenPos();
+        const size_t n = legend.ramp.size();
+        for (size_t i = 0; i + 1 < n; ++i) {
+            const float x0 = p.x + bar * float(i) / float(n - 1), x1 = p.x + bar * float(i + 1) / float(n - 1);
+            const ImU32 c0 = to_u32(legend.ramp[i]), c1 = to_u32(legend.ramp[i + 1]);
+            draw->AddRectFilledMultiColor(ImVec2(x0, p.y + 2), ImVec2(x1, p.y + line - 2), c0, c1, c1, c0);
+        }
+        ImGui::Dummy(ImVec2(bar, line));
+        ImGui::SameLine();
+        ImGui::Text("%.3g %s", legend.ramp_max, legend.ramp_label.c_str());
+    }
+    for (const LegendEntry& e : legend.entries) {
+        place(line + 4.0f + ImGui::CalcTextSize(e.label.c_str()).x);
+        const ImVec2 p = ImGui::GetCursorScreenPos();
+        draw->AddRectFilled(ImVec2(p.x, p.y + 2), ImVec2(p.x + line - 4, p.y + line - 2), to_u32(e.rgb));
+        ImGui::Dummy(ImVec2(line - 2, line));
+        ImGui::SameLine(0.0f, 4.0f);
+        ImGui::TextUnformatted(e.label.c_str());
+    }
+}
+
+// The height draw_legend will take at `width` (an estimate of its line wrapping, for sizing the
+// image above it).
+float legend_height(const ViewLegend& legend, float width) {
+    float x = 0.0f;
+    int lines = 1;
+    const float line = ImGui::GetTextLineHeight();
+    auto place = [&](float w) {
+        if (x > 0.0f && x + 14.0f + w > width) {
+            ++lines;
+            x = 0.0f;
+        }
+        x += (x > 0.0f ? 14.0f : 0.0f) + w;
+    };
+    if (!legend.ramp.empty()) place(110.0f + 230.0f + ImGui::CalcTextSize(legend.ramp_label.c_str()).x);
+    for (const LegendEntry& e : legend.entries) place(line + 4.0f + ImGui::CalcTextSize(e.label.c_str()).x);
+    return float(lines) * ImGui::GetTextLineHeightWithSpacing();
 }
 
 void cascades_tab(GuiState& s) {
@@ -86,36 +168,46 @@ void cascades_tab(GuiState& s) {
 
     int mode = st.as_volume ? 1 : 0;
     changed |= ImGui::RadioButton("cubes", &mode, 0);
-    ImGui::SameLine();
+    flow(checkbox_width("volume"));
     changed |= ImGui::RadioButton("volume", &mode, 1);
     st.as_volume = mode == 1;
-    ImGui::SameLine();
+    flow(labelled_width(110, "threshold"));
     ImGui::SetNextItemWidth(110);
     changed |= ImGui::SliderFloat("threshold", &st.threshold, 0.0f, float(std::max(s.cascade_view.value_max(), 1e-3)), "%.3f",
                                   ImGuiSliderFlags_Logarithmic);
-    ImGui::SameLine();
+    flow(labelled_width(80, "colours"));
     ImGui::SetNextItemWidth(80);
     int map = st.colour_map == "inferno" ? 1 : st.colour_map == "grey" ? 2 : 0;
     if (ImGui::Combo("colours", &map, "viridis\0inferno\0grey\0")) {
         st.colour_map = map == 1 ? "inferno" : map == 2 ? "grey" : "viridis";
         changed = true;
     }
-
+    flow(checkbox_width("slice"));
     changed |= ImGui::Checkbox("slice", &st.slice);
-    ImGui::SameLine();
+    flow(labelled_width(50, "axis"));
     ImGui::SetNextItemWidth(50);
     changed |= ImGui::Combo("axis", &st.slice_axis, "x\0y\0z\0");
-    ImGui::SameLine();
+    flow(labelled_width(90, "index"));
     ImGui::SetNextItemWidth(90);
     changed |= ImGui::SliderInt("index", &st.slice_index, 0, vol ? vol->resolution - 1 : 31);
-    ImGui::SameLine();
+    flow(checkbox_width("bounds"));
     changed |= ImGui::Checkbox("bounds", &st.show_bounds);
-    ImGui::SameLine();
+    flow(checkbox_width("mesh"));
     changed |= ImGui::Checkbox("mesh", &st.show_mesh);
-    ImGui::SameLine();
+    flow(checkbox_width("camera"));
+    changed |= ImGui::Checkbox("camera", &st.show_camera);
+    flow(checkbox_width("all levels"));
+    changed |= ImGui::Checkbox("all levels", &st.all_levels);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("every filled level nested, each at its own voxel size (cubes only)");
+    flow(checkbox_width("live"));
     ImGui::Checkbox("live", &s.cascade_live);
-    ImGui::SameLine();
+    flow(button_width("refresh"));
     if (ImGui::Button("refresh")) s.worker->request_cascade_volume(s.cascade_texture);
+    flow(button_width("reset camera"));
+    if (ImGui::Button("reset camera")) {
+        s.cascade_view.reset_camera();
+        s.view_dirty = true;
+    }
 
     if (changed) {
         s.cascade_settings = st;
@@ -127,7 +219,10 @@ void cascades_tab(GuiState& s) {
         return;
     }
     const ImVec2 avail = ImGui::GetContentRegionAvail();
-    auto [px, py] = view_image(s, s.cascade_view, ImVec2(avail.x, avail.y - ImGui::GetTextLineHeightWithSpacing()));
+    const ViewLegend legend = s.cascade_view.legend();
+    const float below = ImGui::GetTextLineHeightWithSpacing() + legend_height(legend, avail.x);
+    auto [px, py] = view_image(s, s.cascade_view, ImVec2(avail.x, avail.y - below));
+    draw_legend(legend);
     if (px >= 0) {
         if (auto v = s.cascade_view.pick(px, py)) {
             char text[256];
@@ -153,6 +248,58 @@ void cascades_tab(GuiState& s) {
     }
 }
 
+// The cone table: one row per cone, the hovered cone's row highlighted (hovered here or in the
+// view); returns the cone whose row the mouse is over (-1 none). A click on a row shows only that cone.
+int cone_table(GuiState& s, const PixelCones& pc, ImVec2 size) {
+    int row_hovered = -1;
+    if (!ImGui::BeginTable("cones", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV, size))
+        return row_hovered;
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableSetupColumn("cone", ImGuiTableColumnFlags_WidthFixed, 36);
+    ImGui::TableSetupColumn("weight", ImGuiTableColumnFlags_WidthFixed, 50);
+    ImGui::TableSetupColumn("radiance rgb");
+    ImGui::TableSetupColumn("occlusion", ImGuiTableColumnFlags_WidthFixed, 64);
+    ImGui::TableSetupColumn("near samples", ImGuiTableColumnFlags_WidthFixed, 84);
+    ImGui::TableSetupColumn("levels", ImGuiTableColumnFlags_WidthFixed, 70);
+    ImGui::TableHeadersRow();
+    const int hover = s.cone_view.hover();
+    for (const ConeFootprint& c : pc.cones) {
+        ImGui::TableNextRow();
+        if (c.direction == hover) ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg1, IM_COL32(90, 110, 170, 200));
+        if (c.weight <= 0.0f) ImGui::PushStyleColor(ImGuiCol_Text, kDim);
+        ImGui::TableNextColumn();
+        char label[16];
+        std::snprintf(label, sizeof(label), "%d", c.direction);
+        if (ImGui::Selectable(label, s.highlight_cone == c.direction, ImGuiSelectableFlags_SpanAllColumns)) {
+            s.highlight_cone = s.highlight_cone == c.direction ? -1 : c.direction;
+            s.cone_view.highlight(s.highlight_cone);
+            s.view_dirty = true;
+        }
+        if (ImGui::IsItemHovered()) row_hovered = c.direction;
+        ImGui::TableNextColumn();
+        ImGui::Text("%.3f", pc.weight_sum > 0 ? c.weight / pc.weight_sum : 0.0f);
+        ImGui::TableNextColumn();
+        if (c.weight > 0) ImGui::Text("%.3f %.3f %.3f%s", c.radiance.r, c.radiance.g, c.radiance.b, c.escaped ? " sky" : "");
+        else ImGui::TextUnformatted("not traced (faces away)");
+        ImGui::TableNextColumn();
+        ImGui::Text("%.3f", c.occlusion);
+        int near = 0, lo = 99, hi = -1;
+        for (const ConeSample& smp : c.samples) {
+            if (smp.far) continue;
+            ++near;
+            lo = std::min(lo, smp.level);
+            hi = std::max(hi, smp.level);
+        }
+        ImGui::TableNextColumn();
+        ImGui::Text("%d", near);
+        ImGui::TableNextColumn();
+        if (hi >= 0) ImGui::Text("%d..%d", lo, hi);
+        if (c.weight <= 0.0f) ImGui::PopStyleColor();
+    }
+    ImGui::EndTable();
+    return row_hovered;
+}
+
 void cones_tab(GuiState& s) {
     const ConePick* pick = s.shown_pick.get();
     if (ImGui::Checkbox("far part", &s.show_far)) {
@@ -165,7 +312,18 @@ void cones_tab(GuiState& s) {
         s.cone_view.highlight(s.highlight_cone);
         s.view_dirty = true;
     }
-    ImGui::SameLine();
+    flow(labelled_width(100, "colour by"));
+    int colouring = int(s.cone_view.colouring());
+    ImGui::SetNextItemWidth(100);
+    if (ImGui::Combo("colour by", &colouring, "level\0radiance\0visibility\0")) {
+        s.cone_view.set_colouring(ConeColouring(colouring));
+        s.view_dirty = true;
+    }
+    flow(button_width("reset camera"));
+    if (ImGui::Button("reset camera")) {
+        s.cone_view.reset_camera();
+        s.view_dirty = true;
+    }
     if (!pick) {
         ImGui::TextColored(kDim, "click a pixel in the viewport");
         return;
@@ -177,69 +335,77 @@ void cones_tab(GuiState& s) {
     }
     ImGui::Text("pixel (%u,%u) start level %d, origin (%.2f,%.2f,%.2f), render %.0f ms", pc.x, pc.y, pc.start_level,
                 pc.origin.x, pc.origin.y, pc.origin.z, s.view_render_ms);
-    view_image(s, s.cone_view, ImVec2(ImGui::GetContentRegionAvail().x, 220));
-    if (ImGui::BeginTable("cones", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV)) {
-        ImGui::TableSetupScrollFreeze(0, 1);
-        ImGui::TableSetupColumn("cone", ImGuiTableColumnFlags_WidthFixed, 36);
-        ImGui::TableSetupColumn("weight", ImGuiTableColumnFlags_WidthFixed, 50);
-        ImGui::TableSetupColumn("radiance rgb");
-        ImGui::TableSetupColumn("occlusion", ImGuiTableColumnFlags_WidthFixed, 64);
-        ImGui::TableSetupColumn("near samples", ImGuiTableColumnFlags_WidthFixed, 84);
-        ImGui::TableSetupColumn("levels", ImGuiTableColumnFlags_WidthFixed, 70);
-        ImGui::TableHeadersRow();
-        for (const ConeFootprint& c : pc.cones) {
-            ImGui::TableNextRow();
-            if (c.weight <= 0.0f) ImGui::PushStyleColor(ImGuiCol_Text, kDim);
-            ImGui::TableNextColumn();
-            ImGui::Text("%d", c.direction);
-            ImGui::TableNextColumn();
-            ImGui::Text("%.3f", pc.weight_sum > 0 ? c.weight / pc.weight_sum : 0.0f);
-            ImGui::TableNextColumn();
-            if (c.weight > 0) ImGui::Text("%.3f %.3f %.3f%s", c.radiance.r, c.radiance.g, c.radiance.b, c.escaped ? " sky" : "");
-            else ImGui::TextUnformatted("not traced (faces away)");
-            ImGui::TableNextColumn();
-            ImGui::Text("%.3f", c.occlusion);
-            int near = 0, lo = 99, hi = -1;
-            for (const ConeSample& smp : c.samples) {
-                if (smp.far) continue;
-                ++near;
-                lo = std::min(lo, smp.level);
-                hi = std::max(hi, smp.level);
-            }
-            ImGui::TableNextColumn();
-            ImGui::Text("%d", near);
-            ImGui::TableNextColumn();
-            if (hi >= 0) ImGui::Text("%d..%d", lo, hi);
-            if (c.weight <= 0.0f) ImGui::PopStyleColor();
-        }
-        ImGui::EndTable();
+
+    // The image with its legend, and the table below it (or beside it in a wide panel); the
+    // table folds away to give the image the room.
+    const ImVec2 avail = ImGui::GetContentRegionAvail();
+    const bool beside = avail.x >= 1000.0f;
+    const float table_w = beside ? 470.0f : avail.x;
+    const float image_w = beside && s.layout.cone_table_open ? avail.x - table_w - 8.0f : avail.x;
+    const ViewLegend legend = s.cone_view.legend();
+    const float header_h = ImGui::GetFrameHeightWithSpacing();
+    // Below the image the table shows a few rows (it scrolls); folded, the image has it all.
+    const float table_h = s.layout.cone_table_open && !beside ? std::min(avail.y * 0.32f, 17.5f * ImGui::GetFrameHeight()) : 0.0f;
+    const float image_h = avail.y - legend_height(legend, image_w) - (beside ? 0.0f : header_h + table_h);
+    ImGui::BeginGroup();
+    std::pair<int, int> hovered;
+    auto [cx, cy] = view_image(s, s.cone_view, ImVec2(image_w, image_h), &hovered);
+    const int view_hover = hovered.first >= 0 ? s.cone_view.cone_at(hovered.first, hovered.second) : -1;
+    if (cx >= 0) {
+        const int clicked = s.cone_view.cone_at(cx, cy);
+        s.highlight_cone = clicked < 0 || clicked == s.highlight_cone ? -1 : clicked;
+        s.cone_view.highlight(s.highlight_cone);
+        s.view_dirty = true;
+    }
+    draw_legend(legend);
+    ImGui::EndGroup();
+    if (beside) ImGui::SameLine();
+    ImGui::BeginGroup();
+    ImGui::SetNextItemOpen(s.layout.cone_table_open, ImGuiCond_Always);
+    s.layout.cone_table_open = ImGui::CollapsingHeader("cone table");
+    record_item_rect(s, "cone-table-header");
+    int row_hover = -1;
+    if (s.layout.cone_table_open)
+        row_hover = cone_table(s, pc, ImVec2(beside ? table_w : avail.x, beside ? avail.y - header_h : table_h));
+    ImGui::EndGroup();
+    // Hovering a cone in the view lights its row; hovering a row lights its cone (last frame's row).
+    const int hover = view_hover >= 0 ? view_hover : s.table_hover_cone;
+    s.table_hover_cone = row_hover;
+    if (hover != s.cone_view.hover()) {
+        s.cone_view.set_hover(hover);
+        s.view_dirty = true;
     }
 }
 
 }  // namespace
 
+void take_view_snapshots(GuiState& s) {
+    // The render camera in the cascades view (drawn there; it also picks the level it opens on).
+    const Camera& cam = s.controls.camera;
+    if (cam.eye != s.cascade_camera_eye || cam.target != s.cascade_camera_target || !s.cascade_camera_set) {
+        s.cascade_camera_eye = cam.eye;
+        s.cascade_camera_target = cam.target;
+        s.cascade_camera_set = true;
+        s.cascade_view.set_camera(cam.eye, cam.target);
+        if (s.view_tab == "cascades") s.view_dirty = true;
+    }
+    if (auto volume = s.worker->cascade_volume(); volume && volume != s.last_worker_volume) {
+        s.last_worker_volume = volume;
+        s.capture_volume.clear();  // a live snapshot replaces a capture's
+        s.shown_volume = volume;
+        s.cascade_view.set_volume(volume);
+        s.cascade_settings = s.cascade_view.settings();
+        s.view_dirty = true;
+    }
+    if (auto pick = s.worker->pick(); pick && pick != s.shown_pick) {
+        s.shown_pick = pick;
+        s.cone_view.set_cones(pick->cones, pick->placement);
+        s.view_dirty = true;
+    }
+}
+
 void draw_views_panel(GuiState& s) {
-    const PanelRect& r = panel_layout().at("3D views");
-    ImGui::SetNextWindowPos(ImVec2(r.x, r.y), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(r.w, r.h), ImGuiCond_Always);
-    if (ImGui::Begin("3D views", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                              ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
-        const ImVec2 p = ImGui::GetWindowPos(), sz = ImGui::GetWindowSize();
-        s.rects["3D views"] = {p.x, p.y, sz.x, sz.y};
-        // New snapshots from the worker.
-        if (auto volume = s.worker->cascade_volume(); volume && volume != s.last_worker_volume) {
-            s.last_worker_volume = volume;
-            s.capture_volume.clear();  // a live snapshot replaces a capture's
-            s.shown_volume = volume;
-            s.cascade_view.set_volume(volume);
-            s.cascade_settings = s.cascade_view.settings();
-            s.view_dirty = true;
-        }
-        if (auto pick = s.worker->pick(); pick && pick != s.shown_pick) {
-            s.shown_pick = pick;
-            s.cone_view.set_cones(pick->cones, pick->placement);
-            s.view_dirty = true;
-        }
+    if (begin_panel(s, "3D views")) {
         if (ImGui::BeginTabBar("views")) {
             for (const char* tab : {"cascades", "cones"}) {
                 const bool force = s.select_tab && s.view_tab == tab;
