@@ -78,6 +78,8 @@ int check_gui_options(const GuiOptions& o, const CLI::App* cmd) {
     }
     if (o.cascade_mode != "cubes" && o.cascade_mode != "volume")
         return bad_input("--cascade-mode " + o.cascade_mode + ": expected cubes or volume");
+    if (o.cone_colour != "level" && o.cone_colour != "radiance" && o.cone_colour != "visibility")
+        return bad_input("--cone-colour " + o.cone_colour + ": expected level, radiance or visibility");
     if (int code = check_screenshot_option(o)) return code;
     if (!o.record.empty()) {
         const fs::path dir = fs::path(o.record).parent_path();
@@ -173,6 +175,10 @@ void init_gui_state(GuiState& s, GLFWwindow* window, const Session& session, con
     s.view_tab = o.view == "cones" ? "cones" : "cascades";
     s.cascade_texture = o.texture;
     s.cascade_settings.as_volume = o.cascade_mode == "volume";
+    s.cascade_settings.all_levels = o.all_levels;
+    s.cone_view.set_colouring(o.cone_colour == "radiance"     ? ConeColouring::Radiance
+                              : o.cone_colour == "visibility" ? ConeColouring::Visibility
+                                                              : ConeColouring::Level);
     s.cascade_view.set_settings(s.cascade_settings);
     const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
     s.cascade_view.set_scene_mesh(mesh);
@@ -445,6 +451,8 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
         ->capture_default_str();
     cmd.add_option("--texture", o.texture, "cascade texture the cascades view shows")->capture_default_str();
     cmd.add_option("--cascade-mode", o.cascade_mode, "cascades view: cubes or volume")->capture_default_str();
+    cmd.add_flag("--all-levels", o.all_levels, "cascades view: every level nested, each at its own voxel size (cubes)");
+    cmd.add_option("--cone-colour", o.cone_colour, "cone view: colour by level, radiance or visibility")->capture_default_str();
     cmd.add_option("--pick", o.pick, "scripted run: the render pixel X,Y whose cones the cone view shows (default: the centre)");
     cmd.add_option("--record", o.record, "record the session to this capture file from the first frame (the Record button)");
     cmd.add_option("--capture", o.capture, "open this capture in the Capture panel (read-only)");

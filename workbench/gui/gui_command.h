@@ -21,6 +21,8 @@ struct GuiOptions {
     std::string view = "final";  // a viewport view (see viewport_views()) or a 3D view: cascades, cones
     std::string texture = "occlusion";  // the cascade texture the cascades view opens on (occupancy: every voxel with geometry)
     std::string cascade_mode = "cubes";  // cubes | volume
+    bool all_levels = false;  // the cascades view shows every level nested (cubes)
+    std::string cone_colour = "level";  // level | radiance | visibility: what the cone view colours by
     std::string pick;  // "X,Y": the render pixel a scripted run picks for the cone view ("": the centre)
     std::string record;   // record the session to this capture from the first frame ("" none)
     std::string capture;  // open this capture in the Capture panel
