@@ -583,6 +583,7 @@ class GuiRefusals(unittest.TestCase):
             self.expect_refused(["--view", "nope", "--frames", "1"], "--view nope")
             self.expect_refused(["--texture", "nope"], "--texture nope")
             self.expect_refused(["--cascade-mode", "blobs"], "--cascade-mode blobs")
+            self.expect_refused(["--cone-colour", "pink"], "--cone-colour pink")
             self.expect_refused([*RENDER, "--frames", "1", "--pick", "160,10"], "--pick 160,10")
             self.expect_refused([*RENDER, "--frames", "1", "--pick", "a,b"], "--pick a,b")
             self.expect_refused(["--frames", "0"], "--frames 0")
