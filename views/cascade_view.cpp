@@ -295,7 +295,14 @@ void CascadeView::reset_camera() {
     double drawn[6];
     if (drawn_bounds(image, settings_.threshold, drawn) > 0) {
         std::copy(drawn, drawn + 6, bounds);
-        if (has_camera_ && settings_.show_camera)
+        // The camera too when it is near the voxels (within half their extent): a camera far
+        // outside them (the Cornell box's, in front of the room) would shrink them to a corner.
+        double size = 0.0;
+        for (int a = 0; a < 3; ++a) size = std::max(size, drawn[a * 2 + 1] - drawn[a * 2]);
+        bool near = has_camera_ && settings_.show_camera;
+        for (int a = 0; a < 3 && near; ++a)
+            near = eye_[a] >= drawn[a * 2] - 0.5 * size && eye_[a] <= drawn[a * 2 + 1] + 0.5 * size;
+        if (near)
             for (int a = 0; a < 3; ++a) {
                 bounds[a * 2] = std::min(bounds[a * 2], double(eye_[a]));
                 bounds[a * 2 + 1] = std::max(bounds[a * 2 + 1], double(eye_[a]));

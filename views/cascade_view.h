@@ -108,7 +108,7 @@ public:
     // Rebuilds the pipeline for new settings (cheap when only the threshold changes).
     void set_settings(const CascadeViewSettings& settings);
     const CascadeViewSettings& settings() const { return settings_; }
-    // Frames the shown level's drawn voxels and the camera, obliquely.
+    // Frames the shown level's drawn voxels (and the camera when it is near them), obliquely.
     void reset_camera() override;
     ViewLegend legend() const override;
     // Fraction of the last render's pixels covered by voxel cubes (View::coverage_of); 0 for

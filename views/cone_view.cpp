@@ -313,7 +313,9 @@ void ConeView::rebuild() {
         vtkNew<vtkLineSource> axis;
         axis->SetPoint1(g.apex.x, g.apex.y, g.apex.z);
         axis->SetPoint2(end.x, end.y, end.z);
-        const std::array<double, 3> axis_colour = hovered ? std::array<double, 3>{1, 1, 1} : colour;
+        // Halfway to white: a cone coloured dark (no radiance, no visibility) keeps a visible axis.
+        std::array<double, 3> axis_colour = colour;
+        for (double& c : axis_colour) c = hovered ? 1.0 : 0.5 * c + 0.5;
         vtkActor* axis_actor = add(axis->GetOutputPort(), axis_colour, g.traced ? 1.0 : 0.6);
         axis_actor->GetProperty()->SetLineWidth(hovered ? 4.0f : g.traced ? 2.0f : 1.0f);
         axis_actor->GetProperty()->LightingOff();

@@ -247,6 +247,33 @@ TEST(ConeView, PickingAPixelSelectsThatPixelsCones) {
         << "outside the image";
 }
 
+// The cone view's context mesh: a wall far larger than the box around the cone origin keeps
+// exactly its part inside the box (a clip of vertices alone would drop the whole wall).
+TEST(ConeView, ContextMeshIsClippedExactlyToTheBox) {
+    SceneTriangles wall;
+    wall.points = {{-10, -10, 0}, {10, -10, 0}, {10, 10, 0}, {-10, 10, 0}, {-10, -10, 5}, {10, -10, 5}, {10, 10, 5}};
+    wall.triangles = {0, 1, 2, 0, 2, 3, 4, 5, 6};  // two at z = 0 (the wall), one at z = 5 (outside)
+    wall.albedo = {glm::vec3(0.8f, 0.1f, 0.1f), glm::vec3(0.8f, 0.1f, 0.1f), glm::vec3(0.1f, 0.8f, 0.1f)};
+    const glm::vec3 lo(-1.0f, -0.5f, -1.0f), hi(2.0f, 1.5f, 1.0f);
+    const SceneTriangles near = clip_triangles_to_box(wall, lo, hi);
+    ASSERT_FALSE(near.triangles.empty());
+    EXPECT_EQ(near.albedo.size() * 3, near.triangles.size());
+    double area = 0.0;
+    for (size_t t = 0; t < near.triangles.size(); t += 3) {
+        const glm::vec3 a = near.points[near.triangles[t]], b = near.points[near.triangles[t + 1]],
+                        c = near.points[near.triangles[t + 2]];
+        area += 0.5 * glm::length(glm::cross(b - a, c - a));
+        EXPECT_EQ(near.albedo[t / 3], glm::vec3(0.8f, 0.1f, 0.1f)) << "the wall's albedo, not the far triangle's";
+    }
+    for (const glm::vec3& p : near.points)
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_GE(p[a], lo[a] - 1e-5f);
+            EXPECT_LE(p[a], hi[a] + 1e-5f);
+        }
+    // The wall's part inside the box: 3 m x 2 m.
+    EXPECT_NEAR(area, 6.0, 1e-4);
+}
+
 TEST(ConeFootprint, StartLevelIsTheFinestLevelWithRoom) {
     const CascadePlacement pl = test_placement(glm::vec3(0.0f));
     EXPECT_EQ(start_level_for(pl, glm::vec3(0.0f)), 0);

@@ -65,6 +65,7 @@ struct GuiState {
     int table_hover_cone = -1;     // the cone table's row under the mouse last frame
     bool cascade_camera_set = false;  // the render camera handed to the cascades view
     glm::vec3 cascade_camera_eye{0.0f}, cascade_camera_target{0.0f};
+    double cascade_camera_at = -1e9;  // ImGui time of the last hand-over
 
     std::function<void()> make_gl_current;  // VTK renders make their own context current
     double view_render_ms = 0.0;            // last 3D view render, for the UI's own numbers

@@ -74,11 +74,11 @@ ImU32 to_u32(const std::array<double, 3>& c) {
 }
 
 // The view's legend: its colour ramp (a bar with its range) and every named colour, wrapping at
-// the panel's width. Every colour a 3D view draws has an entry here.
-void draw_legend(const ViewLegend& legend) {
+// `width` (the image's). Every colour a 3D view draws has an entry here.
+void draw_legend(const ViewLegend& legend, float width) {
     ImDrawList* draw = ImGui::GetWindowDrawList();
     const float line = ImGui::GetTextLineHeight();
-    const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    const float right = ImGui::GetCursorScreenPos().x + width;
     bool first = true;
     auto place = [&](float width) {
         if (!first) {
@@ -222,7 +222,7 @@ void cascades_tab(GuiState& s) {
     const ViewLegend legend = s.cascade_view.legend();
     const float below = ImGui::GetTextLineHeightWithSpacing() + legend_height(legend, avail.x);
     auto [px, py] = view_image(s, s.cascade_view, ImVec2(avail.x, avail.y - below));
-    draw_legend(legend);
+    draw_legend(legend, avail.x);
     if (px >= 0) {
         if (auto v = s.cascade_view.pick(px, py)) {
             char text[256];
@@ -357,7 +357,7 @@ void cones_tab(GuiState& s) {
         s.cone_view.highlight(s.highlight_cone);
         s.view_dirty = true;
     }
-    draw_legend(legend);
+    draw_legend(legend, image_w);
     ImGui::EndGroup();
     if (beside) ImGui::SameLine();
     ImGui::BeginGroup();
@@ -380,9 +380,12 @@ void cones_tab(GuiState& s) {
 }  // namespace
 
 void take_view_snapshots(GuiState& s) {
-    // The render camera in the cascades view (drawn there; it also picks the level it opens on).
+    // The render camera in the cascades view (drawn there; it also picks the level it opens on),
+    // at most 4 times a second while flying: each change re-renders the view (30-100 ms).
     const Camera& cam = s.controls.camera;
-    if (cam.eye != s.cascade_camera_eye || cam.target != s.cascade_camera_target || !s.cascade_camera_set) {
+    const bool moved = cam.eye != s.cascade_camera_eye || cam.target != s.cascade_camera_target;
+    if (!s.cascade_camera_set || (moved && ImGui::GetTime() - s.cascade_camera_at > 0.25)) {
+        s.cascade_camera_at = ImGui::GetTime();
         s.cascade_camera_eye = cam.eye;
         s.cascade_camera_target = cam.target;
         s.cascade_camera_set = true;
