@@ -349,6 +349,77 @@ class RoomAndRememberedLayout(unittest.TestCase):
         self.assertGreater(colours, 20)
 
 
+@unittest.skipIf(XVFB is None or XDOTOOL is None, "xvfb-run or xdotool is missing (.ci/install-deps installs both)")
+class ConeHover(unittest.TestCase):
+    """Hovering a row of the cone table lights its cone, hovering a cone in the cone view lights
+    its row (the 3D views enlarged, the table beside the image). A first run finds where a cone's
+    axis ends and where the rows are; the second, identical one hovers there, the row first."""
+
+    ENLARGED = '{"schema": "conescope-gui-window/1", "enlarged": "3D views"}'
+    ARGS = ["gui", "--scene", "cornell", *RENDER, "--frames", "3", "--view", "cones"]
+
+    def test_a_cone_lights_its_row_and_a_row_its_cone(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            config = os.path.join(tmp, "config")
+            os.makedirs(os.path.join(config, "conescope"))
+            layout_file = os.path.join(config, LAYOUT_FILE)
+            with open(layout_file, "w") as f:
+                f.write(self.ENLARGED)
+            first_shot = os.path.join(tmp, "first.png")
+            r = under_xvfb(*self.ARGS, "--screenshot", first_shot, config_home=config)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(tmp, "first.layout.json")) as f:
+                first = json.load(f)
+            view = first["cone_view"]
+            image = first["rects"]["view-image"]
+            apart = [a for a in view["axes"] if a["traced"] and a["direction"] in distinguishable_cones(view)]
+            self.assertTrue(apart, view)
+            cone = apart[0]
+            at_cone = (int(image["x"] + cone["end"][0]), int(image["y"] + cone["end"][1]))
+            row_cone = next(a["direction"] for a in view["axes"] if a["direction"] != cone["direction"])
+            row = first["rects"][f"cone-row-{row_cone}"]
+            at_row = (int(row["x"] + 10), int(row["y"] + row["h"] / 2))
+
+            with open(layout_file, "w") as f:
+                f.write(self.ENLARGED)
+            shot = os.path.join(tmp, "hover.png")
+            proc = subprocess.Popen(
+                [XVFB, "-a", "-s", "-screen 0 1280x1024x24", "sh", "-c", 'echo "X $DISPLAY $XAUTHORITY"; exec "$0" "$@"',
+                 EXE, *self.ARGS, "--linger", "4", "--screenshot", shot],
+                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=isolated_env(config_home=config))
+            env = dict(os.environ)
+            for line in proc.stdout:
+                if line.startswith("X "):
+                    _, env["DISPLAY"], env["XAUTHORITY"] = line.split()
+                if "views filled" in line:
+                    break
+
+            def xdo(*args):
+                return subprocess.run([XDOTOOL, *args], env=env, capture_output=True, text=True, timeout=30)
+            window = xdo("search", "--sync", "--name", "ConeScope").stdout.split()[0]
+            xdo("mousemove", "--window", window, str(at_row[0]), str(at_row[1]))
+            xdo("sleep", "1.2")
+            xdo("mousemove", "--window", window, str(at_cone[0]), str(at_cone[1]))
+            out, err = proc.communicate(timeout=600)
+            self.assertEqual(proc.returncode, 0, out + err)
+            with open(os.path.join(tmp, "hover.layout.json")) as f:
+                second = json.load(f)
+            png = read_png(shot)
+
+        hovers = second["cone_view"]["hovers"]
+        self.assertIn({"cone": cone["direction"], "in": "view"}, hovers, f"hovering {at_cone} (cone {cone['direction']}'s end)")
+        self.assertIn({"cone": row_cone, "in": "table"}, hovers, f"hovering {at_row} (row {row_cone})")
+        self.assertEqual(second["cone_view"]["hover"], cone["direction"], "the cone under the mouse is lit")
+        # Its row's background (90, 110, 170 over the table's), unlike the other rows (the mouse
+        # is over the view, so this is not ImGui's own hover colour).
+        lit = second["rects"][f"cone-row-{cone['direction']}"]
+        other = second["rects"][f"cone-row-{(cone['direction'] + 2) % 16}"]
+        x = int(lit["x"] + lit["w"] - 30)  # right of the text
+        lit_px = pixel(png, x, int(lit["y"] + lit["h"] / 2))
+        other_px = pixel(png, x, int(other["y"] + other["h"] / 2))
+        self.assertGreater(lit_px[2], other_px[2] + 40, (lit_px, other_px))
+
+
 class DamagedLayoutFiles(unittest.TestCase):
     """Each kind of bad layout file is named, said what is wrong with it and ignored: never a
     crash. Without a display (the file is read before the window opens), so each run is short."""

@@ -246,8 +246,14 @@ public:
             phase_ = Script::Views;
         } else if (phase_ == Script::Views) {
             const bool cascades_on = s_.controls.params.get_bool("cascades.enabled");
-            if (!cascades_on || (s_.shown_volume && s_.shown_pick && !s_.view_dirty)) phase_ = Script::Settle;
+            if (!cascades_on || (s_.shown_volume && s_.shown_pick && !s_.view_dirty)) {
+                phase_ = Script::Settle;
+                settle_started_ = seconds_since_start();
+                std::printf("gui: views filled\n");
+                std::fflush(stdout);  // input tests wait for this line before hovering the views
+            }
         } else if (phase_ == Script::Settle && ++settle_frames_ >= 3 && seconds_since_start() > kScriptMinimumS &&
+                   seconds_since_start() - settle_started_ >= o_.linger_s &&
                    (!shows_reference(s_) || s_.reference_final)) {  // the reference views wait for its first pass
             phase_ = Script::Done;  // this frame is the screenshot
         }
@@ -264,6 +270,7 @@ private:
     const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
     Script phase_ = Script::Frames;
     int settle_frames_ = 0;
+    double settle_started_ = 0.0;
     bool requested_initial_volume_ = false;
 };
 
@@ -294,9 +301,16 @@ void draw_panels(GuiState& s, RenderWorker& worker) {
     const std::pair<const char*, void (*)(GuiState&)> panels[] = {
         {"Viewport", draw_viewport_panel},     {"Timings", draw_timings_panel}, {"3D views", draw_views_panel},
         {"Parameters", draw_parameters_panel}, {"Memory", draw_memory_panel},   {"Capture", draw_capture_panel}};
+    // A change to a VTK view (new cones, a hover, a setting) can release its props' graphics
+    // resources, which makes VTK's own GL context current: the window's again before each panel
+    // (they upload textures) and before ImGui draws (seen: a crash in the GL driver on a hover).
     for (const auto& [name, draw] : panels)
-        if (s.panel_rects.count(name)) draw(s);
+        if (s.panel_rects.count(name)) {
+            s.make_gl_current();
+            draw(s);
+        }
     draw_split_handles(s);
+    s.make_gl_current();
     ImGui::Render();
     if (s.controls_dirty) {
         worker.set_controls(s.controls);
@@ -454,6 +468,9 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
     cmd.add_flag("--all-levels", o.all_levels, "cascades view: every level nested, each at its own voxel size (cubes)");
     cmd.add_option("--cone-colour", o.cone_colour, "cone view: colour by level, radiance or visibility")->capture_default_str();
     cmd.add_option("--pick", o.pick, "scripted run: the render pixel X,Y whose cones the cone view shows (default: the centre)");
+    cmd.add_option("--linger", o.linger_s,
+                   "scripted run: keep drawing this many seconds after the views are filled, before the screenshot "
+                   "(for input scripts; \"gui: views filled\" is printed then)");
     cmd.add_option("--record", o.record, "record the session to this capture file from the first frame (the Record button)");
     cmd.add_option("--capture", o.capture, "open this capture in the Capture panel (read-only)");
     cmd.add_option("--capture-frame", o.capture_frame,

@@ -64,7 +64,9 @@ nlohmann::ordered_json scripted_voxel_pick(GuiState& s) {
 nlohmann::ordered_json cone_view_json(GuiState& s) {
     ConeView& view = s.cone_view;
     nlohmann::ordered_json j = {{"image", {view.width(), view.height()}},
-                                {"colouring", cone_colouring_name(view.colouring())}};
+                                {"colouring", cone_colouring_name(view.colouring())},
+                                {"hover", view.hover()},
+                                {"only_cone", s.highlight_cone}};
     j["cone_coverage"] = view.cone_coverage(false);
     j["traced_cone_coverage"] = view.cone_coverage(true);
     s.make_gl_current();  // the coverage renders in VTK's own context
@@ -76,6 +78,9 @@ nlohmann::ordered_json cone_view_json(GuiState& s) {
                         {"end", {a.x1, a.y1}},
                         {"on_screen", a.on_screen}});
     j["axes"] = axes;
+    nlohmann::ordered_json hovers = nlohmann::ordered_json::array();
+    for (const auto& [cone, where] : s.cone_hovers) hovers.push_back({{"cone", cone}, {"in", where}});
+    j["hovers"] = hovers;
     j["legend"] = legend_json(view.legend());
     return j;
 }

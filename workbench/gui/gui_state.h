@@ -63,6 +63,7 @@ struct GuiState {
     bool show_far = false;
     int highlight_cone = -1;
     int table_hover_cone = -1;     // the cone table's row under the mouse last frame
+    std::vector<std::pair<int, std::string>> cone_hovers;  // every cone hovered, and where ("view", "table")
     bool cascade_camera_set = false;  // the render camera handed to the cascades view
     glm::vec3 cascade_camera_eye{0.0f}, cascade_camera_target{0.0f};
     double cascade_camera_at = -1e9;  // ImGui time of the last hand-over

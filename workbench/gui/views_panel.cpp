@@ -276,6 +276,7 @@ int cone_table(GuiState& s, const PixelCones& pc, ImVec2 size) {
             s.view_dirty = true;
         }
         if (ImGui::IsItemHovered()) row_hovered = c.direction;
+        record_item_rect(s, "cone-row-" + std::to_string(c.direction));
         ImGui::TableNextColumn();
         ImGui::Text("%.3f", pc.weight_sum > 0 ? c.weight / pc.weight_sum : 0.0f);
         ImGui::TableNextColumn();
@@ -374,6 +375,7 @@ void cones_tab(GuiState& s) {
     if (hover != s.cone_view.hover()) {
         s.cone_view.set_hover(hover);
         s.view_dirty = true;
+        if (hover >= 0) s.cone_hovers.push_back({hover, view_hover >= 0 ? "view" : "table"});
     }
 }
 
