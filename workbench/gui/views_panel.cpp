@@ -340,9 +340,10 @@ void cones_tab(GuiState& s) {
     // The image with its legend, and the table below it (or beside it in a wide panel); the
     // table folds away to give the image the room.
     const ImVec2 avail = ImGui::GetContentRegionAvail();
-    const bool beside = avail.x >= 1000.0f;
+    // Beside only while open: folded, its header goes under the image (to open it again).
+    const bool beside = avail.x >= 1000.0f && s.layout.cone_table_open;
     const float table_w = beside ? 470.0f : avail.x;
-    const float image_w = beside && s.layout.cone_table_open ? avail.x - table_w - 8.0f : avail.x;
+    const float image_w = beside ? avail.x - table_w - 8.0f : avail.x;
     const ViewLegend legend = s.cone_view.legend();
     const float header_h = ImGui::GetFrameHeightWithSpacing();
     // Below the image the table shows a few rows (it scrolls); folded, the image has it all.
