@@ -271,6 +271,7 @@ ViewLegend CascadeView::legend() const {
         if (settings_.show_bounds) l.entries.push_back({"updated this frame", {1, 1, 1}});
     }
     if (has_camera_ && settings_.show_camera) l.entries.push_back({"camera", {1.0, 0.2, 0.9}});
+    if (settings_.show_mesh) l.entries.push_back({"scene (its albedo, faint)", {0.7, 0.7, 0.7}});
     return l;
 }
 

@@ -205,6 +205,7 @@ ViewLegend ConeView::legend() const {
     l.entries.push_back({"near/far split", {1, 1, 1}});
     l.entries.push_back({"normal, hemisphere", {1.0, 0.2, 0.9}});
     if (colouring_ == ConeColouring::Level) l.entries.push_back({"level boxes: level colours", {0.6, 0.6, 0.6}});
+    if (!context_mesh_.triangles.empty()) l.entries.push_back({"scene nearby (its albedo)", {0.7, 0.7, 0.7}});
     return l;
 }
 
