@@ -21,6 +21,7 @@
 #include "workbench/gui/capture_panel.h"
 #include "workbench/gui/gui_layout.h"
 #include "workbench/gui/gui_state.h"
+#include "workbench/gui/window_layout.h"
 
 namespace cs {
 
@@ -77,6 +78,8 @@ int check_gui_options(const GuiOptions& o, const CLI::App* cmd) {
     }
     if (o.cascade_mode != "cubes" && o.cascade_mode != "volume")
         return bad_input("--cascade-mode " + o.cascade_mode + ": expected cubes or volume");
+    if (o.cone_colour != "level" && o.cone_colour != "radiance" && o.cone_colour != "visibility")
+        return bad_input("--cone-colour " + o.cone_colour + ": expected level, radiance or visibility");
     if (int code = check_screenshot_option(o)) return code;
     if (!o.record.empty()) {
         const fs::path dir = fs::path(o.record).parent_path();
@@ -138,7 +141,7 @@ GLFWwindow* open_window(const std::string& title) {
 
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
+    ImGui::GetIO().IniFilename = nullptr;  // the layout is ours (window_layout.h), not ImGui's ini
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
@@ -172,11 +175,14 @@ void init_gui_state(GuiState& s, GLFWwindow* window, const Session& session, con
     s.view_tab = o.view == "cones" ? "cones" : "cascades";
     s.cascade_texture = o.texture;
     s.cascade_settings.as_volume = o.cascade_mode == "volume";
+    s.cascade_settings.all_levels = o.all_levels;
+    s.cone_view.set_colouring(o.cone_colour == "radiance"     ? ConeColouring::Radiance
+                              : o.cone_colour == "visibility" ? ConeColouring::Visibility
+                                                              : ConeColouring::Level);
     s.cascade_view.set_settings(s.cascade_settings);
     const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
     s.cascade_view.set_scene_mesh(mesh);
-    s.cone_view.set_scene_mesh(mesh);
-    s.cone_view.show_scene_mesh(true);
+    s.cone_view.set_context_mesh(mesh);
 }
 
 // --capture: the capture in the Capture panel, its --capture-frame shown.
@@ -240,8 +246,14 @@ public:
             phase_ = Script::Views;
         } else if (phase_ == Script::Views) {
             const bool cascades_on = s_.controls.params.get_bool("cascades.enabled");
-            if (!cascades_on || (s_.shown_volume && s_.shown_pick && !s_.view_dirty)) phase_ = Script::Settle;
+            if (!cascades_on || (s_.shown_volume && s_.shown_pick && !s_.view_dirty)) {
+                phase_ = Script::Settle;
+                settle_started_ = seconds_since_start();
+                std::printf("gui: views filled\n");
+                std::fflush(stdout);  // input tests wait for this line before hovering the views
+            }
         } else if (phase_ == Script::Settle && ++settle_frames_ >= 3 && seconds_since_start() > kScriptMinimumS &&
+                   seconds_since_start() - settle_started_ >= o_.linger_s &&
                    (!shows_reference(s_) || s_.reference_final)) {  // the reference views wait for its first pass
             phase_ = Script::Done;  // this frame is the screenshot
         }
@@ -258,26 +270,79 @@ private:
     const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
     Script phase_ = Script::Frames;
     int settle_frames_ = 0;
+    double settle_started_ = 0.0;
     bool requested_initial_volume_ = false;
 };
 
-// Every panel, and the controls they changed handed to the worker.
+// F11 enlarges the panel under the mouse to the whole window or restores the split layout;
+// Esc restores it. (ImGui 1.86's GLFW backend indexes keys by GLFW key code.)
+void layout_keys(GuiState& s) {
+    ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false) && !s.layout.enlarged.empty()) toggle_enlarged(s, s.layout.enlarged);
+    if (!ImGui::IsKeyPressed(GLFW_KEY_F11, false)) return;
+    for (const auto& [name, r] : s.panel_rects)
+        if (io.MousePos.x >= r.x && io.MousePos.y >= r.y && io.MousePos.x < r.x + r.w && io.MousePos.y < r.y + r.h) {
+            toggle_enlarged(s, name);
+            return;
+        }
+}
+
+// Every panel shown (all, or the enlarged one), the split handles, and the controls they
+// changed handed to the worker.
 void draw_panels(GuiState& s, RenderWorker& worker) {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     s.rects.clear();
-    draw_viewport_panel(s);
-    draw_timings_panel(s);
-    draw_views_panel(s);
-    draw_parameters_panel(s);
-    draw_memory_panel(s);
-    draw_capture_panel(s);
+    layout_keys(s);
+    s.panel_rects = panel_rects(s.layout, float(kWindowWidth), float(kWindowHeight));
+    take_view_snapshots(s);
+    const std::pair<const char*, void (*)(GuiState&)> panels[] = {
+        {"Viewport", draw_viewport_panel},     {"Timings", draw_timings_panel}, {"3D views", draw_views_panel},
+        {"Parameters", draw_parameters_panel}, {"Memory", draw_memory_panel},   {"Capture", draw_capture_panel}};
+    // A change to a VTK view (new cones, a hover, a setting) can release its props' graphics
+    // resources, which makes VTK's own GL context current: the window's again before each panel
+    // (they upload textures) and before ImGui draws (seen: a crash in the GL driver on a hover).
+    for (const auto& [name, draw] : panels)
+        if (s.panel_rects.count(name)) {
+            s.make_gl_current();
+            draw(s);
+        }
+    draw_split_handles(s);
+    s.make_gl_current();
     ImGui::Render();
     if (s.controls_dirty) {
         worker.set_controls(s.controls);
         s.controls_dirty = false;
     }
+}
+
+// The window layout the GUI starts with: the layout file's, or the default one (with a
+// message, printed, when the file is damaged or has wrong values).
+struct StartLayout {
+    WindowLayout layout;
+    std::string path;
+    bool read = false;
+    std::string message;
+};
+
+StartLayout read_window_layout() {
+    StartLayout start;
+    start.path = default_layout_path();
+    if (start.path.empty()) {
+        start.message = "no layout file (neither XDG_CONFIG_HOME nor HOME is set): the layout is not remembered";
+        return start;
+    }
+    auto read = read_layout_file(start.path);
+    if (!read) {
+        start.message = read.error().message + "; ignored: the default layout is used (and written there on exit)";
+        std::fprintf(stderr, "conescope gui: %s\n", start.message.c_str());
+    } else if (read->has_value()) {
+        start.layout = **read;
+        start.read = true;
+    }
+    return start;
 }
 
 // The back buffer as a person would see it after the swap, top row first.
@@ -308,11 +373,16 @@ struct WindowResult {
 };
 
 // Runs the window until it is closed or a scripted run has taken its screenshot.
-WindowResult run_window(GLFWwindow* window, Session& session, const GuiOptions& o, uint32_t pick_x, uint32_t pick_y) {
+WindowResult run_window(GLFWwindow* window, Session& session, const GuiOptions& o, const StartLayout& start_layout,
+                        uint32_t pick_x, uint32_t pick_y) {
     WindowResult result;
     auto state = std::make_unique<GuiState>();
     GuiState& s = *state;
     init_gui_state(s, window, session, o);
+    s.layout = start_layout.layout;
+    s.layout_path = start_layout.path;
+    s.layout_read = start_layout.read;
+    s.layout_message = start_layout.message;
     const std::string device = session.ctx->info().name;
     const Camera scene_camera = session.scene.camera;
     RenderWorker worker(std::move(session.ctx), session.scene, s.controls, capture_scene_source(o.session.scene), o.record);
@@ -369,6 +439,10 @@ WindowResult run_window(GLFWwindow* window, Session& session, const GuiOptions& 
         std::fprintf(stderr, "conescope gui: %u Vulkan validation error(s), printed above\n", s.report->validation_errors);
         result.exit_code = 1;
     }
+    if (!s.layout_path.empty()) {
+        if (auto st = write_layout_file(s.layout_path, s.layout); !st)
+            std::fprintf(stderr, "conescope gui: %s (the layout is not remembered)\n", st.error().message.c_str());
+    }
     if (glfwGetCurrentContext() != window) glfwMakeContextCurrent(window);
     if (s.viewport_texture) glDeleteTextures(1, &s.viewport_texture);
     if (s.view_texture) glDeleteTextures(1, &s.view_texture);
@@ -391,7 +465,12 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
         ->capture_default_str();
     cmd.add_option("--texture", o.texture, "cascade texture the cascades view shows")->capture_default_str();
     cmd.add_option("--cascade-mode", o.cascade_mode, "cascades view: cubes or volume")->capture_default_str();
+    cmd.add_flag("--all-levels", o.all_levels, "cascades view: every level nested, each at its own voxel size (cubes)");
+    cmd.add_option("--cone-colour", o.cone_colour, "cone view: colour by level, radiance or visibility")->capture_default_str();
     cmd.add_option("--pick", o.pick, "scripted run: the render pixel X,Y whose cones the cone view shows (default: the centre)");
+    cmd.add_option("--linger", o.linger_s,
+                   "scripted run: keep drawing this many seconds after the views are filled, before the screenshot "
+                   "(for input scripts; \"gui: views filled\" is printed then)");
     cmd.add_option("--record", o.record, "record the session to this capture file from the first frame (the Record button)");
     cmd.add_option("--capture", o.capture, "open this capture in the Capture panel (read-only)");
     cmd.add_option("--capture-frame", o.capture_frame,
@@ -401,6 +480,8 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
 int gui_command(GuiOptions o, const CLI::App* cmd) {
     o.scripted = cmd && cmd->get_option("--frames")->count() > 0;
     if (int code = check_gui_options(o, cmd)) return code;
+    // Before the device and the window, so a damaged layout file is reported even without a display.
+    const StartLayout start_layout = read_window_layout();
 
     Session session;
     o.session.frame_count_used = o.scripted;
@@ -410,7 +491,7 @@ int gui_command(GuiOptions o, const CLI::App* cmd) {
 
     GLFWwindow* window = open_window("ConeScope - " + session.scene.name);
     if (!window) return 1;
-    const WindowResult result = run_window(window, session, o, pick_x, pick_y);
+    const WindowResult result = run_window(window, session, o, start_layout, pick_x, pick_y);
     close_window(window);
 
     if (!result.scripted_error.empty()) {
