@@ -45,6 +45,26 @@ def under_xvfb(*args, config_home=None):
                           timeout=600, env=isolated_env(config_home=config_home))
 
 
+def gui_for_input(args, ready, config_home=None):
+    """Starts `conescope ARGS` under Xvfb for xdotool; once a line of its stdout holds `ready`,
+    returns the process, xdo(*args) (xdotool on its display) and its window id. The shell prints
+    the virtual display xvfb-run made, so xdotool can reach it."""
+    proc = subprocess.Popen(
+        [XVFB, "-a", "-s", "-screen 0 1280x1024x24", "sh", "-c", 'echo "X $DISPLAY $XAUTHORITY"; exec "$0" "$@"',
+         EXE, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=isolated_env(config_home=config_home))
+    env = dict(os.environ)
+    for line in proc.stdout:
+        if line.startswith("X "):
+            _, env["DISPLAY"], env["XAUTHORITY"] = line.split()
+        if ready in line:
+            break
+
+    def xdo(*xargs):
+        return subprocess.run([XDOTOOL, *xargs], env=env, capture_output=True, text=True, timeout=30)
+    window = xdo("search", "--sync", "--name", "ConeScope").stdout.split()[0]
+    return proc, xdo, window
+
+
 def distinguishable_cones(cone_view, min_pixels=8.0):
     """The cones whose projected axis end lies on the image and at least `min_pixels` from every
     other cone's axis end."""
@@ -284,21 +304,8 @@ class RoomAndRememberedLayout(unittest.TestCase):
         with tempfile.TemporaryDirectory() as tmp:
             config = os.path.join(tmp, "config")
             shot = os.path.join(tmp, "room.png")
-            proc = subprocess.Popen(
-                [XVFB, "-a", "-s", "-screen 0 1280x1024x24", "sh", "-c",
-                 'echo "X $DISPLAY $XAUTHORITY"; exec "$0" "$@"', EXE, "gui", *RENDER, "--frames", "10",
-                 "--screenshot", shot], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                env=isolated_env(config_home=config))
-            env = dict(os.environ)
-            for line in proc.stdout:
-                if line.startswith("X "):
-                    _, env["DISPLAY"], env["XAUTHORITY"] = line.split()
-                if "first frame shown" in line:
-                    break
-
-            def xdo(*args):
-                return subprocess.run([XDOTOOL, *args], env=env, capture_output=True, text=True, timeout=30)
-            window = xdo("search", "--sync", "--name", "ConeScope").stdout.split()[0]
+            proc, xdo, window = gui_for_input(["gui", *RENDER, "--frames", "10", "--screenshot", shot],
+                                              "first frame shown", config_home=config)
             xdo("windowfocus", "--sync", window)
             # The split between the columns (x = 640 by default), dragged to x = 768 below the
             # viewport's split; then the 3D views' enlarge button, at the right end of its title bar.
@@ -383,20 +390,8 @@ class ConeHover(unittest.TestCase):
             with open(layout_file, "w") as f:
                 f.write(self.ENLARGED)
             shot = os.path.join(tmp, "hover.png")
-            proc = subprocess.Popen(
-                [XVFB, "-a", "-s", "-screen 0 1280x1024x24", "sh", "-c", 'echo "X $DISPLAY $XAUTHORITY"; exec "$0" "$@"',
-                 EXE, *self.ARGS, "--linger", "4", "--screenshot", shot],
-                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=isolated_env(config_home=config))
-            env = dict(os.environ)
-            for line in proc.stdout:
-                if line.startswith("X "):
-                    _, env["DISPLAY"], env["XAUTHORITY"] = line.split()
-                if "views filled" in line:
-                    break
-
-            def xdo(*args):
-                return subprocess.run([XDOTOOL, *args], env=env, capture_output=True, text=True, timeout=30)
-            window = xdo("search", "--sync", "--name", "ConeScope").stdout.split()[0]
+            proc, xdo, window = gui_for_input([*self.ARGS, "--linger", "4", "--screenshot", shot], "views filled",
+                                              config_home=config)
             xdo("mousemove", "--window", window, str(at_row[0]), str(at_row[1]))
             xdo("sleep", "1.2")
             xdo("mousemove", "--window", window, str(at_cone[0]), str(at_cone[1]))
@@ -593,21 +588,7 @@ class MouseAndKeys(unittest.TestCase):
     def test_click_picks_the_pixels_cones_and_w_flies_forward(self):
         with tempfile.TemporaryDirectory() as tmp:
             shot = os.path.join(tmp, "input.png")
-            # The shell prints the virtual display xvfb-run made, so xdotool can reach it.
-            proc = subprocess.Popen(
-                [XVFB, "-a", "-s", "-screen 0 1280x1024x24", "sh", "-c",
-                 'echo "X $DISPLAY $XAUTHORITY"; exec "$0" "$@"', EXE, "gui", *RENDER, "--frames", "5",
-                 "--screenshot", shot], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=isolated_env())
-            env = dict(os.environ)
-            for line in proc.stdout:
-                if line.startswith("X "):
-                    _, env["DISPLAY"], env["XAUTHORITY"] = line.split()
-                if "first frame shown" in line:
-                    break
-
-            def xdo(*args):
-                return subprocess.run([XDOTOOL, *args], env=env, capture_output=True, text=True, timeout=30)
-            window = xdo("search", "--sync", "--name", "ConeScope").stdout.split()[0]
+            proc, xdo, window = gui_for_input(["gui", *RENDER, "--frames", "5", "--screenshot", shot], "first frame shown")
             xdo("windowfocus", "--sync", window)
             # Render pixel (60, 70) of 160x90 (the ground) in the viewport image, whose rect the
             # sidecar reports: window (244, 342).

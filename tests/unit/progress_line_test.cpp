@@ -9,11 +9,17 @@
 namespace cs {
 namespace {
 
-std::string read_all(std::FILE* f) {
+// What `write` prints into a temporary file, ProgressLine destroyed (its line ended) first.
+template <class Write>
+std::string printed(Write write) {
+    std::FILE* f = std::tmpfile();
+    if (!f) return "(no temporary file)";
+    write(f);
     std::fflush(f);
     std::rewind(f);
     std::string s;
     for (int c; (c = std::fgetc(f)) != EOF;) s += char(c);
+    std::fclose(f);
     return s;
 }
 
@@ -26,15 +32,11 @@ TEST(ProgressLine, TextSaysDoneRateAndTimeLeft) {
 }
 
 TEST(ProgressLine, LogGetsPlainLines) {
-    std::FILE* f = std::tmpfile();
-    ASSERT_NE(f, nullptr);
-    {
+    const std::string out = printed([](std::FILE* f) {
         ProgressLine p("bench: warm-up", "frame", 3, ProgressLine::Mode::Lines, f);
         p.set_interval(0.0);
         for (int i = 1; i <= 3; ++i) p.update(i);
-    }
-    const std::string out = read_all(f);
-    std::fclose(f);
+    });
     EXPECT_EQ(out.find('\r'), std::string::npos);
     EXPECT_NE(out.find("bench: warm-up: frame 1/3"), std::string::npos) << out;
     EXPECT_NE(out.find("frame 3/3"), std::string::npos) << out;
@@ -45,27 +47,20 @@ TEST(ProgressLine, LogGetsPlainLines) {
 }
 
 TEST(ProgressLine, ShortWorkLeavesALogEmpty) {
-    std::FILE* f = std::tmpfile();
-    ASSERT_NE(f, nullptr);
-    {
-        ProgressLine p("run", "frame", 2, ProgressLine::Mode::Lines, f);  // 5 s between lines
-        p.update(1);
-        p.update(2);
-    }
-    EXPECT_EQ(read_all(f), "");
-    std::fclose(f);
+    EXPECT_EQ(printed([](std::FILE* f) {
+                  ProgressLine p("run", "frame", 2, ProgressLine::Mode::Lines, f);  // 5 s between lines
+                  p.update(1);
+                  p.update(2);
+              }),
+              "");
 }
 
 TEST(ProgressLine, TerminalRewritesOneLineAndEndsIt) {
-    std::FILE* f = std::tmpfile();
-    ASSERT_NE(f, nullptr);
-    {
+    const std::string out = printed([](std::FILE* f) {
         ProgressLine p("record", "frame", 10, ProgressLine::Mode::Terminal, f);
         p.set_interval(0.0);
         for (int i = 1; i <= 10; ++i) p.update(i);
-    }  // the destructor ends the line
-    const std::string out = read_all(f);
-    std::fclose(f);
+    });  // the destructor ends the line
     size_t returns = 0, newlines = 0;
     for (char c : out) {
         returns += c == '\r';
@@ -78,16 +73,13 @@ TEST(ProgressLine, TerminalRewritesOneLineAndEndsIt) {
 }
 
 TEST(ProgressLine, OffPrintsNothing) {
-    std::FILE* f = std::tmpfile();
-    ASSERT_NE(f, nullptr);
-    {
-        ProgressLine p("run", "frame", 3, ProgressLine::Mode::Off, f);
-        p.set_interval(0.0);
-        for (int i = 1; i <= 3; ++i) p.update(i);
-        p.finish();
-    }
-    EXPECT_EQ(read_all(f), "");
-    std::fclose(f);
+    EXPECT_EQ(printed([](std::FILE* f) {
+                  ProgressLine p("run", "frame", 3, ProgressLine::Mode::Off, f);
+                  p.set_interval(0.0);
+                  for (int i = 1; i <= 3; ++i) p.update(i);
+                  p.finish();
+              }),
+              "");
 }
 
 }  // namespace
