@@ -189,8 +189,9 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
     def test_courtyard_regions(self):
         # Against the reference, at 96x54 (160x90 in brackets): sunlit floor 0.842 (0.838),
         # shadowed floor 0.419 (0.416), covered walls 0.119 (0.125). The targets (within 10, 25
-        # and 25 %) are not met (README "Quality"); these bounds fail if cones go back to voxels
-        # of their footprint's size (0.77, 0.19, 0.19) or light gets lost on the way.
+        # and 25 %) are not met (README "Quality"); the sunlit and shadowed bounds fail if cones
+        # go back to voxels of their footprint's size (tried: 0.772, 0.193, 0.144 at 96x54); the
+        # covered walls' lower bound only catches light lost on the way.
         ratio = {g["name"]: g["ratio"] for g in self.q["probe:courtyard"]["probe"]["regions"]}
         self.assertGreater(ratio["sunlit-floor"], 0.80)
         self.assertLess(ratio["sunlit-floor"], 1.10)
