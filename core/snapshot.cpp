@@ -9,7 +9,7 @@ namespace cs {
 
 ImageSnapshot snapshot_image(Image& image) {
     const ImageDesc& d = image.desc();
-    CS_CHECK(d.type == VK_IMAGE_TYPE_2D, "snapshot_image takes 2D images");
+    CS_CHECK(d.type == VK_IMAGE_TYPE_2D && d.layers == 1, "snapshot_image takes 2D images of one layer");
     std::vector<std::byte> raw = image.read_back();
     ImageSnapshot s;
     s.name = image.name();
@@ -47,6 +47,24 @@ ImageSnapshot snapshot_image(Image& image) {
         }
         default: fail_check("snapshot_image", "format not supported", __FILE__, __LINE__);
     }
+    return s;
+}
+
+ImageSnapshot snapshot_image_layers(Image& image) {
+    const ImageDesc& d = image.desc();
+    CS_CHECK(d.type == VK_IMAGE_TYPE_2D && d.format == VK_FORMAT_R8_UNORM,
+             "snapshot_image_layers takes R8_UNORM 2D (array) images");
+    std::vector<std::byte> raw = image.read_back();  // layer-major
+    ImageSnapshot s;
+    s.name = image.name();
+    s.width = d.width;
+    s.height = d.height;
+    s.channels = d.layers;
+    const size_t n = size_t(d.width) * d.height;
+    s.pixels.resize(n * d.layers);
+    const auto* b = reinterpret_cast<const uint8_t*>(raw.data());
+    for (size_t layer = 0; layer < d.layers; ++layer)
+        for (size_t i = 0; i < n; ++i) s.pixels[i * d.layers + layer] = float(b[layer * n + i]) / 255.0f;
     return s;
 }
 

@@ -23,6 +23,9 @@ struct ImageSnapshot {
 
 // Reads a 2D image back (waits for the device).
 ImageSnapshot snapshot_image(Image& image);
+// Reads a 2D array image of a one-channel format (R8_UNORM) back as one image whose channel c
+// is layer c (e.g. the 16-deep screen occlusion array: channel i is trace direction i).
+ImageSnapshot snapshot_image_layers(Image& image);
 
 // A 3D image as floats, x fastest, then y, then z; `channels` per texel (RGBA16F: 4, R32_SINT: 1).
 struct VolumeSnapshot {

@@ -30,6 +30,7 @@ add_executable(unit_tests
   unit/shader_watcher_test.cpp
   unit/barrier_plan_test.cpp
   unit/progress_line_test.cpp
+  unit/sh_visibility_test.cpp
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)

@@ -47,6 +47,10 @@ std::vector<int> levels_for_frame(const std::string& schedule, uint64_t frame, i
 // P1, P6(1): the min corner, in whole voxels of `level`, of a level centred on `camera`.
 glm::ivec3 level_min_index(const CascadeConfig& config, int level, const glm::vec3& camera);
 
+// P15: the 16 cones' half aperture, as its cosine: 16 caps of 2 pi (1 - 0.875) sr each cover the
+// 4 pi of the sphere once.
+inline constexpr float kConeCosHalf = 0.875f;
+
 // P15: 16 unit vectors forming a spherical 5-design: the average over them of any polynomial
 // of degree <= 5 equals its average over the sphere.
 const std::array<glm::vec3, kCascadeDirections>& cascade_directions();

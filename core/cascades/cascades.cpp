@@ -14,7 +14,7 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 // Half-aperture of the 16 cones: together they cover the sphere, 4 pi / 16 sr each, so
 // 2 pi (1 - cos t) = pi / 4, cos t = 7/8.
-const float kConeTanHalf = std::sqrt(1.0f - 0.875f * 0.875f) / 0.875f;
+const float kConeTanHalf = std::sqrt(1.0f - kConeCosHalf * kConeCosHalf) / kConeCosHalf;
 
 Image make_volume(Context& ctx, const std::string& name, uint32_t w, uint32_t h, uint32_t d, VkFormat format) {
     return create_image_3d(ctx, name, format, w, h, d, VK_IMAGE_USAGE_STORAGE_BIT);

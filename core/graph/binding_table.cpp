@@ -53,9 +53,11 @@ uint32_t image_dims(const Image& image) {
     }
 }
 
-std::string describe(DescriptorKind kind, uint32_t dims) {
+bool image_arrayed(const Image& image) { return image.desc().layers > 1; }
+
+std::string describe(DescriptorKind kind, uint32_t dims, bool arrayed = false) {
     std::string s = descriptor_kind_name(kind);
-    if (dims) s = std::to_string(dims) + "D " + s;
+    if (dims) s = std::to_string(dims) + (arrayed ? "D array " : "D ") + s;
     return s;
 }
 
@@ -203,8 +205,11 @@ Status BindingTable::check_against_shader(const std::vector<ShaderBinding>& shad
     std::map<uint32_t, const ShaderBinding*> by_binding;
     for (const auto& s : shader) by_binding[s.binding] = &s;
     for (const auto& row : rows_) {
-        const std::string table_side = row.resource_name() + " as a " +
-                                       describe(row.kind, is_image(row.kind) ? image_dims(*row.images.front()) : 0);
+        const bool row_image = is_image(row.kind);
+        const std::string table_side =
+            row.resource_name() + " as a " +
+            describe(row.kind, row_image ? image_dims(*row.images.front()) : 0,
+                     row_image && image_arrayed(*row.images.front()));
         auto it = by_binding.find(row.binding);
         if (it == by_binding.end())
             return make_error(where + "binding " + std::to_string(row.binding) + ": the pass's table binds " +
@@ -212,11 +217,14 @@ Status BindingTable::check_against_shader(const std::vector<ShaderBinding>& shad
         const ShaderBinding& s = *it->second;
         const bool same_dims = !is_image(row.kind) ||
                                std::all_of(row.images.begin(), row.images.end(),
-                                           [&](const Image* image) { return image_dims(*image) == s.image_dims; });
+                                           [&](const Image* image) {
+                                               return image_dims(*image) == s.image_dims &&
+                                                      image_arrayed(*image) == s.image_arrayed;
+                                           });
         if (s.kind != row.kind || !same_dims)
             return make_error(where + "binding " + std::to_string(row.binding) + ": the pass's table binds " +
                               table_side + ", the shader declares '" + s.name + "' as a " +
-                              describe(s.kind, s.image_dims));
+                              describe(s.kind, s.image_dims, s.image_arrayed));
     }
     for (const auto& s : shader)
         if (std::none_of(rows_.begin(), rows_.end(), [&](const BindingRow& r) { return r.binding == s.binding; }))

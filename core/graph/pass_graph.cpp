@@ -170,7 +170,7 @@ void PassGraph::insert_barriers(VkCommandBuffer cmd, const PassDesc& pass) {
         b.newLayout = plan->new_layout;
         b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
         b.image = image.handle();
-        b.subresourceRange = {image.aspect(), 0, 1, 0, 1};
+        b.subresourceRange = image.whole_range();
         image_barriers.push_back(b);
     }
     std::vector<VkBufferMemoryBarrier2> buffer_barriers;

@@ -113,7 +113,8 @@ uint32_t format_texel_bytes(VkFormat format) {
         case VK_FORMAT_R8_UNORM: return 1;
         case VK_FORMAT_R16G16B16A16_SFLOAT:
         case VK_FORMAT_R32G32_SFLOAT: return 8;
-        case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+        case VK_FORMAT_R32G32B32A32_SFLOAT:
+        case VK_FORMAT_R32G32B32A32_UINT: return 16;
         default: fail_check("format_texel_bytes", "format not used by ConeScope", __FILE__, __LINE__);
     }
 }
@@ -126,6 +127,17 @@ Image create_image_2d(Context& ctx, const std::string& name, VkFormat format, ui
     desc.format = format;
     desc.width = width;
     desc.height = height;
+    desc.usage = usage | VK_IMAGE_USAGE_SAMPLED_BIT;
+    return Image(ctx, name, desc);
+}
+
+Image create_image_2d_array(Context& ctx, const std::string& name, VkFormat format, uint32_t width, uint32_t height,
+                            uint32_t layers, VkImageUsageFlags usage) {
+    ImageDesc desc;
+    desc.format = format;
+    desc.width = width;
+    desc.height = height;
+    desc.layers = layers;
     desc.usage = usage | VK_IMAGE_USAGE_SAMPLED_BIT;
     return Image(ctx, name, desc);
 }
@@ -148,7 +160,7 @@ Image::Image(Context& ctx, std::string name, const ImageDesc& desc) : ctx_(&ctx)
     info.format = desc.format;
     info.extent = {desc.width, desc.height, desc.type == VK_IMAGE_TYPE_3D ? desc.depth : 1};
     info.mipLevels = 1;
-    info.arrayLayers = 1;
+    info.arrayLayers = desc.layers;
     info.samples = VK_SAMPLE_COUNT_1_BIT;
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
     info.usage = desc.usage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
@@ -166,9 +178,11 @@ Image::Image(Context& ctx, std::string name, const ImageDesc& desc) : ctx_(&ctx)
 
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view.image = image_;
-    view.viewType = desc.type == VK_IMAGE_TYPE_3D ? VK_IMAGE_VIEW_TYPE_3D : VK_IMAGE_VIEW_TYPE_2D;
+    view.viewType = desc.type == VK_IMAGE_TYPE_3D ? VK_IMAGE_VIEW_TYPE_3D
+                    : desc.layers > 1             ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
+                                                  : VK_IMAGE_VIEW_TYPE_2D;
     view.format = desc.format;
-    view.subresourceRange = {aspect(), 0, 1, 0, 1};
+    view.subresourceRange = whole_range();
     VK_CHECK(vkCreateImageView(ctx.device(), &view, nullptr, &view_));
     ctx.memory().add(name_, allocation_size_);
     ctx.set_name(VK_OBJECT_TYPE_IMAGE, uint64_t(image_), name_);
@@ -221,7 +235,7 @@ void transition_image(VkCommandBuffer cmd, Image& image, VkImageLayout layout, V
     barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     barrier.image = image.handle();
-    barrier.subresourceRange = {image.aspect(), 0, 1, 0, 1};
+    barrier.subresourceRange = image.whole_range();
     VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     dep.imageMemoryBarrierCount = 1;
     dep.pImageMemoryBarriers = &barrier;
@@ -234,7 +248,7 @@ void transition_image(VkCommandBuffer cmd, Image& image, VkImageLayout layout, V
 void clear_image_to_zero(VkCommandBuffer cmd, Image& image) {
     transition_image(cmd, image, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     VkClearColorValue zero{};
-    VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    const VkImageSubresourceRange range = image.whole_range();
     vkCmdClearColorImage(cmd, image.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
     image.state.written = true;
     image.state.write_stages = VK_PIPELINE_STAGE_2_CLEAR_BIT;
@@ -251,7 +265,7 @@ std::vector<std::byte> Image::read_back() {
                          VK_ACCESS_2_TRANSFER_READ_BIT);
         state.written = false;
         VkBufferImageCopy region{};
-        region.imageSubresource = {aspect(), 0, 0, 1};
+        region.imageSubresource = {aspect(), 0, 0, desc_.layers};
         region.imageExtent = {desc_.width, desc_.height, desc_.depth};
         vkCmdCopyImageToBuffer(cmd, image_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.handle(), 1, &region);
         if (before.layout != VK_IMAGE_LAYOUT_UNDEFINED) {

@@ -90,6 +90,7 @@ struct ImageDesc {
     VkImageType type = VK_IMAGE_TYPE_2D;
     VkFormat format = VK_FORMAT_R16G16B16A16_SFLOAT;
     uint32_t width = 1, height = 1, depth = 1;
+    uint32_t layers = 1;  // > 1: a 2D array image (viewed as VK_IMAGE_VIEW_TYPE_2D_ARRAY)
     VkImageUsageFlags usage = 0;
 };
 
@@ -111,7 +112,9 @@ public:
     const std::string& name() const { return name_; }
     VkImageAspectFlags aspect() const;
     uint32_t texel_bytes() const;
-    uint64_t byte_size() const { return uint64_t(texel_bytes()) * desc_.width * desc_.height * desc_.depth; }
+    uint64_t byte_size() const { return uint64_t(texel_bytes()) * desc_.width * desc_.height * desc_.depth * desc_.layers; }
+    // The whole image: every layer of its one mip level.
+    VkImageSubresourceRange whole_range() const { return {aspect(), 0, 1, 0, desc_.layers}; }
     explicit operator bool() const { return image_ != VK_NULL_HANDLE; }
 
     ImageState state;  // maintained by whoever records uses of the image (the pass graph)
@@ -134,6 +137,9 @@ private:
 // A 2D or 3D image with one mip level; `usage` is or'ed with SAMPLED (and TRANSFER, as every Image).
 Image create_image_2d(Context& ctx, const std::string& name, VkFormat format, uint32_t width, uint32_t height,
                       VkImageUsageFlags usage);
+// A 2D array image of `layers` layers (layer-major in read_back).
+Image create_image_2d_array(Context& ctx, const std::string& name, VkFormat format, uint32_t width, uint32_t height,
+                            uint32_t layers, VkImageUsageFlags usage);
 Image create_image_3d(Context& ctx, const std::string& name, VkFormat format, uint32_t width, uint32_t height,
                       uint32_t depth, VkImageUsageFlags usage);
 

@@ -70,8 +70,11 @@ Result<std::vector<ShaderBinding>> reflect_shader_bindings(const Spirv& code, co
             b.binding = spvc_compiler_get_decoration(compiler, list[i].id, SpvDecorationBinding);
             b.kind = kind;
             b.name = list[i].name ? list[i].name : "";
-            if (kind == DescriptorKind::StorageImage || kind == DescriptorKind::SampledImage)
-                b.image_dims = image_dims(spvc_type_get_image_dimension(spvc_compiler_get_type_handle(compiler, list[i].type_id)));
+            if (kind == DescriptorKind::StorageImage || kind == DescriptorKind::SampledImage) {
+                spvc_type type = spvc_compiler_get_type_handle(compiler, list[i].type_id);
+                b.image_dims = image_dims(spvc_type_get_image_dimension(type));
+                b.image_arrayed = spvc_type_get_image_arrayed(type) != SPVC_FALSE;
+            }
             out.push_back(std::move(b));
         }
     }

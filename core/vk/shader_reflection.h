@@ -22,6 +22,7 @@ struct ShaderBinding {
     uint32_t binding = 0;
     DescriptorKind kind = DescriptorKind::Other;
     uint32_t image_dims = 0;  // 1, 2 or 3 for images (cube counts as 2); 0 for buffers
+    bool image_arrayed = false;  // an array image (sampler2DArray, image2DArray)
     std::string name;         // the GLSL name (block instance or variable), e.g. "cascade_light"
 };
 

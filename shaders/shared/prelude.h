@@ -29,6 +29,7 @@ using ivec4 = glm::ivec4;
 using uvec4 = glm::uvec4;
 using uint = uint32_t;
 using glm::abs;
+using glm::acos;
 using glm::all;
 using glm::any;
 using glm::clamp;
