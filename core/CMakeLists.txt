@@ -36,6 +36,9 @@ add_library(cs_core STATIC
   passes/fail_args.cpp
   passes/fail_trace.cpp
   passes/combine.cpp
+  passes/screen_occlusion.cpp
+  passes/ssdo.cpp
+  passes/capsule_occlusion.cpp
   frame/renderer.cpp
   render/scene_gpu.cpp
   render/mesh_pipeline.cpp

@@ -19,6 +19,8 @@ set(CONESCOPE_SHADER_SOURCES
   cascade_precombine.comp
   cascade_far.comp
   cascade_scroll.comp
+  ssdo.comp
+  capsule_occlusion.comp
   screen_trace.comp
   upscale.comp
   fail_args.comp

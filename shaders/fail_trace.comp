@@ -1,7 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Pass `fail-trace` (P17): a full-resolution cone trace for every pixel the upscale could not
-// fill, dispatched indirectly with as many workgroups as there are fail cases.
+// fill, dispatched indirectly with as many workgroups as there are fail cases; the occlusion
+// array applies per cone, exactly (no packing).
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
@@ -22,6 +23,8 @@ void main() {
     vec4 normal = texelFetch(gbuffer_normal, pixel, 0);
     vec3 p = reconstruct_world_position(pixel, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, pixel, 0).r,
                                         frame.inv_view_proj);
-    vec3 e = pixel_irradiance(p, normalize(normal.xyz), push.size.w, push.params.x, push.params.y);
-    imageStore(out_irradiance, pixel, vec4(e, 1.0));
+    PixelLight light = pixel_light(p, normalize(normal.xyz), push.size.w, push.params.x, push.params.y);
+    float vis[OCCLUSION_LAYERS];
+    pixel_visibility(pixel, vis);
+    imageStore(out_irradiance, pixel, vec4(occluded_irradiance(light.total, light.direct, light.cone, vis), 1.0));
 }

@@ -3,6 +3,9 @@
 // Pass `screen-trace` (P17, P18, P25): diffuse irradiance per pixel from 16 cones through the
 // cascades, at 1/trace.scale of the width and of the height. Each low-resolution pixel takes
 // the G-buffer sample at the centre of its footprint. rgb: irradiance; a: 1 where geometry.
+// Upscaled (trace.scale > 1), it also writes the direct part and each cone's luminance, so the
+// upscale can apply the full-resolution occlusion array per cone; at trace.scale = 1 it applies
+// the array itself.
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
@@ -10,6 +13,8 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 #include "shared/screen_bindings.glsl"
 layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D out_irradiance;
+layout(set = 0, binding = 14, rgba16f) uniform writeonly image2D out_direct;
+layout(set = 0, binding = 15, rgba32ui) uniform writeonly uimage2D out_cone_weights;
 
 #include "shared/cascade.glsl"
 #include "shared/screen_trace.glsl"
@@ -26,6 +31,14 @@ void main() {
     }
     vec3 p = reconstruct_world_position(full, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, full, 0).r,
                                         frame.inv_view_proj);
-    vec3 e = pixel_irradiance(p, normalize(normal.xyz), push.size.w, push.params.x, push.params.y);
-    imageStore(out_irradiance, q, vec4(e, 1.0));
+    PixelLight light = pixel_light(p, normalize(normal.xyz), push.size.w, push.params.x, push.params.y);
+    if (scale == 1) {
+        float vis[OCCLUSION_LAYERS];
+        pixel_visibility(q, vis);
+        imageStore(out_irradiance, q, vec4(occluded_irradiance(light.total, light.direct, light.cone, vis), 1.0));
+        return;
+    }
+    imageStore(out_irradiance, q, vec4(light.total, 1.0));
+    imageStore(out_direct, q, vec4(light.direct, 1.0));
+    imageStore(out_cone_weights, q, pack_cone_weights(light.cone));
 }

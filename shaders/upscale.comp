@@ -4,7 +4,9 @@
 // full-resolution pixel blends the 4 low-resolution samples around it, bilinearly weighted,
 // keeping only those on the same surface: relative view-depth difference below the depth
 // tolerance and normals within the normal tolerance. A pixel with none is a fail case: it goes
-// to the append buffer for its own cone trace (pass `fail-trace`) and to the fail mask.
+// to the append buffer for its own cone trace (pass `fail-trace`) and to the fail mask. The
+// full-resolution occlusion array (P19-P21) applies here, per cone: each sample's indirect part
+// is scaled by this pixel's cone visibilities weighted by that sample's cone luminances.
 #include "shared/gpu_types.h"
 #include "shared/common.glsl"
 
@@ -16,8 +18,12 @@ layout(set = 0, binding = 3) uniform sampler2D low_irradiance;
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D out_irradiance;
 layout(set = 0, binding = 5, rgba8) uniform writeonly image2D out_fail_mask;
 layout(set = 0, binding = 6) buffer Fails { uint fail_count; uint pad0, pad1, pad2; uint fail_pixels[]; };
+layout(set = 0, binding = 7) uniform sampler2D low_direct;
+layout(set = 0, binding = 8) uniform usampler2D low_cone_weights;
+layout(set = 0, binding = 9) uniform sampler2DArray occlusion_array;
 #include "shared/fail_list.glsl"
 layout(push_constant) uniform Push { TracePush push; };
+#include "shared/occlusion_apply.glsl"
 
 float view_depth(ivec2 pixel) {
     vec3 p = reconstruct_world_position(pixel, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, pixel, 0).r,
@@ -42,6 +48,8 @@ void main() {
     vec2 f = u - vec2(base);
     float z = view_depth(pixel);
     vec3 n = normalize(normal.xyz);
+    float vis[OCCLUSION_LAYERS];
+    pixel_visibility(pixel, vis);
     vec3 sum = vec3(0.0);
     float wsum = 0.0;
     for (int j = 0; j < 2; ++j)
@@ -53,7 +61,13 @@ void main() {
             float zq = view_depth(full);
             if (abs(zq - z) > push.params.z * z || dot(normalize(nq.xyz), n) < push.params.w) continue;
             float w = (i == 1 ? f.x : 1.0 - f.x) * (j == 1 ? f.y : 1.0 - f.y) + 1e-4;
-            sum += w * texelFetch(low_irradiance, q, 0).rgb;
+            vec3 total = texelFetch(low_irradiance, q, 0).rgb;
+            if (push.occlusion.x != 0u) {
+                float cone[OCCLUSION_LAYERS];
+                unpack_cone_weights(texelFetch(low_cone_weights, q, 0), cone);
+                total = occluded_irradiance(total, texelFetch(low_direct, q, 0).rgb, cone, vis);
+            }
+            sum += w * total;
             wsum += w;
         }
     if (wsum > 0.0) {

@@ -12,6 +12,7 @@ add_executable(gpu_tests
   gpu/cascades_test.cpp
   gpu/screen_trace_test.cpp
   gpu/cone_footprint_test.cpp
+  gpu/screen_occlusion_test.cpp
 )
 target_compile_options(gpu_tests PRIVATE ${CS_WARNINGS})
 target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

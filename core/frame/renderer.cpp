@@ -8,6 +8,7 @@
 #include "core/passes/gbuffer_pass.h"
 #include "core/passes/preview_direct_pass.h"
 #include "core/passes/screen_diffuse.h"
+#include "core/passes/screen_occlusion.h"
 #include "core/passes/tonemap_pass.h"
 
 namespace cs {
@@ -32,6 +33,7 @@ void Renderer::declare_params(ParamRegistry& params) {
     kEmittersAsLights.declare(params);
     declare_cascade_params(params);
     ScreenDiffuse::declare_params(params);
+    ScreenOcclusion::declare_params(params);
     kShading.declare(params);
     TonemapPass::declare_params(params);
 }
@@ -63,7 +65,10 @@ Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint3
     tonemap_pass_ = std::make_unique<TonemapPass>(ctx, constants_, radiance_, ldr_);
     gbuffer_pass_->add_to(*graph_);
     if (cascades_) {
-        screen_diffuse_ = std::make_unique<ScreenDiffuse>(ctx, params, *cascades_, gbuffer_, constants_, radiance_);
+        screen_occlusion_ = std::make_unique<ScreenOcclusion>(ctx, params, scene_, *cascades_, gbuffer_, constants_);
+        screen_occlusion_->add_passes(*graph_, [this] { return cone_traced(); });
+        screen_diffuse_ = std::make_unique<ScreenDiffuse>(ctx, params, *cascades_, *screen_occlusion_, gbuffer_,
+                                                          constants_, radiance_);
         screen_diffuse_->add_passes(*graph_, [this] { return cone_traced(); });
     }
     preview_pass_->add_to(*graph_, [this] { return !cone_traced(); });
@@ -111,6 +116,8 @@ void Renderer::render_frame(double t_seconds) {
     constants_.write(slot, frame_constants(t_seconds, frame));
     cone_traced_view_ = kShading.read(params_) == 0;
     if (screen_diffuse_) screen_diffuse_->set_settings(ScreenTraceSettings::read(params_));
+    if (screen_occlusion_)
+        screen_occlusion_->prepare_frame(slot, t_seconds, camera_.eye, ScreenOcclusionSettings::read(params_));
     if (cascades_) {
         const CascadeLiveSettings live = CascadeLiveSettings::read(params_);
         cascades_->set_debug_freeze_light(live.freeze_light);

@@ -19,6 +19,7 @@ class Cascades;
 class GBufferPass;
 class PreviewDirectPass;
 class ScreenDiffuse;
+class ScreenOcclusion;
 class TonemapPass;
 
 class Renderer {
@@ -51,6 +52,8 @@ public:
     Cascades* cascades() { return cascades_.get(); }
     // Phase B (null without cascades).
     ScreenDiffuse* screen_diffuse() { return screen_diffuse_.get(); }
+    // The occlusion of the 16 cones, P19-P21 (null without cascades).
+    ScreenOcclusion* screen_occlusion() { return screen_occlusion_.get(); }
     // True when this frame shows the cone-traced shading (else the preview-direct debug view).
     bool cone_traced() const;
     // Fail-case pixels of the upscale per frame whose GPU work has finished (0 when no upscale).
@@ -74,6 +77,7 @@ private:
     Image ldr_;
     std::unique_ptr<PassGraph> graph_;
     std::unique_ptr<Cascades> cascades_;
+    std::unique_ptr<ScreenOcclusion> screen_occlusion_;
     std::unique_ptr<ScreenDiffuse> screen_diffuse_;
     std::vector<uint32_t> fail_counts_;
     bool cone_traced_view_ = true;  // view.shading, read once a frame

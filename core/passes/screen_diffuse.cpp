@@ -5,12 +5,9 @@
 #include "core/cascades/cascades.h"
 #include "core/check.h"
 #include "core/params.h"
+#include "core/passes/screen_occlusion.h"
 
 namespace cs {
-
-namespace {
-
-}  // namespace
 
 namespace {
 
@@ -57,13 +54,18 @@ ScreenTraceSettings ScreenTraceSettings::read(const ParamRegistry& p) {
     return s;
 }
 
-ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades& cascades, GBuffer& gbuffer,
-                             FrameConstantsRing& frame_constants, Image& radiance)
-    : ctx_(ctx), cascades_(cascades), gbuffer_(gbuffer), frame_constants_(frame_constants), radiance_(radiance),
+ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades& cascades, ScreenOcclusion& occlusion,
+                             GBuffer& gbuffer, FrameConstantsRing& frame_constants, Image& radiance)
+    : ctx_(ctx), cascades_(cascades), occlusion_(occlusion), gbuffer_(gbuffer), frame_constants_(frame_constants), radiance_(radiance),
       scale_(uint32_t(kScale.read(params))), settings_(ScreenTraceSettings::read(params)) {
     const uint32_t w = gbuffer.depth.desc().width, h = gbuffer.depth.desc().height;
     low_ = create_image_2d(ctx, "screen-trace-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, (w + scale_ - 1) / scale_,
                    (h + scale_ - 1) / scale_, VK_IMAGE_USAGE_STORAGE_BIT);
+    const uint32_t low_w = scale_ == 1 ? 1 : low_.desc().width, low_h = scale_ == 1 ? 1 : low_.desc().height;
+    low_direct_ = create_image_2d(ctx, "screen-trace-direct", VK_FORMAT_R16G16B16A16_SFLOAT, low_w, low_h,
+                                  VK_IMAGE_USAGE_STORAGE_BIT);
+    low_cone_weights_ = create_image_2d(ctx, "screen-trace-cone-weights", VK_FORMAT_R32G32B32A32_UINT, low_w, low_h,
+                                        VK_IMAGE_USAGE_STORAGE_BIT);
     full_ = create_image_2d(ctx, "upscaled-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, scale_ == 1 ? 1 : w, scale_ == 1 ? 1 : h, VK_IMAGE_USAGE_STORAGE_BIT);
     fail_mask_ = create_image_2d(ctx, "fail-mask", VK_FORMAT_R8G8B8A8_UNORM, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     // A count (16 bytes with padding), then a packed 32-bit pixel per fail case (shaders/shared/fail_list.glsl).

@@ -22,6 +22,7 @@ namespace cs {
 
 class Cascades;
 class ParamRegistry;
+class ScreenOcclusion;
 
 // The live trace parameters, read once a frame (ScreenDiffuse::set_settings).
 struct ScreenTraceSettings {
@@ -40,8 +41,9 @@ public:
     static void declare_params(ParamRegistry& params);
 
     // trace.scale is read here (it sizes the images); the other trace parameters are live.
-    ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades& cascades, GBuffer& gbuffer,
-                  FrameConstantsRing& frame_constants, Image& radiance);
+    // `occlusion`'s array (P19-P21) multiplies the cones where it is on.
+    ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades& cascades, ScreenOcclusion& occlusion,
+                  GBuffer& gbuffer, FrameConstantsRing& frame_constants, Image& radiance);
     ~ScreenDiffuse();
 
     // `enabled` says, each frame, whether the cone-traced shading is the one shown.
@@ -83,12 +85,15 @@ private:
 
     Context& ctx_;
     Cascades& cascades_;
+    ScreenOcclusion& occlusion_;
     GBuffer& gbuffer_;
     FrameConstantsRing& frame_constants_;
     Image& radiance_;
     uint32_t scale_;
     ScreenTraceSettings settings_;
-    Image low_, full_, fail_mask_;
+    // low_: the unoccluded irradiance; low_direct_ its direct part and low_cone_weights_ each
+    // cone's luminance, for the upscale to apply the occlusion array (1x1 at trace.scale=1).
+    Image low_, low_direct_, low_cone_weights_, full_, fail_mask_;
     Buffer fails_, args_;
     Buffer fail_count_readback_[kFramesInFlight];
     UniqueHandle<VkSampler> nearest_, linear_;

@@ -4,6 +4,7 @@
 #include "core/passes/screen_diffuse.h"
 
 #include "core/cascades/cascades.h"
+#include "core/passes/screen_occlusion.h"
 
 namespace cs {
 
@@ -22,7 +23,8 @@ BindingTable ScreenDiffuse::screen_bindings() {
         .sampled_image(7, t.occlusion, linear_)
         .storage_buffer(10, cascades_.scene_gpu().lights(), BufferAccess::StorageRead)
         .storage_buffer(11, cascades_.scene_gpu().emitter_clusters(), BufferAccess::StorageRead)
-        .storage_buffer(12, cascades_.scene_gpu().emitter_triangles(), BufferAccess::StorageRead);
+        .storage_buffer(12, cascades_.scene_gpu().emitter_triangles(), BufferAccess::StorageRead)
+        .sampled_image(13, occlusion_.occlusion(), nearest_);
     return table;
 }
 
@@ -40,11 +42,15 @@ gpu::TracePush ScreenDiffuse::trace_push(uint32_t width, uint32_t height) const 
     p.size = glm::uvec4(width, height, scale_, flags);
     p.params = glm::vec4(settings_.bias_voxels, cascades_.config().far_split_voxels, settings_.upscale_depth_tolerance,
                          settings_.upscale_normal_tolerance);
+    p.occlusion = glm::uvec4(occlusion_.settings().any() ? 1u : 0u, occlusion_.scale(), 0u, 0u);
     return p;
 }
 
 void ScreenDiffuse::make_screen_trace() {
-    trace_bindings_ = screen_bindings().storage_image(8, low_, ImageAccess::StorageWrite);
+    trace_bindings_ = screen_bindings()
+                          .storage_image(8, low_, ImageAccess::StorageWrite)
+                          .storage_image(14, low_direct_, ImageAccess::StorageWrite)
+                          .storage_image(15, low_cone_weights_, ImageAccess::StorageWrite);
     trace_ = create_pass_pipeline(ctx_, "screen-trace", "screen_trace.comp", trace_bindings_, sizeof(gpu::TracePush));
 }
 

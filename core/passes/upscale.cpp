@@ -3,6 +3,8 @@
 // and normal tolerances; a pixel with none is a fail case, appended to fail-pixels.
 #include "core/passes/screen_diffuse.h"
 
+#include "core/passes/screen_occlusion.h"
+
 namespace cs {
 
 void ScreenDiffuse::make_upscale() {
@@ -12,7 +14,10 @@ void ScreenDiffuse::make_upscale() {
         .sampled_image(3, low_, nearest_)
         .storage_image(4, full_, ImageAccess::StorageWrite)
         .storage_image(5, fail_mask_, ImageAccess::StorageWrite)
-        .storage_buffer(6, fails_, BufferAccess::StorageReadWrite);
+        .storage_buffer(6, fails_, BufferAccess::StorageReadWrite)
+        .sampled_image(7, low_direct_, nearest_)
+        .sampled_image(8, low_cone_weights_, nearest_)
+        .sampled_image(9, occlusion_.occlusion(), nearest_);
     upscale_ = create_pass_pipeline(ctx_, "upscale", "upscale.comp", upscale_bindings_, sizeof(gpu::TracePush));
 }
 

@@ -56,6 +56,20 @@ struct DrawConstants {
 struct TracePush {
     uvec4 size;    // x, y: size of the image the pass writes; z: trace.scale; w: flags (TRACE_*)
     vec4 params;   // x: trace.bias (voxels); y: near/far split (voxels); z: upscale depth tolerance (relative); w: normal tolerance (cos)
+    uvec4 occlusion;  // x: 1 when the screen occlusion array (P19-P21) multiplies the cones; y: full-resolution pixels per array texel (1 or 2); zw: unused
+};
+
+// A character capsule at the frame's time (P20): segment a-b, radius r.
+struct GpuCapsule {
+    vec4 a_radius;  // xyz: world centre of one end sphere (m); w: radius (m)
+    vec4 b;         // xyz: world centre of the other end sphere (m); w: unused
+};
+
+// Push constants of the screen occlusion passes (ssdo, capsule-occlusion).
+struct OcclusionPush {
+    uvec4 size;    // x, y: size of the occlusion array; z: full-resolution pixels per texel (1 or 2); w: flags (OCCLUSION_*)
+    vec4 params;   // x: ssdo.radius (m); y: ssdo.samples; z: ssdo.strength (0..1); w: capsules.range (capsule radii)
+    uvec4 counts;  // x: capsule count; yzw: unused
 };
 
 CS_GPU_END
@@ -63,6 +77,9 @@ CS_GPU_END
 #define TRACE_PRECOMBINED 1u
 #define TRACE_NEAR_FAR 2u
 #define TRACE_BOUNCE_ONLY 4u  // trace.debug_light: the gathered bounce alone, without the sun's and the sky's direct light
+
+#define OCCLUSION_SSDO 1u      // gather SSDO (else the ssdo pass writes open visibility)
+#define OCCLUSION_CAPSULES 2u  // the capsule-occlusion pass runs
 
 #define TONEMAP_ACES 0u
 #define TONEMAP_REINHARD 1u
@@ -78,6 +95,8 @@ CS_GPU_ASSERT_SIZE(GpuPointLight, 32);
 CS_GPU_ASSERT_SIZE(DrawConstants, 64);
 CS_GPU_ASSERT_SIZE(GpuEmitterCluster, 48);
 CS_GPU_ASSERT_SIZE(GpuEmitterTriangle, 64);
-CS_GPU_ASSERT_SIZE(TracePush, 32);
+CS_GPU_ASSERT_SIZE(TracePush, 48);
+CS_GPU_ASSERT_SIZE(GpuCapsule, 32);
+CS_GPU_ASSERT_SIZE(OcclusionPush, 48);
 
 #endif

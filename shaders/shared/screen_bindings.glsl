@@ -12,5 +12,6 @@ layout(set = 0, binding = 7) uniform sampler3D tex_occlusion;
 layout(set = 0, binding = 10) readonly buffer Lights { GpuPointLight lights[]; };
 layout(set = 0, binding = 11) readonly buffer EmitterClusters { uvec4 emitter_header; GpuEmitterCluster emitter_clusters[]; };
 layout(set = 0, binding = 12) readonly buffer EmitterTriangles { GpuEmitterTriangle emitter_triangles[]; };
+layout(set = 0, binding = 13) uniform sampler2DArray occlusion_array;  // P19-P21, 16 layers, 1 = open
 layout(push_constant) uniform Push { TracePush push; };
 #endif

@@ -6,6 +6,7 @@
 
 #include "cone_trace.glsl"
 #include "direct_light.glsl"
+#include "occlusion_apply.glsl"
 
 const float SCREEN_PI = 3.14159265358979;
 
@@ -55,21 +56,44 @@ vec3 cone_radiance(vec3 origin, int dir, int l, uint flags, float split_voxels) 
     return full.radiance;
 }
 
+// What a pixel's cones and lights gather, kept apart so that the occlusion array can weight each
+// cone (occlusion_apply.glsl).
+struct PixelLight {
+    vec3 total;   // irradiance: the 16 cones (bounce light and sky) and the direct lights
+    vec3 direct;  // the sun, the point lights and the emitters alone
+    float cone[CASCADE_DIRECTIONS];  // per cone: w_i x luminance of its radiance; 0 below the horizon
+};
+
+PixelLight mix_light(PixelLight a, PixelLight b, float t) {
+    PixelLight m;
+    m.total = mix(a.total, b.total, t);
+    m.direct = mix(a.direct, b.direct, t);
+    for (int i = 0; i < CASCADE_DIRECTIONS; ++i) m.cone[i] = mix(a.cone[i], b.cone[i], t);
+    return m;
+}
+
 // Irradiance at surface point p with normal n from the 16 cones starting in level l, each
 // weighted by the cosine to the normal: E = pi * sum w_i L_i / sum w_i, plus the sun.
-vec3 irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_voxels, float split_voxels) {
+PixelLight irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_voxels, float split_voxels) {
     // P25: cones start off the surface so a voxel does not shadow its own surface.
     vec3 origin = p + n * bias_voxels * level_voxel(l);
+    PixelLight gathered;
     vec3 sum = vec3(0.0);
     float wsum = 0.0;
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
+        gathered.cone[i] = 0.0;
         float w = max(dot(cascade.directions[i].xyz, n), 0.0);
         if (w <= 0.0) continue;
-        sum += w * cone_radiance(origin, i, l, flags, split_voxels);
+        vec3 radiance = cone_radiance(origin, i, l, flags, split_voxels);
+        sum += w * radiance;
         wsum += w;
+        gathered.cone[i] = w * cone_luminance(radiance);
     }
     vec3 e = wsum > 0.0 ? SCREEN_PI * sum / wsum : vec3(0.0);
-    if ((flags & TRACE_BOUNCE_ONLY) != 0u) return e;
+    gathered.total = e;
+    gathered.direct = vec3(0.0);
+    if ((flags & TRACE_BOUNCE_ONLY) != 0u) return gathered;
+    e = vec3(0.0);
     // The sun, the point lights and the emitters, each through one narrow cone (direct_light.glsl).
     float ndl = dot(n, cascade.sun_direction.xyz);
     if (ndl > 0.0) e += cascade.sun_irradiance.rgb * sun_visibility(origin, l, level_voxel(l)) * ndl;
@@ -82,24 +106,26 @@ vec3 irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_voxels,
         if (max(unshadowed.r, max(unshadowed.g, unshadowed.b)) > 0.0)
             e += unshadowed * emitter_visibility(i, origin, l, level_voxel(l));
     }
-    return e;
+    gathered.direct = e;
+    gathered.total += e;
+    return gathered;
 }
 
 // P17: the starting cascade is the finest level holding p with room for the near part; within
 // two voxels of that level's border the result blends into the next level, so the switch
 // between levels leaves no seam.
-vec3 pixel_irradiance(vec3 p, vec3 n, uint flags, float bias_voxels, float split_voxels) {
+PixelLight pixel_light(vec3 p, vec3 n, uint flags, float bias_voxels, float split_voxels) {
     int count = cascade_count();
     int l = 0;
     float margin = 2.0;
     while (l < count - 1 && !(cascade.levels[l].min_index.w != 0 && inside_level(l, p, margin))) ++l;
-    vec3 e = irradiance_from_level(p, n, l, flags, bias_voxels, split_voxels);
+    PixelLight e = irradiance_from_level(p, n, l, flags, bias_voxels, split_voxels);
     if (l + 1 < count && cascade.levels[l + 1].min_index.w != 0) {
         vec3 c = level_coord(l, p);
         float r = float(cascade_resolution());
         float border = min(min(min(c.x, c.y), c.z), min(min(r - c.x, r - c.y), r - c.z));
         float blend = clamp((2.0 * margin - border) / margin, 0.0, 1.0);
-        if (blend > 0.0) e = mix(e, irradiance_from_level(p, n, l + 1, flags, bias_voxels, split_voxels), blend);
+        if (blend > 0.0) e = mix_light(e, irradiance_from_level(p, n, l + 1, flags, bias_voxels, split_voxels), blend);
     }
     return e;
 }

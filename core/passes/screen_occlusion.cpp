@@ -1,0 +1,115 @@
+#include "core/passes/screen_occlusion.h"
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "core/cascades/cascades.h"
+#include "core/params.h"
+#include "core/scene/scene.h"
+
+namespace cs {
+
+namespace {
+
+const BoolParam kSsdo{"ssdo.enabled", false,
+                      "P19: screen-space directional occlusion as 2-band SH, intersected with each of the 16 cones",
+                      Liveness::Live};
+const FloatParam kSsdoRadius{"ssdo.radius", 0.5, 0.02, 8.0, "P19: how far the SSDO looks for occluders, metres",
+                             Liveness::Live};
+const IntParam kSsdoSamples{"ssdo.samples", 12, 2, 64,
+                            "P19: directions the SSDO gathers per pixel (rounded down to an even count)",
+                            Liveness::Live};
+const FloatParam kSsdoStrength{"ssdo.strength", 1.0, 0.0, 1.0,
+                               "P19: 1 applies the SSDO visibility in full, 0 leaves every cone open", Liveness::Live};
+const BoolParam kSsdoHalf{"ssdo.half_resolution", true,
+                          "P19, P20: the occlusion array at half the width and height (else full resolution)"};
+const BoolParam kCapsules{"capsules.occlusion", false,
+                          "P20: the character capsules occlude each of the 16 cones at the pixels near them",
+                          Liveness::Live};
+const FloatParam kCapsuleRange{"capsules.range", 6.0, 1.0, 50.0,
+                               "P20: a capsule occludes pixels within this many of its radii of its axis",
+                               Liveness::Live};
+
+}  // namespace
+
+void ScreenOcclusion::declare_params(ParamRegistry& p) {
+    kSsdo.declare(p);
+    kSsdoRadius.declare(p);
+    kSsdoSamples.declare(p);
+    kSsdoStrength.declare(p);
+    kSsdoHalf.declare(p);
+    kCapsules.declare(p);
+    kCapsuleRange.declare(p);
+}
+
+ScreenOcclusionSettings ScreenOcclusionSettings::read(const ParamRegistry& p) {
+    ScreenOcclusionSettings s;
+    s.ssdo = kSsdo.read(p);
+    s.ssdo_radius_m = kSsdoRadius.read(p);
+    s.ssdo_samples = std::max(2, kSsdoSamples.read(p) / 2 * 2);
+    s.ssdo_strength = kSsdoStrength.read(p);
+    s.capsules = kCapsules.read(p);
+    s.capsule_range = kCapsuleRange.read(p);
+    return s;
+}
+
+ScreenOcclusion::ScreenOcclusion(Context& ctx, const ParamRegistry& params, const Scene& scene, Cascades& cascades,
+                                 GBuffer& gbuffer, FrameConstantsRing& frame_constants)
+    : ctx_(ctx), scene_(scene), cascades_(cascades), gbuffer_(gbuffer), frame_constants_(frame_constants),
+      scale_(kSsdoHalf.read(params) ? 2u : 1u), settings_(ScreenOcclusionSettings::read(params)) {
+    const uint32_t w = (gbuffer.depth.desc().width + scale_ - 1) / scale_;
+    const uint32_t h = (gbuffer.depth.desc().height + scale_ - 1) / scale_;
+    occlusion_ = create_image_2d_array(ctx, "occlusion-array", VK_FORMAT_R8_UNORM, w, h, kLayers,
+                                       VK_IMAGE_USAGE_STORAGE_BIT);
+    ssdo_sh_ = create_image_2d(ctx, "ssdo-visibility", VK_FORMAT_R16G16B16A16_SFLOAT, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
+    capsule_count_ = uint32_t(std::min<size_t>(scene.capsules.size(), kMaxCapsules));
+    for (auto& b : capsules_)
+        b = Buffer(ctx, "capsules", sizeof(gpu::GpuCapsule) * kMaxCapsules, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                   MemoryKind::Upload);
+    nearest_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+    make_ssdo();
+    make_capsule_occlusion();
+}
+
+ScreenOcclusion::~ScreenOcclusion() = default;
+
+void ScreenOcclusion::prepare_frame(uint32_t slot, double t_seconds, glm::vec3 camera,
+                                    const ScreenOcclusionSettings& settings) {
+    settings_ = settings;
+    std::vector<gpu::GpuCapsule> all;
+    for (const Capsule& c : scene_.capsules) {
+        glm::vec3 a, b;
+        c.endpoints_at(t_seconds, a, b);
+        all.push_back({glm::vec4(a, c.radius), glm::vec4(b, 0.0f)});
+    }
+    // More than the block holds: the ones nearest the camera.
+    if (all.size() > kMaxCapsules) {
+        auto distance = [&](const gpu::GpuCapsule& c) { return glm::length(glm::vec3(c.a_radius) - camera); };
+        std::nth_element(all.begin(), all.begin() + long(kMaxCapsules), all.end(),
+                         [&](const auto& x, const auto& y) { return distance(x) < distance(y); });
+        all.resize(kMaxCapsules);
+    }
+    all.resize(kMaxCapsules, gpu::GpuCapsule{});
+    std::memcpy(capsules_[slot].mapped(), all.data(), all.size() * sizeof(gpu::GpuCapsule));
+}
+
+gpu::OcclusionPush ScreenOcclusion::push() const {
+    gpu::OcclusionPush p{};
+    uint32_t flags = 0;
+    if (settings_.ssdo) flags |= OCCLUSION_SSDO;
+    if (settings_.capsules && capsule_count_ > 0) flags |= OCCLUSION_CAPSULES;
+    p.size = glm::uvec4(occlusion_.desc().width, occlusion_.desc().height, scale_, flags);
+    p.params = glm::vec4(settings_.ssdo_radius_m, float(settings_.ssdo_samples), settings_.ssdo_strength,
+                         settings_.capsule_range);
+    p.counts = glm::uvec4(capsule_count_, 0, 0, 0);
+    return p;
+}
+
+void ScreenOcclusion::add_passes(PassGraph& graph, std::function<bool()> enabled) {
+    graph.add_pass(ssdo_pass([this, enabled] { return settings_.any() && enabled(); }));
+    graph.add_pass(capsule_occlusion_pass(
+        [this, enabled] { return settings_.capsules && capsule_count_ > 0 && enabled(); }));
+}
+
+}  // namespace cs

@@ -1,0 +1,86 @@
+// Screen-space occlusion of the 16 trace cones (P19, P20), as passes after the G-buffer and
+// before the screen trace (group upscale-combine):
+//   ssdo              (P19): 2-band SH visibility per pixel from the G-buffer depth, turned into a
+//                            visibility cap and intersected with each of the 16 trace cones; writes
+//                            the 16-deep occlusion array (1 = open) and the SH (ssdo-visibility).
+//   capsule-occlusion (P20): each character capsule near a pixel occludes each cone by its sphere
+//                            nearest the cone's axis (cap-cap overlap); multiplied into the array.
+// The array is applied per cone where the cones' light reaches full resolution: the upscale, the
+// fail-case traces, and the screen trace itself at trace.scale=1 (shaders/shared/screen_trace.glsl).
+// The algebra is shaders/shared/sh_visibility.glsl.
+#pragma once
+
+#include <functional>
+
+#include "core/graph/binding_table.h"
+#include "core/graph/pass_graph.h"
+#include "core/render/frame_resources.h"
+#include "core/vk/pipeline.h"
+#include "shaders/shared/gpu_types.h"
+
+namespace cs {
+
+class Cascades;
+class ParamRegistry;
+struct Scene;
+
+// The live occlusion parameters, read once a frame.
+struct ScreenOcclusionSettings {
+    bool ssdo = false;
+    float ssdo_radius_m = 0.5f;
+    int ssdo_samples = 12;
+    float ssdo_strength = 1.0f;
+    bool capsules = false;
+    float capsule_range = 6.0f;  // capsule radii
+    static ScreenOcclusionSettings read(const ParamRegistry& params);
+    // True when any factor can differ from 1, i.e. the array is written and applied.
+    bool any() const { return ssdo || capsules; }
+};
+
+class ScreenOcclusion {
+public:
+    static constexpr uint32_t kLayers = 16;  // one per trace direction (P15)
+    // The capsules one frame's block holds (shaders/capsule_occlusion.comp's CAPSULE_BLOCK);
+    // with more in the scene, the nearest the camera occlude.
+    static constexpr size_t kMaxCapsules = 64;
+    static void declare_params(ParamRegistry& params);
+
+    // ssdo.half_resolution is read here (it sizes the images); the rest are live.
+    ScreenOcclusion(Context& ctx, const ParamRegistry& params, const Scene& scene, Cascades& cascades,
+                    GBuffer& gbuffer, FrameConstantsRing& frame_constants);
+    ~ScreenOcclusion();
+
+    // `enabled` says, each frame, whether the cone-traced shading is the one shown.
+    void add_passes(PassGraph& graph, std::function<bool()> enabled);
+    // This frame's live parameters and the capsules at its time, written to `slot`'s buffer.
+    void prepare_frame(uint32_t slot, double t_seconds, glm::vec3 camera, const ScreenOcclusionSettings& settings);
+
+    const ScreenOcclusionSettings& settings() const { return settings_; }
+    // Full-resolution pixels per texel of the array (1 or 2).
+    uint32_t scale() const { return scale_; }
+    Image& occlusion() { return occlusion_; }         // R8 2D array, 16 layers, 1 = open
+    Image& ssdo_visibility() { return ssdo_sh_; }     // RGBA16F: the SSDO's 2-band SH (Y00, Y1-1, Y10, Y11)
+
+private:
+    gpu::OcclusionPush push() const;
+    void make_ssdo();
+    void make_capsule_occlusion();
+    PassDesc ssdo_pass(std::function<bool()> enabled);
+    PassDesc capsule_occlusion_pass(std::function<bool()> enabled);
+
+    Context& ctx_;
+    const Scene& scene_;
+    Cascades& cascades_;
+    GBuffer& gbuffer_;
+    FrameConstantsRing& frame_constants_;
+    uint32_t scale_;
+    ScreenOcclusionSettings settings_;
+    Image occlusion_, ssdo_sh_;
+    Buffer capsules_[kFramesInFlight];
+    uint32_t capsule_count_ = 0;
+    UniqueHandle<VkSampler> nearest_;
+    BindingTable ssdo_bindings_, capsule_bindings_;
+    ComputePipeline ssdo_, capsule_;
+};
+
+}  // namespace cs

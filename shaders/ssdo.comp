@@ -1,0 +1,91 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Pass `ssdo` (P19): screen-space directional occlusion as 2-band SH. Per texel of the occlusion
+// array (the G-buffer sample at its footprint's centre), ssdo.samples directions over the
+// hemisphere, in pairs opposite in azimuth (so an open plane's bent normal is its normal
+// exactly), each marched 4 steps out to ssdo.radius against the depth buffer: a step behind the
+// visible surface (by less than the radius) is occluded. The visible directions project onto
+// SH; the SH becomes a visibility cap (sh_visibility.glsl), and its overlap with each of the 16
+// trace cones, relative to the open hemisphere's, goes into layer i of the array.
+#include "shared/gpu_types.h"
+#include "shared/cascade_types.h"
+#include "shared/common.glsl"
+#include "shared/sh_visibility.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
+layout(set = 0, binding = 1) uniform Cascade { CascadeConstants cascade; };
+layout(set = 0, binding = 2) uniform sampler2D gbuffer_depth;
+layout(set = 0, binding = 3) uniform sampler2D gbuffer_normal;
+layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D out_sh;
+layout(set = 0, binding = 5, r8) uniform writeonly image2DArray out_occlusion;
+layout(push_constant) uniform Push { OcclusionPush push; };
+
+const int SSDO_STEPS = 4;
+
+// Interleaved gradient noise (Jimenez 2014): a per-pixel rotation of the direction set.
+float pixel_noise(ivec2 p) { return fract(52.9829189 * fract(0.06711056 * float(p.x) + 0.00583715 * float(p.y))); }
+
+// 1 when the segment from p along d out to `radius` stays in front of the depth buffer.
+float direction_open(vec3 p, vec3 d, float radius, float jitter) {
+    vec2 size = vec2(frame.frame_info.xy);
+    for (int s = 0; s < SSDO_STEPS; ++s) {
+        vec3 q = p + d * (radius * (float(s) + jitter) / float(SSDO_STEPS));
+        vec4 clip = frame.view_proj * vec4(q, 1.0);
+        if (clip.w <= 0.0) return 1.0;
+        vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
+        if (any(lessThan(uv, vec2(0.0))) || any(greaterThanEqual(uv, vec2(1.0)))) return 1.0;  // off screen: unknown, open
+        ivec2 pixel = ivec2(uv * size);
+        float depth = texelFetch(gbuffer_depth, pixel, 0).r;
+        if (depth >= 1.0) continue;  // sky
+        vec3 seen = reconstruct_world_position(pixel, size, depth, frame.inv_view_proj);
+        float behind = length(q - frame.camera_position.xyz) - length(seen - frame.camera_position.xyz);
+        if (behind > 0.02 * radius && behind < radius) return 0.0;
+    }
+    return 1.0;
+}
+
+void main() {
+    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(uvec2(q), push.size.xy))) return;
+    int scale = int(push.size.z);
+    ivec2 full = min(q * scale + scale / 2, ivec2(frame.frame_info.xy) - 1);
+    vec4 normal = texelFetch(gbuffer_normal, full, 0);
+    if (normal.w == 0.0) {
+        imageStore(out_sh, q, vec4(0.0));
+        for (int i = 0; i < CASCADE_DIRECTIONS; ++i) imageStore(out_occlusion, ivec3(q, i), vec4(1.0));
+        return;
+    }
+    vec3 n = normalize(normal.xyz);
+    vec3 p = reconstruct_world_position(full, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, full, 0).r,
+                                        frame.inv_view_proj);
+    float radius = push.params.x;
+    vec4 sh = sh2_cap(n, 0.0);  // open hemisphere
+    if ((push.size.w & OCCLUSION_SSDO) != 0u) {
+        vec3 t = normalize(abs(n.y) < 0.9 ? cross(n, vec3(0, 1, 0)) : cross(n, vec3(1, 0, 0)));
+        vec3 b = cross(n, t);
+        float noise = pixel_noise(full);
+        int pairs = max(int(push.params.y) / 2, 1);
+        vec3 origin = p + n * (0.02 * radius);
+        sh = vec4(0.0);
+        for (int j = 0; j < pairs; ++j) {
+            float cos_t = 1.0 - (float(j) + 0.5) / float(pairs);  // even in solid angle
+            float sin_t = sqrt(max(1.0 - cos_t * cos_t, 0.0));
+            float phi = 2.0 * PI * noise + 2.39996323 * float(j);  // golden angle between rings
+            for (int side = 0; side < 2; ++side) {
+                float a = phi + PI * float(side);
+                vec3 d = t * (cos(a) * sin_t) + b * (sin(a) * sin_t) + n * cos_t;
+                sh += direction_open(origin, d, radius, 0.5 + 0.5 * fract(noise + 0.618 * float(j))) * sh2_basis(d);
+            }
+        }
+        sh *= 2.0 * PI / float(2 * pairs);  // each direction stands for 2 pi / N sr
+    }
+    VisibilityCap cap = sh2_visibility_cap(sh, n);
+    float cos_cone = inversesqrt(1.0 + cascade.cone.x * cascade.cone.x);
+    float strength = push.params.z;
+    for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
+        float v = cone_visibility_from_cap(cap, n, cascade.directions[i].xyz, cos_cone);
+        imageStore(out_occlusion, ivec3(q, i), vec4(mix(1.0, v, strength)));
+    }
+    imageStore(out_sh, q, sh);
+}

@@ -1,0 +1,209 @@
+// The occlusion of the 16 cones (P19 SSDO, P20 capsules), read back and checked: neutral when
+// its factors are neutral, SSDO in a right-angle corner against the exact visibility, and a
+// capsule's contact occlusion under it, following it as it moves.
+#include <cmath>
+
+#include "core/cascades/cascade_config.h"
+#include "core/cascades/cone_footprint.h"
+#include "core/frame/renderer.h"
+#include "core/passes/screen_diffuse.h"
+#include "core/passes/screen_occlusion.h"
+#include "core/snapshot.h"
+#include "gpu/gpu_test.h"
+#include "gpu/test_scenes.h"
+
+namespace cs::shv {
+using namespace cs::glsl;
+#include "shaders/shared/sh_visibility.glsl"
+}  // namespace cs::shv
+
+namespace cs::test {
+namespace {
+
+class ScreenOcclusionTest : public GpuTest {
+public:
+    std::unique_ptr<Renderer> render(const Scene& scene, std::vector<std::string> sets, int frames, double t0 = 0.0,
+                                     uint32_t w = 160, uint32_t h = 90) {
+        params_ = std::make_unique<ParamRegistry>();
+        Renderer::declare_params(*params_);
+        for (const auto& [name, value] : scene.params) EXPECT_TRUE(params_->set(name, value).ok()) << name;
+        for (const auto& s : sets) EXPECT_TRUE(params_->set_assignment(s).ok()) << s;
+        auto r = std::make_unique<Renderer>(ctx(), scene, *params_, w, h);
+        for (int f = 0; f < frames; ++f) r->render_frame(t0 + f / 30.0);
+        r->finish();
+        return r;
+    }
+
+protected:
+    std::unique_ptr<ParamRegistry> params_;
+};
+
+double relative_rmse(const ImageSnapshot& a, const ImageSnapshot& b) {
+    double num = 0, den = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        if (i % 4 == 3) continue;
+        num += double(a.pixels[i] - b.pixels[i]) * (a.pixels[i] - b.pixels[i]);
+        den += double(b.pixels[i]) * b.pixels[i];
+    }
+    return std::sqrt(num / std::max(den, 1e-20));
+}
+
+// A floor (y = 0) meeting a tall wall (x = 0) at a right angle, the camera looking down at the
+// corner; sky only.
+Scene corner_under_sky() {
+    Scene s;
+    s.name = "test-corner";
+    s.materials = {{"white", glm::vec3(0.5f), glm::vec3(0.0f)}};
+    add_box(s, "floor", {-0.5f, -0.3f, -10.0f}, {12.0f, 0.0f, 10.0f}, 0);
+    add_box(s, "wall", {-0.5f, 0.0f, -10.0f}, {0.0f, 8.0f, 10.0f}, 0);
+    s.sky.radiance = {0.5f, 0.5f, 0.5f};
+    s.camera.eye = {1.2f, 3.0f, 0.0f};
+    s.camera.target = {0.9f, 0.0f, 0.0f};
+    s.camera.up = {0.0f, 0.0f, -1.0f};
+    s.camera.fov_y_deg = 50.0f;
+    return s;
+}
+
+// With the array on but every factor neutral (SSDO at strength 0, no capsules), the upscale's and
+// the fail trace's per-cone path must give the image of the array off. Tolerance: relative RMSE
+// 2e-3 (the split into direct and indirect parts rounds through half floats).
+TEST_F(ScreenOcclusionTest, NeutralOcclusionLeavesTheImageAsWithout) {
+    const Scene s = corner_under_sky();
+    for (const char* scale : {"trace.scale=4", "trace.scale=1"}) {
+        auto off = render(s, {"cascades.schedule=all", "cascades.count=3", scale}, 2);
+        const ImageSnapshot a = snapshot_image(off->radiance());
+        auto on = render(s, {"cascades.schedule=all", "cascades.count=3", scale, "ssdo.enabled=true", "ssdo.strength=0"}, 2);
+        const ImageSnapshot b = snapshot_image(on->radiance());
+        EXPECT_LT(relative_rmse(b, a), 2e-3) << scale;
+    }
+}
+
+// Exact visible solid angle at floor point x m from the wall, within radius R: quadrature over
+// the upper hemisphere; a direction is blocked when it reaches the wall plane within R.
+double exact_corner_visible_solid_angle(double x, double radius) {
+    const int n = 400;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < 2 * n; ++j) {
+            const double cos_t = (i + 0.5) / n, sin_t = std::sqrt(1.0 - cos_t * cos_t);
+            const double phi = (j + 0.5) / (2 * n) * 2.0 * 3.14159265358979;
+            const double dx = sin_t * std::cos(phi);
+            const bool blocked = dx < 0.0 && x / -dx < radius;
+            if (!blocked) sum += 2.0 * 3.14159265358979 / (double(n) * 2 * n);
+        }
+    return sum;
+}
+
+// SSDO's visible solid angle (SH Y00 / Y0) along the floor against the exact one, averaged over
+// the pixels of each 0.1 m band of distance from the wall (the per-pixel rotation's noise
+// averages out). Tolerance: 5 % of the hemisphere (measured: within 2 %) (2 pi sr) per band; and the bent normal leans
+// away from the wall.
+TEST_F(ScreenOcclusionTest, SsdoInARightAngleCornerMatchesTheExactVisibility) {
+    const Scene s = corner_under_sky();
+    const float radius = 0.5f;
+    auto r = render(s, {"cascades.schedule=all", "cascades.count=3", "ssdo.enabled=true", "ssdo.samples=32", "ssdo.half_resolution=false",
+                        "ssdo.radius=0.5"},
+                    2);
+    ScreenOcclusion& occ = *r->screen_occlusion();
+    const ImageSnapshot sh = snapshot_image(occ.ssdo_visibility());
+    const ImageSnapshot depth = snapshot_image(r->gbuffer().depth);
+    const ImageSnapshot normal = snapshot_image(r->gbuffer().normal);
+    const glm::mat4 inv = r->frame_constants(0.0, 0).inv_view_proj;
+    double sum[6] = {}, lean[6] = {};
+    int count[6] = {};
+    for (uint32_t y = 0; y < sh.height; ++y)
+        for (uint32_t x = 0; x < sh.width; ++x) {
+            if (normal.at(x, y, 3) == 0.0f || normal.at(x, y, 1) < 0.9f) continue;  // the floor only
+            const glm::vec3 p = world_position_of_pixel(inv, x, y, depth.width, depth.height, depth.at(x, y, 0));
+            const int band = int(p.x / 0.1f);
+            if (band < 0 || band >= 6 || std::abs(p.z) > 1.0f) continue;
+            const glm::vec4 c(sh.at(x, y, 0), sh.at(x, y, 1), sh.at(x, y, 2), sh.at(x, y, 3));
+            sum[band] += shv::sh2_visible_solid_angle(c);
+            lean[band] += c.w;  // the linear band's x: + leans away from the wall
+            ++count[band];
+        }
+    for (int band = 0; band < 6; ++band) {
+        ASSERT_GT(count[band], 10) << "band " << band << " has too few floor pixels";
+        const double x = (band + 0.5) * 0.1;
+        const double exact = exact_corner_visible_solid_angle(x, radius);
+        const double got = sum[band] / count[band];
+        EXPECT_NEAR(got, exact, 0.05 * 2.0 * 3.14159265358979) << "floor at " << x << " m from the wall";
+        if (x < radius) {
+            EXPECT_GT(lean[band], 0.0) << "bent normal at " << x << " m leans into the wall";
+        }
+        std::printf("corner %.2f m: visible %.3f sr, exact %.3f sr\n", x, got, exact);
+    }
+}
+
+// A plane under the sky with one capsule standing on it, walking along +x at 1 m/s; camera
+// straight down.
+Scene capsule_on_plane() {
+    Scene s;
+    s.name = "test-capsule";
+    s.materials = {{"white", glm::vec3(0.5f), glm::vec3(0.0f)}};
+    add_box(s, "slab", {-20.0f, -0.3f, -20.0f}, {20.0f, 0.0f, 20.0f}, 0);
+    s.sky.radiance = {0.5f, 0.5f, 0.5f};
+    Capsule c;
+    c.name = "walker";
+    c.base = {-1.0f, 0.32f, 0.0f};
+    c.height = 1.2f;
+    c.radius = 0.3f;
+    c.path.waypoints = {{0.0f, 0.0f, 0.0f}, {4.0f, 0.0f, 0.0f}};
+    c.path.speed_mps = 1.0f;
+    c.path.loop = false;
+    s.capsules.push_back(c);
+    s.camera.eye = {0.0f, 9.0f, 0.01f};
+    s.camera.target = {0.0f, 0.0f, 0.0f};
+    s.camera.up = {0.0f, 0.0f, -1.0f};
+    s.camera.fov_y_deg = 40.0f;
+    return s;
+}
+
+// Mean radiance of the floor in a ring between r0 and r1 metres (horizontally) of `centre`.
+double ring_mean(const ImageSnapshot& radiance, const ImageSnapshot& depth, const ImageSnapshot& normal,
+                 const glm::mat4& inv, glm::vec2 centre, float r0, float r1) {
+    double sum = 0.0;
+    int n = 0;
+    for (uint32_t y = 0; y < radiance.height; ++y)
+        for (uint32_t x = 0; x < radiance.width; ++x) {
+            if (normal.at(x, y, 3) == 0.0f || normal.at(x, y, 1) < 0.9f) continue;
+            const glm::vec3 p = world_position_of_pixel(inv, x, y, depth.width, depth.height, depth.at(x, y, 0));
+            if (p.y > 0.05f) continue;  // the capsule's top
+            const float d = glm::length(glm::vec2(p.x, p.z) - centre);
+            if (d < r0 || d > r1) continue;
+            sum += radiance.at(x, y, 1);
+            ++n;
+        }
+    EXPECT_GT(n, 5) << "no floor pixels in the ring";
+    return n ? sum / n : 0.0;
+}
+
+// The floor just around the capsule's foot darkens by at least 10 % with capsule occlusion on;
+// 3 m away it is unchanged (within 1 %); at a later time the dark ring is at the capsule's new
+// place.
+TEST_F(ScreenOcclusionTest, CapsuleDarkensTheGroundAroundItsFootAndTheRingMoves) {
+    const Scene s = capsule_on_plane();
+    for (double t : {0.0, 2.0}) {
+        glm::vec3 a, b;
+        s.capsules[0].endpoints_at(t, a, b);
+        const glm::vec2 foot(a.x, a.z);
+        auto off = render(s, {"cascades.schedule=all", "cascades.count=3"}, 2, t);
+        const glm::mat4 inv = off->frame_constants(t, 0).inv_view_proj;
+        const ImageSnapshot depth = snapshot_image(off->gbuffer().depth), normal = snapshot_image(off->gbuffer().normal);
+        const ImageSnapshot lit = snapshot_image(off->radiance());
+        auto on = render(s, {"cascades.schedule=all", "cascades.count=3", "capsules.occlusion=true", "ssdo.half_resolution=false"},
+                         2, t);
+        const ImageSnapshot shaded = snapshot_image(on->radiance());
+        const double near_off = ring_mean(lit, depth, normal, inv, foot, 0.35f, 0.6f);
+        const double near_on = ring_mean(shaded, depth, normal, inv, foot, 0.35f, 0.6f);
+        const double far_off = ring_mean(lit, depth, normal, inv, foot + glm::vec2(-3.0f, 0.0f), 0.0f, 0.4f);
+        const double far_on = ring_mean(shaded, depth, normal, inv, foot + glm::vec2(-3.0f, 0.0f), 0.0f, 0.4f);
+        std::printf("t=%.0f: ring at the foot %.4f -> %.4f, 3 m away %.4f -> %.4f\n", t, near_off, near_on, far_off,
+                    far_on);
+        EXPECT_LT(near_on, 0.9 * near_off) << "at t=" << t;
+        EXPECT_NEAR(far_on, far_off, 0.01 * far_off) << "at t=" << t;
+    }
+}
+
+}  // namespace
+}  // namespace cs::test
