@@ -30,6 +30,9 @@ inline constexpr int64_t kCaptureApplicationId = 0x43534350;
 inline constexpr int64_t kCaptureFormatVersion = 1;
 // Limits the reader enforces before allocating anything.
 inline constexpr uint32_t kCaptureMaxImageSide = 16384;
+// Channels of an output or stored image: 4 for colour, 16 for the packed cone weights and the
+// 16-layer occlusion array (core/snapshot.h).
+inline constexpr int64_t kCaptureMaxChannels = 16;
 inline constexpr uint32_t kCaptureMaxFrames = 1000000;
 
 // The recording's fixed inputs and provenance (table `capture`).

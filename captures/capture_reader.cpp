@@ -251,7 +251,7 @@ Status read_outputs(SqliteDb& db, const Damage& damaged, std::vector<CaptureFram
         if (!f) return damaged("output names frame " + std::to_string(q.column_int(0)) + ", which is not in the capture");
         const int64_t w = q.column_int(2), ht = q.column_int(3), c = q.column_int(4);
         CaptureOutput o{q.column_text(1), uint32_t(w), uint32_t(ht), uint32_t(c), q.column_text(5)};
-        if (w < 1 || ht < 1 || w > kCaptureMaxImageSide || ht > kCaptureMaxImageSide || c < 1 || c > 4 || !is_hex16(o.hash))
+        if (w < 1 || ht < 1 || w > kCaptureMaxImageSide || ht > kCaptureMaxImageSide || c < 1 || c > kCaptureMaxChannels || !is_hex16(o.hash))
             return damaged("frame " + std::to_string(f->frame) + " output " + o.name + ": bad size or hash");
         f->outputs.push_back(std::move(o));
         return ok_status();
@@ -270,7 +270,7 @@ Status check_stored_sizes(SqliteDb& db, const Damage& damaged, std::vector<Captu
         const std::string encoding = q.column_text(2);
         const int64_t w = q.column_int(3), ht = q.column_int(4), d = q.column_int(5), c = q.column_int(6);
         if (encoding_bytes(encoding) == 0) return damaged(what + "unknown encoding '" + encoding + "'");
-        if (w < 1 || ht < 1 || d < 1 || w > kCaptureMaxImageSide || ht > kCaptureMaxImageSide || d > 4096 || c < 1 || c > 4)
+        if (w < 1 || ht < 1 || d < 1 || w > kCaptureMaxImageSide || ht > kCaptureMaxImageSide || d > 4096 || c < 1 || c > kCaptureMaxChannels)
             return damaged(what + "size out of range");
         const uint64_t expected = uint64_t(w) * uint64_t(ht) * uint64_t(d) * uint64_t(c) * encoding_bytes(encoding);
         if (uint64_t(q.column_int(7)) != expected)
@@ -390,7 +390,7 @@ Result<std::optional<ImageSnapshot>> CaptureReader::image(uint32_t frame, const 
     const std::string encoding = q->column_text(0);
     const int64_t w = q->column_int(1), h = q->column_int(2), c = q->column_int(3);
     if (encoding_bytes(encoding) == 0) return make_error(where + "unknown encoding '" + encoding + "'");
-    if (w < 1 || h < 1 || w > kCaptureMaxImageSide || h > kCaptureMaxImageSide || c < 1 || c > 4)
+    if (w < 1 || h < 1 || w > kCaptureMaxImageSide || h > kCaptureMaxImageSide || c < 1 || c > kCaptureMaxChannels)
         return make_error(where + "size out of range");
     const std::vector<uint8_t> data = q->column_blob(5);
     if (data.size() != size_t(w) * size_t(h) * size_t(c) * encoding_bytes(encoding))

@@ -9,7 +9,8 @@ namespace cs {
 
 ImageSnapshot snapshot_image(Image& image) {
     const ImageDesc& d = image.desc();
-    CS_CHECK(d.type == VK_IMAGE_TYPE_2D && d.layers == 1, "snapshot_image takes 2D images of one layer");
+    CS_CHECK(d.type == VK_IMAGE_TYPE_2D, "snapshot_image takes 2D images");
+    if (d.layers > 1) return snapshot_image_layers(image);
     std::vector<std::byte> raw = image.read_back();
     ImageSnapshot s;
     s.name = image.name();
@@ -43,6 +44,15 @@ ImageSnapshot snapshot_image(Image& image) {
             s.channels = 4;
             s.pixels.resize(n * 4);
             std::memcpy(s.pixels.data(), raw.data(), n * 4 * sizeof(float));
+            break;
+        }
+        case VK_FORMAT_R32G32B32A32_UINT: {
+            // ConeScope's one RGBA32UI image packs 16 bytes a texel (the screen trace's cone
+            // weights, shaders/shared/occlusion_apply.glsl): 16 channels, each byte / 255.
+            s.channels = 16;
+            s.pixels.resize(n * 16);
+            const auto* b = reinterpret_cast<const uint8_t*>(raw.data());
+            for (size_t i = 0; i < n * 16; ++i) s.pixels[i] = float(b[i]) / 255.0f;
             break;
         }
         default: fail_check("snapshot_image", "format not supported", __FILE__, __LINE__);

@@ -11,7 +11,8 @@ namespace cs {
 class Image;
 
 // A 2D image as floats, row-major from the top-left pixel, `channels` per pixel.
-// RGBA16F and RGBA8 images give 4 channels (RGBA8 as 0..1), D32 depth gives 1.
+// RGBA16F and RGBA8 images give 4 channels (RGBA8 as 0..1), D32 depth gives 1, RGBA32UI 16
+// (its bytes / 255), an R8 array one channel per layer.
 struct ImageSnapshot {
     std::string name;
     uint32_t width = 0, height = 0, channels = 0;
@@ -21,7 +22,7 @@ struct ImageSnapshot {
     float at(uint32_t x, uint32_t y, uint32_t c) const { return pixels[(size_t(y) * width + x) * channels + c]; }
 };
 
-// Reads a 2D image back (waits for the device).
+// Reads a 2D image (or an R8 2D array, as snapshot_image_layers) back (waits for the device).
 ImageSnapshot snapshot_image(Image& image);
 // Reads a 2D array image of a one-channel format (R8_UNORM) back as one image whose channel c
 // is layer c (e.g. the 16-deep screen occlusion array: channel i is trace direction i).

@@ -27,6 +27,10 @@ void main() {
     vec4 normal = texelFetch(gbuffer_normal, full, 0);
     if (normal.w == 0.0) {
         imageStore(out_irradiance, q, vec4(0.0));
+        if (scale > 1) {
+            imageStore(out_direct, q, vec4(0.0));
+            imageStore(out_cone_weights, q, uvec4(0u));
+        }
         return;
     }
     vec3 p = reconstruct_world_position(full, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, full, 0).r,

@@ -89,25 +89,36 @@ PixelLight irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_v
         wsum += w;
         gathered.cone[i] = w * cone_luminance(radiance);
     }
+    // total adds the lights one by one onto the cones' irradiance, in the order it always has
+    // (so the image is bit for bit what it was before the split); direct sums them alone.
     vec3 e = wsum > 0.0 ? SCREEN_PI * sum / wsum : vec3(0.0);
+    vec3 direct = vec3(0.0);
     gathered.total = e;
-    gathered.direct = vec3(0.0);
+    gathered.direct = direct;
     if ((flags & TRACE_BOUNCE_ONLY) != 0u) return gathered;
-    e = vec3(0.0);
     // The sun, the point lights and the emitters, each through one narrow cone (direct_light.glsl).
     float ndl = dot(n, cascade.sun_direction.xyz);
-    if (ndl > 0.0) e += cascade.sun_irradiance.rgb * sun_visibility(origin, l, level_voxel(l)) * ndl;
+    if (ndl > 0.0) {
+        vec3 sun = cascade.sun_irradiance.rgb * sun_visibility(origin, l, level_voxel(l)) * ndl;
+        e += sun;
+        direct += sun;
+    }
     for (uint i = 0u; i < point_light_count(); ++i) {
         PointLightSeen light = point_light_seen(i, p, origin, l, level_voxel(l), 0.0);
-        e += light.irradiance * max(dot(n, light.direction), 0.0);
+        vec3 point = light.irradiance * max(dot(n, light.direction), 0.0);
+        e += point;
+        direct += point;
     }
     for (uint i = 0u; i < emitter_cluster_count(); ++i) {
         vec3 unshadowed = emitter_irradiance(i, p, n, 1e-4);
-        if (max(unshadowed.r, max(unshadowed.g, unshadowed.b)) > 0.0)
-            e += unshadowed * emitter_visibility(i, origin, l, level_voxel(l));
+        if (max(unshadowed.r, max(unshadowed.g, unshadowed.b)) > 0.0) {
+            vec3 emitted = unshadowed * emitter_visibility(i, origin, l, level_voxel(l));
+            e += emitted;
+            direct += emitted;
+        }
     }
-    gathered.direct = e;
-    gathered.total += e;
+    gathered.total = e;
+    gathered.direct = direct;
     return gathered;
 }
 

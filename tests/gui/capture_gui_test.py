@@ -44,7 +44,9 @@ class CapturePanel(unittest.TestCase):
             self.assertIsNotNone(query(capture, "SELECT finished_utc FROM capture")[0][0])
             replay = conescope("replay", capture, "--check")
             self.assertEqual(replay.returncode, 0, replay.stdout + replay.stderr)
-            self.assertIn("check passed: 48 output(s) match", replay.stdout)
+            outputs = query(capture, "SELECT count(*) FROM output")[0][0]
+            self.assertGreaterEqual(outputs, 4 * 12)  # final, final-ldr and every pass's image, per frame
+            self.assertIn("check passed: %d output(s) match" % outputs, replay.stdout)
 
     def test_an_open_capture_shows_its_stored_frame_and_cascades(self):
         sample = os.path.join(SAMPLES, "cornell-walk-cascades.capture")
