@@ -48,11 +48,12 @@ ImageSnapshot snapshot_image(Image& image) {
         }
         case VK_FORMAT_R32G32B32A32_UINT: {
             // ConeScope's one RGBA32UI image packs 16 bytes a texel (the screen trace's cone
-            // weights, shaders/shared/occlusion_apply.glsl): 16 channels, each byte / 255.
+            // weights, shaders/shared/occlusion_apply.glsl): 16 channels, each the byte's value
+            // 0..255 (integers, so a capture's half-float copy holds them exactly).
             s.channels = 16;
             s.pixels.resize(n * 16);
             const auto* b = reinterpret_cast<const uint8_t*>(raw.data());
-            for (size_t i = 0; i < n * 16; ++i) s.pixels[i] = float(b[i]) / 255.0f;
+            for (size_t i = 0; i < n * 16; ++i) s.pixels[i] = float(b[i]);
             break;
         }
         default: fail_check("snapshot_image", "format not supported", __FILE__, __LINE__);

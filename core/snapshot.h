@@ -12,7 +12,7 @@ class Image;
 
 // A 2D image as floats, row-major from the top-left pixel, `channels` per pixel.
 // RGBA16F and RGBA8 images give 4 channels (RGBA8 as 0..1), D32 depth gives 1, RGBA32UI 16
-// (its bytes / 255), an R8 array one channel per layer.
+// (its bytes, 0..255), an R8 array one channel per layer (0..1).
 struct ImageSnapshot {
     std::string name;
     uint32_t width = 0, height = 0, channels = 0;

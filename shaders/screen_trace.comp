@@ -23,6 +23,12 @@ void main() {
     ivec2 q = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(q), push.size.xy))) return;
     int scale = int(push.size.z);
+    // At trace.scale = 1 the direct and cone-weight images are 1x1 stand-ins, written once so
+    // that every image the pass writes is defined (captures hash them).
+    if (scale == 1 && q == ivec2(0)) {
+        imageStore(out_direct, q, vec4(0.0));
+        imageStore(out_cone_weights, q, uvec4(0u));
+    }
     ivec2 full = min(q * scale + scale / 2, ivec2(frame.frame_info.xy) - 1);
     vec4 normal = texelFetch(gbuffer_normal, full, 0);
     if (normal.w == 0.0) {

@@ -14,6 +14,8 @@ SMALL = ["--size", "160x90", "--frames", "3"]
 VOXELIZE_CHAIN = ["cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill", "cascade-resolve"]
 CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", *VOXELIZE_CHAIN, "cascade-inject", "cascade-light",
                   "cascade-light-fill", "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far"]
+# P19, P20: off by default, so they take no samples here.
+OCCLUSION_PASSES = ["ssdo", "capsule-occlusion"]
 SCREEN_PASSES = ["screen-trace", "fail-reset", "upscale", "fail-args", "fail-trace", "fail-count-readback", "combine"]
 
 
@@ -68,10 +70,11 @@ class RunWritesEverything(unittest.TestCase):
         self.assertEqual(t["frames"], 3)
         self.assertEqual(t["validation"], {"enabled": True, "errors": 0})
         names = [p["name"] for p in t["passes"]]
-        self.assertEqual(names, CASCADE_PASSES + ["gbuffer"] + SCREEN_PASSES + ["preview-direct", "tonemap"])
+        self.assertEqual(names, CASCADE_PASSES + ["gbuffer"] + OCCLUSION_PASSES + SCREEN_PASSES + ["preview-direct", "tonemap"])
         for p in t["passes"]:
-            # scroll: only on frames where a level moves; preview-direct: a debug view
-            if p["name"].startswith("cascade-scroll") or p["name"] == "preview-direct":
+            # scroll: only on frames where a level moves; preview-direct: a debug view; the
+            # occlusion passes: off by default
+            if p["name"].startswith("cascade-scroll") or p["name"] in ["preview-direct"] + OCCLUSION_PASSES:
                 self.assertEqual(p["samples"], 0, p["name"])
                 continue
             self.assertEqual(p["samples"], 3, p["name"])

@@ -8,10 +8,16 @@
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
 #include "core/passes/screen_diffuse.h"
+#include "core/passes/screen_occlusion.h"
 #include "core/snapshot.h"
 #include "views/view.h"
 
 namespace cs {
+
+namespace shv {
+using namespace cs::glsl;
+#include "shaders/shared/sh_visibility.glsl"
+}  // namespace shv
 
 namespace {
 
@@ -103,6 +109,59 @@ DisplayImage start_level_display(const ViewSource& v) {
                              r.frame_constants(v.time_s, 0).inv_view_proj, CascadePlacement::from(r.cascades()->constants()))};
 }
 
+// The SSDO's visible fraction of the hemisphere (Y00 / Y0 / 2 pi), grey: white open, black closed.
+DisplayImage ssdo_visibility_display(const ViewSource& v) {
+    ScreenOcclusion* o = v.renderer.screen_occlusion();
+    if (!o) return {};
+    const ImageSnapshot sh = snapshot_image(o->ssdo_visibility());
+    std::vector<uint8_t> out(size_t(sh.width) * sh.height * 4, 255);
+    for (size_t i = 0; i < size_t(sh.width) * sh.height; ++i) {
+        const glm::vec4 c(sh.pixels[i * 4], sh.pixels[i * 4 + 1], sh.pixels[i * 4 + 2], sh.pixels[i * 4 + 3]);
+        const float open = std::clamp(shv::sh2_visible_solid_angle(c) / (2.0f * shv::SHV_PI), 0.0f, 1.0f);
+        out[i * 4] = out[i * 4 + 1] = out[i * 4 + 2] = uint8_t(open * 255.0f);
+    }
+    return {out, sh.width, sh.height};
+}
+
+// The SSDO's bent normal (the axis of its visibility cap), xyz * 0.5 + 0.5; black without geometry.
+DisplayImage bent_normal_display(const ViewSource& v) {
+    ScreenOcclusion* o = v.renderer.screen_occlusion();
+    if (!o) return {};
+    const ImageSnapshot sh = snapshot_image(o->ssdo_visibility());
+    std::vector<uint8_t> out(size_t(sh.width) * sh.height * 4, 255);
+    for (size_t i = 0; i < size_t(sh.width) * sh.height; ++i) {
+        const glm::vec4 c(sh.pixels[i * 4], sh.pixels[i * 4 + 1], sh.pixels[i * 4 + 2], sh.pixels[i * 4 + 3]);
+        const glm::vec3 linear(c.w, c.y, c.z);
+        const bool any = c.x > 0.0f && glm::length(linear) > 1e-6f;
+        const glm::vec3 axis = any ? glm::normalize(linear) : glm::vec3(-1.0f);
+        for (int k = 0; k < 3; ++k) out[i * 4 + size_t(k)] = uint8_t(std::clamp(axis[k] * 0.5f + 0.5f, 0.0f, 1.0f) * 255.0f);
+    }
+    return {out, sh.width, sh.height};
+}
+
+// The 16-deep occlusion array as a 4x4 mosaic, tile i = trace direction i (row-major from the
+// top left), each tile the layer at a quarter of the array's width and height; white is open.
+// All white while no occlusion is on (the array is then neither written nor applied).
+DisplayImage occlusion_display(const ViewSource& v) {
+    ScreenOcclusion* o = v.renderer.screen_occlusion();
+    if (!o) return {};
+    const uint32_t w = o->occlusion().desc().width, h = o->occlusion().desc().height;
+    const uint32_t tw = std::max(1u, w / 4), th = std::max(1u, h / 4);
+    std::vector<uint8_t> out(size_t(tw) * 4 * th * 4 * 4, 255);
+    if (!o->settings().any()) return {out, tw * 4, th * 4};
+    const ImageSnapshot layers = snapshot_image_layers(o->occlusion());
+    for (uint32_t layer = 0; layer < ScreenOcclusion::kLayers; ++layer)
+        for (uint32_t y = 0; y < th; ++y)
+            for (uint32_t x = 0; x < tw; ++x) {
+                const uint32_t sx = std::min(w - 1, x * 4 + 2), sy = std::min(h - 1, y * 4 + 2);
+                const uint8_t value = uint8_t(std::clamp(layers.at(sx, sy, layer), 0.0f, 1.0f) * 255.0f);
+                const size_t ox = (layer % 4) * tw + x, oy = (layer / 4) * th + y;
+                const size_t i = (oy * tw * 4 + ox) * 4;
+                out[i] = out[i + 1] = out[i + 2] = value;
+            }
+    return {out, tw * 4, th * 4};
+}
+
 // One row per view; everything else about views derives from it.
 const ViewDefinition kViews[] = {
     {{"final", "tonemapped final image (pass tonemap)"}},
@@ -128,6 +187,17 @@ const ViewDefinition kViews[] = {
      fail_mask_display},
     {{"start-level", "the cascade level each pixel's cones start in (P17), level colours"}, nullptr, nullptr,
      start_level_display},
+    // The SSDO views switch SSDO on in the worker's parameters, so they show it even while the
+    // final image has it off.
+    {{"ssdo-visibility", "P19: the SSDO's visible fraction of the hemisphere (white open, black closed), at the "
+                         "occlusion array's resolution; sets ssdo.enabled=true"},
+     "ssdo.enabled", "true", ssdo_visibility_display},
+    {{"bent-normal", "P19: the SSDO's bent normal, the axis of its visibility cone, xyz * 0.5 + 0.5; sets "
+                     "ssdo.enabled=true"},
+     "ssdo.enabled", "true", bent_normal_display},
+    {{"occlusion", "P19-P20: the 16-deep occlusion array as a 4x4 mosaic, tile i = trace direction i, white open; "
+                   "all white while ssdo.enabled and capsules.occlusion are both off"},
+     nullptr, nullptr, occlusion_display},
     {{"reference", "the Embree path-traced reference of this camera (progressive, lowest priority; restarts when the "
                    "camera or size changes), through the same tone curve", true}},
     {{"error", "the final image against the reference: signed relative error of luminance, blue -100 %, white 0, "
