@@ -66,7 +66,7 @@ if(NOT EXISTS ${IMGUI_BACKENDS_DIR}/imgui_impl_glfw.cpp OR NOT EXISTS ${IMGUI_BA
     "-DIMGUI_BACKENDS_DIR=<folder with the 1.86 backend sources>.")
 endif()
 find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore CommonDataModel CommonColor FiltersCore FiltersSources FiltersGeneral ImagingCore
+  CommonCore CommonDataModel CommonColor FiltersCore FiltersSources FiltersGeneral FiltersHybrid ImagingCore
   RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType RenderingVolume
   RenderingVolumeOpenGL2 InteractionStyle)
 

@@ -43,6 +43,19 @@ target_link_libraries(views_tests PRIVATE cs_views GTest::gtest_main)
 vtk_module_autoinit(TARGETS views_tests MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(views_tests PROPERTIES LABELS views)
 
+# The views rendered: under xvfb-run (Debian's VTK needs an X server), skipped without it.
+add_executable(views_render_tests views/views_render_test.cpp)
+target_compile_options(views_render_tests PRIVATE ${CS_WARNINGS})
+target_link_libraries(views_render_tests PRIVATE cs_views GTest::gtest_main)
+vtk_module_autoinit(TARGETS views_render_tests MODULES ${VTK_LIBRARIES})
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME views_render_tests COMMAND ${XVFB_RUN} -a $<TARGET_FILE:views_render_tests>)
+  set_tests_properties(views_render_tests PROPERTIES LABELS views TIMEOUT 120)
+else()
+  message(STATUS "xvfb-run not found: views_render_tests are built but not run (install package xvfb)")
+endif()
+
 # CLI tests drive the real executable.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_tests

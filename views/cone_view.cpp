@@ -2,6 +2,8 @@
 
 #include <vtkActor.h>
 #include <vtkBillboardTextActor3D.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkCamera.h>
 #include <vtkConeSource.h>
 #include <vtkFloatArray.h>
@@ -21,6 +23,7 @@
 #include <vtkTextProperty.h>
 #include <vtkTransform.h>
 #include <vtkTransformPolyDataFilter.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <cmath>
@@ -59,6 +62,53 @@ float bundle_reach(const PixelCones& pc) {
     float reach = 0.0f;
     for (const ConeGlyph& g : cone_glyphs(pc)) reach = std::max(reach, std::hypot(g.length, g.radius));
     return reach;
+}
+
+// Translucent surfaces in one polydata, for View::add_depth_sorted: triangles with an RGBA
+// cell colour each.
+struct TranslucentSurfaces {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> cells;
+    vtkNew<vtkUnsignedCharArray> colours;
+    TranslucentSurfaces() {
+        colours->SetName("colour");
+        colours->SetNumberOfComponents(4);
+    }
+    void triangle(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const std::array<double, 3>& rgb, double opacity) {
+        const vtkIdType ids[3] = {points->InsertNextPoint(a.x, a.y, a.z), points->InsertNextPoint(b.x, b.y, b.z),
+                                  points->InsertNextPoint(c.x, c.y, c.z)};
+        cells->InsertNextCell(3, ids);
+        auto byte = [](double v) { return std::clamp(v, 0.0, 1.0) * 255.0 + 0.5; };
+        colours->InsertNextTuple4(byte(rgb[0]), byte(rgb[1]), byte(rgb[2]), byte(opacity));
+    }
+    vtkSmartPointer<vtkPolyData> poly() {
+        auto p = vtkSmartPointer<vtkPolyData>::New();
+        p->SetPoints(points);
+        p->SetPolys(cells);
+        p->GetCellData()->SetScalars(colours);
+        return p;
+    }
+};
+
+// A cone's open surface from its apex, in `segments` bands along the axis and `around` facets
+// around it: bands short against the cone, so the depth sort by cell centre orders overlapping
+// cones right (one apex-to-rim triangle's centre says little about where it is).
+void add_cone_surface(TranslucentSurfaces& out, const ConeGlyph& g, const std::array<double, 3>& rgb, double opacity,
+                      int segments = 8, int around = 32) {
+    const glm::vec3 a = glm::normalize(g.axis);
+    const glm::vec3 helper = std::abs(a.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    const glm::vec3 u = glm::normalize(glm::cross(helper, a)), v = glm::cross(a, u);
+    auto at = [&](int band, int k) {
+        const float t = float(band) / float(segments);
+        const float phi = 6.2831853f * float(k) / float(around);
+        return g.apex + a * (g.length * t) + (u * std::cos(phi) + v * std::sin(phi)) * (g.radius * t);
+    };
+    for (int band = 0; band < segments; ++band)
+        for (int k = 0; k < around; ++k) {
+            const glm::vec3 p00 = at(band, k), p01 = at(band, k + 1), p10 = at(band + 1, k), p11 = at(band + 1, k + 1);
+            if (band > 0) out.triangle(p00, p10, p11, rgb, opacity);
+            out.triangle(p00, p11, p01, rgb, opacity);
+        }
 }
 
 // Two unit vectors across the normal.
@@ -289,6 +339,9 @@ void ConeView::rebuild() {
         return {0.75, 0.8, 0.9};
     };
 
+    // Every translucent surface (the cones, the scene around them) in one depth-sorted actor,
+    // so overlapping ones blend back to front from wherever the camera is.
+    TranslucentSurfaces translucent;
     for (const ConeGlyph& g : cone_glyphs(cones_)) {
         const ConeFootprint& c = cones_.cones[size_t(g.direction)];
         const bool focus = highlight_ < 0 || highlight_ == g.direction;
@@ -304,7 +357,10 @@ void ConeView::rebuild() {
         cone->SetCenter(centre.x, centre.y, centre.z);
         cone->SetDirection(-g.axis.x, -g.axis.y, -g.axis.z);
         const double opacity = hovered ? 0.6 : !focus ? 0.04 : g.traced ? 0.3 : 0.1;
-        vtkActor* cone_actor = add(cone->GetOutputPort(), colour, opacity);
+        add_cone_surface(translucent, g, colour, opacity);
+        // The cone alone, hidden: what cone_coverage() measures (the view draws the sorted copy).
+        vtkActor* cone_actor = add(cone->GetOutputPort(), colour, 1.0);
+        cone_actor->VisibilityOff();
         cone_actors_.push_back(cone_actor);
         cone_traced_.push_back(g.traced);
         if (!focus && !hovered) continue;
@@ -466,21 +522,19 @@ void ConeView::rebuild() {
         dome_actor->GetProperty()->LightingOff();
     }
 
-    // The scene around the origin, clipped to a box, for the surface the cones start from.
+    // The scene around the origin, clipped to a box, for the surface the cones start from; cut
+    // into pieces a quarter of the bundle's reach across, for the depth sort.
     if (!context_mesh_.triangles.empty()) {
         const glm::vec3 half(reach * kContextReach);
-        const SceneTriangles near = clip_triangles_to_box(context_mesh_, cones_.origin - half, cones_.origin + half);
-        if (!near.triangles.empty()) {
-            vtkNew<vtkPolyDataMapper> mapper;
-            mapper->SetInputData(make_triangle_mesh(near));
-            auto mesh = vtkSmartPointer<vtkActor>::New();
-            mesh->SetMapper(mapper);
-            mesh->GetProperty()->SetOpacity(0.55);
-            mesh->PickableOff();
-            ren->AddActor(mesh);
-            actors_.push_back(mesh);
+        const SceneTriangles near = subdivide_triangles(
+            clip_triangles_to_box(context_mesh_, cones_.origin - half, cones_.origin + half), reach * 0.25f);
+        for (size_t t = 0; t * 3 + 2 < near.triangles.size(); ++t) {
+            const glm::vec3 albedo = glm::clamp(near.albedo[t], glm::vec3(0.0f), glm::vec3(1.0f));
+            translucent.triangle(near.points[near.triangles[t * 3]], near.points[near.triangles[t * 3 + 1]],
+                                 near.points[near.triangles[t * 3 + 2]], {albedo.r, albedo.g, albedo.b}, 0.55);
         }
     }
+    actors_.push_back(add_depth_sorted(translucent.poly()));
     ren->ResetCameraClippingRange();
 }
 

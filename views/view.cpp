@@ -7,6 +7,7 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellPicker.h>
+#include <vtkDepthSortPolyData.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -200,6 +201,25 @@ void View::frame_points(const std::vector<glm::vec3>& points, const glm::vec3& f
     renderer_->ResetCameraClippingRange();
 }
 
+vtkActor* View::add_depth_sorted(vtkPolyData* surfaces) {
+    vtkNew<vtkDepthSortPolyData> sort;
+    sort->SetInputData(surfaces);
+    sort->SetCamera(renderer_->GetActiveCamera());  // re-sorts when the camera has moved (its MTime)
+    sort->SetDirectionToBackToFront();
+    sort->SetDepthSortModeToBoundsCenter();
+    sort->SortScalarsOff();
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputConnection(sort->GetOutputPort());
+    mapper->SetScalarModeToUseCellData();
+    mapper->SetColorModeToDirectScalars();
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->PickableOff();
+    sort->SetProp3D(actor);
+    renderer_->AddActor(actor);
+    return actor;  // the renderer holds it
+}
+
 bool View::pick_world(int x, int y, double world[3], double normal[3]) {
     if (!window_ || x < 0 || y < 0 || x >= width_ || y >= height_) return false;
     vtkNew<vtkCellPicker> picker;
@@ -286,6 +306,46 @@ SceneTriangles clip_triangles_to_box(const SceneTriangles& mesh, const glm::vec3
         for (uint32_t i = 1; i + 1 < polygon.size(); ++i) {
             out.triangles.insert(out.triangles.end(), {base, base + i, base + i + 1});
             out.albedo.push_back(albedo);
+        }
+    }
+    return out;
+}
+
+SceneTriangles subdivide_triangles(const SceneTriangles& mesh, float max_edge) {
+    SceneTriangles out;
+    struct Tri {
+        glm::vec3 p[3];
+        int depth;
+    };
+    std::vector<Tri> stack;
+    for (size_t t = 0; t * 3 + 2 < mesh.triangles.size(); ++t) {
+        const glm::vec3 albedo = t < mesh.albedo.size() ? mesh.albedo[t] : glm::vec3(0.7f);
+        stack.push_back({{mesh.points[mesh.triangles[t * 3]], mesh.points[mesh.triangles[t * 3 + 1]],
+                          mesh.points[mesh.triangles[t * 3 + 2]]}, 0});
+        while (!stack.empty()) {
+            const Tri tri = stack.back();
+            stack.pop_back();
+            int longest = 0;
+            float length = 0.0f;
+            for (int e = 0; e < 3; ++e) {
+                const float l = glm::length(tri.p[(e + 1) % 3] - tri.p[e]);
+                if (l > length) {
+                    length = l;
+                    longest = e;
+                }
+            }
+            // 16 halvings at most (65536 pieces of one triangle): bounded whatever the input.
+            if (length <= max_edge || tri.depth >= 16) {
+                const uint32_t base = uint32_t(out.points.size());
+                out.points.insert(out.points.end(), {tri.p[0], tri.p[1], tri.p[2]});
+                out.triangles.insert(out.triangles.end(), {base, base + 1, base + 2});
+                out.albedo.push_back(albedo);
+                continue;
+            }
+            const glm::vec3 a = tri.p[longest], b = tri.p[(longest + 1) % 3], c = tri.p[(longest + 2) % 3];
+            const glm::vec3 m = (a + b) * 0.5f;
+            stack.push_back({{a, m, c}, tri.depth + 1});
+            stack.push_back({{m, b, c}, tri.depth + 1});
         }
     }
     return out;

@@ -38,6 +38,7 @@ struct ViewLegend {
     std::string ramp_label;  // "" when the view has no continuous colour map
     std::vector<std::array<double, 3>> ramp;  // evenly spaced from ramp_min to ramp_max
     double ramp_min = 0.0, ramp_max = 1.0;
+    std::string note;  // a line under the legend: why the view shows what it does ("" none)
 };
 
 class View {
@@ -64,6 +65,8 @@ public:
     // so a view stays framed when its panel is enlarged or a split is dragged.
     virtual void reset_camera();
     void release_framing() { framed_ = false; }
+    // The camera is the view's framing (no orbit or zoom since the last reset_camera()).
+    bool framed() const { return framed_; }
     // Every colour the view draws, named (see ViewLegend).
     virtual ViewLegend legend() const { return {}; }
 
@@ -93,6 +96,14 @@ protected:
     // image's aspect (the last render's, 1.6 before the first).
     void frame_points(const std::vector<glm::vec3>& points, const glm::vec3& from, const glm::vec3& up, float margin);
 
+    // One actor for translucent surfaces that must blend in depth order: the polygons of
+    // `surfaces`, coloured by their cell scalars (RGBA unsigned char; alpha < 255 where
+    // translucent), sorted back to front from this view's camera whenever it has moved
+    // (vtkDepthSortPolyData, by cell centre). VTK blends translucent actors in the order they were
+    // added and the cells of one actor in their order, so surfaces that can overlap share one
+    // sorted actor; their cells should be small against the gaps between surfaces.
+    vtkActor* add_depth_sorted(vtkPolyData* surfaces);
+
     // World point under pixel (x, y) of the last render (top-left origin) on `actor` (or any
     // pickable actor when null); false when nothing is there. `normal` gets the surface normal.
     bool pick_world(int x, int y, double world[3], double normal[3]);
@@ -116,5 +127,10 @@ vtkSmartPointer<vtkPolyData> make_triangle_mesh(const SceneTriangles& mesh);
 // box's six planes and fanned back into triangles; albedo kept): the scene around a point, for
 // context, however large its triangles are.
 SceneTriangles clip_triangles_to_box(const SceneTriangles& mesh, const glm::vec3& lo, const glm::vec3& hi);
+
+// The same surface in triangles none of whose edges is longer than `max_edge` (m): each split
+// at the midpoint of its longest edge (albedo kept), so a depth sort by cell centre holds for
+// large walls and floors too.
+SceneTriangles subdivide_triangles(const SceneTriangles& mesh, float max_edge);
 
 }  // namespace cs
