@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace cs {
 
@@ -63,6 +64,12 @@ const std::vector<std::string>& cascade_texture_names() {
     return names;
 }
 
+const std::vector<std::string>& cascade_opening_candidates() {
+    // Bounce alone (the second bounce) is dim: it never showed more than a tenth of the others.
+    static const std::vector<std::string> names = {"occlusion", "direct", "bounce-bounce"};
+    return names;
+}
+
 const char* voxel_component_name(VoxelComponent c) {
     switch (c) {
         case VoxelComponent::Luminance: return "luminance";
@@ -74,10 +81,37 @@ const char* voxel_component_name(VoxelComponent c) {
     return "?";
 }
 
+float voxel_value(const CascadeVolume& v, int level, int slot, int i, int j, int k, VoxelComponent component) {
+    const int r = v.resolution;
+    if (level < 0 || level >= v.level_count() || slot < kEverySlot || slot >= v.slots || r <= 0) return 0.0f;
+    const bool has_data = v.volume.width >= uint32_t(v.slots * r) && v.volume.height >= uint32_t(v.level_count() * r) &&
+                          v.volume.depth >= uint32_t(r) && v.volume.channels > 0;
+    if (!has_data) return 0.0f;
+    float value = 0.0f;
+    for (int s = slot == kEverySlot ? 0 : slot; s <= (slot == kEverySlot ? v.slots - 1 : slot); ++s) {
+        glm::vec4 t(0.0f);
+        for (uint32_t c = 0; c < std::min<uint32_t>(v.volume.channels, 4); ++c)
+            t[int(c)] = v.volume.at(uint32_t(s * r + i), uint32_t(level * r + j), uint32_t(k), c);
+        // One-channel textures (occlusion's .r) read the same whatever the component.
+        const float x = v.volume.channels == 1 ? t.r : component_of(t, component);
+        value = s == (slot == kEverySlot ? 0 : slot) ? x : std::max(value, x);
+    }
+    return value;
+}
+
+glm::vec4 shown_value(const std::vector<glm::vec4>& values, int slot, VoxelComponent component) {
+    if (values.empty()) return glm::vec4(0.0f);
+    if (slot != kEverySlot) return values[size_t(std::clamp(slot, 0, int(values.size()) - 1))];
+    size_t best = 0;
+    for (size_t s = 1; s < values.size(); ++s)
+        if (component_of(values[s], component) > component_of(values[best], component)) best = s;
+    return values[best];
+}
+
 vtkSmartPointer<vtkImageData> make_level_image(const CascadeVolume& v, int level, int slot, VoxelComponent component) {
     auto image = vtkSmartPointer<vtkImageData>::New();
     const int r = v.resolution;
-    if (level < 0 || level >= v.level_count() || slot < 0 || slot >= v.slots || r <= 0) return image;
+    if (level < 0 || level >= v.level_count() || slot < kEverySlot || slot >= v.slots || r <= 0) return image;
     const CascadeLevelBounds& b = v.levels[size_t(level)];
     image->SetOrigin(b.min.x, b.min.y, b.min.z);
     image->SetSpacing(b.voxel, b.voxel, b.voxel);
@@ -85,23 +119,114 @@ vtkSmartPointer<vtkImageData> make_level_image(const CascadeVolume& v, int level
     vtkNew<vtkFloatArray> values;
     values->SetName("value");
     values->SetNumberOfTuples(vtkIdType(r) * r * r);
-    const bool has_data = v.volume.width >= uint32_t(v.slots * r) && v.volume.height >= uint32_t(v.level_count() * r) &&
-                          v.volume.depth >= uint32_t(r) && v.volume.channels > 0;
     for (int k = 0; k < r; ++k)
         for (int j = 0; j < r; ++j)
-            for (int i = 0; i < r; ++i) {
-                float value = 0.0f;
-                if (has_data) {
-                    glm::vec4 t(0.0f);
-                    for (uint32_t c = 0; c < std::min<uint32_t>(v.volume.channels, 4); ++c)
-                        t[int(c)] = v.volume.at(uint32_t(slot * r + i), uint32_t(level * r + j), uint32_t(k), c);
-                    // One-channel textures (occlusion's .r) read the same whatever the component.
-                    value = v.volume.channels == 1 ? t.r : component_of(t, component);
-                }
-                values->SetValue((vtkIdType(k) * r + j) * r + i, value);  // VTK cell order: x fastest
-            }
+            for (int i = 0; i < r; ++i)  // VTK cell order: x fastest
+                values->SetValue((vtkIdType(k) * r + j) * r + i, voxel_value(v, level, slot, i, j, k, component));
     image->GetCellData()->SetScalars(values);
     return image;
+}
+
+int camera_level(const CascadeVolume& v, const glm::vec3* eye) {
+    if (!eye || v.level_count() == 0) return 0;
+    for (int l = 0; l < v.level_count(); ++l) {
+        const CascadeLevelBounds& b = v.levels[size_t(l)];
+        const glm::vec3 lo = b.min + 2.0f * b.voxel, hi = b.min + (float(v.resolution) - 2.0f) * b.voxel;
+        if (b.filled && glm::all(glm::greaterThanEqual(*eye, lo)) && glm::all(glm::lessThanEqual(*eye, hi))) return l;
+    }
+    return v.level_count() - 1;
+}
+
+OpeningMeasure measure_opening(const CascadeVolume& v, const glm::vec3* eye, float threshold, VoxelComponent component) {
+    OpeningMeasure m;
+    m.texture = v.texture;
+    m.level = camera_level(v, eye);
+    const int r = v.resolution;
+    if (r <= 0) return m;
+    for (int l = m.level; l < v.level_count(); ++l) {
+        // Every face's largest first: it draws every voxel any one face does, so it wins a tie.
+        int best_slot = kEverySlot, best = 0;
+        for (int slot = kEverySlot; slot < v.slots; ++slot) {
+            int drawn = 0;
+            for (int k = 0; k < r; ++k)
+                for (int j = 0; j < r; ++j)
+                    for (int i = 0; i < r; ++i) drawn += voxel_value(v, l, slot, i, j, k, component) > threshold ? 1 : 0;
+            if (drawn > best) {
+                best = drawn;
+                best_slot = slot;
+            }
+        }
+        if (best > 0) {
+            m.level = l;
+            m.slot = best_slot;
+            m.drawn_voxels = best;
+            m.share = double(best) / (double(r) * r * r);
+            return m;
+        }
+    }
+    return m;  // all dark from the camera's level up: that level, nothing drawn
+}
+
+namespace {
+
+std::string slot_name(int slots, int slot) {
+    static const char* faces[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+    if (slot == kEverySlot) return slots == 6 ? "(largest face)" : "(largest direction)";
+    if (slots == 6 && slot >= 0 && slot < 6) return faces[slot];
+    char name[16];
+    std::snprintf(name, sizeof(name), "dir-%02d", slot);
+    return name;
+}
+
+std::string describe(const OpeningMeasure& m, int slots) {
+    char text[160];
+    if (m.drawn_voxels == 0)
+        std::snprintf(text, sizeof(text), "%s: nothing drawn from level %d up", m.texture.c_str(), m.level);
+    else
+        std::snprintf(text, sizeof(text), "%s %s: %d voxels of level %d (%.1f %%)", m.texture.c_str(),
+                      slot_name(slots, m.slot).c_str(), m.drawn_voxels, m.level, 100.0 * m.share);
+    return text;
+}
+
+// Another candidate, short: "direct 84" (at the chosen level) or "direct 12 at level 3".
+std::string describe_other(const OpeningMeasure& m, int level) {
+    std::string text = m.texture + " " + std::to_string(m.drawn_voxels);
+    if (m.drawn_voxels > 0 && m.level != level) text += " at level " + std::to_string(m.level);
+    return text;
+}
+
+}  // namespace
+
+OpeningChoice choose_opening(const std::vector<const CascadeVolume*>& candidates, const glm::vec3* eye, float threshold,
+                             VoxelComponent component) {
+    OpeningChoice c;
+    for (const CascadeVolume* v : candidates) {
+        c.measures.push_back(measure_opening(*v, eye, threshold, component));
+        const OpeningMeasure& m = c.measures.back();
+        if (m.drawn_voxels == 0) continue;
+        // The finest level first (the camera's, where the screen trace starts), then the most voxels.
+        const OpeningMeasure* best = c.chosen >= 0 ? &c.measures[size_t(c.chosen)] : nullptr;
+        if (!best || m.level < best->level || (m.level == best->level && m.drawn_voxels > best->drawn_voxels))
+            c.chosen = int(c.measures.size()) - 1;
+    }
+    if (c.chosen < 0 && !candidates.empty()) c.chosen = 0;
+    if (c.chosen < 0) return c;
+    c.camera_level = camera_level(*candidates.front(), eye);
+    const OpeningMeasure& chosen = c.measures[size_t(c.chosen)];
+    // "opened on occlusion (largest face): 247 voxels of level 2 (0.8 %); direct 84, bounce-bounce
+    // 84: the most at the finest level with any (the camera's, 0, is air)".
+    c.reason = "opened on " + describe(chosen, candidates[size_t(c.chosen)]->slots) + "; ";
+    bool first = true;
+    for (size_t i = 0; i < c.measures.size(); ++i) {
+        if (int(i) == c.chosen) continue;
+        c.reason += (first ? "" : ", ") + describe_other(c.measures[i], chosen.level);
+        first = false;
+    }
+    c.reason += chosen.drawn_voxels == 0            ? ": all dark"
+                : chosen.level == c.camera_level ? ": the most at the camera's level"
+                                                 : ": the most at the finest level with any (the camera's, " +
+                                                       std::to_string(c.camera_level) + ", is air)";
+    return c;
 }
 
 std::optional<glm::ivec3> voxel_at(const CascadeLevelBounds& level, int resolution, const glm::vec3& p) {
@@ -179,35 +304,28 @@ void CascadeView::set_volume(std::shared_ptr<const CascadeVolume> volume) {
     volume_ = std::move(volume);
     if (volume_ && !level_chosen_) {
         level_chosen_ = true;
-        int first = 0;
-        if (has_camera_) {
-            // P17's rule for the eye: the finest filled level with 2 voxels of room around it.
-            first = volume_->level_count() - 1;
-            for (int l = 0; l < volume_->level_count(); ++l) {
-                const CascadeLevelBounds& b = volume_->levels[size_t(l)];
-                const glm::vec3 lo = b.min + 2.0f * b.voxel, hi = b.min + (float(volume_->resolution) - 2.0f) * b.voxel;
-                if (b.filled && glm::all(glm::greaterThanEqual(eye_, lo)) && glm::all(glm::lessThanEqual(eye_, hi))) {
-                    first = l;
-                    break;
-                }
-            }
-        }
-        settings_.level = first;
-        for (int l = first; l < volume_->level_count(); ++l) {
-            vtkSmartPointer<vtkImageData> image = make_level_image(*volume_, l, settings_.slot, settings_.component);
-            double range[2];
-            image->GetCellData()->GetScalars()->GetRange(range);
-            if (range[1] > settings_.threshold) {
-                settings_.level = l;
-                break;
-            }
-        }
+        const OpeningMeasure m = measure_opening(*volume_, has_camera_ ? &eye_ : nullptr, settings_.threshold, settings_.component);
+        settings_.level = m.level;
+        settings_.slot = m.slot;
     }
     if (volume_) {
         settings_.level = std::clamp(settings_.level, 0, std::max(volume_->level_count() - 1, 0));
-        settings_.slot = std::clamp(settings_.slot, 0, volume_->slots - 1);
+        settings_.slot = std::clamp(settings_.slot, kEverySlot, volume_->slots - 1);
     }
     rebuild();
+}
+
+int CascadeView::open_on_most_shown(const std::vector<std::shared_ptr<const CascadeVolume>>& candidates) {
+    std::vector<const CascadeVolume*> raw;
+    for (const auto& c : candidates) raw.push_back(c.get());
+    opening_ = choose_opening(raw, has_camera_ ? &eye_ : nullptr, settings_.threshold, settings_.component);
+    if (opening_.chosen < 0) return -1;
+    const OpeningMeasure& m = opening_.measures[size_t(opening_.chosen)];
+    level_chosen_ = true;
+    settings_.level = m.level;
+    settings_.slot = m.slot;
+    set_volume(candidates[size_t(opening_.chosen)]);
+    return opening_.chosen;
 }
 
 void CascadeView::set_camera(const glm::vec3& eye, const glm::vec3& target) {
@@ -272,6 +390,9 @@ ViewLegend CascadeView::legend() const {
     }
     if (has_camera_ && settings_.show_camera) l.entries.push_back({"camera", {1.0, 0.2, 0.9}});
     if (settings_.show_mesh) l.entries.push_back({"scene (its albedo, faint)", {0.7, 0.7, 0.7}});
+    // Why it shows this texture, while it shows the one it opened on.
+    if (volume_ && opening_.chosen >= 0 && opening_.measures[size_t(opening_.chosen)].texture == volume_->texture)
+        l.note = opening_.reason;
     return l;
 }
 
@@ -294,6 +415,7 @@ void CascadeView::reset_camera() {
     double bounds[6] = {b.min.x, b.min.x + extent, b.min.y, b.min.y + extent, b.min.z, b.min.z + extent};
     vtkSmartPointer<vtkImageData> image = make_level_image(*volume_, settings_.level, settings_.slot, settings_.component);
     double drawn[6];
+    std::vector<glm::vec3> points;
     if (drawn_bounds(image, settings_.threshold, drawn) > 0) {
         std::copy(drawn, drawn + 6, bounds);
         // The camera too when it is near the voxels (within half their extent): a camera far
@@ -303,16 +425,35 @@ void CascadeView::reset_camera() {
         bool near = has_camera_ && settings_.show_camera;
         for (int a = 0; a < 3 && near; ++a)
             near = eye_[a] >= drawn[a * 2] - 0.5 * size && eye_[a] <= drawn[a * 2 + 1] + 0.5 * size;
-        if (near)
-            for (int a = 0; a < 3; ++a) {
-                bounds[a * 2] = std::min(bounds[a * 2], double(eye_[a]));
-                bounds[a * 2 + 1] = std::max(bounds[a * 2 + 1], double(eye_[a]));
-            }
+        if (near) points.push_back(eye_);
     }
-    renderer()->ResetCamera(bounds);
-    orbit(35.0, 30.0);  // oblique: the voxels read as boxes, not as squares
-    // ResetCamera fits the bounds' sphere; boxes fill less than it: move a little closer.
-    dolly(1.25);
+    // Every drawn voxel's corners (their box's corners for very many voxels, or for none): the
+    // tightest fit of what is drawn, not of a box around it (one thin column would widen that).
+    const int r = volume_->resolution;
+    if (drawn_voxels_ > 0 && drawn_voxels_ <= 20000 && !settings_.all_levels) {
+        for (int k = 0; k < r; ++k)
+            for (int j = 0; j < r; ++j)
+                for (int i = 0; i < r; ++i) {
+                    if (voxel_value(*volume_, settings_.level, settings_.slot, i, j, k, settings_.component) <= settings_.threshold)
+                        continue;
+                    for (int corner = 0; corner < 8; ++corner)
+                        points.push_back(b.min + glm::vec3(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1)) * b.voxel);
+                }
+    } else {
+        for (int corner = 0; corner < 8; ++corner)
+            points.push_back(glm::vec3(bounds[(corner & 1) ? 1 : 0], bounds[(corner & 2) ? 3 : 2], bounds[(corner & 4) ? 5 : 4]));
+    }
+    // From the side the render camera looks from (+z without one), 35 degrees round it and 30 up:
+    // the scene as the viewport shows it, its voxels reading as boxes, not squares. The same on
+    // every reset whatever the view's camera was; as close as keeps every corner in the image.
+    glm::vec3 back = has_camera_ ? eye_ - target_ : glm::vec3(0.0f, 0.0f, 1.0f);
+    back.y = 0.0f;
+    back = glm::length(back) > 1e-6f ? glm::normalize(back) : glm::vec3(0.0f, 0.0f, 1.0f);
+    const float azimuth = glm::radians(35.0f), elevation = glm::radians(30.0f);
+    const glm::vec3 side(back.z, 0.0f, -back.x);  // back turned 90 degrees about +y
+    const glm::vec3 round = back * std::cos(azimuth) + side * std::sin(azimuth);
+    const glm::vec3 from = round * std::cos(elevation) + glm::vec3(0.0f, std::sin(elevation), 0.0f);
+    frame_points(points, from, glm::vec3(0.0f, 1.0f, 0.0f), 0.04f);
 }
 
 void CascadeView::rebuild() {

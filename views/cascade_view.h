@@ -50,15 +50,62 @@ struct CascadeVolume {
 // device; tests/gpu/cone_footprint_test checks they agree).
 const std::vector<std::string>& cascade_texture_names();
 
+// The textures the cascades view measures when it opens without a texture asked for (`auto`):
+// occupancy first, then the light textures (choose_opening).
+const std::vector<std::string>& cascade_opening_candidates();
+
+// The slot that stands for every face (direction) at once: a voxel shows the largest of them, so
+// occupancy shows every voxel with geometry whichever way its surfaces face.
+inline constexpr int kEverySlot = -1;
+
 // What a voxel's colour shows.
 enum class VoxelComponent { Luminance, R, G, B, A };
 const char* voxel_component_name(VoxelComponent c);
 
 // The level's voxels as VTK image data: one cell per voxel, origin the level's world min
 // corner, spacing its voxel size, point extent 0..R on each axis, so its bounds are the
-// level's world bounds; cell scalars "value" (the chosen component of slot `slot`).
+// level's world bounds; cell scalars "value" (the chosen component of slot `slot`, or of every
+// slot's largest for kEverySlot).
 vtkSmartPointer<vtkImageData> make_level_image(const CascadeVolume& volume, int level, int slot,
                                                VoxelComponent component);
+
+// Value of voxel (i, j, k) of `level`, slot `slot` (or kEverySlot: the largest): the chosen
+// component (one-channel textures read their only channel whatever the component); 0 when the
+// snapshot lacks it.
+float voxel_value(const CascadeVolume& volume, int level, int slot, int i, int j, int k, VoxelComponent component);
+// Of a voxel's per-slot values (voxel_values), the one slot `slot` shows (kEverySlot: the one
+// whose component is largest).
+glm::vec4 shown_value(const std::vector<glm::vec4>& values, int slot, VoxelComponent component);
+
+// The level around the camera: P17's rule for the eye, the finest filled level holding it with
+// 2 voxels of room on every side (the coarsest level when none does); 0 without a camera.
+int camera_level(const CascadeVolume& volume, const glm::vec3* eye);
+
+// How much one texture shows where the cascades view would open on it: from the camera's level
+// up, the first level with a voxel above the threshold, on the face (or direction) of that
+// level that draws the most voxels.
+struct OpeningMeasure {
+    std::string texture;
+    int level = 0;           // the level it opens on (the camera's, or coarser when that is all dark)
+    int slot = kEverySlot;   // its face or direction (or kEverySlot: every one's largest) with the most voxels drawn
+    int drawn_voxels = 0;    // voxels above the threshold there
+    double share = 0.0;      // drawn_voxels / resolution^3 (of the level's voxels)
+};
+OpeningMeasure measure_opening(const CascadeVolume& volume, const glm::vec3* eye, float threshold, VoxelComponent component);
+
+// Of several textures' snapshots of one frame (occupancy and light), the one that shows the most
+// where the view opens: the one that has voxels at the finest level (the camera's first), and
+// of those the one with the most voxels drawn; a tie keeps the earlier. `reason` says so in a
+// line for the legend ("opened on occlusion (largest face): 247 voxels of level 2 (0.8 %); direct
+// 84, bounce-bounce 84: the most at ...").
+struct OpeningChoice {
+    int chosen = -1;  // index into `measures` (and the candidates); -1 when there were none
+    std::vector<OpeningMeasure> measures;  // one per candidate, in their order
+    int camera_level = 0;  // camera_level() of the candidates
+    std::string reason;
+};
+OpeningChoice choose_opening(const std::vector<const CascadeVolume*>& candidates, const glm::vec3* eye, float threshold,
+                             VoxelComponent component);
 
 // Voxel of `level` holding world point p, or nothing outside the level.
 std::optional<glm::ivec3> voxel_at(const CascadeLevelBounds& level, int resolution, const glm::vec3& p);
@@ -67,7 +114,7 @@ std::vector<glm::vec4> voxel_values(const CascadeVolume& volume, int level, cons
 
 struct CascadeViewSettings {
     int level = 0;
-    int slot = 0;
+    int slot = kEverySlot;        // a face or direction, or kEverySlot: their largest
     VoxelComponent component = VoxelComponent::Luminance;
     bool as_volume = false;       // false: cubes
     float threshold = 0.02f;      // voxels at or below are not drawn (cubes) / transparent (volume)
@@ -94,10 +141,16 @@ public:
     ~CascadeView() override;
     const char* name() const override { return "cascades"; }
 
-    // The first volume also picks the level: the level around the camera (the finest holding
-    // the eye with 2 voxels of room, as P17 picks a pixel's), or the next coarser one that has a
-    // voxel above the threshold when that one is all air; without a camera the finest such level.
+    // The first volume also picks the level and face (measure_opening): the level around the
+    // camera (the finest holding the eye with 2 voxels of room, as P17 picks a pixel's), or the
+    // next coarser one that has a voxel above the threshold when that one is all air (without a
+    // camera the finest such level), on its face that draws the most voxels.
     void set_volume(std::shared_ptr<const CascadeVolume> volume);
+    // Opens on the candidate that shows the most (choose_opening: snapshots of one frame, e.g.
+    // occupancy and light), at its level and face; returns its index (-1: none given). The
+    // choice and its reason stay in opening() and in the legend's note while that texture shows.
+    int open_on_most_shown(const std::vector<std::shared_ptr<const CascadeVolume>>& candidates);
+    const OpeningChoice& opening() const { return opening_; }
     // The render camera, drawn as a small pyramid from the eye along the view direction.
     void set_camera(const glm::vec3& eye, const glm::vec3& target);
     const CascadeVolume* volume() const { return volume_.get(); }
@@ -140,6 +193,7 @@ private:
     double value_max_ = 1.0;
     bool camera_set_ = false;
     bool level_chosen_ = false;  // the first volume picks the level to show
+    OpeningChoice opening_;      // open_on_most_shown()'s, or empty
 };
 
 }  // namespace cs

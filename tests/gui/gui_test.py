@@ -231,15 +231,8 @@ class ScriptedScreenshot(unittest.TestCase):
         self.assertLessEqual((dx * dx + dy * dy) ** 0.5, 1.8 * pick["voxel_pixels"] + 1, pick)
 
     def test_cascades_view_opens_on_the_camera_level_with_voxels_filling_the_image(self):
-        view = self.layout["cascade_view"]
-        # At least 5 % of the view image is voxel cubes (rendered alone at the same camera and size).
-        self.assertGreaterEqual(view["voxel_coverage"], 0.05, view)
-        self.assertEqual(view["texture"], "occlusion", "opens on occupancy unless --texture says otherwise")
-        self.assertGreater(view["drawn_voxels"], 0)
-        # A legend entry for every colour: the ramp, the level boxes, the camera.
-        self.assertIn("occlusion", view["legend"]["ramp"])
-        self.assertIn("camera", view["legend"]["entries"])
-        self.assertIn(f"level {view['level']} box", view["legend"]["entries"])
+        check_cascade_view_on_open(self, self.layout, self.result.stdout)
+        self.assertTrue(self.layout["cascade_view"]["shown"])
 
     def test_3d_view_is_drawn(self):
         r = self.layout["rects"]["view-image"]
@@ -248,6 +241,36 @@ class ScriptedScreenshot(unittest.TestCase):
         _, spread, colours = region_stats(self.png, int(r["x"]), int(r["y"]), int(r["w"]), int(r["h"]))
         self.assertGreater(colours, 20, "3D view looks empty")
         self.assertGreater(self.layout["view_render_ms"], 0.0)
+
+
+def check_cascade_view_on_open(test, layout, stdout):
+    """The cascades view as it opens without --texture: of occupancy and the light textures, on the
+    one that shows the most at the camera's level (measured on the snapshots, said in the legend
+    and on stdout), with at least 5 % of its image in voxel cubes; the scene and camera drawn."""
+    view = layout["cascade_view"]
+    # At least 5 % of the view image is voxel cubes (rendered alone at the same camera and size).
+    test.assertGreaterEqual(view["voxel_coverage"], 0.05, view)
+    test.assertGreater(view["drawn_voxels"], 0)
+    opening = view["opening"]
+    test.assertIsNotNone(opening, "opened without --texture: the view chose, and says so")
+    measured = {c["texture"]: c for c in opening["candidates"]}
+    test.assertIn("occlusion", measured)
+    test.assertTrue({"direct", "bounce-bounce"} & set(measured), f"no light texture measured: {measured}")
+    chosen = measured[opening["texture"]]
+    test.assertEqual(view["texture"], opening["texture"])
+    test.assertEqual((view["level"], view["slot"], view["drawn_voxels"]),
+                     (chosen["level"], chosen["slot"], chosen["drawn_voxels"]))
+    for name, c in measured.items():  # none shows more: finer level first, then more voxels
+        if c["drawn_voxels"] > 0:
+            test.assertLessEqual((chosen["level"], -chosen["drawn_voxels"]), (c["level"], -c["drawn_voxels"]), name)
+    test.assertIn("gui: cascades view " + opening["reason"], stdout)
+    # A legend entry for every colour: the ramp, the level boxes, the camera, the scene; and why.
+    legend = view["legend"]
+    test.assertEqual(legend["note"], opening["reason"])
+    test.assertIn(opening["texture"], legend["ramp"])
+    test.assertIn("camera", legend["entries"])
+    test.assertIn("scene (its albedo, faint)", legend["entries"])
+    test.assertIn(f"level {view['level']} box", legend["entries"])
 
 
 def check_cone_view(test, layout):
@@ -266,7 +289,9 @@ def check_cone_view(test, layout):
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
 class ConeViewOnCornell(unittest.TestCase):
     """The cone view of the centre pixel of the Cornell box (the back wall), started with a damaged
-    layout file: the file is named and ignored, the default layout used and rewritten on exit."""
+    layout file: the file is named and ignored, the default layout used and rewritten on exit. The
+    cascades view, measured as it would open at the same size (5 GI frames: level 2, the finest
+    with voxels of the box, is filled on the fifth)."""
 
     def test_cones_are_framed_and_told_apart_and_a_damaged_layout_is_ignored(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -276,7 +301,7 @@ class ConeViewOnCornell(unittest.TestCase):
             with open(layout_file, "w") as f:
                 f.write('{"schema": "conescope-gui-window/1", "splits": {"columns": 0.5')  # cut off
             shot = os.path.join(tmp, "cones.png")
-            r = under_xvfb("gui", "--scene", "cornell", *RENDER, "--frames", "3", "--view", "cones", "--screenshot", shot,
+            r = under_xvfb("gui", "--scene", "cornell", *RENDER, "--frames", "5", "--view", "cones", "--screenshot", shot,
                            config_home=config)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
             with open(os.path.join(tmp, "cones.layout.json")) as f:
@@ -292,6 +317,8 @@ class ConeViewOnCornell(unittest.TestCase):
         self.assertEqual(rewritten["schema"], "conescope-gui-window/1")
         self.assertTrue(layout["cone_pick"])
         check_cone_view(self, layout)
+        self.assertFalse(layout["cascade_view"]["shown"])
+        check_cascade_view_on_open(self, layout, r.stdout)
 
 
 @unittest.skipIf(XVFB is None or XDOTOOL is None, "xvfb-run or xdotool is missing (.ci/install-deps installs both)")
@@ -354,6 +381,68 @@ class RoomAndRememberedLayout(unittest.TestCase):
         v = second["rects"]["view-image"]
         _, _, colours = region_stats(png, int(v["x"]), int(v["y"]), int(v["w"]), int(v["h"]), step=4)
         self.assertGreater(colours, 20)
+
+
+@unittest.skipIf(XVFB is None or XDOTOOL is None, "xvfb-run or xdotool is missing (.ci/install-deps installs both)")
+class EnlargeKeysAndResetCamera(unittest.TestCase):
+    """Through the X server, one run on the cone view (docked): F11 over the 3D views panel gives its
+    image at least 1000x600 of the 1280x800 window, Esc gives it its docked size back; then the wheel
+    backs the camera off, and the reset camera button frames the cones again (a fifth of the image,
+    as they open). The cone table folded (the remembered layout says so): open, it takes 470 px
+    beside the enlarged image. Where the button is comes from the GUI's own `gui: rects` line."""
+
+    def test_f11_and_esc_enlarge_and_restore_and_reset_camera_frames_again(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            config = os.path.join(tmp, "config")
+            os.makedirs(os.path.join(config, "conescope"))
+            with open(os.path.join(config, LAYOUT_FILE), "w") as f:
+                f.write('{"schema": "conescope-gui-window/1", "cone_table_open": false}')
+            shot = os.path.join(tmp, "keys.png")
+            proc, xdo, window = gui_for_input(["gui", "--scene", "cornell", *RENDER, "--frames", "3", "--view", "cones",
+                                               "--linger", "9", "--screenshot", shot], "views filled", config_home=config)
+            line = proc.stdout.readline()
+            self.assertTrue(line.startswith("gui: rects "), line)
+            rects = json.loads(line[len("gui: rects "):])
+            xdo("windowfocus", "--sync", window)
+            panel = rects["3D views"]
+            xdo("mousemove", "--window", window, str(int(panel["x"] + panel["w"] / 2)), str(int(panel["y"] + 8)))
+            # Held a while: ImGui 1.86 sees a key only when a UI frame (every 33 ms) finds it down.
+            for key in ("F11", "Escape"):
+                xdo("keydown", key)
+                xdo("sleep", "0.2")
+                xdo("keyup", key)
+                xdo("sleep", "1.5")
+            image = rects["view-image"]  # docked again: where it was
+            xdo("mousemove", "--window", window, str(int(image["x"] + image["w"] / 2)), str(int(image["y"] + image["h"] / 2)))
+            for _ in range(10):  # the wheel down: 1.15 times farther each notch
+                xdo("click", "5")
+                xdo("sleep", "0.12")
+            xdo("sleep", "0.5")
+            button = rects["cones/reset-camera"]
+            xdo("mousemove", "--window", window, str(int(button["x"] + button["w"] / 2)), str(int(button["y"] + button["h"] / 2)))
+            xdo("sleep", "0.3")
+            xdo("click", "1")
+            out, err = proc.communicate(timeout=600)
+            self.assertEqual(proc.returncode, 0, out + err)
+            with open(os.path.join(tmp, "keys.layout.json")) as f:
+                layout = json.load(f)
+
+        sizes = [(v["w"], v["h"], v["enlarged"]) for v in layout["view_image_sizes"] if v["tab"] == "cones"]
+        docked = (int(image["w"]), int(image["h"]), "")
+        enlarged = [v for v in sizes if v[2] == "3D views"]
+        self.assertTrue(enlarged, f"F11 over the panel did not enlarge it: {sizes}")
+        self.assertGreaterEqual(enlarged[0][0], 1000, sizes)
+        self.assertGreaterEqual(enlarged[0][1], 600, sizes)
+        self.assertEqual(sizes[-1], docked, f"Esc did not give the docked size back: {sizes}")
+        self.assertEqual(layout["window_layout"]["enlarged"], "")
+        # The wheel moved the camera; the button framed it again.
+        events = layout["camera_events"].get("cones", {})
+        self.assertGreaterEqual(events.get("zoom", 0), 5, events)
+        self.assertEqual(events.get("reset", 0), 1, f"the click at {button} missed reset camera: {events}")
+        view = layout["cone_view"]
+        self.assertEqual(tuple(view["image"]), docked[:2])
+        self.assertGreaterEqual(view["cone_coverage"], 0.2, view)
+        self.assertTrue(view["framed"])
 
 
 @unittest.skipIf(XVFB is None or XDOTOOL is None, "xvfb-run or xdotool is missing (.ci/install-deps installs both)")

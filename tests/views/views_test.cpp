@@ -109,6 +109,78 @@ TEST(CascadeView, PickedPointsMapToTheirVoxelAndValues) {
     }
 }
 
+// test_volume()'s two levels, every texel 0 but the voxels set() lights.
+struct DarkVolume {
+    CascadeVolume v = test_volume();
+    explicit DarkVolume(const std::string& texture) {
+        v.texture = texture;
+        std::fill(v.volume.texels.begin(), v.volume.texels.end(), 0.0f);
+    }
+    void set(int level, int slot, int i, int j, int k, float value) {
+        float* t = &v.volume.texels[((size_t(k) * v.volume.height + size_t(level * kR + j)) * v.volume.width + size_t(slot * kR + i)) * 4];
+        t[0] = t[1] = t[2] = value;
+        t[3] = 1.0f;
+    }
+    void fill(int level, int slot, int count, int first = 0) {  // voxels first.. of a level's face lit, row by row
+        for (int n = first; n < first + count; ++n) set(level, slot, n % kR, (n / kR) % kR, n / (kR * kR), 1.0f);
+    }
+};
+
+TEST(CascadeView, CameraLevelIsTheFinestHoldingTheEyeWithRoom) {
+    const CascadeVolume v = test_volume();  // level 0: -1.6..1.6, voxel 0.4; level 1: from (-4, -2.4, -3.2), voxel 0.8
+    const glm::vec3 centre(0.0f), edge(1.4f, 0.0f, 0.0f), outside(10.0f);
+    EXPECT_EQ(camera_level(v, &centre), 0);
+    EXPECT_EQ(camera_level(v, &edge), 1) << "within 2 voxels of level 0's side: no room there";
+    EXPECT_EQ(camera_level(v, &outside), 1) << "outside every level: the coarsest";
+    EXPECT_EQ(camera_level(v, nullptr), 0);
+}
+
+// The cascades view opens on the candidate that shows the most at the camera's level, on its
+// face with the most voxels; coarser only where the camera's level is dark.
+TEST(CascadeView, OpensOnTheTextureThatShowsTheMostAtTheCameraLevel) {
+    const glm::vec3 eye(0.0f);  // level 0 is the camera's
+    DarkVolume occupancy("occlusion"), light("direct"), far_light("bounce");
+    occupancy.fill(0, 0, 40);
+    light.fill(0, 4, 90);  // its +z face shows the most
+    light.fill(0, 0, 10);  // +x: some of the same voxels
+    far_light.fill(1, 2, 400);  // more voxels, but only at the coarser level
+    const OpeningMeasure m = measure_opening(light.v, &eye, 0.02f, VoxelComponent::Luminance);
+    EXPECT_EQ(m.level, 0);
+    EXPECT_EQ(m.slot, kEverySlot) << "every face's largest draws what +z does: it wins the tie";
+    EXPECT_EQ(m.drawn_voxels, 90);
+    EXPECT_DOUBLE_EQ(m.share, 90.0 / (kR * kR * kR));
+    // Faces lit in different voxels (a floor and a wall): every face's largest draws them all.
+    DarkVolume room("occlusion");
+    room.fill(0, 2, 30);       // +y: the floor
+    room.fill(0, 0, 20, 100);  // +x: a wall elsewhere
+    const OpeningMeasure all = measure_opening(room.v, &eye, 0.02f, VoxelComponent::Luminance);
+    EXPECT_EQ(all.slot, kEverySlot);
+    EXPECT_EQ(all.drawn_voxels, 50);
+    room.fill(0, 3, 60, 200);  // -y: more than the others together
+    EXPECT_EQ(measure_opening(room.v, &eye, 0.02f, VoxelComponent::Luminance).drawn_voxels, 110);
+    EXPECT_FLOAT_EQ(voxel_value(room.v, 0, kEverySlot, 100 % kR, (100 / kR) % kR, 100 / (kR * kR), VoxelComponent::Luminance), 1.0f);
+    EXPECT_FLOAT_EQ(voxel_value(room.v, 0, 2, 100 % kR, (100 / kR) % kR, 100 / (kR * kR), VoxelComponent::Luminance), 0.0f);
+    const OpeningMeasure coarse = measure_opening(far_light.v, &eye, 0.02f, VoxelComponent::Luminance);
+    EXPECT_EQ(coarse.level, 1) << "dark at the camera's level: the next with a voxel drawn";
+    EXPECT_EQ(coarse.drawn_voxels, 400);
+
+    OpeningChoice c = choose_opening({&occupancy.v, &light.v, &far_light.v}, &eye, 0.02f, VoxelComponent::Luminance);
+    ASSERT_EQ(c.measures.size(), 3u);
+    EXPECT_EQ(c.chosen, 1) << c.reason;
+    EXPECT_NE(c.reason.find("opened on direct (largest face): 90 voxels of level 0"), std::string::npos) << c.reason;
+    EXPECT_NE(c.reason.find("; occlusion 40, bounce 400 at level 1: the most at the camera's level"), std::string::npos)
+        << c.reason;
+    // More occupancy than light: occupancy; a tie keeps the earlier (occupancy first).
+    occupancy.fill(0, 0, 120);
+    EXPECT_EQ(choose_opening({&occupancy.v, &light.v}, &eye, 0.02f, VoxelComponent::Luminance).chosen, 0);
+    light.fill(0, 4, 120);
+    EXPECT_EQ(choose_opening({&occupancy.v, &light.v}, &eye, 0.02f, VoxelComponent::Luminance).chosen, 0);
+    // Above the threshold only: light too dim to be drawn shows nothing.
+    DarkVolume dim("direct");
+    for (int n = 0; n < 200; ++n) dim.set(0, 0, n % kR, (n / kR) % kR, n / (kR * kR), 0.01f);
+    EXPECT_EQ(measure_opening(dim.v, &eye, 0.02f, VoxelComponent::Luminance).drawn_voxels, 0);
+}
+
 // Placement as Cascades::prepare_frame sets it: level l centred on `camera`, voxel 0.4 * 2^l,
 // the 16 directions of P15 with the half aperture whose cones tile the sphere (cos = 7/8).
 CascadePlacement test_placement(const glm::vec3& camera) {
@@ -284,6 +356,27 @@ TEST(ConeView, ContextMeshIsClippedExactlyToTheBox) {
         }
     // The wall's part inside the box: 3 m x 2 m.
     EXPECT_NEAR(area, 6.0, 1e-4);
+}
+
+// The context mesh cut for the depth sort: no edge longer than asked, the same area and albedo.
+TEST(ConeView, ContextMeshIsCutIntoPiecesNoLongerThanAsked) {
+    SceneTriangles floor;
+    floor.points = {{0, 0, 0}, {4, 0, 0}, {4, 0, 3}, {0, 0, 3}};
+    floor.triangles = {0, 1, 2, 0, 2, 3};
+    floor.albedo = {glm::vec3(0.2f, 0.4f, 0.6f), glm::vec3(0.6f, 0.4f, 0.2f)};
+    const SceneTriangles cut = subdivide_triangles(floor, 0.5f);
+    ASSERT_EQ(cut.albedo.size() * 3, cut.triangles.size());
+    EXPECT_GE(cut.albedo.size(), 2u * 8u * 6u) << "a 4 m x 3 m floor in pieces at most 0.5 m across";
+    double area = 0.0;
+    size_t first = 0;
+    for (size_t t = 0; t < cut.triangles.size(); t += 3) {
+        const glm::vec3 p[3] = {cut.points[cut.triangles[t]], cut.points[cut.triangles[t + 1]], cut.points[cut.triangles[t + 2]]};
+        for (int e = 0; e < 3; ++e) EXPECT_LE(glm::length(p[(e + 1) % 3] - p[e]), 0.5f + 1e-5f);
+        area += 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+        first += cut.albedo[t / 3] == floor.albedo[0] ? 1 : 0;
+    }
+    EXPECT_NEAR(area, 12.0, 1e-4);
+    EXPECT_EQ(first * 2, cut.albedo.size()) << "each half of the floor keeps its albedo";
 }
 
 TEST(ConeFootprint, StartLevelIsTheFinestLevelWithRoom) {

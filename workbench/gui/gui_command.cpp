@@ -71,9 +71,9 @@ int check_gui_options(const GuiOptions& o, const CLI::App* cmd) {
     if (!is_3d_view(o.view) && !is_viewport_view(o.view))
         return bad_input("--view " + o.view + ": unknown view (known: " + known_views() + ")");
     const auto& textures = cascade_texture_names();
-    if (std::find(textures.begin(), textures.end(), o.texture) == textures.end()) {
-        std::string known;
-        for (const auto& t : textures) known += (known.empty() ? "" : ", ") + t;
+    if (o.texture != "auto" && std::find(textures.begin(), textures.end(), o.texture) == textures.end()) {
+        std::string known = "auto";
+        for (const auto& t : textures) known += ", " + t;
         return bad_input("--texture " + o.texture + ": unknown cascade texture (known: " + known + ")");
     }
     if (o.cascade_mode != "cubes" && o.cascade_mode != "volume")
@@ -226,11 +226,11 @@ public:
             if (s_.view_tab == "cascades") s_.view_dirty = true;
         }
         if (!requested_initial_volume_ && !o_.scripted) {
-            worker_.request_cascade_volume(s_.cascade_texture);
+            request_cascade_snapshot(s_);
             requested_initial_volume_ = true;
         }
         if (s_.cascade_live && seconds_since_start() - s_.cascade_requested_at > 1.0) {
-            worker_.request_cascade_volume(s_.cascade_texture);
+            request_cascade_snapshot(s_);
             s_.cascade_requested_at = seconds_since_start();
         }
     }
@@ -241,7 +241,7 @@ public:
         if (phase_ == Script::Frames && s_.report && s_.report->frames_total >= uint64_t(o_.session.frames)) {
             // Fill both 3D views: the cascades' texture and the centre pixel's (or --pick's)
             // cones, unless a click in the viewport picked a pixel already.
-            if (s_.capture_volume.empty()) worker_.request_cascade_volume(s_.cascade_texture);  // else the capture's
+            if (s_.capture_volume.empty()) request_cascade_snapshot(s_);  // else the capture's
             if (!s_.user_picked) worker_.request_pick(pick_x_, pick_y_);
             phase_ = Script::Views;
         } else if (phase_ == Script::Views) {
@@ -250,6 +250,8 @@ public:
                 phase_ = Script::Settle;
                 settle_started_ = seconds_since_start();
                 std::printf("gui: views filled\n");
+                // Where the panels, images, tabs and buttons are (last frame's), for input scripts.
+                std::printf("gui: rects %s\n", rects_json(s_).dump().c_str());
                 std::fflush(stdout);  // input tests wait for this line before hovering the views
             }
         } else if (phase_ == Script::Settle && ++settle_frames_ >= 3 && seconds_since_start() > kScriptMinimumS &&
@@ -463,7 +465,10 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
                    "scripted run: write a PNG of the whole window, and its panel layout as NAME.layout.json");
     cmd.add_option("--view", o.view, "viewport view (" + known_views() + "; the last two pick the 3D view tab)")
         ->capture_default_str();
-    cmd.add_option("--texture", o.texture, "cascade texture the cascades view shows")->capture_default_str();
+    cmd.add_option("--texture", o.texture,
+                   "cascade texture the cascades view shows (auto: of occupancy and the light textures, the one that shows "
+                   "the most at the camera's level)")
+        ->capture_default_str();
     cmd.add_option("--cascade-mode", o.cascade_mode, "cascades view: cubes or volume")->capture_default_str();
     cmd.add_flag("--all-levels", o.all_levels, "cascades view: every level nested, each at its own voxel size (cubes)");
     cmd.add_option("--cone-colour", o.cone_colour, "cone view: colour by level, radiance or visibility")->capture_default_str();

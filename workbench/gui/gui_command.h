@@ -19,7 +19,7 @@ struct GuiOptions {
     bool scripted = false;   // --frames given
     std::string screenshot;  // PNG of the window after a scripted run; "" none
     std::string view = "final";  // a viewport view (see viewport_views()) or a 3D view: cascades, cones
-    std::string texture = "occlusion";  // the cascade texture the cascades view opens on (occupancy: every voxel with geometry)
+    std::string texture = "auto";  // the cascade texture the cascades view opens on ("auto": of cascade_opening_candidates(), the one that shows the most)
     std::string cascade_mode = "cubes";  // cubes | volume
     bool all_levels = false;  // the cascades view shows every level nested (cubes)
     std::string cone_colour = "level";  // level | radiance | visibility: what the cone view colours by

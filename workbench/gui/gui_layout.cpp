@@ -12,7 +12,7 @@ nlohmann::ordered_json rect_json(const PanelRect& r) { return {{"x", r.x}, {"y",
 nlohmann::ordered_json legend_json(const ViewLegend& legend) {
     nlohmann::ordered_json entries = nlohmann::ordered_json::array();
     for (const LegendEntry& e : legend.entries) entries.push_back(e.label);
-    return {{"entries", entries}, {"ramp", legend.ramp_label}};
+    return {{"entries", entries}, {"ramp", legend.ramp_label}, {"note", legend.note}};
 }
 
 nlohmann::ordered_json stats_json(const TimingStats& t) {
@@ -29,7 +29,7 @@ nlohmann::ordered_json scripted_voxel_pick(GuiState& s) {
         const glm::ivec3 voxel(i % r, (i / r) % r, i / (r * r));
         const auto values = voxel_values(v, l, voxel);
         if (values.empty()) break;
-        const glm::vec4& t = values[size_t(s.cascade_settings.slot)];
+        const glm::vec4 t = shown_value(values, s.cascade_settings.slot, s.cascade_settings.component);
         if (0.2126f * t.r + 0.7152f * t.g + 0.0722f * t.b <= s.cascade_settings.threshold) continue;
         const CascadeLevelBounds& b = v.levels[size_t(l)];
         const glm::vec3 c = b.min + (glm::vec3(voxel) + 0.5f) * b.voxel;
@@ -38,7 +38,7 @@ nlohmann::ordered_json scripted_voxel_pick(GuiState& s) {
         if (!s.cascade_view.screen_position(world, px, py)) continue;
         nlohmann::ordered_json pick = {{"pixel", {px, py}}, {"aimed_at", {voxel.x, voxel.y, voxel.z}}};
         if (auto picked = s.cascade_view.pick(px, py)) {
-            const glm::vec4 value = picked->values[size_t(s.cascade_settings.slot)];
+            const glm::vec4 value = shown_value(picked->values, s.cascade_settings.slot, s.cascade_settings.component);
             pick["level"] = picked->level;
             pick["voxel"] = {picked->voxel.x, picked->voxel.y, picked->voxel.z};
             pick["value"] = {value.r, value.g, value.b, value.a};
@@ -61,9 +61,10 @@ nlohmann::ordered_json scripted_voxel_pick(GuiState& s) {
 
 // What the cone view showed, measured on its image (the cones tab was drawn): the image size,
 // the cones' share of it and where every cone's axis ends on it.
-nlohmann::ordered_json cone_view_json(GuiState& s) {
+nlohmann::ordered_json cone_view_json(GuiState& s, bool shown) {
     ConeView& view = s.cone_view;
-    nlohmann::ordered_json j = {{"image", {view.width(), view.height()}},
+    nlohmann::ordered_json j = {{"shown", shown},
+                                {"image", {view.width(), view.height()}},
                                 {"colouring", cone_colouring_name(view.colouring())},
                                 {"hover", view.hover()},
                                 {"only_cone", s.highlight_cone}};
@@ -82,21 +83,51 @@ nlohmann::ordered_json cone_view_json(GuiState& s) {
     for (const auto& [cone, where] : s.cone_hovers) hovers.push_back({{"cone", cone}, {"in", where}});
     j["hovers"] = hovers;
     j["legend"] = legend_json(view.legend());
+    j["framed"] = view.framed();
     return j;
 }
 
-// What the cascades view showed, measured on its image (the cascades tab was drawn).
-nlohmann::ordered_json cascade_view_json(GuiState& s) {
+// A view of the tab not shown has not been drawn, or not since: rendered once at the image size
+// of the tab shown, so what it would show on open there can be measured too. True when it has an image.
+bool rendered_for_layout(GuiState& s, View& view, bool shown) {
+    if (shown || view.width() > 0) return view.width() > 0;
+    auto image = s.rects.find("view-image");
+    if (image == s.rects.end()) return false;
+    std::vector<uint8_t> pixels;
+    view.render(int(image->second.w), int(image->second.h), pixels);
+    s.make_gl_current();
+    return true;
+}
+
+// What the cascades view showed, measured on its image (`shown`: its tab was drawn; else as
+// rendered_for_layout left it), and the texture it opened on with why.
+nlohmann::ordered_json cascade_view_json(GuiState& s, bool shown) {
     CascadeView& view = s.cascade_view;
     const CascadeViewSettings& st = view.settings();
-    nlohmann::ordered_json j = {{"image", {view.width(), view.height()}},
+    nlohmann::ordered_json j = {{"shown", shown},
+                                {"image", {view.width(), view.height()}},
                                 {"texture", view.volume() ? view.volume()->texture : ""},
                                 {"level", st.level},
+                                {"slot", st.slot},
                                 {"all_levels", st.all_levels},
                                 {"drawn_voxels", view.drawn_voxels()}};
     j["voxel_coverage"] = view.voxel_coverage();
     s.make_gl_current();
+    const OpeningChoice& opening = view.opening();
+    if (opening.chosen >= 0) {
+        nlohmann::ordered_json candidates = nlohmann::ordered_json::array();
+        for (const OpeningMeasure& m : opening.measures)
+            candidates.push_back({{"texture", m.texture}, {"level", m.level}, {"slot", m.slot},
+                                  {"drawn_voxels", m.drawn_voxels}, {"share", m.share}});
+        j["opening"] = {{"texture", opening.measures[size_t(opening.chosen)].texture},
+                        {"camera_level", opening.camera_level},
+                        {"reason", opening.reason},
+                        {"candidates", candidates}};
+    } else {
+        j["opening"] = nullptr;  // a texture asked for (--texture, the combo) or a capture's
+    }
     j["legend"] = legend_json(view.legend());
+    j["framed"] = view.framed();
     return j;
 }
 
@@ -133,14 +164,18 @@ std::string layout_path_for(const std::string& screenshot) {
     return (p.parent_path() / (p.stem().string() + ".layout.json")).string();
 }
 
+nlohmann::ordered_json rects_json(const GuiState& s) {
+    nlohmann::ordered_json rects = nlohmann::ordered_json::object();
+    for (const auto& [name, rect] : s.rects) rects[name] = rect_json(rect);
+    return rects;
+}
+
 nlohmann::ordered_json scripted_layout(GuiState& s, const LayoutRun& run) {
     nlohmann::ordered_json layout;
     layout["schema"] = "conescope-gui-layout/1";
     layout["window"] = {{"w", kWindowWidth}, {"h", kWindowHeight}};
     layout["framebuffer"] = {{"w", run.framebuffer_w}, {"h", run.framebuffer_h}};
-    nlohmann::ordered_json panels;
-    for (const auto& [name, rect] : s.rects) panels[name] = rect_json(rect);
-    layout["rects"] = panels;
+    layout["rects"] = rects_json(s);
     layout["viewport_view"] = s.controls.view;
     layout["view_tab"] = s.view_tab;
     layout["render_size"] = {{"w", s.controls.width}, {"h", s.controls.height}};
@@ -151,9 +186,17 @@ nlohmann::ordered_json scripted_layout(GuiState& s, const LayoutRun& run) {
     layout["ui_ms"] = stats_json(s.ui_ms.stats());
     layout["view_render_ms"] = s.view_render_ms;
     layout["window_layout"] = window_layout_json(s);
+    nlohmann::ordered_json sizes = nlohmann::ordered_json::array();
+    for (const GuiState::ViewImageSize& v : s.view_image_sizes)
+        sizes.push_back({{"w", v.w}, {"h", v.h}, {"tab", v.tab}, {"enlarged", v.enlarged}});
+    layout["view_image_sizes"] = sizes;
+    layout["camera_events"] = s.camera_events.empty() ? nlohmann::ordered_json::object() : nlohmann::ordered_json(s.camera_events);
     const bool views_shown = s.panel_rects.count("3D views") > 0;
-    if (views_shown && s.view_tab == "cascades" && s.shown_volume) layout["cascade_view"] = cascade_view_json(s);
-    if (views_shown && s.view_tab == "cones" && s.shown_pick && s.shown_pick->cones.hit) layout["cone_view"] = cone_view_json(s);
+    const bool cascades_shown = views_shown && s.view_tab == "cascades", cones_shown = views_shown && s.view_tab == "cones";
+    if (views_shown && s.shown_volume && rendered_for_layout(s, s.cascade_view, cascades_shown))
+        layout["cascade_view"] = cascade_view_json(s, cascades_shown);
+    if (views_shown && s.shown_pick && s.shown_pick->cones.hit && rendered_for_layout(s, s.cone_view, cones_shown))
+        layout["cone_view"] = cone_view_json(s, cones_shown);
     if (views_shown && s.view_tab == "cascades" && s.shown_volume && !s.cascade_settings.as_volume)
         if (nlohmann::ordered_json pick = scripted_voxel_pick(s); !pick.is_null()) layout["voxel_pick"] = pick;
     if (s.capture) {

@@ -24,6 +24,9 @@ struct LayoutRun {
     Camera scene_camera;       // the scene's own camera, before any navigation
 };
 
+// The rects of the frame last drawn (panels, images, buttons, tabs) in window pixels, by name.
+nlohmann::ordered_json rects_json(const GuiState& s);
+
 // The sidecar of the frame just drawn. It may render the cascades view, to find where a click
 // on a drawn voxel lands: the window's GL context is current again on return.
 nlohmann::ordered_json scripted_layout(GuiState& s, const LayoutRun& run);

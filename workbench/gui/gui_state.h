@@ -49,7 +49,7 @@ struct GuiState {
     CascadeView cascade_view;
     ConeView cone_view;
     CascadeViewSettings cascade_settings;
-    std::string cascade_texture = "albedo";
+    std::string cascade_texture = "auto";  // "auto": the opening candidate that shows the most
     bool cascade_live = false;     // re-snapshot the cascades every second
     double cascade_requested_at = -1e9;
     std::shared_ptr<const CascadeVolume> shown_volume;
@@ -64,6 +64,14 @@ struct GuiState {
     int highlight_cone = -1;
     int table_hover_cone = -1;     // the cone table's row under the mouse last frame
     std::vector<std::pair<int, std::string>> cone_hovers;  // every cone hovered, and where ("view", "table")
+    // For input scripts (the sidecar): every size the 3D view image took, with the panel enlarged
+    // then, and what moved each view's camera ("orbit", "zoom", "reset": the button) how often.
+    struct ViewImageSize {
+        int w = 0, h = 0;
+        std::string tab, enlarged;
+    };
+    std::vector<ViewImageSize> view_image_sizes;
+    std::map<std::string, std::map<std::string, int>> camera_events;
     bool cascade_camera_set = false;  // the render camera handed to the cascades view
     glm::vec3 cascade_camera_eye{0.0f}, cascade_camera_target{0.0f};
     double cascade_camera_at = -1e9;  // ImGui time of the last hand-over
@@ -116,6 +124,9 @@ void draw_timings_panel(GuiState& s);
 void draw_parameters_panel(GuiState& s);
 void draw_memory_panel(GuiState& s);
 void draw_views_panel(GuiState& s);
+// Asks the worker for a snapshot of s.cascade_texture, or of every opening candidate while it is
+// `auto` (the view then opens on the one that shows the most).
+void request_cascade_snapshot(GuiState& s);
 // The worker's new cascade and cone snapshots into the 3D views (every UI frame, drawn or not).
 void take_view_snapshots(GuiState& s);
 // Asks the reference worker for the frame shown, and while the `reference` or `error` view is

@@ -76,17 +76,22 @@ std::shared_ptr<const FrameReport> RenderWorker::latest() const {
     return latest_;
 }
 
-void RenderWorker::request_cascade_volume(const std::string& texture) {
+void RenderWorker::request_cascade_volumes(std::vector<std::string> textures) {
     {
         std::lock_guard lock(mutex_);
-        volume_request_ = texture;
+        volume_request_ = std::move(textures);
     }
     wake_.notify_all();
 }
 
+std::vector<std::shared_ptr<const CascadeVolume>> RenderWorker::cascade_volumes() const {
+    std::lock_guard lock(mutex_);
+    return volumes_;
+}
+
 std::shared_ptr<const CascadeVolume> RenderWorker::cascade_volume() const {
     std::lock_guard lock(mutex_);
-    return volume_;
+    return volumes_.empty() ? nullptr : volumes_.front();
 }
 
 void RenderWorker::request_pick(uint32_t x, uint32_t y) {
@@ -153,7 +158,8 @@ private:
         bool render = false;
         bool refresh = false;  // controls changed: show them even while paused
         bool size_changed = false;
-        std::optional<std::string> volume, record;
+        std::optional<std::vector<std::string>> volume;
+        std::optional<std::string> record;
         bool stop_record = false;
         std::optional<std::pair<uint32_t, uint32_t>> pick;
     };
@@ -171,7 +177,7 @@ private:
     void add_view_image(FrameReport& report);
     void add_timings(FrameReport& report);
     void add_device_state(FrameReport& report);
-    void take_volume_snapshot(const std::string& texture);
+    void take_volume_snapshots(const std::vector<std::string>& textures);
     void take_pick(uint32_t x, uint32_t y);
     void set_error(const std::string& e);
 
@@ -439,26 +445,31 @@ void RenderWorkerThread::add_device_state(FrameReport& report) {
     report.validation_errors = w_.ctx_->validation_error_count();
 }
 
-// A snapshot of one cascade texture, with the placement of every level, for the cascades view.
-void RenderWorkerThread::take_volume_snapshot(const std::string& texture) {
+// Snapshots of cascade textures of this frame, each with the placement of every level, for the
+// cascades view.
+void RenderWorkerThread::take_volume_snapshots(const std::vector<std::string>& textures) {
     Cascades* cascades = renderer_->cascades();
     if (!cascades) {
         set_error("cascades view: the cascades are off (cascades.enabled=false)");
         return;
     }
-    auto volume = std::make_shared<CascadeVolume>();
-    for (auto& [name, image] : cascades->textures().inspectable())
-        if (name == texture) {
-            volume->texture = name;
-            volume->volume = snapshot_volume(*image);
-        }
-    volume->resolution = cascades->config().resolution;
-    volume->slots = volume->resolution > 0 ? int(volume->volume.width) / volume->resolution : 0;
-    volume->levels = level_bounds_of(*cascades);
-    volume->updated_levels = cascades->updated_levels();
-    volume->frame = renderer_->graph().frames_submitted();
+    std::vector<std::shared_ptr<const CascadeVolume>> volumes;
+    for (const std::string& texture : textures) {
+        auto volume = std::make_shared<CascadeVolume>();
+        for (auto& [name, image] : cascades->textures().inspectable())
+            if (name == texture) {
+                volume->texture = name;
+                volume->volume = snapshot_volume(*image);
+            }
+        volume->resolution = cascades->config().resolution;
+        volume->slots = volume->resolution > 0 ? int(volume->volume.width) / volume->resolution : 0;
+        volume->levels = level_bounds_of(*cascades);
+        volume->updated_levels = cascades->updated_levels();
+        volume->frame = renderer_->graph().frames_submitted();
+        volumes.push_back(std::move(volume));
+    }
     std::lock_guard lock(w_.mutex_);
-    w_.volume_ = std::move(volume);
+    w_.volumes_ = std::move(volumes);
 }
 
 // The cones of render pixel (x, y), traced on the CPU through the current cascades, for the cone view.
@@ -497,7 +508,7 @@ void RenderWorkerThread::run() {
             render_frame(requests.render);
             report_frame(begin);
         }
-        if (requests.volume) take_volume_snapshot(*requests.volume);
+        if (requests.volume) take_volume_snapshots(*requests.volume);
         if (requests.pick) take_pick(requests.pick->first, requests.pick->second);
     }
     end_recording("the window closed");

@@ -95,9 +95,12 @@ public:
     void step();  // one frame while paused
     // The latest finished frame (null before the first).
     std::shared_ptr<const FrameReport> latest() const;
-    // Asks for a snapshot of one cascade texture (by CascadeTextures::inspectable() name);
-    // cascade_volume() gives it once taken.
-    void request_cascade_volume(const std::string& texture);
+    // Asks for a snapshot of one cascade texture (by CascadeTextures::inspectable() name), or
+    // of several of one frame (the cascades view's opening candidates); cascade_volumes() gives
+    // them once taken, in the order asked, and cascade_volume() the first.
+    void request_cascade_volume(const std::string& texture) { request_cascade_volumes({texture}); }
+    void request_cascade_volumes(std::vector<std::string> textures);
+    std::vector<std::shared_ptr<const CascadeVolume>> cascade_volumes() const;
     std::shared_ptr<const CascadeVolume> cascade_volume() const;
     // Asks for the cones of pixel (x, y) of the render (full resolution).
     void request_pick(uint32_t x, uint32_t y);
@@ -135,8 +138,8 @@ private:
     int steps_ = 0;
     bool stop_ = false;
     std::shared_ptr<const FrameReport> latest_;
-    std::optional<std::string> volume_request_;
-    std::shared_ptr<const CascadeVolume> volume_;
+    std::optional<std::vector<std::string>> volume_request_;
+    std::vector<std::shared_ptr<const CascadeVolume>> volumes_;
     std::optional<std::pair<uint32_t, uint32_t>> pick_request_;
     std::shared_ptr<const ConePick> pick_;
     std::string error_;

@@ -3,6 +3,8 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "workbench/gui/gui_state.h"
@@ -21,7 +23,10 @@ ImTextureID as_id(unsigned texture) { return reinterpret_cast<ImTextureID>(stati
 // pixel under the mouse, or (-1, -1).
 std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size, std::pair<int, int>* hovered = nullptr) {
     const int w = std::max(int(size.x), 16), h = std::max(int(size.y), 16);
-    if (w != s.view_width || h != s.view_height) s.view_dirty = true;
+    if (w != s.view_width || h != s.view_height) {
+        s.view_dirty = true;
+        s.view_image_sizes.push_back({w, h, view.name(), s.layout.enlarged});
+    }
     if (s.view_dirty) {
         view.render(w, h, s.view_pixels);
         s.view_render_ms = view.last_render_ms();
@@ -42,6 +47,7 @@ std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size, std::pair<i
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
         view.orbit(-io.MouseDelta.x * 0.4, io.MouseDelta.y * 0.4);
         view.release_framing();
+        ++s.camera_events[view.name()]["orbit"];
         s.view_dirty = true;
     } else if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
         // A release without a drag past 2 px is a click (the drag delta stays 0 below that).
@@ -51,6 +57,7 @@ std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size, std::pair<i
     if (io.MouseWheel != 0.0f) {
         view.dolly(io.MouseWheel > 0 ? 1.15 : 1.0 / 1.15);
         view.release_framing();
+        ++s.camera_events[view.name()]["zoom"];
         s.view_dirty = true;
     }
     ImGui::SetTooltip("left drag: orbit; wheel: zoom; click: %s",
@@ -114,6 +121,11 @@ void draw_legend(const ViewLegend& legend, float width) {
         ImGui::SameLine(0.0f, 4.0f);
         ImGui::TextUnformatted(e.label.c_str());
     }
+    if (!legend.note.empty()) {
+        ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + width);
+        ImGui::TextColored(kDim, "%s", legend.note.c_str());
+        ImGui::PopTextWrapPos();
+    }
 }
 
 // The height draw_legend will take at `width` (an estimate of its line wrapping, for sizing the
@@ -131,6 +143,8 @@ float legend_height(const ViewLegend& legend, float width) {
     };
     if (!legend.ramp.empty()) place(110.0f + 230.0f + ImGui::CalcTextSize(legend.ramp_label.c_str()).x);
     for (const LegendEntry& e : legend.entries) place(line + 4.0f + ImGui::CalcTextSize(e.label.c_str()).x);
+    if (!legend.note.empty())
+        lines += int(std::ceil(ImGui::CalcTextSize(legend.note.c_str()).x / std::max(width, 1.0f) + 0.05f));
     return float(lines) * ImGui::GetTextLineHeightWithSpacing();
 }
 
@@ -143,7 +157,7 @@ void cascades_tab(GuiState& s) {
         for (const std::string& t : cascade_texture_names())
             if (ImGui::Selectable(t.c_str(), s.cascade_texture == t)) {
                 s.cascade_texture = t;
-                s.worker->request_cascade_volume(t);
+                request_cascade_snapshot(s);
             }
         ImGui::EndCombo();
     }
@@ -154,10 +168,13 @@ void cascades_tab(GuiState& s) {
     ImGui::SameLine();
     const int slots = vol ? vol->slots : 6;
     char slot_name[16];
-    if (slots == 6) std::snprintf(slot_name, sizeof(slot_name), "%s", kFaces[std::clamp(st.slot, 0, 5)]);
+    if (st.slot == kEverySlot) std::snprintf(slot_name, sizeof(slot_name), "largest");
+    else if (slots == 6) std::snprintf(slot_name, sizeof(slot_name), "%s", kFaces[std::clamp(st.slot, 0, 5)]);
     else std::snprintf(slot_name, sizeof(slot_name), "dir-%02d", st.slot);
     ImGui::SetNextItemWidth(90);
-    changed |= ImGui::SliderInt(slots == 6 ? "face" : "direction", &st.slot, 0, slots - 1, slot_name);
+    changed |= ImGui::SliderInt(slots == 6 ? "face" : "direction", &st.slot, kEverySlot, slots - 1, slot_name);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("one face (direction), or at the far left the largest of them all: every voxel any face shows");
     ImGui::SameLine();
     int component = int(st.component);
     ImGui::SetNextItemWidth(90);
@@ -202,12 +219,14 @@ void cascades_tab(GuiState& s) {
     flow(checkbox_width("live"));
     ImGui::Checkbox("live", &s.cascade_live);
     flow(button_width("refresh"));
-    if (ImGui::Button("refresh")) s.worker->request_cascade_volume(s.cascade_texture);
+    if (ImGui::Button("refresh")) request_cascade_snapshot(s);
     flow(button_width("reset camera"));
     if (ImGui::Button("reset camera")) {
         s.cascade_view.reset_camera();
+        ++s.camera_events[s.cascade_view.name()]["reset"];
         s.view_dirty = true;
     }
+    record_item_rect(s, std::string(s.cascade_view.name()) + "/reset-camera");
 
     if (changed) {
         s.cascade_settings = st;
@@ -228,10 +247,10 @@ void cascades_tab(GuiState& s) {
             char text[256];
             int n = std::snprintf(text, sizeof(text), "level %d voxel (%d,%d,%d) at (%.2f,%.2f,%.2f):", v->level, v->voxel.x,
                                   v->voxel.y, v->voxel.z, v->centre.x, v->centre.y, v->centre.z);
-            const size_t slot = size_t(std::clamp(st.slot, 0, int(v->values.size()) - 1));
+            const glm::vec4 value = shown_value(v->values, st.slot, st.component);
             if (!v->values.empty())
-                std::snprintf(text + n, sizeof(text) - size_t(n), " %s = (%.3f, %.3f, %.3f, %.3f)", slot_name,
-                              v->values[slot].r, v->values[slot].g, v->values[slot].b, v->values[slot].a);
+                std::snprintf(text + n, sizeof(text) - size_t(n), " %s = (%.3f, %.3f, %.3f, %.3f)", slot_name, value.r,
+                              value.g, value.b, value.a);
             s.picked_voxel_text = text;
         } else {
             s.picked_voxel_text = "no voxel there";
@@ -323,8 +342,10 @@ void cones_tab(GuiState& s) {
     flow(button_width("reset camera"));
     if (ImGui::Button("reset camera")) {
         s.cone_view.reset_camera();
+        ++s.camera_events[s.cone_view.name()]["reset"];
         s.view_dirty = true;
     }
+    record_item_rect(s, std::string(s.cone_view.name()) + "/reset-camera");
     if (!pick) {
         ImGui::TextColored(kDim, "click a pixel in the viewport");
         return;
@@ -382,6 +403,11 @@ void cones_tab(GuiState& s) {
 
 }  // namespace
 
+void request_cascade_snapshot(GuiState& s) {
+    if (s.cascade_texture == "auto") s.worker->request_cascade_volumes(cascade_opening_candidates());
+    else s.worker->request_cascade_volume(s.cascade_texture);
+}
+
 void take_view_snapshots(GuiState& s) {
     // The render camera in the cascades view (drawn there; it also picks the level it opens on),
     // at most 4 times a second while flying: each change re-renders the view (30-100 ms).
@@ -395,11 +421,22 @@ void take_view_snapshots(GuiState& s) {
         s.cascade_view.set_camera(cam.eye, cam.target);
         if (s.view_tab == "cascades") s.view_dirty = true;
     }
-    if (auto volume = s.worker->cascade_volume(); volume && volume != s.last_worker_volume) {
-        s.last_worker_volume = volume;
+    if (auto volumes = s.worker->cascade_volumes(); !volumes.empty() && volumes.front() != s.last_worker_volume) {
+        s.last_worker_volume = volumes.front();
         s.capture_volume.clear();  // a live snapshot replaces a capture's
-        s.shown_volume = volume;
-        s.cascade_view.set_volume(volume);
+        if (volumes.size() > 1) {
+            // The opening candidates (`auto`): the one that shows the most, from now on the texture asked for.
+            const auto begin = std::chrono::steady_clock::now();
+            const int chosen = s.cascade_view.open_on_most_shown(volumes);
+            const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+            s.shown_volume = volumes[size_t(std::max(chosen, 0))];
+            s.cascade_texture = s.shown_volume->texture;
+            std::printf("gui: cascades view %s (measured and built in %.0f ms)\n", s.cascade_view.opening().reason.c_str(), ms);
+            std::fflush(stdout);
+        } else {
+            s.shown_volume = volumes.front();
+            s.cascade_view.set_volume(volumes.front());
+        }
         s.cascade_settings = s.cascade_view.settings();
         s.view_dirty = true;
     }
@@ -415,7 +452,9 @@ void draw_views_panel(GuiState& s) {
         if (ImGui::BeginTabBar("views")) {
             for (const char* tab : {"cascades", "cones"}) {
                 const bool force = s.select_tab && s.view_tab == tab;
-                if (ImGui::BeginTabItem(tab, nullptr, force ? ImGuiTabItemFlags_SetSelected : 0)) {
+                const bool open = ImGui::BeginTabItem(tab, nullptr, force ? ImGuiTabItemFlags_SetSelected : 0);
+                record_item_rect(s, std::string("tab/") + tab);
+                if (open) {
                     if (s.view_tab != tab && !s.select_tab) {
                         s.view_tab = tab;
                         s.view_dirty = true;  // one texture serves both tabs
