@@ -23,7 +23,7 @@ void main() {
     vec4 normal = texelFetch(gbuffer_normal, pixel, 0);
     vec3 p = reconstruct_world_position(pixel, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, pixel, 0).r,
                                         frame.inv_view_proj);
-    PixelLight light = pixel_light(p, normalize(normal.xyz), push.size.w, push.params.x, push.params.y);
+    PixelLight light = pixel_light(p, normalize(normal.xyz), push.size.w, pixel_bias_voxels(pixel), push.params.y);
     float vis[OCCLUSION_LAYERS];
     pixel_visibility(pixel, vis);
     imageStore(out_irradiance, pixel, vec4(occluded_irradiance(light.total, light.direct, light.cone, vis), 1.0));

@@ -41,7 +41,7 @@ void main() {
     }
     vec3 p = reconstruct_world_position(full, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, full, 0).r,
                                         frame.inv_view_proj);
-    PixelLight light = pixel_light(p, normalize(normal.xyz), push.size.w, push.params.x, push.params.y);
+    PixelLight light = pixel_light(p, normalize(normal.xyz), push.size.w, pixel_bias_voxels(full), push.params.y);
     if (scale == 1) {
         float vis[OCCLUSION_LAYERS];
         pixel_visibility(q, vis);

@@ -7,6 +7,9 @@
 // visible surface (by less than the radius) is occluded. The visible directions project onto
 // SH; the SH becomes a visibility cap (sh_visibility.glsl), and its overlap with each of the 16
 // trace cones, relative to the open hemisphere's, goes into layer i of the array.
+// P25's curvature metric (ssdo-curvature): the larger of the SSDO's occluded fraction of the
+// hemisphere and the normals' turn to the 4 neighbours one texel away (1 - cos), 1 across a
+// depth step of over 5 % or at the sky; 0 on an open plane.
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
@@ -19,6 +22,7 @@ layout(set = 0, binding = 2) uniform sampler2D gbuffer_depth;
 layout(set = 0, binding = 3) uniform sampler2D gbuffer_normal;
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D out_sh;
 layout(set = 0, binding = 5, r8) uniform writeonly image2DArray out_occlusion;
+layout(set = 0, binding = 6, r8) uniform writeonly image2D out_curvature;
 layout(push_constant) uniform Push { OcclusionPush push; };
 
 const int SSDO_STEPS = 4;
@@ -45,6 +49,22 @@ float direction_open(vec3 p, vec3 d, float radius, float jitter) {
     return 1.0;
 }
 
+float curvature_metric(ivec2 full, int step, vec3 n, vec3 p, float occluded) {
+    ivec2 size = ivec2(frame.frame_info.xy);
+    float distance = length(p - frame.camera_position.xyz);
+    float k = occluded;
+    const ivec2 offsets[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
+    for (int j = 0; j < 4; ++j) {
+        ivec2 o = clamp(full + offsets[j] * step, ivec2(0), size - 1);
+        vec4 nn = texelFetch(gbuffer_normal, o, 0);
+        if (nn.w == 0.0) return 1.0;  // a silhouette against the sky
+        vec3 po = reconstruct_world_position(o, vec2(size), texelFetch(gbuffer_depth, o, 0).r, frame.inv_view_proj);
+        if (abs(length(po - frame.camera_position.xyz) - distance) > 0.05 * distance) return 1.0;  // a depth step
+        k = max(k, 1.0 - dot(n, normalize(nn.xyz)));
+    }
+    return clamp(k, 0.0, 1.0);
+}
+
 void main() {
     ivec2 q = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(q), push.size.xy))) return;
@@ -53,6 +73,7 @@ void main() {
     vec4 normal = texelFetch(gbuffer_normal, full, 0);
     if (normal.w == 0.0) {
         imageStore(out_sh, q, vec4(0.0));
+        imageStore(out_curvature, q, vec4(1.0));
         for (int i = 0; i < CASCADE_DIRECTIONS; ++i) imageStore(out_occlusion, ivec3(q, i), vec4(1.0));
         return;
     }
@@ -88,4 +109,6 @@ void main() {
         imageStore(out_occlusion, ivec3(q, i), vec4(mix(1.0, v, strength)));
     }
     imageStore(out_sh, q, sh);
+    float occluded = 1.0 - clamp(sh2_visible_solid_angle(sh) / (2.0 * PI), 0.0, 1.0);
+    imageStore(out_curvature, q, vec4(curvature_metric(full, scale, n, p, occluded)));
 }

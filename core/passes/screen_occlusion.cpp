@@ -27,6 +27,14 @@ const BoolParam kSsdoHalf{"ssdo.half_resolution", true,
 const BoolParam kCapsules{"capsules.occlusion", false,
                           "P20: the character capsules occlude each of the 16 cones at the pixels near them",
                           Liveness::Live};
+const BoolParam kCurvatureBias{"ssdo.curvature_bias", false,
+                                "P25: raise the cones' start bias towards ssdo.bias_flat where the SSDO curvature "
+                                "metric says the surface is flat or smoothly curved",
+                                Liveness::Live};
+const FloatParam kBiasFlat{"ssdo.bias_flat", 1.5, 0.0, 4.0,
+                           "P25: the start bias, in voxels, on a flat surface (trace.bias where curved)", Liveness::Live};
+const FloatParam kCurvatureFull{"ssdo.curvature_full", 0.25, 0.01, 1.0,
+                                "P25: the curvature metric from which the bias is trace.bias alone", Liveness::Live};
 const FloatParam kCapsuleRange{"capsules.range", 6.0, 1.0, 50.0,
                                "P20: a capsule occludes pixels within this many of its radii of its axis",
                                Liveness::Live};
@@ -41,6 +49,9 @@ void ScreenOcclusion::declare_params(ParamRegistry& p) {
     kSsdoHalf.declare(p);
     kCapsules.declare(p);
     kCapsuleRange.declare(p);
+    kCurvatureBias.declare(p);
+    kBiasFlat.declare(p);
+    kCurvatureFull.declare(p);
 }
 
 ScreenOcclusionSettings ScreenOcclusionSettings::read(const ParamRegistry& p) {
@@ -51,6 +62,9 @@ ScreenOcclusionSettings ScreenOcclusionSettings::read(const ParamRegistry& p) {
     s.ssdo_strength = kSsdoStrength.read(p);
     s.capsules = kCapsules.read(p);
     s.capsule_range = kCapsuleRange.read(p);
+    s.curvature_bias = kCurvatureBias.read(p);
+    s.bias_flat_voxels = kBiasFlat.read(p);
+    s.curvature_full = kCurvatureFull.read(p);
     return s;
 }
 
@@ -63,6 +77,7 @@ ScreenOcclusion::ScreenOcclusion(Context& ctx, const ParamRegistry& params, cons
     occlusion_ = create_image_2d_array(ctx, "occlusion-array", VK_FORMAT_R8_UNORM, w, h, kLayers,
                                        VK_IMAGE_USAGE_STORAGE_BIT);
     ssdo_sh_ = create_image_2d(ctx, "ssdo-visibility", VK_FORMAT_R16G16B16A16_SFLOAT, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
+    curvature_ = create_image_2d(ctx, "ssdo-curvature", VK_FORMAT_R8_UNORM, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     capsule_count_ = uint32_t(std::min<size_t>(scene.capsules.size(), kMaxCapsules));
     for (auto& b : capsules_)
         b = Buffer(ctx, "capsules", sizeof(gpu::GpuCapsule) * kMaxCapsules, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
@@ -97,7 +112,7 @@ void ScreenOcclusion::prepare_frame(uint32_t slot, double t_seconds, glm::vec3 c
 gpu::OcclusionPush ScreenOcclusion::push() const {
     gpu::OcclusionPush p{};
     uint32_t flags = 0;
-    if (settings_.ssdo) flags |= OCCLUSION_SSDO;
+    if (settings_.ssdo || settings_.curvature_bias) flags |= OCCLUSION_SSDO;  // P25's metric needs it too
     if (settings_.capsules && capsule_count_ > 0) flags |= OCCLUSION_CAPSULES;
     p.size = glm::uvec4(occlusion_.desc().width, occlusion_.desc().height, scale_, flags);
     p.params = glm::vec4(settings_.ssdo_radius_m, float(settings_.ssdo_samples), settings_.ssdo_strength,
@@ -107,7 +122,7 @@ gpu::OcclusionPush ScreenOcclusion::push() const {
 }
 
 void ScreenOcclusion::add_passes(PassGraph& graph, std::function<bool()> enabled) {
-    graph.add_pass(ssdo_pass([this, enabled] { return settings_.any() && enabled(); }));
+    graph.add_pass(ssdo_pass([this, enabled] { return settings_.ssdo_pass_runs() && enabled(); }));
     graph.add_pass(capsule_occlusion_pass(
         [this, enabled] { return settings_.capsules && capsule_count_ > 0 && enabled(); }));
 }

@@ -32,9 +32,16 @@ struct ScreenOcclusionSettings {
     float ssdo_strength = 1.0f;
     bool capsules = false;
     float capsule_range = 6.0f;  // capsule radii
+    // P25: the cones' start bias raised towards bias_flat_voxels where the curvature metric is
+    // below curvature_full.
+    bool curvature_bias = false;
+    float bias_flat_voxels = 1.5f;
+    float curvature_full = 0.25f;
     static ScreenOcclusionSettings read(const ParamRegistry& params);
-    // True when any factor can differ from 1, i.e. the array is written and applied.
+    // True when any factor can differ from 1, i.e. the array is applied.
     bool any() const { return ssdo || capsules; }
+    // True when the ssdo pass runs: for the array or for P25's curvature metric.
+    bool ssdo_pass_runs() const { return any() || curvature_bias; }
 };
 
 class ScreenOcclusion {
@@ -60,6 +67,7 @@ public:
     uint32_t scale() const { return scale_; }
     Image& occlusion() { return occlusion_; }         // R8 2D array, 16 layers, 1 = open
     Image& ssdo_visibility() { return ssdo_sh_; }     // RGBA16F: the SSDO's 2-band SH (Y00, Y1-1, Y10, Y11)
+    Image& curvature() { return curvature_; }         // R8: P25's curvature metric, 0 flat .. 1 creased or occluded
 
 private:
     gpu::OcclusionPush push() const;
@@ -75,7 +83,7 @@ private:
     FrameConstantsRing& frame_constants_;
     uint32_t scale_;
     ScreenOcclusionSettings settings_;
-    Image occlusion_, ssdo_sh_;
+    Image occlusion_, ssdo_sh_, curvature_;
     Buffer capsules_[kFramesInFlight];
     uint32_t capsule_count_ = 0;
     UniqueHandle<VkSampler> nearest_;

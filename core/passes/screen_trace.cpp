@@ -24,7 +24,8 @@ BindingTable ScreenDiffuse::screen_bindings() {
         .storage_buffer(10, cascades_.scene_gpu().lights(), BufferAccess::StorageRead)
         .storage_buffer(11, cascades_.scene_gpu().emitter_clusters(), BufferAccess::StorageRead)
         .storage_buffer(12, cascades_.scene_gpu().emitter_triangles(), BufferAccess::StorageRead)
-        .sampled_image(13, occlusion_.occlusion(), nearest_);
+        .sampled_image(13, occlusion_.occlusion(), nearest_)
+        .sampled_image(16, occlusion_.curvature(), nearest_);
     return table;
 }
 
@@ -42,7 +43,9 @@ gpu::TracePush ScreenDiffuse::trace_push(uint32_t width, uint32_t height) const 
     p.size = glm::uvec4(width, height, scale_, flags);
     p.params = glm::vec4(settings_.bias_voxels, cascades_.config().far_split_voxels, settings_.upscale_depth_tolerance,
                          settings_.upscale_normal_tolerance);
-    p.occlusion = glm::uvec4(occlusion_.settings().any() ? 1u : 0u, occlusion_.scale(), 0u, 0u);
+    const ScreenOcclusionSettings& o = occlusion_.settings();
+    p.occlusion = glm::uvec4(o.any() ? 1u : 0u, occlusion_.scale(), o.curvature_bias ? 1u : 0u, 0u);
+    p.bias = glm::vec4(o.bias_flat_voxels, o.curvature_full, 0.0f, 0.0f);
     return p;
 }
 

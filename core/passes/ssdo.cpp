@@ -1,7 +1,7 @@
-// Pass ssdo (P19; shaders/ssdo.comp): SSDO as 2-band SH per texel of the occlusion array, turned
-// into a visibility cap and intersected with each of the 16 trace cones. It runs whenever any
-// occlusion is on, and writes open cones (1) when ssdo.enabled is false, so the passes after it
-// only multiply.
+// Pass ssdo (P19, P25; shaders/ssdo.comp): SSDO as 2-band SH per texel of the occlusion array,
+// turned into a visibility cap and intersected with each of the 16 trace cones; and P25's
+// curvature metric. It runs whenever any occlusion or the curvature bias is on, and writes open
+// cones (1) when ssdo.enabled is false, so the passes after it only multiply.
 #include "core/passes/screen_occlusion.h"
 
 #include "core/cascades/cascades.h"
@@ -14,7 +14,8 @@ void ScreenOcclusion::make_ssdo() {
         .sampled_image(2, gbuffer_.depth, nearest_)
         .sampled_image(3, gbuffer_.normal, nearest_)
         .storage_image(4, ssdo_sh_, ImageAccess::StorageWrite)
-        .storage_image(5, occlusion_, ImageAccess::StorageWrite);
+        .storage_image(5, occlusion_, ImageAccess::StorageWrite)
+        .storage_image(6, curvature_, ImageAccess::StorageWrite);
     ssdo_ = create_pass_pipeline(ctx_, "ssdo", "ssdo.comp", ssdo_bindings_, sizeof(gpu::OcclusionPush));
 }
 

@@ -56,7 +56,8 @@ struct DrawConstants {
 struct TracePush {
     uvec4 size;    // x, y: size of the image the pass writes; z: trace.scale; w: flags (TRACE_*)
     vec4 params;   // x: trace.bias (voxels); y: near/far split (voxels); z: upscale depth tolerance (relative); w: normal tolerance (cos)
-    uvec4 occlusion;  // x: 1 when the screen occlusion array (P19-P21) multiplies the cones; y: full-resolution pixels per array texel (1 or 2); zw: unused
+    uvec4 occlusion;  // x: 1 when the screen occlusion array (P19-P21) multiplies the cones; y: full-resolution pixels per array texel (1 or 2); z: 1 when P25's curvature bias is on; w: unused
+    vec4 bias;        // P25: x: ssdo.bias_flat (voxels); y: ssdo.curvature_full; zw: unused
 };
 
 // A character capsule at the frame's time (P20): segment a-b, radius r.
@@ -95,7 +96,7 @@ CS_GPU_ASSERT_SIZE(GpuPointLight, 32);
 CS_GPU_ASSERT_SIZE(DrawConstants, 64);
 CS_GPU_ASSERT_SIZE(GpuEmitterCluster, 48);
 CS_GPU_ASSERT_SIZE(GpuEmitterTriangle, 64);
-CS_GPU_ASSERT_SIZE(TracePush, 48);
+CS_GPU_ASSERT_SIZE(TracePush, 64);
 CS_GPU_ASSERT_SIZE(GpuCapsule, 32);
 CS_GPU_ASSERT_SIZE(OcclusionPush, 48);
 

@@ -13,5 +13,6 @@ layout(set = 0, binding = 10) readonly buffer Lights { GpuPointLight lights[]; }
 layout(set = 0, binding = 11) readonly buffer EmitterClusters { uvec4 emitter_header; GpuEmitterCluster emitter_clusters[]; };
 layout(set = 0, binding = 12) readonly buffer EmitterTriangles { GpuEmitterTriangle emitter_triangles[]; };
 layout(set = 0, binding = 13) uniform sampler2DArray occlusion_array;  // P19-P21, 16 layers, 1 = open
+layout(set = 0, binding = 16) uniform sampler2D ssdo_curvature;        // P25: 0 flat .. 1 creased or occluded
 layout(push_constant) uniform Push { TracePush push; };
 #endif

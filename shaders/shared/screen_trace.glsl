@@ -122,6 +122,17 @@ PixelLight irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_v
     return gathered;
 }
 
+// P25: the cones' start bias (voxels) at full-resolution pixel `pixel`: trace.bias, raised
+// towards ssdo.bias_flat where the SSDO's curvature metric says the surface is flat (below
+// ssdo.curvature_full), so the subtle self-shadowing of planes and smooth curves goes, while
+// creases and occluded corners keep the low bias and their contact occlusion.
+float pixel_bias_voxels(ivec2 pixel) {
+    float bias = push.params.x;
+    if (push.occlusion.z == 0u) return bias;
+    float k = texelFetch(ssdo_curvature, pixel / int(push.occlusion.y), 0).r;
+    return mix(max(push.bias.x, bias), bias, smoothstep(0.0, push.bias.y, k));
+}
+
 // P17: the starting cascade is the finest level holding p with room for the near part; within
 // two voxels of that level's border the result blends into the next level, so the switch
 // between levels leaves no seam.

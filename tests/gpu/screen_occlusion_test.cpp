@@ -205,5 +205,89 @@ TEST_F(ScreenOcclusionTest, CapsuleDarkensTheGroundAroundItsFootAndTheRingMoves)
     }
 }
 
+// P25: on an open plane under a uniform sky (exact irradiance pi L), the curvature bias lifts the
+// cones off the plane's own voxels: the irradiance error (relative RMSE against pi L over the
+// plane's pixels) goes down. Beside a low kerb the metric is high, so the floor's irradiance
+// keeps its contact darkening (within 3 % of the bias off).
+double plane_irradiance_error(const ImageSnapshot& irradiance, const ImageSnapshot& normal, glm::vec3 exact) {
+    double num = 0, den = 0;
+    for (uint32_t y = 0; y < irradiance.height; ++y)
+        for (uint32_t x = 0; x < irradiance.width; ++x) {
+            if (normal.at(x, y, 3) == 0.0f) continue;
+            for (int c = 0; c < 3; ++c) {
+                const double d = irradiance.at(x, y, uint32_t(c)) - exact[c];
+                num += d * d;
+                den += double(exact[c]) * exact[c];
+            }
+        }
+    return std::sqrt(num / std::max(den, 1e-20));
+}
+
+TEST_F(ScreenOcclusionTest, CurvatureBiasLowersPlaneErrorAndKeepsCornerOcclusion) {
+    Scene plane;
+    plane.name = "test-plane";
+    plane.materials = {{"white", glm::vec3(0.5f), glm::vec3(0.0f)}};
+    // Its top in the middle of a 0.4 m voxel, where the plane's own voxel shades its cones (a
+    // plane on a voxel boundary is voxelized into the voxel below and does not).
+    add_box(plane, "slab", {-20.0f, -0.3f, -20.0f}, {20.0f, 0.2f, 20.0f}, 0);
+    plane.sky.radiance = {0.5f, 0.5f, 0.5f};
+    plane.camera.eye = {0.1f, 6.0f, 0.1f};
+    plane.camera.target = {0.1f, 0.0f, 0.1f};
+    plane.camera.up = {0.0f, 0.0f, -1.0f};
+    plane.camera.fov_y_deg = 40.0f;
+    const glm::vec3 exact = 3.14159265f * plane.sky.radiance;
+    const std::vector<std::string> common = {"cascades.schedule=all", "cascades.count=3", "ssdo.radius=0.6"};
+    auto with = [&](std::vector<std::string> extra) {
+        std::vector<std::string> sets = common;
+        sets.insert(sets.end(), extra.begin(), extra.end());
+        return sets;
+    };
+    auto off = render(plane, with({}), 2);
+    const double error_off = plane_irradiance_error(snapshot_image(off->screen_diffuse()->irradiance()),
+                                                    snapshot_image(off->gbuffer().normal), exact);
+    auto on = render(plane, with({"ssdo.curvature_bias=true"}), 2);
+    const double error_on = plane_irradiance_error(snapshot_image(on->screen_diffuse()->irradiance()),
+                                                   snapshot_image(on->gbuffer().normal), exact);
+    std::printf("plane irradiance relative RMSE: bias off %.4f, curvature bias on %.4f\n", error_off, error_on);
+    EXPECT_LT(error_on, 0.7 * error_off);
+
+    // A kerb 0.3 m high beside the floor: a bias of 1.5 voxels (0.6 m) would start the cones above
+    // it and lose its contact darkening; the metric (occluded fraction) keeps the bias low there.
+    Scene kerb = plane;
+    kerb.meshes.clear();
+    add_box(kerb, "floor", {-20.0f, -0.3f, -20.0f}, {20.0f, 0.0f, 20.0f}, 0);
+    add_box(kerb, "kerb", {-0.4f, 0.0f, -10.0f}, {0.0f, 0.3f, 10.0f}, 0);
+    kerb.camera.eye = {0.6f, 4.0f, 0.01f};
+    kerb.camera.target = {0.6f, 0.0f, 0.0f};
+    auto near_kerb = [&](Renderer& r) {
+        const ImageSnapshot e = snapshot_image(r.screen_diffuse()->irradiance());
+        const ImageSnapshot depth = snapshot_image(r.gbuffer().depth), normal = snapshot_image(r.gbuffer().normal);
+        const glm::mat4 inv = r.frame_constants(0.0, 0).inv_view_proj;
+        double sum = 0;
+        int n = 0;
+        for (uint32_t y = 0; y < e.height; ++y)
+            for (uint32_t x = 0; x < e.width; ++x) {
+                if (normal.at(x, y, 3) == 0.0f || normal.at(x, y, 1) < 0.9f) continue;
+                const glm::vec3 p = world_position_of_pixel(inv, x, y, depth.width, depth.height, depth.at(x, y, 0));
+                if (p.y > 0.05f || p.x < 0.05f || p.x > 0.3f || std::abs(p.z) > 1.0f) continue;
+                sum += e.at(x, y, 1);
+                ++n;
+            }
+        EXPECT_GT(n, 10);
+        return n ? sum / n : 0.0;
+    };
+    auto kerb_off = render(kerb, with({}), 2);
+    const double dark_off = near_kerb(*kerb_off);
+    auto kerb_on = render(kerb, with({"ssdo.curvature_bias=true"}), 2);
+    const double dark_on = near_kerb(*kerb_on);
+    auto kerb_flat = render(kerb, with({"trace.bias=1.5"}), 2);
+    const double dark_flat = near_kerb(*kerb_flat);
+    std::printf("floor 0.05-0.3 m from a 0.3 m kerb: bias off %.4f, curvature bias on %.4f, bias 1.5 everywhere %.4f "
+                "(open plane %.4f)\n",
+                dark_off, dark_on, dark_flat, double(exact.y));
+    EXPECT_GT(dark_flat, 1.05 * dark_off) << "a high bias everywhere should lose the kerb's darkening";
+    EXPECT_NEAR(dark_on, dark_off, 0.03 * dark_off);
+}
+
 }  // namespace
 }  // namespace cs::test
