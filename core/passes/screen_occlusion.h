@@ -2,7 +2,9 @@
 // before the screen trace (group upscale-combine):
 //   ssdo              (P19): 2-band SH visibility per pixel from the G-buffer depth, turned into a
 //                            visibility cap and intersected with each of the 16 trace cones; writes
-//                            the 16-deep occlusion array (1 = open) and the SH (ssdo-visibility).
+//                            the 16-deep occlusion array (1 = open) and the SH (ssdo-visibility);
+//                            and P25's curvature metric (ssdo-curvature), which raises the cones'
+//                            start bias on flat surfaces (ssdo.curvature_bias).
 //   capsule-occlusion (P20): each character capsule near a pixel occludes each cone by its sphere
 //                            nearest the cone's axis (cap-cap overlap); multiplied into the array.
 // The array is applied per cone where the cones' light reaches full resolution: the upscale, the
