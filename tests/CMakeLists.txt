@@ -54,6 +54,12 @@ find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
   add_test(NAME views_render_tests COMMAND ${XVFB_RUN} -a $<TARGET_FILE:views_render_tests>)
   set_tests_properties(views_render_tests PROPERTIES LABELS views TIMEOUT 120)
+  if(CONESCOPE_SANITIZE)
+    # Mesa's GL driver, opened by VTK's X render window and closed at exit, leaves two 56-byte
+    # callocs that LeakSanitizer can only attribute to an unknown module (no suppression can
+    # name it); the leak check is off for this test alone, ASan's other checks still run.
+    set_tests_properties(views_render_tests PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:exitcode=86")
+  endif()
 else()
   message(STATUS "xvfb-run not found: views_render_tests are built but not run (install package xvfb)")
 endif()
