@@ -88,12 +88,25 @@ void main() {
     }
     vec3 p = voxel_centre(l, v);
     float voxel = level_voxel(l);
+    // Each face is lit as the surface it shows (a Lambertian surface's radiance is the same in
+    // every direction): with that surface's normal, or, where no surface faces it, its own
+    // direction (its albedo is black then). Lighting a face with its own direction would take
+    // a tilted surface's irradiance over the wrong hemisphere: on the white furnace's sphere a
+    // face 60 degrees off its surface's normal got half the light it should (furnace probe,
+    // issue 12).
+    vec3 lit_normal[6];
+    vec3 normal_sum = vec3(0.0);
+    for (int f = 0; f < 6; ++f) {
+        vec3 n = textureLod(tex_normal, cascade_uvw(f, 6, l, c), 0.0).xyz;
+        bool shows_surface = dot(n, n) > 0.25;
+        lit_normal[f] = shows_surface ? normalize(n) : face_dir(f);
+        if (shows_surface) normal_sum += lit_normal[f];
+    }
     // Cones start one voxel out so a voxel does not shadow itself, from a point half a voxel off
     // its surface along the voxel's mean normal (as the screen trace's trace.bias, P25), so a
     // cone that leaves at a grazing angle does not run along its own surface's voxels.
     float start = cascade.cone.y * voxel;
-    vec3 surface_normal = textureLod(tex_normal, cascade_uvw(0, 6, l, c), 0.0).xyz;
-    vec3 origin = p + (length(surface_normal) > 1e-3 ? normalize(surface_normal) : vec3(0.0)) * 0.5 * voxel;
+    vec3 origin = p + (length(normal_sum) > 1e-3 ? normalize(normal_sum) : vec3(0.0)) * 0.5 * voxel;
 
     // Input Light gathered (plus the sky through what is left of a cone that escapes), Direct
     // and Bounce Light of the previous step.
@@ -114,17 +127,17 @@ void main() {
     // light closer than half a voxel is taken at half a voxel (it lights the voxel, not a point).
     float sun = sun_visibility(origin, l, start);
     vec3 e_lights[6];
-    for (int f = 0; f < 6; ++f) e_lights[f] = cascade.sun_irradiance.rgb * sun * max(dot(face_dir(f), cascade.sun_direction.xyz), 0.0);
+    for (int f = 0; f < 6; ++f) e_lights[f] = cascade.sun_irradiance.rgb * sun * max(dot(lit_normal[f], cascade.sun_direction.xyz), 0.0);
     for (uint i = 0u; i < point_light_count(); ++i) {
         PointLightSeen light = point_light_seen(i, p, origin, l, start, 0.5 * voxel);
-        for (int f = 0; f < 6; ++f) e_lights[f] += light.irradiance * max(dot(face_dir(f), light.direction), 0.0);
+        for (int f = 0; f < 6; ++f) e_lights[f] += light.irradiance * max(dot(lit_normal[f], light.direction), 0.0);
     }
     // Emitters: nothing from a triangle within the voxel (its own emitter's voxel).
     for (uint i = 0u; i < emitter_cluster_count(); ++i) {
         vec3 unshadowed[6];
         float brightest = 0.0;
         for (int f = 0; f < 6; ++f) {
-            unshadowed[f] = emitter_irradiance(i, p, face_dir(f), 0.87 * voxel);
+            unshadowed[f] = emitter_irradiance(i, p, lit_normal[f], 0.87 * voxel);
             brightest = max(brightest, max(unshadowed[f].r, max(unshadowed[f].g, unshadowed[f].b)));
         }
         if (brightest <= 0.0) continue;
@@ -133,7 +146,7 @@ void main() {
     }
 
     for (int f = 0; f < 6; ++f) {
-        vec3 n = face_dir(f);
+        vec3 n = lit_normal[f];
         ivec3 t = cascade_texel(f, l, v);
         vec3 uvw = cascade_uvw(f, 6, l, c);
         vec3 albedo = textureLod(tex_albedo, uvw, 0.0).rgb;

@@ -5,8 +5,9 @@
 //  - to the winding count of its column: +1 entering a surface (normal against the ray),
 //    -1 leaving it, at the first voxel whose centre lies beyond the crossing; a prefix sum
 //    along the column then gives the winding number at every voxel centre (solid if > 0);
-//  - if inside the level, to the voxel's surface accumulators: crossings per axis, normal sum,
-//    and per face the normal-weighted albedo and emission (fixed point, atomics).
+//  - if inside the level, to the voxel's surface accumulators: crossings per face (per axis
+//    and the side the surface faces),
+//    and per face the normal-weighted albedo, emission and normal (fixed point, atomics).
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 
@@ -42,8 +43,8 @@ void main() {
     ivec3 a = ivec3(s / 4, int(voxel_depth));  // (u, v, depth) in voxels
     ivec3 v = axis == 0 ? ivec3(a.z, a.x, a.y) : (axis == 1 ? ivec3(a.y, a.z, a.x) : a);
 
-    imageAtomicAdd(accum, accum_texel(v, ACCUM_COUNT + axis), 1);
-    for (int c = 0; c < 3; ++c) imageAtomicAdd(accum, accum_texel(v, ACCUM_NORMAL + c), int(round(n[c] * ACCUM_FIX)));
+    // Counted for the face the surface looks out of along this axis (face 2 axis: +, 2 axis + 1: -).
+    imageAtomicAdd(accum, accum_texel(v, ACCUM_COUNT + 2 * axis + (along > 0.0 ? 0 : 1)), 1);
     GpuMaterial m = materials[in_material];
     for (int f = 0; f < 6; ++f) {
         float w = dot(n, face_dir(f));
@@ -53,6 +54,7 @@ void main() {
         for (int c = 0; c < 3; ++c) {
             imageAtomicAdd(accum, accum_texel(v, base + 1 + c), int(round(w * m.albedo[c] * ACCUM_FIX)));
             imageAtomicAdd(accum, accum_texel(v, base + 4 + c), int(round(w * m.emission[c] * ACCUM_FIX_EMISSION)));
+            imageAtomicAdd(accum, accum_texel(v, base + 7 + c), int(round(w * n[c] * ACCUM_FIX)));
         }
     }
 }

@@ -63,7 +63,7 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     t.bounce_bounce_next = make_volume(ctx, "cascade-bounce-bounce-light-next", 6 * r, c * r, r, rgba16);
     t.precombined = make_volume(ctx, "cascade-precombined", 16 * r, c * r, r, rgba16);
     t.far = make_volume(ctx, "cascade-far", 16 * r, c * r, r, rgba16);
-    t.voxel_accum = make_volume(ctx, "cascade-voxel-accumulators", 8 * r, 6 * r, r, VK_FORMAT_R32_SINT);
+    t.voxel_accum = make_volume(ctx, "cascade-voxel-accumulators", 8 * r, 9 * r, r, VK_FORMAT_R32_SINT);
     t.voxel_winding = make_volume(ctx, "cascade-voxel-winding", 4 * r, 4 * r, 3 * r, VK_FORMAT_R32_SINT);
 
     // Everything starts at zero: empty, dark levels.

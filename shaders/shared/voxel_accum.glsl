@@ -1,13 +1,17 @@
-// Layout of the voxelization accumulators (an r32i 3D image of (8R) x (6R) x R): channel c of
+// Layout of the voxelization accumulators (an r32i 3D image of (8R) x (9R) x R): channel c of
 // voxel v lives at (v.x + R (c % 8), v.y + R (c / 8), v.z). Values are fixed point.
 #ifndef CONESCOPE_SHADERS_SHARED_VOXEL_ACCUM_GLSL
 #define CONESCOPE_SHADERS_SHARED_VOXEL_ACCUM_GLSL
 
-#define ACCUM_COUNT 0        // 3 channels: surface crossings seen by the X, Y, Z rasters
-#define ACCUM_NORMAL 3       // 3 channels: sum of unit normals
-#define ACCUM_FACE 6         // 6 faces x 7 channels: weight, weight * albedo rgb, weight * emission rgb
-#define ACCUM_FACE_STRIDE 7
-#define ACCUM_CHANNELS 48
+// 6 channels, one per face (+X -X +Y -Y +Z -Z): crossings of that axis' raster rays with
+// surfaces that face the face's way (normal within 90 degrees of it), i.e. the surfaces a
+// viewer on that side sees from the front.
+#define ACCUM_COUNT 0
+// 6 faces x 10 channels: weight, weight * albedo rgb, weight * emission rgb, weight * normal xyz
+// (the normal of the surfaces the face shows, which the light pass lights: cascade_light.comp).
+#define ACCUM_FACE 6
+#define ACCUM_FACE_STRIDE 10
+#define ACCUM_CHANNELS 66  // 9 rows of 8
 #define ACCUM_FIX 1024.0
 #define ACCUM_FIX_EMISSION 64.0
 
