@@ -45,7 +45,8 @@ find_package(TinyGLTF CONFIG REQUIRED)
 # find_package(OpenImageIO) is broken on stock Debian 12; pkg-config is not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
-# The reference path tracer (core/reference/): Embree 3 (Debian 12's libembree-dev is 3.13).
+# The reference path tracer (core/reference/) and the dynamic meshes' visibility bake (P21,
+# core/passes/dynamic_occlusion_bake.cpp): Embree 3 (Debian 12's libembree-dev is 3.13).
 find_package(embree 3 REQUIRED)
 # Shader reflection (core/vk/shader_reflection.cpp): SPIRV-Cross's C API, Debian's
 # libspirv-cross-c-shared-dev.

@@ -39,6 +39,8 @@ add_library(cs_core STATIC
   passes/screen_occlusion.cpp
   passes/ssdo.cpp
   passes/capsule_occlusion.cpp
+  passes/dynamic_occlusion.cpp
+  passes/dynamic_occlusion_bake.cpp
   frame/renderer.cpp
   render/scene_gpu.cpp
   render/mesh_pipeline.cpp
@@ -56,7 +58,7 @@ target_compile_definitions(cs_core PUBLIC
   CONESCOPE_SPIRV_DIR="${CONESCOPE_SPIRV_DIR}"
   CONESCOPE_SHADER_FILES="${CONESCOPE_SHADER_FILES}")
 target_link_libraries(cs_core PUBLIC cs_scene Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
-  PRIVATE spirv-cross-c-shared glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits PkgConfig::OIIO Threads::Threads)
+  PRIVATE embree spirv-cross-c-shared glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits PkgConfig::OIIO Threads::Threads)
 add_dependencies(cs_core cs_shaders)
 
 # The reference path tracer on Embree: CPU only, beside the passes (it touches none of them).

@@ -21,6 +21,7 @@ set(CONESCOPE_SHADER_SOURCES
   cascade_scroll.comp
   ssdo.comp
   capsule_occlusion.comp
+  dynamic_occlusion.comp
   screen_trace.comp
   upscale.comp
   fail_args.comp

@@ -32,6 +32,7 @@ add_executable(unit_tests
   unit/barrier_plan_test.cpp
   unit/progress_line_test.cpp
   unit/sh_visibility_test.cpp
+  unit/dynamic_bake_test.cpp
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)

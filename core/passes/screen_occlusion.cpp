@@ -39,6 +39,18 @@ const FloatParam kCapsuleRange{"capsules.range", 6.0, 1.0, 50.0,
                                "P20: a capsule occludes pixels within this many of its radii of its axis",
                                Liveness::Live};
 
+const BoolParam kDynamic{"dynamic.occlusion", false,
+                         "P21: the dynamic meshes occlude each of the 16 cones at the pixels near them, by their "
+                         "visibility baked at load",
+                         Liveness::Live};
+const FloatParam kDynamicStrength{"dynamic.strength", 1.0, 0.0, 1.0,
+                                  "P21: 1 applies the dynamic meshes' occlusion in full, 0 leaves every cone open",
+                                  Liveness::Live};
+const IntParam kDynamicResolution{"dynamic.bake_resolution", 16, 4, 64,
+                                  "P21: texels per axis of each dynamic mesh's baked visibility grid"};
+const IntParam kDynamicRays{"dynamic.bake_rays", 128, 16, 4096,
+                            "P21: rays per texel of the visibility bake (Fibonacci directions over the sphere)"};
+
 }  // namespace
 
 void ScreenOcclusion::declare_params(ParamRegistry& p) {
@@ -52,6 +64,10 @@ void ScreenOcclusion::declare_params(ParamRegistry& p) {
     kCurvatureBias.declare(p);
     kBiasFlat.declare(p);
     kCurvatureFull.declare(p);
+    kDynamic.declare(p);
+    kDynamicStrength.declare(p);
+    kDynamicResolution.declare(p);
+    kDynamicRays.declare(p);
 }
 
 ScreenOcclusionSettings ScreenOcclusionSettings::read(const ParamRegistry& p) {
@@ -65,6 +81,8 @@ ScreenOcclusionSettings ScreenOcclusionSettings::read(const ParamRegistry& p) {
     s.curvature_bias = kCurvatureBias.read(p);
     s.bias_flat_voxels = kBiasFlat.read(p);
     s.curvature_full = kCurvatureFull.read(p);
+    s.dynamic = kDynamic.read(p);
+    s.dynamic_strength = kDynamicStrength.read(p);
     return s;
 }
 
@@ -85,6 +103,7 @@ ScreenOcclusion::ScreenOcclusion(Context& ctx, const ParamRegistry& params, cons
     nearest_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     make_ssdo();
     make_capsule_occlusion();
+    make_dynamic_occlusion({uint32_t(kDynamicResolution.read(params)), uint32_t(kDynamicRays.read(params))});
 }
 
 ScreenOcclusion::~ScreenOcclusion() = default;
@@ -107,6 +126,7 @@ void ScreenOcclusion::prepare_frame(uint32_t slot, double t_seconds, glm::vec3 c
     }
     all.resize(kMaxCapsules, gpu::GpuCapsule{});
     std::memcpy(capsules_[slot].mapped(), all.data(), all.size() * sizeof(gpu::GpuCapsule));
+    write_dynamic_objects(slot, t_seconds, camera);
 }
 
 gpu::OcclusionPush ScreenOcclusion::push() const {
@@ -114,10 +134,12 @@ gpu::OcclusionPush ScreenOcclusion::push() const {
     uint32_t flags = 0;
     if (settings_.ssdo || settings_.curvature_bias) flags |= OCCLUSION_SSDO;  // P25's metric needs it too
     if (settings_.capsules && capsule_count_ > 0) flags |= OCCLUSION_CAPSULES;
+    if (settings_.dynamic && dynamic_count_ > 0) flags |= OCCLUSION_DYNAMIC;
     p.size = glm::uvec4(occlusion_.desc().width, occlusion_.desc().height, scale_, flags);
     p.params = glm::vec4(settings_.ssdo_radius_m, float(settings_.ssdo_samples), settings_.ssdo_strength,
                          settings_.capsule_range);
-    p.counts = glm::uvec4(capsule_count_, 0, 0, 0);
+    p.counts = glm::uvec4(capsule_count_, dynamic_count_, 0, 0);
+    p.dynamic = glm::vec4(settings_.dynamic_strength, 0.0f, 0.0f, 0.0f);
     return p;
 }
 
@@ -125,6 +147,8 @@ void ScreenOcclusion::add_passes(PassGraph& graph, std::function<bool()> enabled
     graph.add_pass(ssdo_pass([this, enabled] { return settings_.ssdo_pass_runs() && enabled(); }));
     graph.add_pass(capsule_occlusion_pass(
         [this, enabled] { return settings_.capsules && capsule_count_ > 0 && enabled(); }));
+    graph.add_pass(dynamic_occlusion_pass(
+        [this, enabled] { return settings_.dynamic && dynamic_count_ > 0 && enabled(); }));
 }
 
 }  // namespace cs

@@ -282,6 +282,23 @@ std::vector<std::byte> Image::read_back() {
     return out;
 }
 
+void Image::upload(const void* data, VkDeviceSize bytes) {
+    CS_CHECK(bytes == byte_size(), name_.c_str());
+    Buffer staging(*ctx_, name_ + "/staging", bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryKind::Upload);
+    std::memcpy(staging.mapped(), data, bytes);
+    ctx_->submit_and_wait([&](VkCommandBuffer cmd) {
+        transition_image(cmd, *this, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                         VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {aspect(), 0, 0, desc_.layers};
+        region.imageExtent = {desc_.width, desc_.height, desc_.depth};
+        vkCmdCopyBufferToImage(cmd, staging.handle(), image_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    });
+    state.written = true;
+    state.write_stages = VK_PIPELINE_STAGE_2_COPY_BIT;
+    state.write_access = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+}
+
 UniqueHandle<VkSampler> create_sampler(Context& ctx, VkFilter filter, VkSamplerAddressMode address) {
     VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     info.magFilter = filter;

@@ -122,6 +122,10 @@ public:
     // Copies the whole image into host memory (tightly packed texels) and leaves it in the
     // layout it was in. Waits for the device; for tests, dumps and snapshots, not per frame.
     std::vector<std::byte> read_back();
+    // Fills the whole image from host memory (tightly packed texels, layer-major), leaving it in
+    // TRANSFER_DST layout with the copy recorded in `state` as its last write, so the graph's
+    // first use waits for it. Waits for the device; for set-up, not per frame.
+    void upload(const void* data, VkDeviceSize bytes);
 
 private:
     void release();

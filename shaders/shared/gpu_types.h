@@ -66,11 +66,21 @@ struct GpuCapsule {
     vec4 b;         // xyz: world centre of the other end sphere (m); w: unused
 };
 
-// Push constants of the screen occlusion passes (ssdo, capsule-occlusion).
+// A dynamic mesh at the frame's time (P21): where its baked visibility grid lies, in its own
+// space and in the visibility atlas (the grids stacked along z, one slab per mesh).
+struct GpuDynamicObject {
+    mat4 world_to_object;  // inverse of the mesh's rigid object -> world transform at the frame's time
+    vec4 grid_min;         // xyz: object-space corner of the padded grid (m); w: unused
+    vec4 grid_max;         // xyz: the opposite corner (m); w: unused
+    vec4 atlas;            // x: the grid's first z texel in the atlas; y: texels per axis; z: atlas depth (texels); w: unused
+};
+
+// Push constants of the screen occlusion passes (ssdo, capsule-occlusion, dynamic-occlusion).
 struct OcclusionPush {
     uvec4 size;    // x, y: size of the occlusion array; z: full-resolution pixels per texel (1 or 2); w: flags (OCCLUSION_*)
     vec4 params;   // x: ssdo.radius (m); y: ssdo.samples; z: ssdo.strength (0..1); w: capsules.range (capsule radii)
-    uvec4 counts;  // x: capsule count; yzw: unused
+    uvec4 counts;  // x: capsule count; y: dynamic object count; zw: unused
+    vec4 dynamic;  // x: dynamic.strength (0..1); yzw: unused
 };
 
 CS_GPU_END
@@ -81,6 +91,7 @@ CS_GPU_END
 
 #define OCCLUSION_SSDO 1u      // gather SSDO (else the ssdo pass writes open visibility)
 #define OCCLUSION_CAPSULES 2u  // the capsule-occlusion pass runs
+#define OCCLUSION_DYNAMIC 4u   // the dynamic-occlusion pass runs
 
 #define TONEMAP_ACES 0u
 #define TONEMAP_REINHARD 1u
@@ -98,6 +109,8 @@ CS_GPU_ASSERT_SIZE(GpuEmitterCluster, 48);
 CS_GPU_ASSERT_SIZE(GpuEmitterTriangle, 64);
 CS_GPU_ASSERT_SIZE(TracePush, 64);
 CS_GPU_ASSERT_SIZE(GpuCapsule, 32);
-CS_GPU_ASSERT_SIZE(OcclusionPush, 48);
+CS_GPU_ASSERT_SIZE(GpuDynamicObject, 112);
+CS_GPU_ASSERT_OFFSET(GpuDynamicObject, atlas, 96);
+CS_GPU_ASSERT_SIZE(OcclusionPush, 64);
 
 #endif

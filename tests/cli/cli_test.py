@@ -14,8 +14,8 @@ SMALL = ["--size", "160x90", "--frames", "3"]
 VOXELIZE_CHAIN = ["cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill", "cascade-resolve"]
 CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", *VOXELIZE_CHAIN, "cascade-inject", "cascade-light",
                   "cascade-light-fill", "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far"]
-# P19, P20: off by default, so they take no samples here.
-OCCLUSION_PASSES = ["ssdo", "capsule-occlusion"]
+# P19-P21: off by default, so they take no samples here.
+OCCLUSION_PASSES = ["ssdo", "capsule-occlusion", "dynamic-occlusion"]
 SCREEN_PASSES = ["screen-trace", "fail-reset", "upscale", "fail-args", "fail-trace", "fail-count-readback", "combine"]
 
 

@@ -166,7 +166,7 @@ TEST_F(GBufferTest, DemoFrameIsLitAndTimesEveryPass) {
         // The scroll passes run only on frames where a level moves (the camera stands still),
         // preview-direct only as a debug view, the occlusion passes only when switched on.
         if (name == "cascade-scroll" || name == "cascade-scroll-commit" || name == "preview-direct" ||
-            name == "ssdo" || name == "capsule-occlusion") {
+            name == "ssdo" || name == "capsule-occlusion" || name == "dynamic-occlusion") {
             EXPECT_EQ(r->graph().gpu_ms(i).size(), 0u) << name;
             continue;
         }

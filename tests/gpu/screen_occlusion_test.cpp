@@ -1,6 +1,7 @@
-// The occlusion of the 16 cones (P19 SSDO, P20 capsules), read back and checked: neutral when
-// its factors are neutral, SSDO in a right-angle corner against the exact visibility, and a
-// capsule's contact occlusion under it, following it as it moves.
+// The occlusion of the 16 cones (P19 SSDO, P20 capsules, P21 dynamic objects), read back and
+// checked: neutral when its factors are neutral, SSDO in a right-angle corner against the exact
+// visibility, a capsule's contact occlusion under it, following it as it moves, and a dynamic
+// mesh's baked occlusion falling off with distance and following it.
 #include <cmath>
 
 #include "core/cascades/cascade_config.h"
@@ -203,6 +204,132 @@ TEST_F(ScreenOcclusionTest, CapsuleDarkensTheGroundAroundItsFootAndTheRingMoves)
         EXPECT_LT(near_on, 0.9 * near_off) << "at t=" << t;
         EXPECT_NEAR(far_on, far_off, 0.01 * far_off) << "at t=" << t;
     }
+}
+
+// A plane under the sky with one dynamic box (0.6 m, its bottom 0.3 m above the floor) moving
+// along +x at 1 m/s from x = -1; camera straight down from 9 m.
+Scene dynamic_box_on_plane() {
+    Scene s;
+    s.name = "test-dynamic-box";
+    s.materials = {{"white", glm::vec3(0.5f), glm::vec3(0.0f)}};
+    add_box(s, "slab", {-20.0f, -0.3f, -20.0f}, {20.0f, 0.0f, 20.0f}, 0);
+    add_box(s, "crate", {-1.3f, 0.3f, -0.3f}, {-0.7f, 0.9f, 0.3f}, 0);
+    Mesh& crate = s.meshes.back();
+    crate.dynamic = true;
+    crate.path.waypoints = {{0.0f, 0.0f, 0.0f}, {4.0f, 0.0f, 0.0f}};
+    crate.path.speed_mps = 1.0f;
+    crate.path.loop = false;
+    s.sky.radiance = {0.5f, 0.5f, 0.5f};
+    s.camera.eye = {0.0f, 9.0f, 0.01f};
+    s.camera.target = {0.0f, 0.0f, 0.0f};
+    s.camera.up = {0.0f, 0.0f, -1.0f};
+    s.camera.fov_y_deg = 40.0f;
+    return s;
+}
+
+// The floor texels of the occlusion array (full resolution), each with its world position and
+// its mean open fraction over the 16 layers.
+struct FloorOcclusion {
+    glm::vec3 p;
+    double open;
+};
+
+std::vector<FloorOcclusion> floor_occlusion(Renderer& r, double t) {
+    const ImageSnapshot occ = snapshot_image_layers(r.screen_occlusion()->occlusion());
+    const ImageSnapshot depth = snapshot_image(r.gbuffer().depth), normal = snapshot_image(r.gbuffer().normal);
+    EXPECT_EQ(occ.width, depth.width) << "the test reads the array at full resolution";
+    const glm::mat4 inv = r.frame_constants(t, 0).inv_view_proj;
+    std::vector<FloorOcclusion> out;
+    for (uint32_t y = 0; y < occ.height; ++y)
+        for (uint32_t x = 0; x < occ.width; ++x) {
+            if (normal.at(x, y, 3) == 0.0f || normal.at(x, y, 1) < 0.9f) continue;
+            const glm::vec3 p = world_position_of_pixel(inv, x, y, depth.width, depth.height, depth.at(x, y, 0));
+            if (p.y > 0.05f) continue;  // the crate's top
+            double open = 0.0;
+            for (uint32_t c = 0; c < occ.channels; ++c) open += occ.at(x, y, c);
+            out.push_back({p, open / occ.channels});
+        }
+    return out;
+}
+
+// Under and beside the crate the cones are partly closed (mean open fraction at 0.45-0.7 m from
+// its axis below 0.97); the open fraction rises with distance ring by ring (monotone within
+// 0.005, one R8 step is 0.004) and is exactly 1 beyond the grid (over 2.5 m away). At t = 2 s the
+// darkness's centroid (weights 1 - open) has moved with the crate: within 0.15 m (one array
+// texel at this framing is 0.073 m: 2 texels) of the crate's own displacement, 2 m along +x.
+TEST_F(ScreenOcclusionTest, DynamicObjectOcclusionFallsOffAndFollowsTheObject) {
+    const Scene s = dynamic_box_on_plane();
+    const std::vector<std::string> on = {"cascades.schedule=all", "cascades.count=3", "dynamic.occlusion=true",
+                                         "ssdo.half_resolution=false"};
+    glm::vec2 centroid[2];
+    const double times[2] = {0.0, 2.0};
+    for (int k = 0; k < 2; ++k) {
+        const double t = times[k];
+        const glm::vec2 axis(-1.0f + float(t), 0.0f);  // the crate's centre, xz
+        auto r = render(s, on, 2, t);
+        ASSERT_EQ(r->screen_occlusion()->dynamic_grids().size(), 1u);
+        const std::vector<FloorOcclusion> floor = floor_occlusion(*r, t);
+        const float rings[] = {0.45f, 0.7f, 1.0f, 1.4f, 2.0f};
+        double mean[4] = {}, far_min = 1.0;
+        int count[4] = {};
+        glm::dvec2 weighted(0.0);
+        double total = 0.0;
+        for (const FloorOcclusion& f : floor) {
+            const float d = glm::length(glm::vec2(f.p.x, f.p.z) - axis);
+            for (int i = 0; i < 4; ++i)
+                if (d >= rings[i] && d < rings[i + 1]) {
+                    mean[i] += f.open;
+                    ++count[i];
+                }
+            if (d > 2.5f) far_min = std::min(far_min, f.open);
+            weighted += glm::dvec2(f.p.x, f.p.z) * (1.0 - f.open);
+            total += 1.0 - f.open;
+        }
+        for (int i = 0; i < 4; ++i) {
+            ASSERT_GT(count[i], 10) << "ring " << i << " at t=" << t;
+            mean[i] /= count[i];
+        }
+        std::printf("t=%.0f: open fraction by ring %.2f-%.2f-%.2f-%.2f-%.2f m: %.4f %.4f %.4f %.4f; beyond 2.5 m min "
+                    "%.4f\n",
+                    t, rings[0], rings[1], rings[2], rings[3], rings[4], mean[0], mean[1], mean[2], mean[3], far_min);
+        EXPECT_LT(mean[0], 0.97) << "t=" << t;
+        for (int i = 0; i + 1 < 4; ++i) EXPECT_LE(mean[i], mean[i + 1] + 0.005) << "ring " << i << " at t=" << t;
+        EXPECT_EQ(far_min, 1.0) << "t=" << t;
+        ASSERT_GT(total, 0.0);
+        centroid[k] = glm::vec2(weighted / total);
+        std::printf("t=%.0f: darkness centroid (%.3f, %.3f), crate at (%.3f, %.3f)\n", t, centroid[k].x, centroid[k].y,
+                    axis.x, axis.y);
+    }
+    const glm::vec2 moved = centroid[1] - centroid[0];
+    EXPECT_NEAR(moved.x, 2.0f, 0.15f);
+    EXPECT_NEAR(moved.y, 0.0f, 0.15f);
+}
+
+// With dynamic.occlusion off (the array still written, by capsules.occlusion on in a scene with
+// no capsules) or at dynamic.strength 0, every texel of the array is exactly 1.
+TEST_F(ScreenOcclusionTest, DynamicObjectOffOrAtStrengthZeroLeavesTheArrayOpen) {
+    const Scene s = dynamic_box_on_plane();
+    for (const char* variant : {"dynamic.occlusion=false", "dynamic.strength=0"}) {
+        std::vector<std::string> sets = {"cascades.schedule=all", "cascades.count=3", "capsules.occlusion=true",
+                                         "ssdo.half_resolution=false", variant};
+        if (std::string(variant) == "dynamic.strength=0") sets.push_back("dynamic.occlusion=true");
+        auto r = render(s, sets, 2);
+        const ImageSnapshot occ = snapshot_image_layers(r->screen_occlusion()->occlusion());
+        float lowest = 1.0f;
+        for (float v : occ.pixels) lowest = std::min(lowest, v);
+        EXPECT_EQ(lowest, 1.0f) << variant;
+    }
+}
+
+// The parameters refuse values out of their ranges.
+TEST_F(ScreenOcclusionTest, DynamicParametersRefuseBadValues) {
+    ParamRegistry p;
+    Renderer::declare_params(p);
+    EXPECT_FALSE(p.set_assignment("dynamic.strength=1.5").ok());
+    EXPECT_FALSE(p.set_assignment("dynamic.bake_resolution=65").ok());
+    EXPECT_FALSE(p.set_assignment("dynamic.bake_rays=8").ok());
+    EXPECT_FALSE(p.set_assignment("dynamic.occlusion=maybe").ok());
+    EXPECT_TRUE(p.set_assignment("dynamic.bake_resolution=64").ok());
 }
 
 // P25: on an open plane under a uniform sky (exact irradiance pi L), the curvature bias lifts the
