@@ -41,7 +41,8 @@ Mesh sphere_mesh(float radius) {
 glm::vec4 open_sphere_sh() { return glm::vec4(float(4.0 * kPi * shv::SH_Y0), 0.0f, 0.0f, 0.0f); }
 
 // Tolerance 0.02 per coefficient (the whole sphere's Y00 is 3.545): the 4096-direction Fibonacci
-// quadrature of a cap's indicator (measured worst 0.009) and the facets of the tessellated sphere.
+// quadrature of a cap's indicator and the facets of the tessellated sphere (measured worst 0.008;
+// the axis within 0.9 deg, tolerance 2).
 TEST(DynamicBake, SphereTexelsSeeTheAnalyticCap) {
     const float r = 0.5f;
     const Mesh sphere = sphere_mesh(r);
