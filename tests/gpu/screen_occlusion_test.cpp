@@ -256,7 +256,8 @@ std::vector<FloorOcclusion> floor_occlusion(Renderer& r, double t) {
 // its axis below 0.97); the open fraction rises with distance ring by ring (monotone within
 // 0.005, one R8 step is 0.004) and is exactly 1 beyond the grid (over 2.5 m away). At t = 2 s the
 // darkness's centroid (weights 1 - open) has moved with the crate: within 0.15 m (one array
-// texel at this framing is 0.073 m: 2 texels) of the crate's own displacement, 2 m along +x.
+// texel at this framing is 0.073 m: 2 texels) of the crate's own displacement, 2 m along +x, and
+// each centroid within 0.15 m of the crate's axis; the floor's radiance beside it drops by over 5 %.
 TEST_F(ScreenOcclusionTest, DynamicObjectOcclusionFallsOffAndFollowsTheObject) {
     const Scene s = dynamic_box_on_plane();
     const std::vector<std::string> on = {"cascades.schedule=all", "cascades.count=3", "dynamic.occlusion=true",
@@ -265,10 +266,11 @@ TEST_F(ScreenOcclusionTest, DynamicObjectOcclusionFallsOffAndFollowsTheObject) {
     const double times[2] = {0.0, 2.0};
     for (int k = 0; k < 2; ++k) {
         const double t = times[k];
-        const glm::vec2 axis(-1.0f + float(t), 0.0f);  // the crate's centre, xz
         auto r = render(s, on, 2, t);
+        const double last = t + 1.0 / 30.0;             // the time of the frame read back
+        const glm::vec2 axis(-1.0f + float(last), 0.0f);  // the crate's centre then, xz
         ASSERT_EQ(r->screen_occlusion()->dynamic_grids().size(), 1u);
-        const std::vector<FloorOcclusion> floor = floor_occlusion(*r, t);
+        const std::vector<FloorOcclusion> floor = floor_occlusion(*r, last);
         const float rings[] = {0.45f, 0.7f, 1.0f, 1.4f, 2.0f};
         double mean[4] = {}, far_min = 1.0;
         int count[4] = {};
@@ -299,6 +301,19 @@ TEST_F(ScreenOcclusionTest, DynamicObjectOcclusionFallsOffAndFollowsTheObject) {
         centroid[k] = glm::vec2(weighted / total);
         std::printf("t=%.0f: darkness centroid (%.3f, %.3f), crate at (%.3f, %.3f)\n", t, centroid[k].x, centroid[k].y,
                     axis.x, axis.y);
+        EXPECT_NEAR(centroid[k].x, axis.x, 0.15f) << "t=" << t;
+        EXPECT_NEAR(centroid[k].y, axis.y, 0.15f) << "t=" << t;
+        if (k == 0) {
+            // The array reaches the image: the sky light (all of it through the cones here) on
+            // the floor beside the crate drops with the occlusion on.
+            auto off = render(s, {"cascades.schedule=all", "cascades.count=3"}, 2, t);
+            const glm::mat4 inv = off->frame_constants(last, 0).inv_view_proj;
+            const ImageSnapshot depth = snapshot_image(off->gbuffer().depth), normal = snapshot_image(off->gbuffer().normal);
+            const double lit = ring_mean(snapshot_image(off->radiance()), depth, normal, inv, axis, 0.45f, 0.7f);
+            const double shaded = ring_mean(snapshot_image(r->radiance()), depth, normal, inv, axis, 0.45f, 0.7f);
+            std::printf("floor 0.45-0.7 m from the crate: radiance %.4f off, %.4f on\n", lit, shaded);
+            EXPECT_LT(shaded, 0.95 * lit);
+        }
     }
     const glm::vec2 moved = centroid[1] - centroid[0];
     EXPECT_NEAR(moved.x, 2.0f, 0.15f);
