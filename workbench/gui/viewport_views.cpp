@@ -195,8 +195,8 @@ const ViewDefinition kViews[] = {
     {{"bent-normal", "P19: the SSDO's bent normal, the axis of its visibility cone, xyz * 0.5 + 0.5; sets "
                      "ssdo.enabled=true"},
      "ssdo.enabled", "true", bent_normal_display},
-    {{"occlusion", "P19-P20: the 16-deep occlusion array as a 4x4 mosaic, tile i = trace direction i, white open; "
-                   "all white while ssdo.enabled and capsules.occlusion are both off"},
+    {{"occlusion", "P19-P21: the 16-deep occlusion array as a 4x4 mosaic, tile i = trace direction i, white open; "
+                   "all white while ssdo.enabled, capsules.occlusion and dynamic.occlusion are all off"},
      nullptr, nullptr, occlusion_display},
     {{"reference", "the Embree path-traced reference of this camera (progressive, lowest priority; restarts when the "
                    "camera or size changes), through the same tone curve", true}},
