@@ -1,4 +1,4 @@
-// Screen-space occlusion of the 16 trace cones (P19, P20), as passes after the G-buffer and
+// Screen-space occlusion of the 16 trace cones (P19-P21), as passes after the G-buffer and
 // before the screen trace (group upscale-combine):
 //   ssdo              (P19): 2-band SH visibility per pixel from the G-buffer depth, turned into a
 //                            visibility cap and intersected with each of the 16 trace cones; writes
