@@ -347,10 +347,14 @@ TEST_F(ScreenOcclusionTest, DynamicParametersRefuseBadValues) {
     EXPECT_TRUE(p.set_assignment("dynamic.bake_resolution=64").ok());
 }
 
-// P25: on an open plane under a uniform sky (exact irradiance pi L), the curvature bias lifts the
-// cones off the plane's own voxels: the irradiance error (relative RMSE against pi L over the
-// plane's pixels) goes down. Beside a low kerb the metric is high, so the floor's irradiance
-// keeps its contact darkening (within 3 % of the bias off).
+// P25: on an open plane under a uniform sky (exact irradiance pi L) the irradiance (relative RMSE
+// against pi L over the plane's pixels) stays within 1 % with the curvature bias on and off, and
+// the bias adds at most 0.001 to it. The bias was built to lift the cones off the plane's own
+// voxels (error 0.084 off, 0.0075 on); since a surface occludes only what looks at its front
+// (docs/pipeline-decisions.md, "A surface occludes what looks at its front") a cone is no longer
+// stopped by its own plane and the error is 0.0008 either way, at any height of the plane in its
+// voxel. Beside a low kerb the metric is high, so the floor's irradiance keeps its contact
+// darkening (within 3 % of the bias off).
 double plane_irradiance_error(const ImageSnapshot& irradiance, const ImageSnapshot& normal, glm::vec3 exact) {
     double num = 0, den = 0;
     for (uint32_t y = 0; y < irradiance.height; ++y)
@@ -365,7 +369,7 @@ double plane_irradiance_error(const ImageSnapshot& irradiance, const ImageSnapsh
     return std::sqrt(num / std::max(den, 1e-20));
 }
 
-TEST_F(ScreenOcclusionTest, CurvatureBiasLowersPlaneErrorAndKeepsCornerOcclusion) {
+TEST_F(ScreenOcclusionTest, CurvatureBiasKeepsThePlaneExactAndTheCornerOcclusion) {
     Scene plane;
     plane.name = "test-plane";
     plane.materials = {{"white", glm::vec3(0.5f), glm::vec3(0.0f)}};
@@ -391,7 +395,9 @@ TEST_F(ScreenOcclusionTest, CurvatureBiasLowersPlaneErrorAndKeepsCornerOcclusion
     const double error_on = plane_irradiance_error(snapshot_image(on->screen_diffuse()->irradiance()),
                                                    snapshot_image(on->gbuffer().normal), exact);
     std::printf("plane irradiance relative RMSE: bias off %.4f, curvature bias on %.4f\n", error_off, error_on);
-    EXPECT_LT(error_on, 0.7 * error_off);
+    EXPECT_LT(error_off, 0.01);
+    EXPECT_LT(error_on, 0.01);
+    EXPECT_LT(error_on, error_off + 0.001);
 
     // A kerb 0.3 m high beside the floor: a bias of 1.5 voxels (0.6 m) would start the cones above
     // it and lose its contact darkening; the metric (occluded fraction) keeps the bias low there.
