@@ -144,7 +144,8 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.q = {}
-        for scene in ["probe:sun", "probe:sky", "probe:point-light", "probe:area-light", "probe:sealed-box-2", "cornell"]:
+        for scene in ["probe:sun", "probe:sky", "probe:point-light", "probe:area-light", "probe:sealed-box-2",
+                      "probe:furnace", "cornell"]:
             out = os.path.join(cls.tmp.name, scene.replace(":", "-"))
             r = conescope("quality", "--scene", scene, "--size", "64x36", "--frames", "40", "--spp", "16", "--out", out)
             assert r.returncode == 0, f"{scene}: {r.stderr}"
@@ -182,26 +183,34 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         self.assertLess(irr["relative_rmse"], 0.15)
 
     def test_leak_through_two_voxel_walls(self):
-        # The target: under 1 %. 0.15 % at 160x90 with cones sampling voxels half their footprint
-        # (1.3 % with voxels of the footprint's size, 3.3 % before the linear crossing count).
+        # The target: under 1 %. 0.37 % at 64x36 (0.16 % while a surface's back occluded too;
+        # 1.3 % with voxels of the footprint's size, 3.3 % before the linear crossing count).
         self.assertLess(self.q["probe:sealed-box-2"]["probe"]["leak"]["fraction_conescope"], 0.01)
 
     def test_courtyard_regions(self):
-        # Against the reference, at 96x54 (160x90 in brackets): sunlit floor 0.842 (0.838),
-        # shadowed floor 0.419 (0.416), covered walls 0.119 (0.125). The targets (within 10, 25
-        # and 25 %) are not met (README "Quality"); the sunlit and shadowed bounds fail if cones
-        # go back to voxels of their footprint's size (tried: 0.772, 0.193, 0.144 at 96x54); the
-        # covered walls' lower bound only catches light lost on the way.
+        # Against the reference, at 96x54: sunlit floor 0.893, shadowed floor 0.618, covered
+        # walls 0.394. The targets (within 10, 25 and 25 %) are not met (README "Quality"). Each
+        # lower bound fails if a surface's back goes back to occluding (tried: 0.846, 0.428,
+        # 0.116); with cones sampling voxels of their footprint's size as well it was 0.772,
+        # 0.193, 0.144.
         ratio = {g["name"]: g["ratio"] for g in self.q["probe:courtyard"]["probe"]["regions"]}
-        self.assertGreater(ratio["sunlit-floor"], 0.80)
+        self.assertGreater(ratio["sunlit-floor"], 0.86)
         self.assertLess(ratio["sunlit-floor"], 1.10)
-        self.assertGreater(ratio["shadowed-floor"], 0.35)
+        self.assertGreater(ratio["shadowed-floor"], 0.52)
         self.assertLess(ratio["shadowed-floor"], 1.25)
-        self.assertGreater(ratio["covered-walls"], 0.08)
+        self.assertGreater(ratio["covered-walls"], 0.28)
         self.assertLess(ratio["covered-walls"], 1.25)
 
+    def test_furnace_bounces(self):
+        # The white furnace (exact final 2): bounce-1 0.822 and bounce-2 0.727 of the path
+        # tracer at 64x36. Both fail with a face lit about its own axis instead of its surface's
+        # normal (tried: 0.648, 0.569) or with a surface's back occluding (0.687, 0.517).
+        self.assertGreater(self.stage("probe:furnace", "bounce-1")["mean_ratio"], 0.75)
+        self.assertGreater(self.stage("probe:furnace", "bounce-2")["mean_ratio"], 0.65)
+        self.assertLess(self.stage("probe:furnace", "final")["mean_ratio"], 1.05)
+
     def test_cornell_irradiance(self):
-        # 0.735 of the reference at 160x90 (0.10 before). The target, within 5 %, is not met.
+        # 0.827 of the reference at 64x36 (0.10 before issue 12). The target, within 5 %, is not met.
         self.assertGreater(self.stage("cornell", "irradiance")["mean_ratio"], 0.6)
         self.assertLess(self.stage("cornell", "irradiance")["mean_ratio"], 1.05)
 
