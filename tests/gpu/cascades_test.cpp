@@ -225,7 +225,8 @@ TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
     std::printf("sealed box, 0.4 m walls: leaked fraction (inside / outside radiance) = %.4f\n", thick);
     EXPECT_LT(thick, 0.001);
     // Walls one voxel of level 1 thick (0.2 m): the trilinear smear of a one-voxel wall still adds
-    // up to one crossing (cone_march), so little gets through: measured 0.0093 (0.0216 before).
+    // up to one crossing (cone_march), so little gets through: measured 0.0016 (0.0093 while a
+    // surface's back occluded too, 0.0216 before the linear crossing count).
     const double thin = sealed_room_leak(*this, 0.2f);
     std::printf("sealed box, 0.2 m walls: leaked fraction (inside / outside radiance) = %.4f\n", thin);
     EXPECT_LT(thin, 0.015);
