@@ -54,8 +54,9 @@ struct Mesh {
     std::string name;
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;  // triangle list, 3 per triangle, each < vertices.size()
-    // Static meshes never move (voxelized once per level, P7). Dynamic meshes follow `path`
-    // and are re-voxelized in the levels they touch.
+    // Static meshes never move (voxelized once per level, P7). Dynamic meshes follow `path`;
+    // they are drawn but not voxelized (P7 voxelizes static geometry only): they occlude the
+    // cones through their baked SH visibility (P21, pass dynamic-occlusion).
     bool dynamic = false;
     Path path;
 
