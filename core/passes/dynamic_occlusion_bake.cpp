@@ -9,20 +9,7 @@
 #include <limits>
 #include <thread>
 
-#include "shaders/shared/prelude.h"
-
-// The shaders' SH basis, compiled here (internal linkage: tests include the same file).
-namespace cs {
-namespace {
-namespace shv {
-using namespace cs::glsl;
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"  // this file uses a few of them
-#include "shaders/shared/sh_visibility.glsl"
-#pragma GCC diagnostic pop
-}  // namespace shv
-}  // namespace
-}  // namespace cs
+#include "shaders/shared/sh_visibility_cpp.h"
 
 namespace cs {
 

@@ -12,11 +12,8 @@
 #include "core/snapshot.h"
 #include "gpu/gpu_test.h"
 #include "gpu/test_scenes.h"
+#include "shaders/shared/sh_visibility_cpp.h"
 
-namespace cs::shv {
-using namespace cs::glsl;
-#include "shaders/shared/sh_visibility.glsl"
-}  // namespace cs::shv
 
 namespace cs::test {
 namespace {

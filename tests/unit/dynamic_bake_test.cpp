@@ -11,20 +11,7 @@
 
 #include "core/passes/dynamic_occlusion_bake.h"
 #include "core/render/scene_gpu.h"
-#include "shaders/shared/prelude.h"
-
-// Internal linkage: sh_visibility_test.cpp, in the same binary, includes it too.
-namespace cs {
-namespace {
-namespace shv {
-using namespace cs::glsl;
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"  // this file uses a few of them
-#include "shaders/shared/sh_visibility.glsl"
-#pragma GCC diagnostic pop
-}  // namespace shv
-}  // namespace
-}  // namespace cs
+#include "shaders/shared/sh_visibility_cpp.h"
 
 namespace cs {
 namespace {

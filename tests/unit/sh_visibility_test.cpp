@@ -10,12 +10,7 @@
 #include <vector>
 
 #include "core/cascades/cascade_config.h"
-#include "shaders/shared/prelude.h"
-
-namespace cs::shv {
-using namespace cs::glsl;
-#include "shaders/shared/sh_visibility.glsl"
-}  // namespace cs::shv
+#include "shaders/shared/sh_visibility_cpp.h"
 
 namespace cs {
 namespace {

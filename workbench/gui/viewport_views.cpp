@@ -11,13 +11,10 @@
 #include "core/passes/screen_occlusion.h"
 #include "core/snapshot.h"
 #include "views/view.h"
+#include "shaders/shared/sh_visibility_cpp.h"
 
 namespace cs {
 
-namespace shv {
-using namespace cs::glsl;
-#include "shaders/shared/sh_visibility.glsl"
-}  // namespace shv
 
 namespace {
 
