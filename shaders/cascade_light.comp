@@ -132,7 +132,7 @@ void main() {
         PointLightSeen light = point_light_seen(i, p, origin, l, start, 0.5 * voxel);
         for (int f = 0; f < 6; ++f) e_lights[f] += light.irradiance * max(dot(lit_normal[f], light.direction), 0.0);
     }
-    // Emitters: nothing from a triangle within the voxel (its own emitter's voxel).
+    // Emitters: nothing from a triangle that passes through the voxel (its own emitter).
     for (uint i = 0u; i < emitter_cluster_count(); ++i) {
         vec3 unshadowed[6];
         float brightest = 0.0;

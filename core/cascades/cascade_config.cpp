@@ -18,6 +18,9 @@ const ChoiceParam kSchedule{"cascades.schedule", "ctz", {"ctz", "round-robin", "
                             "round-robin, or all every frame"};
 const FloatParam kFarSplit{"cascades.far_split", 4.0, 1.0, 32.0,
                            "distance, in voxels of the level, where the far-cone texture takes over (P14, P18)"};
+const FloatParam kCentreAhead{"cascades.centre_ahead", 0.0, 0.0, 1000.0,
+                              "metres along the view direction the levels are centred (P1: 0, the eye); for a "
+                              "camera that looks at a small scene from outside it, so level 0 holds what is seen"};
 const BoolParam kPaused{"cascades.paused", false,
                         "skip every cascade-update pass; the cascades keep their state (benchmarks, inspection)",
                         Liveness::Live};
@@ -38,6 +41,7 @@ void declare_cascade_params(ParamRegistry& p) {
     kRatio.declare(p);
     kSchedule.declare(p);
     kFarSplit.declare(p);
+    kCentreAhead.declare(p);
     kPaused.declare(p);
     kFreezeLight.declare(p);
     kBoostScale.declare(p);
@@ -52,6 +56,7 @@ CascadeConfig cascade_config_from(const ParamRegistry& p) {
     c.ratio = kRatio.read(p);
     c.schedule = kSchedule.choices[kSchedule.read(p)];
     c.far_split_voxels = kFarSplit.read(p);
+    c.centre_ahead = kCentreAhead.read(p);
     c.debug_freeze_light = kFreezeLight.read(p);
     c.boost_scale = kBoostScale.read(p);
     c.boost_limit = kBoostLimit.read(p);
@@ -70,6 +75,13 @@ std::vector<int> levels_for_frame(const std::string& schedule, uint64_t frame, i
     if (schedule == "round-robin") return {int(frame % uint64_t(count))};
     const uint32_t mask = ~((1u << (count - 1)) - 1u);  // caps the result at count - 1
     return {std::countr_zero(uint32_t(frame) | mask)};
+}
+
+glm::vec3 cascade_centre(const CascadeConfig& config, const glm::vec3& eye, const glm::vec3& view_direction) {
+    if (config.centre_ahead == 0.0f) return eye;
+    const float length = glm::length(view_direction);
+    if (!(length > 0.0f)) return eye;  // a degenerate camera has no direction to move along
+    return eye + view_direction * (config.centre_ahead / length);
 }
 
 glm::ivec3 level_min_index(const CascadeConfig& config, int level, const glm::vec3& camera) {

@@ -24,6 +24,7 @@ struct CascadeConfig {
     float boost_scale = 10.0f;     // bounce.boost_scale (P11)
     float boost_limit = 0.5f;      // bounce.boost_limit (P11)
     float far_split_voxels = 4.0f; // cascades.far_split: where the far-cone texture (P14) starts, in voxels of the level
+    float centre_ahead = 0.0f;     // cascades.centre_ahead: metres along the view direction the levels are centred
     bool debug_freeze_light = false;  // cascades.debug_freeze_light: DEBUG, skip light transport (inspect scrolling)
 
     float level_voxel_size(int level) const;
@@ -46,6 +47,10 @@ std::vector<int> levels_for_frame(const std::string& schedule, uint64_t frame, i
 
 // P1, P6(1): the min corner, in whole voxels of `level`, of a level centred on `camera`.
 glm::ivec3 level_min_index(const CascadeConfig& config, int level, const glm::vec3& camera);
+
+// P1: the point the levels are centred on: the eye, as in the talk, moved `centre_ahead` metres
+// along the view direction (docs/pipeline-decisions.md, "Cascades centred ahead of the eye").
+glm::vec3 cascade_centre(const CascadeConfig& config, const glm::vec3& eye, const glm::vec3& view_direction);
 
 // P15: the 16 cones' half aperture, as its cosine: 16 caps of 2 pi (1 - 0.875) sr each cover the
 // 4 pi of the sphere once.

@@ -122,7 +122,8 @@ void Renderer::render_frame(double t_seconds) {
         const CascadeLiveSettings live = CascadeLiveSettings::read(params_);
         cascades_->set_debug_freeze_light(live.freeze_light);
         cascades_->set_paused(live.paused);
-        cascades_->prepare_frame(slot, frame, camera_.eye);
+        cascades_->prepare_frame(slot, frame,
+                                 cascade_centre(cascades_->config(), camera_.eye, camera_.target - camera_.eye));
         cascade_levels_per_frame_.push_back(cascades_->updated_levels());
     }
     gbuffer_pass_->set_time(t_seconds);

@@ -92,6 +92,10 @@ Scene make_cornell_scene() {
     // The box is 0.56 m across: level 0 voxels of 2 cm (a 0.64 m level) resolve it; the
     // default 0.4 m is for the town. A scene's params apply before --set.
     scene.params.push_back({"cascades.voxel_size", "0.02"});
+    // The published camera stands 0.8 m outside the box: centred on the eye, level 0 would hold
+    // only air and the box would fall in the 8-16 cm levels. Centred on the box (1.08 m ahead),
+    // level 0 holds the whole box (docs/pipeline-decisions.md, "Cascades centred ahead of the eye").
+    scene.params.push_back({"cascades.centre_ahead", "1.08"});
     scene.materials = {
         {"white", kWhite, glm::vec3(0.0f)},
         {"red", kRed, glm::vec3(0.0f)},

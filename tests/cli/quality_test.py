@@ -202,17 +202,27 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         self.assertLess(ratio["covered-walls"], 1.25)
 
     def test_furnace_bounces(self):
-        # The white furnace (exact final 2): bounce-1 0.822 and bounce-2 0.727 of the path
+        # The white furnace (exact final 2): bounce-1 0.863 and bounce-2 0.764 of the path
         # tracer at 64x36. Both fail with a face lit about its own axis instead of its surface's
-        # normal (tried: 0.648, 0.569) or with a surface's back occluding (0.687, 0.517).
-        self.assertGreater(self.stage("probe:furnace", "bounce-1")["mean_ratio"], 0.75)
-        self.assertGreater(self.stage("probe:furnace", "bounce-2")["mean_ratio"], 0.65)
+        # normal (tried: 0.648, 0.569), with a surface's back occluding (0.687, 0.517), and
+        # bounce-1 with a voxel's emitter light leaving out every triangle whose plane, rather
+        # than the triangle itself, comes within 0.87 voxel (0.822, 0.727).
+        self.assertGreater(self.stage("probe:furnace", "bounce-1")["mean_ratio"], 0.84)
+        self.assertGreater(self.stage("probe:furnace", "bounce-2")["mean_ratio"], 0.74)
         self.assertLess(self.stage("probe:furnace", "final")["mean_ratio"], 1.05)
 
     def test_cornell_irradiance(self):
-        # 0.827 of the reference at 64x36 (0.10 before issue 12). The target, within 5 %, is not met.
+        # 0.871 of the reference at 64x36 (0.10 before issue 12). The target, within 5 %, is not met.
         self.assertGreater(self.stage("cornell", "irradiance")["mean_ratio"], 0.6)
         self.assertLess(self.stage("cornell", "irradiance")["mean_ratio"], 1.05)
+
+    def test_cornell_bounces(self):
+        # bounce-1 0.954 and bounce-2 0.814 of the reference at 64x36, with the cascades centred
+        # 1.08 m ahead of the published camera (the scene's cascades.centre_ahead), so level 0
+        # holds the box; centred on the eye, the box falls in the 8-16 cm levels: 0.742, 0.635.
+        self.assertGreater(self.stage("cornell", "bounce-1")["mean_ratio"], 0.85)
+        self.assertLess(self.stage("cornell", "bounce-1")["mean_ratio"], 1.10)
+        self.assertGreater(self.stage("cornell", "bounce-2")["mean_ratio"], 0.72)
 
 
 class LeakProbe(unittest.TestCase):

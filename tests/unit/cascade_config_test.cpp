@@ -89,5 +89,23 @@ TEST(CascadeLevels, SizesAndSnapping) {
     EXPECT_EQ(level_min_index(c, 1, {0.41f, 0.0f, 0.0f}), glm::ivec3(-16));
 }
 
+TEST(CascadeLevels, CentredOnTheEyeOrAheadOfIt) {
+    CascadeConfig c;
+    const glm::vec3 eye(1.0f, 2.0f, 3.0f);
+    // The talk's placement: on the eye, whatever the view direction.
+    EXPECT_EQ(cascade_centre(c, eye, {0.0f, 0.0f, -5.0f}), eye);
+    // cascades.centre_ahead metres along the view direction, whatever its length.
+    c.centre_ahead = 1.5f;
+    const glm::vec3 ahead = cascade_centre(c, eye, {0.0f, 0.0f, -5.0f});
+    EXPECT_FLOAT_EQ(ahead.x, 1.0f);
+    EXPECT_FLOAT_EQ(ahead.y, 2.0f);
+    EXPECT_FLOAT_EQ(ahead.z, 1.5f);
+    const glm::vec3 diagonal = cascade_centre(c, eye, {3.0f, 4.0f, 0.0f});
+    EXPECT_FLOAT_EQ(diagonal.x, 1.9f);
+    EXPECT_FLOAT_EQ(diagonal.y, 3.2f);
+    // A camera whose target is its eye has no direction: the levels stay on the eye.
+    EXPECT_EQ(cascade_centre(c, eye, glm::vec3(0.0f)), eye);
+}
+
 }  // namespace
 }  // namespace cs::test
