@@ -13,7 +13,11 @@
 //   bounce       = albedo / pi * E[direct]            (first bounce)
 //   second       = albedo / pi * E[bounce]            (second bounce)
 //   boost        = min(scale * max(second - bounce, 0), limit * second)   (P11)
-//   bounce-bounce= input + direct + bounce + second + boost
+//   bounce-bounce= input + direct + bounce + second + boost              (bounce.infinite off: the talk)
+//   bounce-bounce= input + albedo / pi * (E_sun + E_points + E_emitters + E[sky + bounce-bounce])
+//                                                                        (bounce.infinite on)
+// With bounce.infinite, Bounce-Bounce is a radiosity iteration across steps: each update of
+// the level adds one more bounce, converging to all of them (docs/pipeline-decisions.md).
 // Stored premultiplied by the face's occlusion (cascade_types.h). Everything read is last
 // step's (the `*_current` textures); results go to `*_next` and are copied back afterwards, so
 // a step never reads its own output (P10: no feedback).
@@ -35,6 +39,7 @@ layout(set = 0, binding = 10) uniform Frame { FrameConstants frame; };
 layout(set = 0, binding = 11) readonly buffer Lights { GpuPointLight lights[]; };
 layout(set = 0, binding = 12) readonly buffer EmitterClusters { uvec4 emitter_header; GpuEmitterCluster emitter_clusters[]; };
 layout(set = 0, binding = 13) readonly buffer EmitterTriangles { GpuEmitterTriangle emitter_triangles[]; };
+layout(set = 0, binding = 14) uniform sampler3D tex_bounce_bounce;
 layout(push_constant) uniform Push { CascadePush push; };
 
 #include "shared/cascade.glsl"
@@ -45,11 +50,13 @@ const float PI = 3.14159265358979;
 #include "shared/direct_light.glsl"
 
 // What the light pass's cones sample per step (cone_trace.glsl's cone_march): the 3 faces seen,
-// of occlusion alone (the sun) or also of the three lights the step gathers (P10).
+// of occlusion alone (the sun) or also of the lights the step gathers (P10).
+bool gathers_bounce_bounce() { return cascade.bounce.w > 0.5; }
+
 ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
-    // Each of the three lights goes through seen_through_faces() with the same occlusion; the
-    // returned opacity is the same for all three.
-    vec4 si[3], sd[3], sb[3];
+    // Each light goes through seen_through_faces() with the same occlusion; the returned
+    // opacity is the same for all.
+    vec4 si[3], sd[3], sb[3], sbb[3];
     for (int a = 0; a < 3; ++a) {
         vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
         float occlusion = textureLod(tex_occlusion, uvw, 0.0).r;
@@ -57,6 +64,7 @@ ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
         si[a] = vec4(light ? textureLod(tex_input, uvw, 0.0).rgb : vec3(0.0), occlusion);
         sd[a] = vec4(light ? textureLod(tex_direct, uvw, 0.0).rgb : vec3(0.0), occlusion);
         sb[a] = vec4(light ? textureLod(tex_bounce, uvw, 0.0).rgb : vec3(0.0), occlusion);
+        sbb[a] = vec4(light && gathers_bounce_bounce() ? textureLod(tex_bounce_bounce, uvw, 0.0).rgb : vec3(0.0), occlusion);
     }
     vec4 input_seen = seen_through_faces(ray.direction, ray.face_weights, si[0], si[1], si[2]);
     ConeFetch f = cone_fetch_occlusion(input_seen.a);
@@ -64,6 +72,8 @@ ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
         f.radiance = input_seen.rgb;
         f.radiance1 = seen_through_faces(ray.direction, ray.face_weights, sd[0], sd[1], sd[2]).rgb;
         f.radiance2 = seen_through_faces(ray.direction, ray.face_weights, sb[0], sb[1], sb[2]).rgb;
+        if (gathers_bounce_bounce())
+            f.radiance3 = seen_through_faces(ray.direction, ray.face_weights, sbb[0], sbb[1], sbb[2]).rgb;
     }
     return f;
 }
@@ -109,19 +119,24 @@ void main() {
     vec3 origin = p + (length(normal_sum) > 1e-3 ? normalize(normal_sum) : vec3(0.0)) * 0.5 * voxel;
 
     // Input Light gathered (plus the sky through what is left of a cone that escapes), Direct
-    // and Bounce Light of the previous step.
+    // and Bounce Light of the previous step; with bounce.infinite, also the previous step's
+    // Bounce-Bounce (plus the sky): everything the surfaces around send, every bounce (their
+    // Bounce-Bounce holds their own emission where emitters are not lights, so Input is not
+    // added to it again).
     vec3 gathered_input[CASCADE_DIRECTIONS];
     vec3 gathered_direct[CASCADE_DIRECTIONS];
     vec3 gathered_bounce[CASCADE_DIRECTIONS];
+    vec3 gathered_all[CASCADE_DIRECTIONS];
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
         ConeResult cone = cone_march(cone_ray(origin, cascade.directions[i].xyz, i, cascade.cone.x, l, start, cascade.cone.w),
                                      CONE_FETCH_LIGHT);
         // Emitters that are lights come in below, each through its own cone: their voxels' Input
         // is not gathered too.
-        gathered_input[i] = emitters_are_lights() ? vec3(0.0) : cone.radiance;
-        if (cone.escaped) gathered_input[i] += cone.transmittance * cascade.sky_radiance.rgb;
+        vec3 sky = cone.escaped ? cone.transmittance * cascade.sky_radiance.rgb : vec3(0.0);
+        gathered_input[i] = (emitters_are_lights() ? vec3(0.0) : cone.radiance) + sky;
         gathered_direct[i] = cone.radiance1;
         gathered_bounce[i] = cone.radiance2;
+        gathered_all[i] = cone.radiance3 + sky;
     }
     // The sun and the point lights, each through one narrow cone (direct_light.glsl). A point
     // light closer than half a voxel is taken at half a voxel (it lights the voxel, not a point).
@@ -156,7 +171,7 @@ void main() {
         float coverage = textureLod(tex_occlusion, uvw, 0.0).r;
         // Its own emission, unless emitters are lights (then the pixel adds it directly).
         vec3 own_input = emitters_are_lights() ? vec3(0.0) : textureLod(tex_input, uvw, 0.0).rgb;
-        vec3 e_input = vec3(0.0), e_direct = vec3(0.0), e_bounce = vec3(0.0);
+        vec3 e_input = vec3(0.0), e_direct = vec3(0.0), e_bounce = vec3(0.0), e_all = vec3(0.0);
         float wsum = 0.0;
         for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
             float w = max(dot(cascade.directions[i].xyz, n), 0.0);
@@ -164,14 +179,21 @@ void main() {
             e_input += w * gathered_input[i];
             e_direct += w * gathered_direct[i];
             e_bounce += w * gathered_bounce[i];
+            e_all += w * gathered_all[i];
         }
         float norm = wsum > 0.0 ? PI / wsum : 0.0;
         vec3 direct = albedo / PI * (e_lights[f] + e_input * norm);
         vec3 bounce = albedo / PI * (e_direct * norm);
         vec3 second = albedo / PI * (e_bounce * norm);
-        vec3 boost = min(cascade.bounce.x * max(second - bounce, vec3(0.0)), cascade.bounce.y * second);
+        vec3 every_bounce;
+        if (gathers_bounce_bounce()) {
+            every_bounce = albedo / PI * (e_lights[f] + e_all * norm);
+        } else {
+            vec3 boost = min(cascade.bounce.x * max(second - bounce, vec3(0.0)), cascade.bounce.y * second);
+            every_bounce = direct + bounce + second + boost;
+        }
         imageStore(out_direct, t, vec4(coverage * direct, 0.0));
         imageStore(out_bounce, t, vec4(coverage * bounce, 0.0));
-        imageStore(out_bounce_bounce, t, vec4(own_input + coverage * (direct + bounce + second + boost), 0.0));
+        imageStore(out_bounce_bounce, t, vec4(own_input + coverage * every_bounce, 0.0));
     }
 }

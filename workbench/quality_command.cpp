@@ -37,6 +37,8 @@ const StagePair kStagePairs[] = {
     {"final", ReferenceStage::Final, "combine: albedo / pi * cone-traced irradiance + emission"},
     {"direct", ReferenceStage::Direct, "view.shading=preview-direct: unshadowed sun, open sky and point lights"},
     {"irradiance", ReferenceStage::Irradiance, "screen trace, upscaled: sun cone + 16 cones gathering Bounce-Bounce + sky"},
+    {"lights", ReferenceStage::IrradianceDirect,
+     "trace.debug_light=lights: the sun, point lights and emitters through their shadow cones, nothing gathered"},
     {"bounce-1", ReferenceStage::IrradianceBounce1, "trace.debug_light=direct: cones gathering the Direct Light texture"},
     {"bounce-2", ReferenceStage::IrradianceBounce2, "trace.debug_light=bounce: cones gathering the Bounce Light texture"},
 };
@@ -257,7 +259,8 @@ int quality_command(const QualityOptions& o) {
             conescope[name] = snapshot_image(irradiance ? renderer.screen_diffuse()->irradiance() : renderer.radiance());
             return session.params.set(param, before);
         };
-        for (auto [name, value, irradiance] : {std::tuple{"bounce-1", "direct", true}, std::tuple{"bounce-2", "bounce", true},
+        for (auto [name, value, irradiance] : {std::tuple{"lights", "lights", true}, std::tuple{"bounce-1", "direct", true},
+                                               std::tuple{"bounce-2", "bounce", true},
                                                std::tuple{"direct", "preview-direct", false}})
             if (auto s = one_frame(name, value, irradiance); !s) {
                 std::fprintf(stderr, "conescope quality: %s\n", s.error().message.c_str());

@@ -31,6 +31,9 @@ const BoolParam kFreezeLight{"cascades.debug_freeze_light", false,
 const FloatParam kBoostScale{"bounce.boost_scale", 10.0, 0.0, 100.0,
                              "P11: bounce_diff = min(scale * max(second - first, 0), ...)"};
 const FloatParam kBoostLimit{"bounce.boost_limit", 0.5, 0.0, 10.0, "P11: ... limit * second bounce)"};
+const BoolParam kInfinite{"bounce.infinite", true,
+                          "Bounce-Bounce gathers last step's Bounce-Bounce (every bounce, one more per update of the "
+                          "level); false: the talk's direct + 1st + 2nd bounce + the P11 boost"};
 
 }  // namespace
 
@@ -46,6 +49,7 @@ void declare_cascade_params(ParamRegistry& p) {
     kFreezeLight.declare(p);
     kBoostScale.declare(p);
     kBoostLimit.declare(p);
+    kInfinite.declare(p);
 }
 
 CascadeConfig cascade_config_from(const ParamRegistry& p) {
@@ -60,6 +64,7 @@ CascadeConfig cascade_config_from(const ParamRegistry& p) {
     c.debug_freeze_light = kFreezeLight.read(p);
     c.boost_scale = kBoostScale.read(p);
     c.boost_limit = kBoostLimit.read(p);
+    c.infinite_bounces = kInfinite.read(p);
     return c;
 }
 

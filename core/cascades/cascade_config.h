@@ -23,6 +23,7 @@ struct CascadeConfig {
     std::string schedule = "ctz";  // cascades.schedule: ctz | round-robin | all
     float boost_scale = 10.0f;     // bounce.boost_scale (P11)
     float boost_limit = 0.5f;      // bounce.boost_limit (P11)
+    bool infinite_bounces = true;  // bounce.infinite: Bounce-Bounce gathers last step's Bounce-Bounce instead of P11
     float far_split_voxels = 4.0f; // cascades.far_split: where the far-cone texture (P14) starts, in voxels of the level
     float centre_ahead = 0.0f;     // cascades.centre_ahead: metres along the view direction the levels are centred
     bool debug_freeze_light = false;  // cascades.debug_freeze_light: DEBUG, skip light transport (inspect scrolling)

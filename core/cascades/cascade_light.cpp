@@ -22,7 +22,8 @@ void Cascades::make_light() {
         .uniform(10, frame_constants_.slots)
         .storage_buffer(11, scene_.lights(), BufferAccess::StorageRead)
         .storage_buffer(12, scene_.emitter_clusters(), BufferAccess::StorageRead)
-        .storage_buffer(13, scene_.emitter_triangles(), BufferAccess::StorageRead);
+        .storage_buffer(13, scene_.emitter_triangles(), BufferAccess::StorageRead)
+        .sampled_image(14, t.bounce_bounce, linear_);
     make_cascade_pipeline(ctx_, "cascade_light.comp", pass);
 }
 

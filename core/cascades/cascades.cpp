@@ -136,7 +136,8 @@ void Cascades::prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& cam
     for (int i = 0; i < kCascadeDirections; ++i) c.directions[i] = glm::vec4(dirs[size_t(i)], 4.0f * kPi / 16.0f);
     c.info = glm::uvec4(uint32_t(config_.count), uint32_t(config_.resolution), 0u, uint32_t(frame));
     c.cone = glm::vec4(kConeTanHalf, 1.0f, config_.far_split_voxels, 2.0f * config_.level_extent(config_.count - 1));
-    c.bounce = glm::vec4(config_.boost_scale, config_.boost_limit, 1.0f / std::log2(config_.ratio), 0.0f);
+    c.bounce = glm::vec4(config_.boost_scale, config_.boost_limit, 1.0f / std::log2(config_.ratio),
+                         config_.infinite_bounces ? 1.0f : 0.0f);
     const Sun& sun = scene_desc_.sun;
     const bool sun_on = glm::length(sun.direction) > 0.0f && glm::length(sun.irradiance) > 0.0f;
     c.sun_direction = glm::vec4(sun_on ? glm::normalize(sun.direction) : glm::vec3(0, 1, 0), sun_on ? 1.0f : 0.0f);

@@ -20,10 +20,11 @@ const BoolParam kNearFar{"trace.near_far", true, "near cone + far-cone texture (
                          Liveness::Live};
 // The order of the choices is ScreenTraceSettings::Light's.
 const ChoiceParam kDebugLight{
-    "trace.debug_light", "bounce-bounce", {"bounce-bounce", "direct", "bounce"},
+    "trace.debug_light", "bounce-bounce", {"bounce-bounce", "direct", "bounce", "lights"},
     "DEBUG: the light texture the cones gather (P9): bounce-bounce (the pipeline: every bounce), direct (the first "
-    "bounce at the pixel alone) or bounce (the second alone); other than bounce-bounce it takes the 3-face, "
-    "full-length cone path and leaves out the sun and the sky",
+    "bounce at the pixel alone) or bounce (the second alone), which take the 3-face, full-length cone path and "
+    "leave out the sun and the sky; or lights: no cones, the sun, point lights and emitters alone through their "
+    "shadow cones (the direct irradiance)",
     Liveness::Live};
 const FloatParam kDepthTolerance{"trace.upscale_depth_tolerance", 0.05, 0.0, 1.0,
                                  "upscale: a low-resolution sample counts if its view depth is within this fraction",
@@ -87,7 +88,10 @@ ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades
     make_combine();
 }
 
-size_t ScreenDiffuse::gathered_light() const { return size_t(settings_.light); }
+// Binding 6's candidate: the light texture the cones gather (with Lights they gather none).
+size_t ScreenDiffuse::gathered_light() const {
+    return settings_.light == ScreenTraceSettings::Light::Lights ? 0 : size_t(settings_.light);
+}
 
 uint32_t ScreenDiffuse::fail_count(uint32_t slot) const {
     uint32_t count;

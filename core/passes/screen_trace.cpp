@@ -35,10 +35,12 @@ gpu::TracePush ScreenDiffuse::trace_push(uint32_t width, uint32_t height) const 
     uint32_t flags = 0;
     // The pre-combined and far-cone textures hold Bounce-Bounce only: a debug light takes the
     // 3-face path over the whole cone, which reads the light texture bound in their place.
-    const bool debug_light = settings_.light != ScreenTraceSettings::Light::BounceBounce;
+    using Light = ScreenTraceSettings::Light;
+    const bool debug_light = settings_.light == Light::Direct || settings_.light == Light::Bounce;
     if (settings_.precombined && !debug_light) flags |= TRACE_PRECOMBINED;
     if (settings_.near_far && !debug_light) flags |= TRACE_NEAR_FAR;
     if (debug_light) flags |= TRACE_BOUNCE_ONLY;
+    if (settings_.light == Light::Lights) flags |= TRACE_LIGHTS_ONLY;
     gpu::TracePush p;
     p.size = glm::uvec4(width, height, scale_, flags);
     p.params = glm::vec4(settings_.bias_voxels, cascades_.config().far_split_voxels, settings_.upscale_depth_tolerance,

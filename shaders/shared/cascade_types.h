@@ -33,7 +33,7 @@ struct CascadeConstants {
     vec4 directions[CASCADE_DIRECTIONS];      // P15: xyz unit cone axis; w: cone solid angle (sr)
     uvec4 info;          // x: level count, y: resolution R, z: level recorded now (push constant overrides), w: frame
     vec4 cone;           // x: tan(half aperture) of the 16 cones, y: trace bias (voxels), z: near/far split (voxels), w: max distance (m)
-    vec4 bounce;         // x: P11 boost scale (10), y: P11 boost limit (0.5), z: 1 / log2(cascades.ratio) (level lookup), w: unused
+    vec4 bounce;         // x: P11 boost scale (10), y: P11 boost limit (0.5), z: 1 / log2(cascades.ratio) (level lookup), w: 1 = bounce.infinite
     vec4 sun_direction;  // xyz: towards the sun; w: 1 if the sun is on
     vec4 sun_irradiance; // rgb: W/m^2 at normal incidence; w: tan of the sun's angular radius (the sun cones' aperture)
     vec4 sky_radiance;   // rgb

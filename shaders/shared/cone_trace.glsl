@@ -45,13 +45,14 @@ struct ConeStep {
 };
 
 // What one step sampled: the rate at which the cone crosses the voxel's surfaces per voxel of
-// length (`occlusion`, seen_through_faces()) and up to three radiances premultiplied by it
+// length (`occlusion`, seen_through_faces()) and up to four radiances premultiplied by it
 // (P10: one trace, several textures; unused ones are 0).
 struct ConeFetch {
     float occlusion;
     vec3 radiance;
     vec3 radiance1;
     vec3 radiance2;
+    vec3 radiance3;
 };
 
 // What the cone gathered, front to back.
@@ -59,6 +60,7 @@ struct ConeResult {
     vec3 radiance;  // sum over steps of transmittance in front * the step's opacity * its radiance
     vec3 radiance1;
     vec3 radiance2;
+    vec3 radiance3;
     float transmittance;  // what the cone lets through
     float opacity;        // 1 - transmittance (the far-cone texture's alpha)
     bool escaped;         // the cone left the top cascade or reached its end: the sky shows through
@@ -88,6 +90,7 @@ ConeFetch cone_fetch_occlusion(float occlusion) {
     f.radiance = vec3(0.0f);
     f.radiance1 = vec3(0.0f);
     f.radiance2 = vec3(0.0f);
+    f.radiance3 = vec3(0.0f);
     return f;
 }
 
@@ -119,6 +122,7 @@ ConeResult cone_march(ConeRay ray, int what) {
     res.radiance = vec3(0.0f);
     res.radiance1 = vec3(0.0f);
     res.radiance2 = vec3(0.0f);
+    res.radiance3 = vec3(0.0f);
     res.escaped = false;
     float transmittance = 1.0f;
     float crossed = 0.0f;  // surfaces crossed so far (sum of rate x step in voxels)
@@ -147,6 +151,7 @@ ConeResult cone_march(ConeRay ray, int what) {
             res.radiance += k * s.radiance;
             res.radiance1 += k * s.radiance1;
             res.radiance2 += k * s.radiance2;
+            res.radiance3 += k * s.radiance3;
         }
         t += step_voxels * level_voxel(at.level);
     }

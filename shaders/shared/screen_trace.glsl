@@ -83,7 +83,7 @@ PixelLight irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_v
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
         gathered.cone[i] = 0.0;
         float w = max(dot(cascade.directions[i].xyz, n), 0.0);
-        if (w <= 0.0) continue;
+        if (w <= 0.0 || (flags & TRACE_LIGHTS_ONLY) != 0u) continue;
         vec3 radiance = cone_radiance(origin, i, l, flags, split_voxels);
         sum += w * radiance;
         wsum += w;

@@ -12,7 +12,7 @@ EXE = os.environ["CONESCOPE"]
 BASELINE = os.environ["CONESCOPE_QUALITY_BASELINE"]
 STAGE_FILES = ["direct", "one-bounce", "two-bounce", "irradiance", "irradiance-direct", "irradiance-bounce-1",
                "irradiance-bounce-2"]
-VIEWS = ["final", "direct", "irradiance", "bounce-1", "bounce-2"]
+VIEWS = ["final", "direct", "irradiance", "lights", "bounce-1", "bounce-2"]
 STAGE_FIELDS = ["view", "conescope", "reference_stage", "kind", "pixels", "mean_luminance_conescope",
                 "mean_luminance_reference", "mean_ratio", "relative_rmse", "exposure_scale", "matched_relative_rmse",
                 "noise_floor"]
@@ -174,6 +174,15 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         # at 160x90.
         for scene in ["probe:sun", "probe:sky", "probe:point-light", "probe:area-light"]:
             self.assertAlmostEqual(self.ratio_to_exact(scene), 1.0, delta=0.05, msg=scene)
+
+    def test_direct_irradiance_at_the_pixels(self):
+        # The `lights` stage: the sun, point-light and emitter cones alone (trace.debug_light=
+        # lights) against the path tracer's direct irradiance E_1, over the whole image. At
+        # 64x36: sun 1.000, point light 0.997, area light 0.998; Cornell 0.947 (its soft
+        # shadows come from one cone per emitter cluster; not a target of its own).
+        for scene in ["probe:sun", "probe:point-light", "probe:area-light"]:
+            self.assertAlmostEqual(self.stage(scene, "lights")["mean_ratio"], 1.0, delta=0.03, msg=scene)
+        self.assertAlmostEqual(self.stage("cornell", "lights")["mean_ratio"], 1.0, delta=0.10)
 
     def test_area_light_image_matches_the_reference(self):
         # The whole floor, not only its centre: mean 0.998 and relative RMSE 0.064 of the

@@ -148,7 +148,9 @@ TEST_F(CascadesTest, BouncesInAClosedWhiteBoxEachAddLess) {
     add_room(s, 0);
     s.materials.push_back({"lamp", glm::vec3(0.8f), glm::vec3(20.0f)});
     add_box(s, "lamp", {1.3f, 2.72f, 1.3f}, {1.9f, 2.78f, 1.9f}, 1);
-    auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all", "bounce.boost_scale=0"}, 6);
+    // The talk's Bounce-Bounce (direct + 1st + 2nd bounce), without the boost.
+    auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all", "bounce.boost_scale=0",
+                        "bounce.infinite=false"}, 6);
     auto& t = r->cascades()->textures();
     const VolumeSnapshot direct = snapshot_volume(t.direct),
                          bounce = snapshot_volume(t.bounce), bb = snapshot_volume(t.bounce_bounce);
@@ -176,6 +178,45 @@ TEST_F(CascadesTest, BouncesInAClosedWhiteBoxEachAddLess) {
             for (int i = 0; i < kR; i += 3)
                 for (int f = 0; f < 6; ++f)
                     ASSERT_GE(at(bb, f, 0, i, j, k, 0) + 1e-3f, at(direct, f, 0, i, j, k, 0) + at(bounce, f, 0, i, j, k, 0));
+}
+
+// bounce.infinite: Bounce-Bounce gathers last step's Bounce-Bounce, so after enough steps it
+// holds every bounce. In a closed white room each bounce brings back about q = (first bounce /
+// direct) of the one before, so every bounce sums to about direct / (1 - q), against the talk's
+// direct + 1st + 2nd bounce, which leaves out q^3 / (1 - q) of it. A white room (albedo 1) so
+// that q is large. Measured: q 0.39, every bounce within 0.3 % of the series, the talk's 5.4 %
+// under it; the tolerance is 2 % (the higher bounces are spread more evenly than the first, so
+// their q is not exactly the first's).
+TEST_F(CascadesTest, InfiniteBouncesSumTheSeries) {
+    Scene s = empty_scene(glm::vec3(1.605f));
+    s.materials[0].albedo = glm::vec3(1.0f);
+    add_room(s, 0);
+    s.materials.push_back({"lamp", glm::vec3(0.8f), glm::vec3(20.0f)});
+    add_box(s, "lamp", {1.3f, 2.72f, 1.3f}, {1.9f, 2.78f, 1.9f}, 1);
+    auto sums = [&](bool infinite, int frames) {
+        auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all",
+                            infinite ? "bounce.infinite=true" : "bounce.infinite=false"}, frames);
+        auto& t = r->cascades()->textures();
+        const VolumeSnapshot direct = snapshot_volume(t.direct), bounce = snapshot_volume(t.bounce),
+                             bb = snapshot_volume(t.bounce_bounce);
+        std::array<double, 3> sum{0, 0, 0};  // direct, first bounce, Bounce-Bounce
+        for (int f = 0; f < 6; ++f)
+            for (int k = 0; k < kR; ++k)
+                for (int j = 0; j < kR; ++j)
+                    for (int i = 0; i < kR; ++i)
+                        for (int c = 0; c < 3; ++c) {
+                            sum[0] += at(direct, f, 0, i, j, k, c);
+                            sum[1] += at(bounce, f, 0, i, j, k, c);
+                            sum[2] += at(bb, f, 0, i, j, k, c);
+                        }
+        return sum;
+    };
+    const auto talk = sums(false, 6), every = sums(true, 12);
+    const double q = every[1] / every[0], series = every[0] / (1.0 - q);
+    std::printf("closed white room: direct %.2f, first bounce %.2f (q %.3f); Bounce-Bounce: talk %.2f, "
+                "every bounce %.2f, series direct / (1 - q) %.2f\n", every[0], every[1], q, talk[2], every[2], series);
+    EXPECT_NEAR(every[2], series, 0.02 * series);
+    EXPECT_LT(talk[2], 0.97 * series) << "the talk's three bounces should fall short of the series";
 }
 
 // Mean radiance leaving the faces that look into a sealed room, over the mean of the faces
