@@ -41,6 +41,7 @@ add_library(cs_core STATIC
   passes/capsule_occlusion.cpp
   passes/dynamic_occlusion.cpp
   passes/dynamic_occlusion_bake.cpp
+  passes/occlusion_factors.cpp
   frame/renderer.cpp
   render/scene_gpu.cpp
   render/mesh_pipeline.cpp

@@ -40,7 +40,7 @@ gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
 # The workbench's views without rendering (no X server needed): VTK data built from snapshots,
 # and the CPU cone re-evaluation the cone view draws.
-add_executable(views_tests views/views_test.cpp)
+add_executable(views_tests views/views_test.cpp views/sh_lobe_view_test.cpp)
 target_compile_options(views_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(views_tests PRIVATE cs_views GTest::gtest_main)
 vtk_module_autoinit(TARGETS views_tests MODULES ${VTK_LIBRARIES})
@@ -103,6 +103,13 @@ add_test(NAME gui_tests
 set_tests_properties(gui_tests PROPERTIES
   ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>"
   LABELS gui TIMEOUT 600)
+# The SH lobe view's tab: one scripted run (about 20 s).
+add_test(NAME gui_lobes_tests
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v lobes_gui_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/gui)
+set_tests_properties(gui_lobes_tests PROPERTIES
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>"
+  LABELS gui TIMEOUT 300)
 add_test(NAME gui_capture_tests
   COMMAND ${Python3_EXECUTABLE} -m unittest -v capture_gui_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/gui)

@@ -40,21 +40,6 @@ constexpr float kSampleSphereScale = 0.3f;
 // The scene is drawn within this many bundle reaches of the origin (a box of that half size).
 constexpr float kContextReach = 1.6f;
 
-// matplotlib's inferno and viridis, five stops each.
-const std::array<double, 3> kInferno[5] = {
-    {0.001, 0.000, 0.014}, {0.341, 0.062, 0.429}, {0.735, 0.216, 0.330}, {0.978, 0.557, 0.035}, {0.988, 0.998, 0.645}};
-const std::array<double, 3> kViridis[5] = {
-    {0.267, 0.005, 0.329}, {0.229, 0.322, 0.546}, {0.128, 0.567, 0.551}, {0.369, 0.789, 0.383}, {0.993, 0.906, 0.144}};
-
-std::array<double, 3> ramp_colour(const std::array<double, 3>* stops, double t) {
-    t = std::clamp(t, 0.0, 1.0) * 4.0;
-    const int i = std::min(int(t), 3);
-    const double f = t - i;
-    std::array<double, 3> c{};
-    for (int k = 0; k < 3; ++k) c[size_t(k)] = stops[i][size_t(k)] * (1.0 - f) + stops[i + 1][size_t(k)] * f;
-    return c;
-}
-
 float luminance(const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
 
 // Longest drawn cone: the bundle's reach from the origin.
@@ -64,60 +49,6 @@ float bundle_reach(const PixelCones& pc) {
     return reach;
 }
 
-// Translucent surfaces in one polydata, for View::add_depth_sorted: triangles with an RGBA
-// cell colour each.
-struct TranslucentSurfaces {
-    vtkNew<vtkPoints> points;
-    vtkNew<vtkCellArray> cells;
-    vtkNew<vtkUnsignedCharArray> colours;
-    TranslucentSurfaces() {
-        colours->SetName("colour");
-        colours->SetNumberOfComponents(4);
-    }
-    void triangle(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const std::array<double, 3>& rgb, double opacity) {
-        const vtkIdType ids[3] = {points->InsertNextPoint(a.x, a.y, a.z), points->InsertNextPoint(b.x, b.y, b.z),
-                                  points->InsertNextPoint(c.x, c.y, c.z)};
-        cells->InsertNextCell(3, ids);
-        auto byte = [](double v) { return std::clamp(v, 0.0, 1.0) * 255.0 + 0.5; };
-        colours->InsertNextTuple4(byte(rgb[0]), byte(rgb[1]), byte(rgb[2]), byte(opacity));
-    }
-    vtkSmartPointer<vtkPolyData> poly() {
-        auto p = vtkSmartPointer<vtkPolyData>::New();
-        p->SetPoints(points);
-        p->SetPolys(cells);
-        p->GetCellData()->SetScalars(colours);
-        return p;
-    }
-};
-
-// A cone's open surface from its apex, in `segments` bands along the axis and `around` facets
-// around it: bands short against the cone, so the depth sort by cell centre orders overlapping
-// cones right (one apex-to-rim triangle's centre says little about where it is).
-void add_cone_surface(TranslucentSurfaces& out, const ConeGlyph& g, const std::array<double, 3>& rgb, double opacity,
-                      int segments = 8, int around = 32) {
-    const glm::vec3 a = glm::normalize(g.axis);
-    const glm::vec3 helper = std::abs(a.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-    const glm::vec3 u = glm::normalize(glm::cross(helper, a)), v = glm::cross(a, u);
-    auto at = [&](int band, int k) {
-        const float t = float(band) / float(segments);
-        const float phi = 6.2831853f * float(k) / float(around);
-        return g.apex + a * (g.length * t) + (u * std::cos(phi) + v * std::sin(phi)) * (g.radius * t);
-    };
-    for (int band = 0; band < segments; ++band)
-        for (int k = 0; k < around; ++k) {
-            const glm::vec3 p00 = at(band, k), p01 = at(band, k + 1), p10 = at(band + 1, k), p11 = at(band + 1, k + 1);
-            if (band > 0) out.triangle(p00, p10, p11, rgb, opacity);
-            out.triangle(p00, p11, p01, rgb, opacity);
-        }
-}
-
-// Two unit vectors across the normal.
-void tangent_frame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2) {
-    const glm::vec3 helper = std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-    t1 = glm::normalize(glm::cross(helper, n));
-    t2 = glm::cross(n, t1);
-}
-
 }  // namespace
 
 const char* cone_colouring_name(ConeColouring c) {
@@ -125,6 +56,7 @@ const char* cone_colouring_name(ConeColouring c) {
         case ConeColouring::Level: return "level";
         case ConeColouring::Radiance: return "radiance";
         case ConeColouring::Visibility: return "visibility";
+        case ConeColouring::Occlusion: return "occlusion";
     }
     return "?";
 }
@@ -176,7 +108,12 @@ vtkSmartPointer<vtkPolyData> make_cone_samples(const PixelCones& pc, bool with_f
     return poly;
 }
 
-ConeView::ConeView() = default;
+ConeView::ConeView() { occlusion_.fill(1.0f); }
+
+void ConeView::set_occlusion(const std::array<float, CASCADE_DIRECTIONS>& visibility) {
+    occlusion_ = visibility;
+    rebuild();
+}
 ConeView::~ConeView() = default;
 
 void ConeView::set_cones(const PixelCones& cones, const CascadePlacement& placement) {
@@ -247,6 +184,10 @@ ViewLegend ConeView::legend() const {
             break;
         case ConeColouring::Visibility:
             l.ramp_label = "visibility: cone's 1 - near occlusion, sample's 1 - alpha";
+            l.ramp.assign(std::begin(kViridis), std::end(kViridis));
+            break;
+        case ConeColouring::Occlusion:
+            l.ramp_label = "occlusion array: the cone's visibility at the pixel (P19-P21), samples by 1 - alpha";
             l.ramp.assign(std::begin(kViridis), std::end(kViridis));
             break;
     }
@@ -334,6 +275,7 @@ void ConeView::rebuild() {
         switch (colouring_) {
             case ConeColouring::Radiance: return ramp_colour(kInferno, luminance(c.radiance) / ramp_max_);
             case ConeColouring::Visibility: return ramp_colour(kViridis, 1.0 - c.occlusion);
+            case ConeColouring::Occlusion: return ramp_colour(kViridis, occlusion_[size_t(c.direction)]);
             case ConeColouring::Level: break;
         }
         return {0.75, 0.8, 0.9};
@@ -357,7 +299,7 @@ void ConeView::rebuild() {
         cone->SetCenter(centre.x, centre.y, centre.z);
         cone->SetDirection(-g.axis.x, -g.axis.y, -g.axis.z);
         const double opacity = hovered ? 0.6 : !focus ? 0.04 : g.traced ? 0.3 : 0.1;
-        add_cone_surface(translucent, g, colour, opacity);
+        add_cone_surface(translucent, g.apex, g.axis, g.length, g.radius, colour, opacity);
         // The cone alone, hidden: what cone_coverage() measures (the view draws the sorted copy).
         vtkActor* cone_actor = add(cone->GetOutputPort(), colour, 1.0);
         cone_actor->VisibilityOff();

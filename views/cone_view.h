@@ -13,6 +13,7 @@
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <vector>
 
 #include "core/cascades/cascade_export.h"
@@ -44,7 +45,9 @@ std::vector<ConeGlyph> cone_glyphs(const PixelCones& cones);
 vtkSmartPointer<vtkPolyData> make_cone_samples(const PixelCones& cones, bool with_far);
 
 // What the cones and their samples are coloured by.
-enum class ConeColouring { Level, Radiance, Visibility };
+// Occlusion: the cone's visibility in the 16-deep occlusion array at the pixel (P19-P21's
+// product, set_occlusion; 1 = open).
+enum class ConeColouring { Level, Radiance, Visibility, Occlusion };
 const char* cone_colouring_name(ConeColouring c);
 
 class ConeView : public View {
@@ -56,6 +59,10 @@ public:
     // New cones: rebuilt and framed (reset_camera).
     void set_cones(const PixelCones& cones, const CascadePlacement& placement);
     const PixelCones& cones() const { return cones_; }
+    // Each cone's visibility in the occlusion array at the picked pixel (P19-P21), for the
+    // Occlusion colouring and the table; all 1 until set. Rebuilds.
+    void set_occlusion(const std::array<float, CASCADE_DIRECTIONS>& visibility);
+    const std::array<float, CASCADE_DIRECTIONS>& occlusion() const { return occlusion_; }
     void show_far(bool show);
     // Only this cone (-1: all).
     void highlight(int direction);
@@ -96,6 +103,7 @@ private:
     int hover_ = -1;
     ConeColouring colouring_ = ConeColouring::Level;
     double ramp_max_ = 1.0;  // of the radiance colouring
+    std::array<float, CASCADE_DIRECTIONS> occlusion_;  // the array's visibility per cone
     std::vector<vtkSmartPointer<vtkProp>> actors_;  // everything rebuild() added
     std::vector<vtkSmartPointer<vtkActor>> cone_actors_;  // one per cone, in direction order
     std::vector<bool> cone_traced_;

@@ -241,6 +241,68 @@ bool View::screen_position(const double p[3], int& x, int& y) {
     return d[2] >= 0.0 && d[2] <= 1.0 && x >= 0 && y >= 0 && x < width_ && y < height_;
 }
 
+const std::array<double, 3> kInferno[5] = {
+    {0.001, 0.000, 0.014}, {0.341, 0.062, 0.429}, {0.735, 0.216, 0.330}, {0.978, 0.557, 0.035}, {0.988, 0.998, 0.645}};
+const std::array<double, 3> kViridis[5] = {
+    {0.267, 0.005, 0.329}, {0.229, 0.322, 0.546}, {0.128, 0.567, 0.551}, {0.369, 0.789, 0.383}, {0.993, 0.906, 0.144}};
+
+std::array<double, 3> ramp_colour(const std::array<double, 3>* stops, double t) {
+    t = std::clamp(t, 0.0, 1.0) * 4.0;
+    const int i = std::min(int(t), 3);
+    const double f = t - i;
+    std::array<double, 3> c{};
+    for (int k = 0; k < 3; ++k) c[size_t(k)] = stops[i][size_t(k)] * (1.0 - f) + stops[i + 1][size_t(k)] * f;
+    return c;
+}
+
+void tangent_frame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2) {
+    const glm::vec3 helper = std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    t1 = glm::normalize(glm::cross(helper, n));
+    t2 = glm::cross(n, t1);
+}
+
+TranslucentSurfaces::TranslucentSurfaces()
+    : points(vtkSmartPointer<vtkPoints>::New()), cells(vtkSmartPointer<vtkCellArray>::New()),
+      colours(vtkSmartPointer<vtkUnsignedCharArray>::New()) {
+    colours->SetName("colour");
+    colours->SetNumberOfComponents(4);
+}
+
+void TranslucentSurfaces::triangle(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const std::array<double, 3>& rgb,
+                                   double opacity) {
+    const vtkIdType ids[3] = {points->InsertNextPoint(a.x, a.y, a.z), points->InsertNextPoint(b.x, b.y, b.z),
+                              points->InsertNextPoint(c.x, c.y, c.z)};
+    cells->InsertNextCell(3, ids);
+    auto byte = [](double v) { return std::clamp(v, 0.0, 1.0) * 255.0 + 0.5; };
+    colours->InsertNextTuple4(byte(rgb[0]), byte(rgb[1]), byte(rgb[2]), byte(opacity));
+}
+
+vtkSmartPointer<vtkPolyData> TranslucentSurfaces::poly() {
+    auto p = vtkSmartPointer<vtkPolyData>::New();
+    p->SetPoints(points);
+    p->SetPolys(cells);
+    p->GetCellData()->SetScalars(colours);
+    return p;
+}
+
+void add_cone_surface(TranslucentSurfaces& out, const glm::vec3& apex, const glm::vec3& axis, float length, float radius,
+                      const std::array<double, 3>& rgb, double opacity, int segments, int around) {
+    const glm::vec3 a = glm::normalize(axis);
+    glm::vec3 u, v;
+    tangent_frame(a, u, v);
+    auto at = [&](int band, int k) {
+        const float t = float(band) / float(segments);
+        const float phi = 6.2831853f * float(k) / float(around);
+        return apex + a * (length * t) + (u * std::cos(phi) + v * std::sin(phi)) * (radius * t);
+    };
+    for (int band = 0; band < segments; ++band)
+        for (int k = 0; k < around; ++k) {
+            const glm::vec3 p00 = at(band, k), p01 = at(band, k + 1), p10 = at(band + 1, k), p11 = at(band + 1, k + 1);
+            if (band > 0) out.triangle(p00, p10, p11, rgb, opacity);
+            out.triangle(p00, p11, p01, rgb, opacity);
+        }
+}
+
 void level_colour(int level, double rgb[3]) {
     // Distinct hues, level 0 warm to the top level cool (Tableau 10).
     static const double palette[8][3] = {{0.89, 0.10, 0.11}, {1.00, 0.50, 0.00}, {0.99, 0.85, 0.20},

@@ -21,6 +21,9 @@ class vtkRenderWindow;
 class vtkActor;
 class vtkPolyData;
 class vtkProp;
+class vtkPoints;
+class vtkCellArray;
+class vtkUnsignedCharArray;
 
 namespace cs {
 
@@ -119,6 +122,33 @@ private:
 
 // A colour per cascade level, shared by every view so a level looks the same everywhere.
 void level_colour(int level, double rgb[3]);
+
+// matplotlib's viridis and inferno, five stops each (a ViewLegend's `ramp`), and the colour at t
+// (0..1, clamped) along such a ramp.
+extern const std::array<double, 3> kViridis[5];
+extern const std::array<double, 3> kInferno[5];
+std::array<double, 3> ramp_colour(const std::array<double, 3>* stops, double t);
+
+// Two unit vectors across the unit vector n (a right-handed frame t1, t2, n).
+void tangent_frame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2);
+
+// Translucent surfaces in one polydata, for View::add_depth_sorted: triangles with an RGBA
+// cell colour each.
+struct TranslucentSurfaces {
+    vtkSmartPointer<vtkPoints> points;
+    vtkSmartPointer<vtkCellArray> cells;
+    vtkSmartPointer<vtkUnsignedCharArray> colours;
+    TranslucentSurfaces();
+    void triangle(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const std::array<double, 3>& rgb, double opacity);
+    vtkSmartPointer<vtkPolyData> poly();
+};
+
+// A cone's open surface from `apex` along unit `axis`, `length` long with `radius` at its end, in
+// `segments` bands along the axis and `around` facets around it: bands short against the cone,
+// so the depth sort by cell centre orders overlapping cones right (one apex-to-rim triangle's
+// centre says little about where it is).
+void add_cone_surface(TranslucentSurfaces& out, const glm::vec3& apex, const glm::vec3& axis, float length, float radius,
+                      const std::array<double, 3>& rgb, double opacity, int segments = 8, int around = 32);
 
 // vtkPolyData of triangles with per-cell RGB (unsigned char "albedo").
 vtkSmartPointer<vtkPolyData> make_triangle_mesh(const SceneTriangles& mesh);

@@ -50,6 +50,7 @@ public:
     void add_passes(PassGraph& graph, std::function<bool()> enabled);
     // This frame's live parameters.
     void set_settings(const ScreenTraceSettings& settings) { settings_ = settings; }
+    const ScreenTraceSettings& settings() const { return settings_; }  // the latest frame's
 
     // Fail-case pixels of the frame that last used `slot` (valid once its fence has signalled).
     uint32_t fail_count(uint32_t slot) const;

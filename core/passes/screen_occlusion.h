@@ -87,6 +87,8 @@ public:
     // (RGBA16F 3D: the grids stacked along z, grid g's slab from z = g * resolution).
     const std::vector<DynamicVisibilityGrid>& dynamic_grids() const { return dynamic_grids_; }
     Image& dynamic_visibility_atlas() { return dynamic_atlas_; }
+    // The scene mesh (index into Scene::meshes) each grid was baked from, in grid order.
+    const std::vector<size_t>& dynamic_meshes() const { return dynamic_meshes_; }
     double dynamic_bake_ms() const { return dynamic_bake_ms_; }
     // The dynamic objects the latest prepare_frame put in the block.
     uint32_t dynamic_object_count() const { return dynamic_count_; }

@@ -48,10 +48,10 @@ int bad_input(const std::string& message) {
 std::string known_views() {
     std::string list;
     for (const auto& v : viewport_views()) list += std::string(list.empty() ? "" : ", ") + v.name;
-    return list + ", cascades, cones";
+    return list + ", cascades, cones, lobes";
 }
 
-bool is_3d_view(const std::string& view) { return view == "cascades" || view == "cones"; }
+bool is_3d_view(const std::string& view) { return view == "cascades" || view == "cones" || view == "lobes"; }
 
 // --screenshot: a .png in an existing folder, in a scripted run; it and its sidecar new (or --force).
 int check_screenshot_option(const GuiOptions& o) {
@@ -78,8 +78,10 @@ int check_gui_options(const GuiOptions& o, const CLI::App* cmd) {
     }
     if (o.cascade_mode != "cubes" && o.cascade_mode != "volume")
         return bad_input("--cascade-mode " + o.cascade_mode + ": expected cubes or volume");
-    if (o.cone_colour != "level" && o.cone_colour != "radiance" && o.cone_colour != "visibility")
-        return bad_input("--cone-colour " + o.cone_colour + ": expected level, radiance or visibility");
+    if (o.cone_colour != "level" && o.cone_colour != "radiance" && o.cone_colour != "visibility" && o.cone_colour != "occlusion")
+        return bad_input("--cone-colour " + o.cone_colour + ": expected level, radiance, visibility or occlusion");
+    if (o.lobe_mode != "pixel" && o.lobe_mode != "object")
+        return bad_input("--lobe-mode " + o.lobe_mode + ": expected pixel or object");
     if (int code = check_screenshot_option(o)) return code;
     if (!o.record.empty()) {
         const fs::path dir = fs::path(o.record).parent_path();
@@ -172,13 +174,15 @@ void init_gui_state(GuiState& s, GLFWwindow* window, const Session& session, con
     s.controls.height = session.size.height;
     s.controls.view = is_3d_view(o.view) ? "final" : o.view;
     s.controls.max_frames = o.scripted ? uint64_t(o.session.frames) : 0;
-    s.view_tab = o.view == "cones" ? "cones" : "cascades";
+    s.view_tab = o.view == "cones" || o.view == "lobes" ? o.view : "cascades";
     s.cascade_texture = o.texture;
     s.cascade_settings.as_volume = o.cascade_mode == "volume";
     s.cascade_settings.all_levels = o.all_levels;
     s.cone_view.set_colouring(o.cone_colour == "radiance"     ? ConeColouring::Radiance
                               : o.cone_colour == "visibility" ? ConeColouring::Visibility
+                              : o.cone_colour == "occlusion"  ? ConeColouring::Occlusion
                                                               : ConeColouring::Level);
+    s.lobe_object_wanted = o.lobe_mode == "object";
     s.cascade_view.set_settings(s.cascade_settings);
     const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
     s.cascade_view.set_scene_mesh(mesh);
@@ -463,7 +467,7 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
     cmd.get_option("--size")->description("render size WIDTHxHEIGHT (the window is 1280x800)");
     cmd.add_option("--screenshot", o.screenshot,
                    "scripted run: write a PNG of the whole window, and its panel layout as NAME.layout.json");
-    cmd.add_option("--view", o.view, "viewport view (" + known_views() + "; the last two pick the 3D view tab)")
+    cmd.add_option("--view", o.view, "viewport view (" + known_views() + "; the last three pick the 3D view tab)")
         ->capture_default_str();
     cmd.add_option("--texture", o.texture,
                    "cascade texture the cascades view shows (auto: of occupancy and the light textures, the one that shows "
@@ -471,7 +475,11 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
         ->capture_default_str();
     cmd.add_option("--cascade-mode", o.cascade_mode, "cascades view: cubes or volume")->capture_default_str();
     cmd.add_flag("--all-levels", o.all_levels, "cascades view: every level nested, each at its own voxel size (cubes)");
-    cmd.add_option("--cone-colour", o.cone_colour, "cone view: colour by level, radiance or visibility")->capture_default_str();
+    cmd.add_option("--lobe-mode", o.lobe_mode,
+                   "lobes view: the picked pixel's SH lobe and cones (pixel), or the baked SH grid of the dynamic object "
+                   "nearest it (object)")
+        ->capture_default_str();
+    cmd.add_option("--cone-colour", o.cone_colour, "cone view: colour by level, radiance, visibility (1 - near occlusion) or occlusion (the occlusion array, P19-P21)")->capture_default_str();
     cmd.add_option("--pick", o.pick, "scripted run: the render pixel X,Y whose cones the cone view shows (default: the centre)");
     cmd.add_option("--linger", o.linger_s,
                    "scripted run: keep drawing this many seconds after the views are filled, before the screenshot "

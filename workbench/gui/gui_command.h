@@ -1,5 +1,5 @@
 // `conescope gui`: the workbench window (panels: Viewport, Timings, Parameters, Memory, and the
-// 3D views Cascades and Cones). With --frames N it is a scripted run: N GI frames, then the
+// 3D views Cascades, Cones and Lobes). With --frames N it is a scripted run: N GI frames, then the
 // views are filled, a PNG of the whole window (--screenshot) and a layout sidecar are written
 // and it exits (gui_layout.h); this is what the tests and the README's screenshot use.
 #pragma once
@@ -22,7 +22,8 @@ struct GuiOptions {
     std::string texture = "auto";  // the cascade texture the cascades view opens on ("auto": of cascade_opening_candidates(), the one that shows the most)
     std::string cascade_mode = "cubes";  // cubes | volume
     bool all_levels = false;  // the cascades view shows every level nested (cubes)
-    std::string cone_colour = "level";  // level | radiance | visibility: what the cone view colours by
+    std::string cone_colour = "level";  // level | radiance | visibility | occlusion: what the cone view colours by
+    std::string lobe_mode = "pixel";    // pixel | object: what the lobes view shows once a pixel is picked
     double linger_s = 0.0;  // scripted run: seconds to keep drawing after the views are filled
     std::string pick;  // "X,Y": the render pixel a scripted run picks for the cone view ("": the centre)
     std::string record;   // record the session to this capture from the first frame ("" none)

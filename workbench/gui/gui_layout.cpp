@@ -77,11 +77,46 @@ nlohmann::ordered_json cone_view_json(GuiState& s, bool shown) {
                         {"traced", view.cones().cones[size_t(a.direction)].weight > 0.0f},
                         {"apex", {a.x0, a.y0}},
                         {"end", {a.x1, a.y1}},
-                        {"on_screen", a.on_screen}});
+                        {"on_screen", a.on_screen},
+                        {"array_visibility", view.occlusion()[size_t(a.direction)]}});
     j["axes"] = axes;
     nlohmann::ordered_json hovers = nlohmann::ordered_json::array();
     for (const auto& [cone, where] : s.cone_hovers) hovers.push_back({{"cone", cone}, {"in", where}});
     j["hovers"] = hovers;
+    j["legend"] = legend_json(view.legend());
+    j["framed"] = view.framed();
+    return j;
+}
+
+// What the lobes view showed (the picked pixel's SH lobe and its 16 cones, or a dynamic object's
+// baked grid), measured on its image, with every cone's factors as the table lists them.
+nlohmann::ordered_json lobe_view_json(GuiState& s, bool shown) {
+    ShLobeView& view = s.lobe_view;
+    const PixelOcclusion& po = view.pixel();
+    nlohmann::ordered_json j = {{"shown", shown},
+                                {"image", {view.width(), view.height()}},
+                                {"mode", view.mode() == ShLobeView::Mode::Object ? "object" : "pixel"},
+                                {"pixel", {po.x, po.y}},
+                                {"texel", {po.texel_x, po.texel_y}},
+                                {"array_applied", po.array_applied},
+                                {"ssdo_pass_ran", po.ssdo_pass_ran},
+                                {"ssdo_sh", {po.ssdo_sh.x, po.ssdo_sh.y, po.ssdo_sh.z, po.ssdo_sh.w}},
+                                {"bent_normal", {po.cap_axis.x, po.cap_axis.y, po.cap_axis.z}},
+                                {"cap_half_angle_deg", glm::degrees(view.cap_half_angle())},
+                                {"capsules_near", po.capsules_near},
+                                {"objects_near", po.objects_near}};
+    j["lobe_coverage"] = view.lobe_coverage();
+    j["cone_coverage"] = view.cone_coverage();
+    s.make_gl_current();  // the coverage renders in VTK's own context
+    nlohmann::ordered_json cones = nlohmann::ordered_json::array();
+    for (const ShLobeView::LobeCone& c : view.cones()) {
+        const ConeOcclusionFactors& f = po.cones[size_t(c.direction)];
+        cones.push_back({{"direction", c.direction}, {"visibility", c.visibility}, {"rgb", c.rgb},
+                         {"ssdo", f.ssdo}, {"capsule", f.capsule}, {"dynamic", f.dynamic}, {"product", f.product()}});
+    }
+    j["cone_count"] = view.cones().size();
+    j["cones"] = cones;
+    j["object"] = {{"available", view.has_object()}, {"stride", view.stride()}, {"drawn_lobes", view.drawn_glyphs()}};
     j["legend"] = legend_json(view.legend());
     j["framed"] = view.framed();
     return j;
@@ -197,6 +232,10 @@ nlohmann::ordered_json scripted_layout(GuiState& s, const LayoutRun& run) {
         layout["cascade_view"] = cascade_view_json(s, cascades_shown);
     if (views_shown && s.shown_pick && s.shown_pick->cones.hit && rendered_for_layout(s, s.cone_view, cones_shown))
         layout["cone_view"] = cone_view_json(s, cones_shown);
+    const bool lobes_shown = views_shown && s.view_tab == "lobes";
+    if (views_shown && s.shown_pick && s.shown_pick->has_occlusion && s.shown_pick->occlusion.hit &&
+        rendered_for_layout(s, s.lobe_view, lobes_shown))
+        layout["lobe_view"] = lobe_view_json(s, lobes_shown);
     if (views_shown && s.view_tab == "cascades" && s.shown_volume && !s.cascade_settings.as_volume)
         if (nlohmann::ordered_json pick = scripted_voxel_pick(s); !pick.is_null()) layout["voxel_pick"] = pick;
     if (s.capture) {

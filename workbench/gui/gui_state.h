@@ -16,6 +16,7 @@
 #include "core/graph/timing.h"
 #include "views/cascade_view.h"
 #include "views/cone_view.h"
+#include "views/sh_lobe_view.h"
 #include "core/reference/image_error.h"
 #include "workbench/gui/reference_worker.h"
 #include "workbench/gui/render_worker.h"
@@ -48,6 +49,8 @@ struct GuiState {
     bool select_tab = true;        // force the tab once (from --view or a pick)
     CascadeView cascade_view;
     ConeView cone_view;
+    ShLobeView lobe_view;          // the "lobes" tab: the picked pixel's SH visibility and cone factors
+    bool lobe_object_wanted = false;  // --lobe-mode object: switch the lobes view to its object once one is picked
     CascadeViewSettings cascade_settings;
     std::string cascade_texture = "auto";  // "auto": the opening candidate that shows the most
     bool cascade_live = false;     // re-snapshot the cascades every second

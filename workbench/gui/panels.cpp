@@ -250,7 +250,8 @@ void draw_viewport_panel(GuiState& s) {
                 s.worker->request_pick(uint32_t(std::clamp(fx, 0.0f, 0.999f) * float(c.width)),
                                        uint32_t(std::clamp(fy, 0.0f, 0.999f) * float(c.height)));
                 s.user_picked = true;
-                s.view_tab = "cones";
+                // The pick fills the cones and lobes tabs: show the cones unless the lobes are shown.
+                if (s.view_tab != "lobes") s.view_tab = "cones";
                 s.select_tab = true;
             }
             if (hovered) ImGui::SetTooltip("left click: pick the pixel's cones; right drag: look; WASD QE: fly");

@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/cascades/cascade_config.h"
 #include "core/cascades/cascades.h"
 #include "core/frame/renderer.h"
 #include "core/graph/binding_table.h"
 #include "core/output/image_writer.h"
 #include "core/passes/screen_diffuse.h"
+#include "core/passes/screen_occlusion.h"
 #include "core/snapshot.h"
 #include "core/vk/shader_compiler.h"
 #include "workbench/capture_session.h"
@@ -179,6 +181,8 @@ private:
     void add_device_state(FrameReport& report);
     void take_volume_snapshots(const std::vector<std::string>& textures);
     void take_pick(uint32_t x, uint32_t y);
+    void take_occlusion(ScreenOcclusion& o, const ImageSnapshot& depth, const ImageSnapshot& normal, const glm::mat4& inv_view_proj,
+                        uint32_t x, uint32_t y, ConePick& pick);
     void set_error(const std::string& e);
 
     RenderWorker& w_;
@@ -472,25 +476,68 @@ void RenderWorkerThread::take_volume_snapshots(const std::vector<std::string>& t
     w_.volumes_ = std::move(volumes);
 }
 
-// The cones of render pixel (x, y), traced on the CPU through the current cascades, for the cone view.
+// The cones of render pixel (x, y), traced on the CPU through the current cascades, for the cone
+// view; and their occlusion factors there, for the SH lobe view.
 void RenderWorkerThread::take_pick(uint32_t x, uint32_t y) {
+    auto pick = std::make_shared<ConePick>();
+    const ImageSnapshot depth = snapshot_image(renderer_->gbuffer().depth);
+    const ImageSnapshot normal = snapshot_image(renderer_->gbuffer().normal);
+    const glm::mat4 inv_view_proj = renderer_->frame_constants(time_s_, 0).inv_view_proj;
+    if (ScreenOcclusion* o = renderer_->screen_occlusion()) take_occlusion(*o, depth, normal, inv_view_proj, x, y, *pick);
     Cascades* cascades = renderer_->cascades();
     if (!cascades) {
         set_error("cone view: the cascades are off (cascades.enabled=false)");
+        std::lock_guard lock(w_.mutex_);
+        w_.pick_ = std::move(pick);  // no cones (hit false); the lobe view still has the occlusion
         return;
     }
-    auto pick = std::make_shared<ConePick>();
     pick->placement = CascadePlacement::from(cascades->constants());
     const VolumeSnapshot precombined = snapshot_volume(cascades->textures().precombined);
     const VolumeSnapshot far = snapshot_volume(cascades->textures().far);
     ConeTraceSettings settings;
     settings.bias_voxels = float(params_.get_float("trace.bias"));
     settings.near_far = params_.get_bool("trace.near_far");
-    pick->cones = pick_pixel_cones(pick->placement, settings, snapshot_image(renderer_->gbuffer().depth),
-                                   snapshot_image(renderer_->gbuffer().normal), renderer_->frame_constants(time_s_, 0).inv_view_proj,
-                                   x, y, &precombined, &far, w_.scene_.sky.radiance);
+    pick->cones = pick_pixel_cones(pick->placement, settings, depth, normal, inv_view_proj, x, y, &precombined, &far,
+                                   w_.scene_.sky.radiance);
     std::lock_guard lock(w_.mutex_);
     w_.pick_ = std::move(pick);
+}
+
+// The occlusion array, the SSDO's SH and the capsules and dynamic objects as the last frame
+// placed them (at its scene time), re-evaluated at pixel (x, y).
+void RenderWorkerThread::take_occlusion(ScreenOcclusion& o, const ImageSnapshot& depth, const ImageSnapshot& normal,
+                                        const glm::mat4& inv_view_proj, uint32_t x, uint32_t y, ConePick& pick) {
+    const double t = std::max(time_s_ - kFrameSeconds, 0.0);  // time_s_ is already the next frame's
+    const ImageSnapshot sh = snapshot_image(o.ssdo_visibility());
+    const ImageSnapshot layers = snapshot_image_layers(o.occlusion());
+    OcclusionFrame f;
+    f.depth = &depth;
+    f.normal = &normal;
+    f.ssdo_sh = &sh;
+    f.occlusion = &layers;
+    f.inv_view_proj = inv_view_proj;
+    f.scale = o.scale();
+    f.settings = o.settings();
+    for (const Capsule& c : w_.scene_.capsules) {
+        CapsuleAt at;
+        c.endpoints_at(t, at.a, at.b);
+        at.radius = c.radius;
+        f.capsules.push_back(at);
+    }
+    // Every baked object (the pass takes the 16 nearest the camera; scenes here have fewer).
+    for (size_t g = 0; g < o.dynamic_grids().size(); ++g)
+        f.objects.push_back(
+            {&o.dynamic_grids()[g], glm::inverse(w_.scene_.meshes[o.dynamic_meshes()[g]].path.transform_at(t))});
+    const auto& directions = cascade_directions();
+    std::copy(directions.begin(), directions.end(), f.directions.begin());
+    f.cos_cone = kConeCosHalf;
+    pick.occlusion = pick_pixel_occlusion(f, x, y);
+    pick.has_occlusion = true;
+    if (pick.occlusion.nearest_object >= 0) {
+        const DynamicObjectAt& nearest = f.objects[size_t(pick.occlusion.nearest_object)];
+        pick.object = *nearest.grid;
+        pick.point_in_object = glm::vec3(nearest.world_to_object * glm::vec4(pick.occlusion.position, 1.0f));
+    }
 }
 
 void RenderWorkerThread::run() {

@@ -19,6 +19,7 @@
 
 #include "core/cascades/cone_footprint.h"
 #include "core/graph/timing.h"
+#include "core/passes/occlusion_factors.h"
 #include "core/params.h"
 #include "core/scene/scene.h"
 #include "core/snapshot.h"
@@ -66,10 +67,16 @@ struct WorkerControls {
     uint64_t max_frames = 0;  // the worker stops rendering after this many frames (0: never); scripted runs
 };
 
-// A cone pick's result with the placement it was traced in.
+// A cone pick's result with the placement it was traced in, and the occlusion of its 16 cones
+// factor by factor (P19-P21, re-evaluated on the CPU; core/passes/occlusion_factors.h) with
+// the baked grid of the dynamic object nearest the pixel, for the SH lobe view.
 struct ConePick {
     PixelCones cones;
     CascadePlacement placement;
+    bool has_occlusion = false;  // false: the renderer has no occlusion passes (cone-traced shading off)
+    PixelOcclusion occlusion;
+    std::optional<DynamicVisibilityGrid> object;  // the nearest dynamic object's bake (none without one)
+    glm::vec3 point_in_object{0.0f};              // the pixel's sample point in that object's space
 };
 
 // The Record button's state, as the worker last left it.

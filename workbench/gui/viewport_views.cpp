@@ -159,6 +159,38 @@ DisplayImage occlusion_display(const ViewSource& v) {
     return {out, tw * 4, th * 4};
 }
 
+// P25's start bias per texel of the occlusion array, grey from the smaller of trace.bias and
+// ssdo.bias_flat (black) to the larger (white); black also without geometry. The rule re-states
+// screen_trace.glsl's pixel_bias_voxels (the shader reads it from its push constants and the
+// ssdo-curvature image, so C++ cannot compile it): with the curvature bias on,
+// mix(max(bias_flat, bias), bias, smoothstep(0, curvature_full, metric)); trace.bias everywhere
+// with it off.
+DisplayImage curvature_bias_display(const ViewSource& v) {
+    ScreenOcclusion* o = v.renderer.screen_occlusion();
+    ScreenDiffuse* sd = v.renderer.screen_diffuse();
+    if (!o || !sd) return {};
+    const ScreenOcclusionSettings& st = o->settings();
+    const float bias = sd->settings().bias_voxels;
+    const float flat = std::max(st.bias_flat_voxels, bias);
+    const float lo = std::min(bias, flat), hi = std::max(bias, flat);
+    const ImageSnapshot metric = snapshot_image_layers(o->curvature());
+    const ImageSnapshot normal = snapshot_image(v.renderer.gbuffer().normal);
+    const uint32_t scale = o->scale();
+    std::vector<uint8_t> out(size_t(metric.width) * metric.height * 4, 255);
+    for (uint32_t y = 0; y < metric.height; ++y)
+        for (uint32_t x = 0; x < metric.width; ++x) {
+            // The G-buffer pixel the texel was computed at (ssdo.comp): sky there is black.
+            const uint32_t sx = std::min(x * scale + scale / 2, normal.width - 1);
+            const uint32_t sy = std::min(y * scale + scale / 2, normal.height - 1);
+            const float k = metric.at(x, y, 0);
+            const float b = st.curvature_bias ? glm::mix(flat, bias, glm::smoothstep(0.0f, st.curvature_full, k)) : bias;
+            const float shown = normal.at(sx, sy, 3) == 0.0f ? 0.0f : hi > lo ? (b - lo) / (hi - lo) : 0.0f;
+            const size_t i = (size_t(y) * metric.width + x) * 4;
+            out[i] = out[i + 1] = out[i + 2] = uint8_t(std::clamp(shown, 0.0f, 1.0f) * 255.0f + 0.5f);
+        }
+    return {out, metric.width, metric.height};
+}
+
 // One row per view; everything else about views derives from it.
 const ViewDefinition kViews[] = {
     {{"final", "tonemapped final image (pass tonemap)"}},
@@ -195,6 +227,10 @@ const ViewDefinition kViews[] = {
     {{"occlusion", "P19-P21: the 16-deep occlusion array as a 4x4 mosaic, tile i = trace direction i, white open; "
                    "all white while ssdo.enabled, capsules.occlusion and dynamic.occlusion are all off"},
      nullptr, nullptr, occlusion_display},
+    {{"curvature-bias", "P25: the cones' start bias per pixel from the SSDO curvature metric, at the occlusion array's "
+                        "resolution: black trace.bias (curved, occluded, a depth step), white ssdo.bias_flat (flat), grey "
+                        "between; black on the sky; sets ssdo.curvature_bias=true"},
+     "ssdo.curvature_bias", "true", curvature_bias_display},
     {{"reference", "the Embree path-traced reference of this camera (progressive, lowest priority; restarts when the "
                    "camera or size changes), through the same tone curve", true}},
     {{"error", "the final image against the reference: signed relative error of luminance, blue -100 %, white 0, "

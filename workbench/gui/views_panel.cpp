@@ -60,8 +60,9 @@ std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size, std::pair<i
         ++s.camera_events[view.name()]["zoom"];
         s.view_dirty = true;
     }
-    ImGui::SetTooltip("left drag: orbit; wheel: zoom; click: %s",
-                      view.name() == std::string("cascades") ? "read a voxel" : "show only that cone (again: all)");
+    const std::string name = view.name();
+    ImGui::SetTooltip("left drag: orbit; wheel: zoom%s",
+                      name == "cascades" ? "; click: read a voxel" : name == "cones" ? "; click: show only that cone (again: all)" : "");
     return clicked;
 }
 
@@ -271,7 +272,7 @@ void cascades_tab(GuiState& s) {
 // view); returns the cone whose row the mouse is over (-1 none). A click on a row shows only that cone.
 int cone_table(GuiState& s, const PixelCones& pc, ImVec2 size) {
     int row_hovered = -1;
-    if (!ImGui::BeginTable("cones", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV, size))
+    if (!ImGui::BeginTable("cones", 7, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV, size))
         return row_hovered;
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("cone", ImGuiTableColumnFlags_WidthFixed, 36);
@@ -280,6 +281,7 @@ int cone_table(GuiState& s, const PixelCones& pc, ImVec2 size) {
     ImGui::TableSetupColumn("occlusion", ImGuiTableColumnFlags_WidthFixed, 64);
     ImGui::TableSetupColumn("near samples", ImGuiTableColumnFlags_WidthFixed, 84);
     ImGui::TableSetupColumn("levels", ImGuiTableColumnFlags_WidthFixed, 70);
+    ImGui::TableSetupColumn("array vis", ImGuiTableColumnFlags_WidthFixed, 60);
     ImGui::TableHeadersRow();
     const int hover = s.cone_view.hover();
     for (const ConeFootprint& c : pc.cones) {
@@ -314,6 +316,10 @@ int cone_table(GuiState& s, const PixelCones& pc, ImVec2 size) {
         ImGui::Text("%d", near);
         ImGui::TableNextColumn();
         if (hi >= 0) ImGui::Text("%d..%d", lo, hi);
+        // The occlusion array's visibility of this cone at the pixel (P19-P21; 1 = open).
+        ImGui::TableNextColumn();
+        ImGui::Text("%.3f", s.cone_view.occlusion()[size_t(c.direction)]);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("the occlusion array at the pixel (P19-P21): the lobes tab lists its factors");
         if (c.weight <= 0.0f) ImGui::PopStyleColor();
     }
     ImGui::EndTable();
@@ -335,7 +341,7 @@ void cones_tab(GuiState& s) {
     flow(labelled_width(100, "colour by"));
     int colouring = int(s.cone_view.colouring());
     ImGui::SetNextItemWidth(100);
-    if (ImGui::Combo("colour by", &colouring, "level\0radiance\0visibility\0")) {
+    if (ImGui::Combo("colour by", &colouring, "level\0radiance\0visibility\0occlusion\0")) {
         s.cone_view.set_colouring(ConeColouring(colouring));
         s.view_dirty = true;
     }
@@ -401,6 +407,105 @@ void cones_tab(GuiState& s) {
     }
 }
 
+
+// The factor table of the lobes tab: per cone, SSDO x capsule x dynamic as re-evaluated on the
+// CPU (core/passes/occlusion_factors.h), their product, and what the pass left in the array.
+void factor_table(const PixelOcclusion& po, ImVec2 size) {
+    if (!ImGui::BeginTable("factors", 7, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV, size))
+        return;
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableSetupColumn("cone", ImGuiTableColumnFlags_WidthFixed, 36);
+    ImGui::TableSetupColumn("cos to n", ImGuiTableColumnFlags_WidthFixed, 60);
+    for (const char* c : {"ssdo", "capsule", "dynamic", "product", "array"})
+        ImGui::TableSetupColumn(c, ImGuiTableColumnFlags_WidthFixed, 60);
+    ImGui::TableHeadersRow();
+    for (size_t i = 0; i < po.cones.size(); ++i) {
+        const ConeOcclusionFactors& f = po.cones[i];
+        const float cosine = glm::dot(po.directions[i], po.normal);
+        const bool below = cosine <= -po.cos_cone;
+        ImGui::TableNextRow();
+        if (below) ImGui::PushStyleColor(ImGuiCol_Text, kDim);
+        ImGui::TableNextColumn();
+        ImGui::Text("%zu", i);
+        ImGui::TableNextColumn();
+        ImGui::Text("%+.2f", cosine);
+        for (float v : {f.ssdo, f.capsule, f.dynamic, f.product(), f.array}) {
+            ImGui::TableNextColumn();
+            ImGui::Text("%.3f", v);
+        }
+        if (below) ImGui::PopStyleColor();
+    }
+    ImGui::EndTable();
+}
+
+void lobes_tab(GuiState& s) {
+    ShLobeView& view = s.lobe_view;
+    const ConePick* pick = s.shown_pick.get();
+    int mode = view.mode() == ShLobeView::Mode::Object ? 1 : 0;
+    bool changed = ImGui::RadioButton("pixel", &mode, 0);
+    flow(checkbox_width("dynamic object"));
+    if (!view.has_object()) ImGui::BeginDisabled();
+    changed |= ImGui::RadioButton("dynamic object", &mode, 1);
+    if (!view.has_object()) ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip(view.has_object() ? "the baked SH visibility grid (P21) of the dynamic object nearest the pixel"
+                                            : "the scene has no dynamic object");
+    if (changed) {
+        view.set_mode(mode == 1 ? ShLobeView::Mode::Object : ShLobeView::Mode::Pixel);
+        s.view_dirty = true;
+    }
+    if (view.mode() == ShLobeView::Mode::Object) {
+        flow(labelled_width(80, "every"));
+        int stride = view.stride();
+        ImGui::SetNextItemWidth(80);
+        if (ImGui::SliderInt("every", &stride, 1, 8, "%d texels")) {
+            view.set_stride(stride);
+            s.view_dirty = true;
+        }
+    }
+    flow(button_width("reset camera"));
+    if (ImGui::Button("reset camera")) {
+        view.reset_camera();
+        ++s.camera_events[view.name()]["reset"];
+        s.view_dirty = true;
+    }
+    record_item_rect(s, std::string(view.name()) + "/reset-camera");
+    if (!pick) {
+        ImGui::TextColored(kDim, "click a pixel in the viewport");
+        return;
+    }
+    if (!pick->has_occlusion) {
+        ImGui::TextColored(kDim, "no occlusion passes in this renderer (view.shading is not cone-traced)");
+        return;
+    }
+    const PixelOcclusion& po = pick->occlusion;
+    if (!po.hit) {
+        ImGui::Text("pixel (%u, %u): no geometry (sky)", po.x, po.y);
+        return;
+    }
+    ImGui::Text("pixel (%u,%u), array texel (%u,%u); bent normal (%.2f,%.2f,%.2f), visibility cone %.1f deg; %d capsule(s), "
+                "%d object(s) near; render %.0f ms",
+                po.x, po.y, po.texel_x, po.texel_y, po.cap_axis.x, po.cap_axis.y, po.cap_axis.z,
+                glm::degrees(view.cap_half_angle()), po.capsules_near, po.objects_near, s.view_render_ms);
+    const ImVec2 avail = ImGui::GetContentRegionAvail();
+    const bool table = view.mode() == ShLobeView::Mode::Pixel;
+    // The table beside the image in a wide panel, else under it (a few rows; it scrolls).
+    const bool beside = table && avail.x >= 900.0f;
+    const float table_w = beside ? 430.0f : avail.x;
+    const float image_w = beside ? avail.x - table_w - 8.0f : avail.x;
+    const ViewLegend legend = view.legend();
+    const float table_h = table && !beside ? std::min(avail.y * 0.35f, 17.5f * ImGui::GetFrameHeight()) : 0.0f;
+    const float image_h = avail.y - legend_height(legend, image_w) - table_h;
+    ImGui::BeginGroup();
+    view_image(s, view, ImVec2(image_w, image_h));
+    draw_legend(legend, image_w);
+    ImGui::EndGroup();
+    if (!table) return;
+    if (beside) ImGui::SameLine();
+    factor_table(po, ImVec2(table_w, beside ? avail.y : table_h));
+    record_item_rect(s, "lobes/factor-table");
+}
+
 }  // namespace
 
 void request_cascade_snapshot(GuiState& s) {
@@ -443,6 +548,15 @@ void take_view_snapshots(GuiState& s) {
     if (auto pick = s.worker->pick(); pick && pick != s.shown_pick) {
         s.shown_pick = pick;
         s.cone_view.set_cones(pick->cones, pick->placement);
+        std::array<float, CASCADE_DIRECTIONS> array_visibility;
+        for (size_t i = 0; i < array_visibility.size(); ++i) array_visibility[i] = pick->occlusion.cones[i].array;
+        s.cone_view.set_occlusion(array_visibility);
+        s.lobe_view.set_pixel(pick->occlusion);
+        s.lobe_view.set_object(pick->object ? &*pick->object : nullptr, pick->point_in_object);
+        if (s.lobe_object_wanted && pick->object) {
+            s.lobe_view.set_mode(ShLobeView::Mode::Object);
+            s.lobe_object_wanted = false;
+        }
         s.view_dirty = true;
     }
 }
@@ -450,7 +564,7 @@ void take_view_snapshots(GuiState& s) {
 void draw_views_panel(GuiState& s) {
     if (begin_panel(s, "3D views")) {
         if (ImGui::BeginTabBar("views")) {
-            for (const char* tab : {"cascades", "cones"}) {
+            for (const char* tab : {"cascades", "cones", "lobes"}) {
                 const bool force = s.select_tab && s.view_tab == tab;
                 const bool open = ImGui::BeginTabItem(tab, nullptr, force ? ImGuiTabItemFlags_SetSelected : 0);
                 record_item_rect(s, std::string("tab/") + tab);
@@ -461,7 +575,8 @@ void draw_views_panel(GuiState& s) {
                     }
                     if (s.view_tab == tab) {
                         if (s.view_tab == std::string("cascades")) cascades_tab(s);
-                        else cones_tab(s);
+                        else if (s.view_tab == std::string("cones")) cones_tab(s);
+                        else lobes_tab(s);
                     }
                     ImGui::EndTabItem();
                 }

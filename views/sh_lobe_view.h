@@ -1,0 +1,105 @@
+// The SH lobe view: what occludes the 16 cones at one picked pixel (P19-P21), in the pixel's
+// own unit frame (the surface point at the origin, world axes, 1 = one SH unit):
+//   - the SSDO's 2-band SH visibility as a lobe surface r(d) = max(0, SH(d)): a sphere source
+//     deformed per vertex, coloured by the value (an open hemisphere's lobe peaks at 1.25 along
+//     the normal: the second band's ringing);
+//   - its visibility cone: axis the bent normal, half-angle acos of sh2_visibility_cap's cosine
+//     (shaders/shared/sh_visibility.glsl, the pass's own conversion);
+//   - the 16 trace cones at their axes (cascade_directions) and half-angle acos(kConeCosHalf),
+//     each coloured by its visibility in the occlusion array there (the passes' product) and
+//     numbered as the GUI's factor table;
+//   - the normal and the tangent plane.
+// Or, in the object mode, a dynamic object's baked SH visibility grid (P21) in its own space:
+// a lobe per texel of a coarse subsample (every `stride`-th texel along each axis), each the
+// same deformed sphere at the texel's centre, so an occluder shows as shrunken lobes leaning
+// away from it (interior texels, V = 0, draw nothing). vtkGlyph3D copies one source; lobes
+// differ per texel, so they are appended into one polydata instead.
+// Input: core's PixelOcclusion (core/passes/occlusion_factors.h) and DynamicVisibilityGrid.
+#pragma once
+
+#include <vtkSmartPointer.h>
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <vector>
+
+#include "core/passes/occlusion_factors.h"
+#include "views/view.h"
+
+class vtkActor;
+class vtkPolyData;
+class vtkProp;
+
+namespace cs {
+
+// A sphere source of `theta` x `phi` resolution around `centre`, each vertex moved along its
+// direction d to centre + d * scale * max(0, SH(d)). Point arrays: "direction" (d, 3
+// components), "value" (SH(d), signed), and RGB scalars "colour" (viridis of the value, 0..1).
+vtkSmartPointer<vtkPolyData> make_sh_lobe(const glm::vec4& sh, const glm::vec3& centre, float scale, int theta = 32,
+                                          int phi = 24);
+
+// The baked grid's lobes (see the top), in object space: every `stride`-th texel from stride / 2
+// along each axis, each lobe scaled so an open sphere's (SH = 1 everywhere) is 0.45 of the gap
+// between drawn texels. `drawn` gets the number of texels drawn.
+vtkSmartPointer<vtkPolyData> make_grid_lobes(const DynamicVisibilityGrid& grid, int stride, int* drawn = nullptr);
+
+class ShLobeView : public View {
+public:
+    ShLobeView();
+    ~ShLobeView() override;
+    const char* name() const override { return "lobes"; }
+
+    // The pixel's SH and cones: rebuilt and framed.
+    void set_pixel(const PixelOcclusion& occlusion);
+    const PixelOcclusion& pixel() const { return pixel_; }
+    // A dynamic object's grid for the object mode (null: none; the view keeps a copy), its name
+    // and the sample point in its object space (drawn as a marker when inside the grid).
+    void set_object(const DynamicVisibilityGrid* grid, const glm::vec3& point_in_object);
+    bool has_object() const { return has_grid_; }
+    enum class Mode { Pixel, Object };
+    void set_mode(Mode mode);
+    Mode mode() const { return mode_; }
+    void set_stride(int stride);  // object mode: every stride-th texel (1..8)
+    int stride() const { return stride_; }
+    int drawn_glyphs() const { return drawn_glyphs_; }
+
+    void reset_camera() override;
+    ViewLegend legend() const override;
+
+    // One trace cone as drawn (pixel mode): its direction, axis, the array's visibility and the
+    // colour that maps it.
+    struct LobeCone {
+        int direction = 0;
+        glm::vec3 axis{0.0f};
+        float visibility = 1.0f;
+        std::array<double, 3> rgb{};
+    };
+    const std::vector<LobeCone>& cones() const { return cones_; }
+    // The visibility cone as drawn: its half-angle, radians (0 when there is no pixel).
+    float cap_half_angle() const { return cap_half_angle_; }
+    // After a render: the share of the image the lobe surface (or the object's lobes) and the
+    // 16 cones cover on their own (View::coverage_of).
+    double lobe_coverage();
+    double cone_coverage();
+
+    // Unit frame lengths: the cones are drawn this long (past an open lobe's 1.25 peak).
+    static constexpr float kConeLength = 1.6f;
+
+private:
+    void rebuild();
+    PixelOcclusion pixel_;
+    DynamicVisibilityGrid grid_;
+    bool has_grid_ = false;
+    glm::vec3 point_in_object_{0.0f};
+    Mode mode_ = Mode::Pixel;
+    int stride_ = 3;
+    int drawn_glyphs_ = 0;
+    float cap_half_angle_ = 0.0f;
+    std::vector<LobeCone> cones_;
+    std::vector<vtkSmartPointer<vtkProp>> actors_;
+    vtkSmartPointer<vtkActor> lobe_actor_;
+    std::vector<vtkSmartPointer<vtkActor>> cone_actors_;  // hidden solids, for cone_coverage
+};
+
+}  // namespace cs
