@@ -30,7 +30,7 @@ namespace {
 
 const std::array<double, 3> kCapColour = {1.0, 0.55, 0.1};  // the SSDO's visibility cone
 const std::array<double, 3> kNormalColour = {1.0, 0.2, 0.9};
-const std::array<double, 3> kPlaneColour = {0.55, 0.55, 0.6};
+const std::array<double, 3> kPlaneColour = {0.75, 0.75, 0.8};
 const std::array<double, 3> kBelowHorizon = {0.35, 0.35, 0.4};
 
 // A cone wholly below the horizon has weight 0 (the passes skip it, the trace does not run it).
@@ -78,7 +78,7 @@ vtkSmartPointer<vtkPolyData> make_sh_lobe(const glm::vec4& sh, const glm::vec3& 
 vtkSmartPointer<vtkPolyData> make_grid_lobes(const DynamicVisibilityGrid& grid, int stride, int* drawn) {
     stride = std::max(stride, 1);
     const glm::vec3 texel = grid.texel_size();
-    const float scale = 0.45f * float(stride) * std::min(texel.x, std::min(texel.y, texel.z));
+    const float scale = kGridLobeScale * float(stride) * std::min(texel.x, std::min(texel.y, texel.z));
     vtkNew<vtkAppendPolyData> all;
     int count = 0;
     const uint32_t first = uint32_t(stride / 2), step = uint32_t(stride);
@@ -156,7 +156,7 @@ ViewLegend ShLobeView::legend() const {
         l.entries.push_back({"the picked point", kNormalColour});
         l.note = "every " + std::to_string(stride_) + " texels of " + std::to_string(grid_.resolution) + " per axis: " +
                  std::to_string(drawn_glyphs_) + " lobes of mesh '" + grid_.mesh_name +
-                 "'; an open sphere's lobe is 0.45 of the gap between lobes; texels inside the mesh (V = 0) draw nothing";
+                 "'; an open sphere's lobe is 0.3 of the gap between lobes; texels inside the mesh (V = 0) draw nothing";
         return l;
     }
     l.ramp_label = "visibility: cones by the occlusion array, lobe by SH(direction)";
@@ -188,7 +188,7 @@ void ShLobeView::rebuild() {
     cone_actors_.clear();
     cones_.clear();
     lobe_actor_ = nullptr;
-    cap_half_angle_ = 0.0f;
+    cap_half_angle_ = pixel_.hit ? std::acos(std::clamp(pixel_.cap_cos_half, -1.0f, 1.0f)) : 0.0f;
     drawn_glyphs_ = 0;
     auto add_poly = [&](vtkPolyData* poly, vtkAlgorithmOutput* port, const std::array<double, 3>& rgb, double opacity,
                         bool scalars) {
@@ -247,7 +247,7 @@ void ShLobeView::rebuild() {
         c.rgb = below ? kBelowHorizon : ramp_colour(kViridis, c.visibility);
         cones_.push_back(c);
         const float radius = kConeLength * std::tan(cone_half);
-        add_cone_surface(translucent, origin, c.axis, kConeLength, radius, c.rgb, below ? 0.08 : 0.3);
+        add_cone_surface(translucent, origin, c.axis, kConeLength, radius, c.rgb, below ? 0.05 : 0.14);  // faint: the lobe inside shows
         // The cone alone, hidden: what cone_coverage() measures (the view draws the sorted copy).
         vtkNew<vtkConeSource> solid;
         solid->SetResolution(24);
@@ -278,9 +278,8 @@ void ShLobeView::rebuild() {
     }
 
     // The SSDO's visibility cone: the shipped conversion's axis and aperture, as a cone of slant
-    // 1.4 (inside the trace cones' reach) with its rim.
-    cap_half_angle_ = std::acos(std::clamp(pixel_.cap_cos_half, -1.0f, 1.0f));
-    const float slant = 1.4f;
+    // 1.2 (inside the trace cones' reach) with its rim.
+    const float slant = 1.2f;
     const glm::vec3 bent = glm::normalize(pixel_.cap_axis);
     add_cone_surface(translucent, origin, bent, slant * std::cos(cap_half_angle_), slant * std::sin(cap_half_angle_), kCapColour,
                      0.22);
@@ -299,7 +298,7 @@ void ShLobeView::rebuild() {
     }
 
     // The normal and the tangent plane (a disc in rings, short cells for the depth sort).
-    line(origin, n * 1.0f, kNormalColour, 3.0f);
+    line(origin, n * kConeLength, kNormalColour, 4.0f);  // past an open lobe's 1.25 peak
     glm::vec3 t1, t2;
     tangent_frame(n, t1, t2);
     const int rings = 6, around = 36;
@@ -310,8 +309,8 @@ void ShLobeView::rebuild() {
                 const float phi = 6.2831853f * float(step) / float(around);
                 return (t1 * std::cos(phi) + t2 * std::sin(phi)) * (plane_radius * float(ring) / float(rings));
             };
-            if (r > 0) translucent.triangle(at(r, k), at(r + 1, k), at(r + 1, k + 1), kPlaneColour, 0.2);
-            translucent.triangle(at(r, k), at(r + 1, k + 1), at(r, k + 1), kPlaneColour, 0.2);
+            if (r > 0) translucent.triangle(at(r, k), at(r + 1, k), at(r + 1, k + 1), kPlaneColour, 0.3);
+            translucent.triangle(at(r, k), at(r + 1, k + 1), at(r, k + 1), kPlaneColour, 0.3);
         }
     actors_.push_back(add_depth_sorted(translucent.poly()));
     ren->ResetCameraClippingRange();

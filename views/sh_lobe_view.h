@@ -40,8 +40,10 @@ vtkSmartPointer<vtkPolyData> make_sh_lobe(const glm::vec4& sh, const glm::vec3& 
                                           int phi = 24);
 
 // The baked grid's lobes (see the top), in object space: every `stride`-th texel from stride / 2
-// along each axis, each lobe scaled so an open sphere's (SH = 1 everywhere) is 0.45 of the gap
-// between drawn texels. `drawn` gets the number of texels drawn.
+// along each axis, each lobe scaled so an open sphere's (SH = 1 everywhere) is kGridLobeScale of
+// the gap between drawn texels (small enough to see the inner lobes between the outer ones).
+// `drawn` gets the number of texels drawn.
+inline constexpr float kGridLobeScale = 0.3f;
 vtkSmartPointer<vtkPolyData> make_grid_lobes(const DynamicVisibilityGrid& grid, int stride, int* drawn = nullptr);
 
 class ShLobeView : public View {
@@ -83,8 +85,9 @@ public:
     double lobe_coverage();
     double cone_coverage();
 
-    // Unit frame lengths: the cones are drawn this long (past an open lobe's 1.25 peak).
-    static constexpr float kConeLength = 1.6f;
+    // Unit frame lengths: the cones are drawn this long (just past an open lobe's 1.25 peak, so the
+    // lobe fills as much of the image as the cones allow).
+    static constexpr float kConeLength = 1.35f;
 
 private:
     void rebuild();

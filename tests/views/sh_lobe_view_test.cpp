@@ -132,7 +132,7 @@ TEST(ShLobeView, ConesAreColouredByTheirArrayVisibility) {
 }
 
 // The object mode draws every stride-th texel: 16 texels at stride 3 are 1, 4, 7, 10, 13 (5 per
-// axis, 125); an open texel's lobe is a sphere of 0.45 of the gap, an interior texel's (V = 0)
+// axis, 125); an open texel's lobe is a sphere of 0.3 of the gap, an interior texel's (V = 0)
 // nothing.
 TEST(ShLobeView, GridLobesSubsampleTheBake) {
     DynamicVisibilityGrid grid;
@@ -145,15 +145,15 @@ TEST(ShLobeView, GridLobesSubsampleTheBake) {
     int drawn = 0;
     vtkSmartPointer<vtkPolyData> lobes = make_grid_lobes(grid, 3, &drawn);
     EXPECT_EQ(drawn, 125);
-    // Around texel (1, 1, 1)'s centre every vertex is 0.45 x 3 x 0.2 m away (SH = 1).
+    // Around texel (1, 1, 1)'s centre every vertex is 0.3 x 3 x 0.2 m away (SH = 1).
     const glm::vec3 c = grid.texel_centre(1, 1, 1);
     int near_first = 0, at_interior = 0;
     for (vtkIdType i = 0; i < lobes->GetNumberOfPoints(); ++i) {
         double p[3];
         lobes->GetPoint(i, p);
         const glm::vec3 q{float(p[0]), float(p[1]), float(p[2])};
-        if (glm::length(q - c) < 0.3f) {  // its own vertices (0.27 m); the next drawn lobe's start at 0.33 m
-            EXPECT_NEAR(glm::length(q - c), 0.45f * 3.0f * 0.2f, 1e-4f);
+        if (glm::length(q - c) < 0.3f) {  // its own vertices (0.18 m); the next drawn lobe's start at 0.42 m
+            EXPECT_NEAR(glm::length(q - c), 0.3f * 3.0f * 0.2f, 1e-4f);
             ++near_first;
         }
         if (glm::length(q - grid.texel_centre(7, 7, 7)) < 1e-5f) ++at_interior;
@@ -218,11 +218,15 @@ TEST(OcclusionFactors, ReEvaluatesEachFactorAtTheArrayTexel) {
     for (size_t i = 1; i < 16; ++i)
         if (glm::dot(dirs[i], glm::normalize(glm::vec3(1, 1, 0))) > glm::dot(dirs[towards], glm::normalize(glm::vec3(1, 1, 0))))
             towards = i;
-    EXPECT_LT(o.cones[towards].capsule, 0.9f) << "cone " << towards << " looks at the capsule";
+    EXPECT_LT(o.cones[towards].capsule, 0.95f) << "cone " << towards << " looks at the capsule";
     int away = 0;
     for (size_t i = 0; i < 16; ++i) {
         EXPECT_NEAR(o.cones[i].ssdo, shv::cone_visibility_from_cap(cap, {0, 1, 0}, dirs[i], kConeCosHalf), 1e-6f);
         EXPECT_FLOAT_EQ(o.cones[i].dynamic, 1.0f);
+        // The shared sphere-nearest-the-axis occlusion (checked against ray casting in
+        // tests/unit/sh_visibility_test.cpp) for the one capsule, at the sample point.
+        const CapsuleAt& c = f.capsules[0];
+        EXPECT_NEAR(o.cones[i].capsule, 1.0f - shv::capsule_cone_occlusion(p, dirs[i], kConeCosHalf, c.a, c.b, c.radius), 1e-6f);
         if (dirs[i].x < -0.3f) {
             EXPECT_FLOAT_EQ(o.cones[i].capsule, 1.0f) << "cone " << i << " looks away";
             ++away;

@@ -108,14 +108,19 @@ nlohmann::ordered_json lobe_view_json(GuiState& s, bool shown) {
     j["lobe_coverage"] = view.lobe_coverage();
     j["cone_coverage"] = view.cone_coverage();
     s.make_gl_current();  // the coverage renders in VTK's own context
+    // The cones drawn (pixel mode) with their colours, and every cone's factors (both modes).
     nlohmann::ordered_json cones = nlohmann::ordered_json::array();
-    for (const ShLobeView::LobeCone& c : view.cones()) {
-        const ConeOcclusionFactors& f = po.cones[size_t(c.direction)];
-        cones.push_back({{"direction", c.direction}, {"visibility", c.visibility}, {"rgb", c.rgb},
-                         {"ssdo", f.ssdo}, {"capsule", f.capsule}, {"dynamic", f.dynamic}, {"product", f.product()}});
-    }
+    for (const ShLobeView::LobeCone& c : view.cones())
+        cones.push_back({{"direction", c.direction}, {"visibility", c.visibility}, {"rgb", c.rgb}});
     j["cone_count"] = view.cones().size();
     j["cones"] = cones;
+    nlohmann::ordered_json factors = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < po.cones.size(); ++i) {
+        const ConeOcclusionFactors& f = po.cones[i];
+        factors.push_back({{"direction", i}, {"ssdo", f.ssdo}, {"capsule", f.capsule}, {"dynamic", f.dynamic},
+                           {"product", f.product()}, {"array", f.array}});
+    }
+    j["factors"] = factors;
     j["object"] = {{"available", view.has_object()}, {"stride", view.stride()}, {"drawn_lobes", view.drawn_glyphs()}};
     j["legend"] = legend_json(view.legend());
     j["framed"] = view.framed();

@@ -455,10 +455,10 @@ void lobes_tab(GuiState& s) {
         s.view_dirty = true;
     }
     if (view.mode() == ShLobeView::Mode::Object) {
-        flow(labelled_width(80, "every"));
+        flow(labelled_width(80, "texels"));
         int stride = view.stride();
         ImGui::SetNextItemWidth(80);
-        if (ImGui::SliderInt("every", &stride, 1, 8, "%d texels")) {
+        if (ImGui::SliderInt("texels", &stride, 1, 8, "every %d")) {
             view.set_stride(stride);
             s.view_dirty = true;
         }
@@ -483,10 +483,10 @@ void lobes_tab(GuiState& s) {
         ImGui::Text("pixel (%u, %u): no geometry (sky)", po.x, po.y);
         return;
     }
-    ImGui::Text("pixel (%u,%u), array texel (%u,%u); bent normal (%.2f,%.2f,%.2f), visibility cone %.1f deg; %d capsule(s), "
-                "%d object(s) near; render %.0f ms",
-                po.x, po.y, po.texel_x, po.texel_y, po.cap_axis.x, po.cap_axis.y, po.cap_axis.z,
-                glm::degrees(view.cap_half_angle()), po.capsules_near, po.objects_near, s.view_render_ms);
+    ImGui::Text("pixel (%u,%u), array texel (%u,%u); render %.0f ms", po.x, po.y, po.texel_x, po.texel_y, s.view_render_ms);
+    ImGui::Text("bent normal (%.2f,%.2f,%.2f), its cone %.1f deg; near: %d capsule(s), %d object(s)",
+                po.cap_axis.x, po.cap_axis.y, po.cap_axis.z, glm::degrees(view.cap_half_angle()), po.capsules_near,
+                po.objects_near);
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const bool table = view.mode() == ShLobeView::Mode::Pixel;
     // The table beside the image in a wide panel, else under it (a few rows; it scrolls).
@@ -494,7 +494,7 @@ void lobes_tab(GuiState& s) {
     const float table_w = beside ? 430.0f : avail.x;
     const float image_w = beside ? avail.x - table_w - 8.0f : avail.x;
     const ViewLegend legend = view.legend();
-    const float table_h = table && !beside ? std::min(avail.y * 0.35f, 17.5f * ImGui::GetFrameHeight()) : 0.0f;
+    const float table_h = table && !beside ? std::min(avail.y * 0.3f, 17.5f * ImGui::GetFrameHeight()) : 0.0f;
     const float image_h = avail.y - legend_height(legend, image_w) - table_h;
     ImGui::BeginGroup();
     view_image(s, view, ImVec2(image_w, image_h));
