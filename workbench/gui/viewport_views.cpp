@@ -160,7 +160,7 @@ DisplayImage occlusion_display(const ViewSource& v) {
 }
 
 // P25's start bias per texel of the occlusion array, grey from the smaller of trace.bias and
-// ssdo.bias_flat (black) to the larger (white); black also without geometry. The rule re-states
+// ssdo.bias_flat (black) to the larger (white); dark blue without geometry. The rule re-states
 // screen_trace.glsl's pixel_bias_voxels (the shader reads it from its push constants and the
 // ssdo-curvature image, so C++ cannot compile it): with the curvature bias on,
 // mix(max(bias_flat, bias), bias, smoothstep(0, curvature_full, metric)); trace.bias everywhere
@@ -184,8 +184,12 @@ DisplayImage curvature_bias_display(const ViewSource& v) {
             const uint32_t sy = std::min(y * scale + scale / 2, normal.height - 1);
             const float k = metric.at(x, y, 0);
             const float b = st.curvature_bias ? glm::mix(flat, bias, glm::smoothstep(0.0f, st.curvature_full, k)) : bias;
-            const float shown = normal.at(sx, sy, 3) == 0.0f ? 0.0f : hi > lo ? (b - lo) / (hi - lo) : 0.0f;
             const size_t i = (size_t(y) * metric.width + x) * 4;
+            if (normal.at(sx, sy, 3) == 0.0f) {  // sky: dark blue, so it is not read as trace.bias
+                out[i] = 20, out[i + 1] = 30, out[i + 2] = 70;
+                continue;
+            }
+            const float shown = hi > lo ? (b - lo) / (hi - lo) : 0.0f;
             out[i] = out[i + 1] = out[i + 2] = uint8_t(std::clamp(shown, 0.0f, 1.0f) * 255.0f + 0.5f);
         }
     return {out, metric.width, metric.height};
@@ -229,7 +233,7 @@ const ViewDefinition kViews[] = {
      nullptr, nullptr, occlusion_display},
     {{"curvature-bias", "P25: the cones' start bias per pixel from the SSDO curvature metric, at the occlusion array's "
                         "resolution: black trace.bias (curved, occluded, a depth step), white ssdo.bias_flat (flat), grey "
-                        "between; black on the sky; sets ssdo.curvature_bias=true"},
+                        "between; dark blue on the sky; sets ssdo.curvature_bias=true"},
      "ssdo.curvature_bias", "true", curvature_bias_display},
     {{"reference", "the Embree path-traced reference of this camera (progressive, lowest priority; restarts when the "
                    "camera or size changes), through the same tone curve", true}},
