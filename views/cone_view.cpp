@@ -247,18 +247,14 @@ void ConeView::rebuild() {
     cone_actors_.clear();
     cone_traced_.clear();
     levels_shown_.clear();
-    auto add = [&](vtkAlgorithmOutput* port, const std::array<double, 3>& rgb, double opacity) {
-        vtkNew<vtkPolyDataMapper> mapper;
-        mapper->SetInputConnection(port);
-        mapper->ScalarVisibilityOff();
-        auto actor = vtkSmartPointer<vtkActor>::New();
-        actor->SetMapper(mapper);
-        actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
-        actor->GetProperty()->SetOpacity(opacity);
-        actor->PickableOff();
+    auto add_poly = [&](vtkPolyData* poly, vtkAlgorithmOutput* port, const std::array<double, 3>& rgb, double opacity) {
+        vtkSmartPointer<vtkActor> actor = make_actor(poly, port, rgb, opacity);
         ren->AddActor(actor);
         actors_.push_back(actor);
-        return actor;
+        return actor.Get();
+    };
+    auto add = [&](vtkAlgorithmOutput* port, const std::array<double, 3>& rgb, double opacity) {
+        return add_poly(nullptr, port, rgb, opacity);
     };
     if (!cones_.hit) return;
     const float reach = bundle_reach(cones_);
@@ -289,19 +285,10 @@ void ConeView::rebuild() {
         const bool focus = highlight_ < 0 || highlight_ == g.direction;
         const bool hovered = hover_ == g.direction;
         const std::array<double, 3> colour = g.traced ? cone_colour(c) : std::array<double, 3>{0.35, 0.35, 0.4};
-        vtkNew<vtkConeSource> cone;
-        cone->SetResolution(32);
-        cone->CappingOff();
-        cone->SetHeight(g.length);
-        cone->SetRadius(g.radius);
-        // vtkConeSource puts its apex at centre + direction * height / 2: point it back at the origin.
-        const glm::vec3 centre = g.apex + g.axis * (g.length * 0.5f);
-        cone->SetCenter(centre.x, centre.y, centre.z);
-        cone->SetDirection(-g.axis.x, -g.axis.y, -g.axis.z);
         const double opacity = hovered ? 0.6 : !focus ? 0.04 : g.traced ? 0.3 : 0.1;
         add_cone_surface(translucent, g.apex, g.axis, g.length, g.radius, colour, opacity);
         // The cone alone, hidden: what cone_coverage() measures (the view draws the sorted copy).
-        vtkActor* cone_actor = add(cone->GetOutputPort(), colour, 1.0);
+        vtkActor* cone_actor = add_poly(make_cone_solid(g.apex, g.axis, g.length, g.radius, 32), nullptr, colour, 1.0);
         cone_actor->VisibilityOff();
         cone_actors_.push_back(cone_actor);
         cone_traced_.push_back(g.traced);

@@ -3,7 +3,6 @@
 #include <vtkActor.h>
 #include <vtkAppendPolyData.h>
 #include <vtkBillboardTextActor3D.h>
-#include <vtkConeSource.h>
 #include <vtkFloatArray.h>
 #include <vtkLineSource.h>
 #include <vtkNew.h>
@@ -192,16 +191,7 @@ void ShLobeView::rebuild() {
     drawn_glyphs_ = 0;
     auto add_poly = [&](vtkPolyData* poly, vtkAlgorithmOutput* port, const std::array<double, 3>& rgb, double opacity,
                         bool scalars) {
-        vtkNew<vtkPolyDataMapper> mapper;
-        if (poly) mapper->SetInputData(poly);
-        else mapper->SetInputConnection(port);
-        mapper->SetScalarVisibility(scalars);
-        if (scalars) mapper->SetColorModeToDirectScalars();
-        auto actor = vtkSmartPointer<vtkActor>::New();
-        actor->SetMapper(mapper);
-        actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
-        actor->GetProperty()->SetOpacity(opacity);
-        actor->PickableOff();
+        vtkSmartPointer<vtkActor> actor = make_actor(poly, port, rgb, opacity, scalars);
         ren->AddActor(actor);
         actors_.push_back(actor);
         return actor;
@@ -249,15 +239,7 @@ void ShLobeView::rebuild() {
         const float radius = kConeLength * std::tan(cone_half);
         add_cone_surface(translucent, origin, c.axis, kConeLength, radius, c.rgb, below ? 0.05 : 0.14);  // faint: the lobe inside shows
         // The cone alone, hidden: what cone_coverage() measures (the view draws the sorted copy).
-        vtkNew<vtkConeSource> solid;
-        solid->SetResolution(24);
-        solid->CappingOff();
-        solid->SetHeight(kConeLength);
-        solid->SetRadius(radius);
-        const glm::vec3 centre = c.axis * (kConeLength * 0.5f);  // vtkConeSource's apex is at centre + dir * h / 2
-        solid->SetCenter(centre.x, centre.y, centre.z);
-        solid->SetDirection(-c.axis.x, -c.axis.y, -c.axis.z);
-        vtkActor* solid_actor = add_poly(nullptr, solid->GetOutputPort(), c.rgb, 1.0, false);
+        vtkActor* solid_actor = add_poly(make_cone_solid(origin, c.axis, kConeLength, radius, 24), nullptr, c.rgb, 1.0, false);
         solid_actor->VisibilityOff();
         cone_actors_.push_back(solid_actor);
         std::array<double, 3> axis_colour = c.rgb;

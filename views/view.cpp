@@ -7,6 +7,7 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellPicker.h>
+#include <vtkConeSource.h>
 #include <vtkDepthSortPolyData.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
@@ -301,6 +302,38 @@ void add_cone_surface(TranslucentSurfaces& out, const glm::vec3& apex, const glm
             if (band > 0) out.triangle(p00, p10, p11, rgb, opacity);
             out.triangle(p00, p11, p01, rgb, opacity);
         }
+}
+
+vtkSmartPointer<vtkActor> make_actor(vtkPolyData* poly, vtkAlgorithmOutput* port, const std::array<double, 3>& rgb,
+                                     double opacity, bool direct_scalars) {
+    vtkNew<vtkPolyDataMapper> mapper;
+    if (poly) mapper->SetInputData(poly);
+    else mapper->SetInputConnection(port);
+    mapper->SetScalarVisibility(direct_scalars);
+    if (direct_scalars) mapper->SetColorModeToDirectScalars();
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+    actor->GetProperty()->SetOpacity(opacity);
+    actor->PickableOff();
+    return actor;
+}
+
+vtkSmartPointer<vtkPolyData> make_cone_solid(const glm::vec3& apex, const glm::vec3& axis, float length, float radius,
+                                             int resolution) {
+    vtkNew<vtkConeSource> cone;
+    cone->SetResolution(resolution);
+    cone->CappingOff();
+    cone->SetHeight(length);
+    cone->SetRadius(radius);
+    // vtkConeSource puts its apex at centre + direction * height / 2: point it back at the apex.
+    const glm::vec3 centre = apex + axis * (length * 0.5f);
+    cone->SetCenter(centre.x, centre.y, centre.z);
+    cone->SetDirection(-axis.x, -axis.y, -axis.z);
+    cone->Update();
+    auto out = vtkSmartPointer<vtkPolyData>::New();
+    out->ShallowCopy(cone->GetOutput());
+    return out;
 }
 
 void level_colour(int level, double rgb[3]) {

@@ -21,6 +21,7 @@ class vtkRenderWindow;
 class vtkActor;
 class vtkPolyData;
 class vtkProp;
+class vtkAlgorithmOutput;
 class vtkPoints;
 class vtkCellArray;
 class vtkUnsignedCharArray;
@@ -149,6 +150,16 @@ struct TranslucentSurfaces {
 // centre says little about where it is).
 void add_cone_surface(TranslucentSurfaces& out, const glm::vec3& apex, const glm::vec3& axis, float length, float radius,
                       const std::array<double, 3>& rgb, double opacity, int segments = 8, int around = 32);
+
+// An unpickable actor of `poly` (or, when null, of `port`'s output) in one colour and opacity;
+// with `direct_scalars`, coloured by the data's own RGB(A) scalars instead.
+vtkSmartPointer<vtkActor> make_actor(vtkPolyData* poly, vtkAlgorithmOutput* port, const std::array<double, 3>& rgb,
+                                     double opacity, bool direct_scalars = false);
+
+// A solid cone (no cap) from `apex` along unit `axis`, `length` long with `radius` at its end, as
+// vtkConeSource's output: what a view's cone coverage measure renders alone.
+vtkSmartPointer<vtkPolyData> make_cone_solid(const glm::vec3& apex, const glm::vec3& axis, float length, float radius,
+                                             int resolution);
 
 // vtkPolyData of triangles with per-cell RGB (unsigned char "albedo").
 vtkSmartPointer<vtkPolyData> make_triangle_mesh(const SceneTriangles& mesh);
