@@ -29,3 +29,8 @@ shot gui-cascades-cornell "$ENLARGED" --scene cornell --view cascades
 shot gui-cones-demo "$ENLARGED" --scene demo --view cones --pick 120,140
 shot gui-cones-cornell "$ENLARGED" --scene cornell --view cones --pick 160,150
 shot gui-cones-cornell-radiance "$ENLARGED" --scene cornell --view cones --pick 160,150 --cone-colour radiance
+OCCLUSION="--set ssdo.enabled=true --set capsules.occlusion=true --set dynamic.occlusion=true"
+# shellcheck disable=SC2086
+shot gui-lobes-demo "$ENLARGED" --scene demo --view lobes --pick 168,88 $OCCLUSION
+# shellcheck disable=SC2086
+shot gui-lobes-object-demo "$ENLARGED" --scene demo --view lobes --lobe-mode object --eye -55,4,5 --target -60,0.3,-1.5 $OCCLUSION
