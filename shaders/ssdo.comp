@@ -103,7 +103,9 @@ void main() {
     }
     VisibilityCap cap = sh2_visibility_cap(sh, n);
     float cos_cone = inversesqrt(1.0 + cascade.cone.x * cascade.cone.x);
-    float strength = push.params.z;
+    // The SSDO occludes the cones only with ssdo.enabled; gathered for P25's metric alone, it
+    // leaves them open.
+    float strength = (push.size.w & OCCLUSION_SSDO_CONES) != 0u ? push.params.z : 0.0;
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
         float v = cone_visibility_from_cap(cap, n, cascade.directions[i].xyz, cos_cone);
         imageStore(out_occlusion, ivec3(q, i), vec4(mix(1.0, v, strength)));

@@ -119,10 +119,9 @@ PixelOcclusion pick_pixel_occlusion(const OcclusionFrame& f, uint32_t x, uint32_
         if (const float d = glm::length(po - 0.5f * (box.min + box.max)); d < nearest) nearest = d, o.nearest_object = int(k);
     }
     if (!o.array_applied) return o;  // every cone open: the array is neither written nor applied
-    // The SSDO gathers, and its cones go into the array, whenever ssdo.enabled or P25's
-    // curvature bias is on (ScreenOcclusion::push sets OCCLUSION_SSDO for either): so with the
-    // bias on, the array holds the SSDO factor even with ssdo.enabled off, as here.
-    if (f.settings.ssdo || f.settings.curvature_bias)
+    // The SSDO gathers whenever ssdo.enabled or P25's curvature bias is on, but its cones go
+    // into the array only with ssdo.enabled (OCCLUSION_SSDO_CONES in ScreenOcclusion::push).
+    if (f.settings.ssdo)
         for (size_t i = 0; i < o.cones.size(); ++i) {
             const float v = shv::cone_visibility_from_cap(cap, o.normal, f.directions[i], f.cos_cone);
             o.cones[i].ssdo = 1.0f + (v - 1.0f) * f.settings.ssdo_strength;

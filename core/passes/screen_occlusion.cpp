@@ -133,6 +133,7 @@ gpu::OcclusionPush ScreenOcclusion::push() const {
     gpu::OcclusionPush p{};
     uint32_t flags = 0;
     if (settings_.ssdo || settings_.curvature_bias) flags |= OCCLUSION_SSDO;  // P25's metric needs it too
+    if (settings_.ssdo) flags |= OCCLUSION_SSDO_CONES;  // only ssdo.enabled occludes the cones
     if (settings_.capsules && capsule_count_ > 0) flags |= OCCLUSION_CAPSULES;
     if (settings_.dynamic && dynamic_count_ > 0) flags |= OCCLUSION_DYNAMIC;
     p.size = glm::uvec4(occlusion_.desc().width, occlusion_.desc().height, scale_, flags);

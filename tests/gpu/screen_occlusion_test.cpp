@@ -319,9 +319,11 @@ TEST_F(ScreenOcclusionTest, DynamicObjectOcclusionFallsOffAndFollowsTheObject) {
 
 // With dynamic.occlusion off (the array still written, by capsules.occlusion on in a scene with
 // no capsules) or at dynamic.strength 0, every texel of the array is exactly 1.
-TEST_F(ScreenOcclusionTest, DynamicObjectOffOrAtStrengthZeroLeavesTheArrayOpen) {
+// Also P25's curvature bias alone (ssdo.enabled off): the SSDO gathers for the metric but must
+// not occlude the cones (it did, once capsules were on, before OCCLUSION_SSDO_CONES).
+TEST_F(ScreenOcclusionTest, DynamicObjectOffAtStrengthZeroOrTheBiasAloneLeaveTheArrayOpen) {
     const Scene s = dynamic_box_on_plane();
-    for (const char* variant : {"dynamic.occlusion=false", "dynamic.strength=0"}) {
+    for (const char* variant : {"dynamic.occlusion=false", "dynamic.strength=0", "ssdo.curvature_bias=true"}) {
         std::vector<std::string> sets = {"cascades.schedule=all", "cascades.count=3", "capsules.occlusion=true",
                                          "ssdo.half_resolution=false", variant};
         if (std::string(variant) == "dynamic.strength=0") sets.push_back("dynamic.occlusion=true");
