@@ -38,7 +38,8 @@ const StagePair kStagePairs[] = {
     {"direct", ReferenceStage::Direct, "view.shading=preview-direct: unshadowed sun, open sky and point lights"},
     {"irradiance", ReferenceStage::Irradiance, "screen trace, upscaled: sun cone + 16 cones gathering Bounce-Bounce + sky"},
     {"lights", ReferenceStage::IrradianceDirect,
-     "trace.debug_light=lights: the sun, point lights and emitters through their shadow cones, nothing gathered"},
+     "trace.debug_light=lights: the sun, point lights and emitters through their shadow cones, the sky through the "
+     "16 cones' occlusion, no bounce light"},
     {"bounce-1", ReferenceStage::IrradianceBounce1, "trace.debug_light=direct: cones gathering the Direct Light texture"},
     {"bounce-2", ReferenceStage::IrradianceBounce2, "trace.debug_light=bounce: cones gathering the Bounce Light texture"},
 };

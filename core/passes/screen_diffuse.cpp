@@ -23,8 +23,8 @@ const ChoiceParam kDebugLight{
     "trace.debug_light", "bounce-bounce", {"bounce-bounce", "direct", "bounce", "lights"},
     "DEBUG: the light texture the cones gather (P9): bounce-bounce (the pipeline: every bounce), direct (the first "
     "bounce at the pixel alone) or bounce (the second alone), which take the 3-face, full-length cone path and "
-    "leave out the sun and the sky; or lights: no cones, the sun, point lights and emitters alone through their "
-    "shadow cones (the direct irradiance)",
+    "leave out the sun and the sky; or lights: the direct irradiance alone, the sun, point lights and emitters "
+    "through their shadow cones and the sky through the 16 cones' occlusion",
     Liveness::Live};
 const FloatParam kDepthTolerance{"trace.upscale_depth_tolerance", 0.05, 0.0, 1.0,
                                  "upscale: a low-resolution sample counts if its view depth is within this fraction",

@@ -27,7 +27,7 @@ class ScreenOcclusion;
 // The live trace parameters, read once a frame (ScreenDiffuse::set_settings).
 struct ScreenTraceSettings {
     // What the cones gather (trace.debug_light); BounceBounce, Direct and Bounce in the order of
-    // the binding-6 candidates; Lights gathers nothing (the pixel's direct lights alone).
+    // the binding-6 candidates; Lights gathers no light texture (the direct light alone).
     enum class Light { BounceBounce = 0, Direct = 1, Bounce = 2, Lights = 3 };
     float bias_voxels = 0.5f;
     bool precombined = true;

@@ -88,7 +88,7 @@ CS_GPU_END
 #define TRACE_PRECOMBINED 1u
 #define TRACE_NEAR_FAR 2u
 #define TRACE_BOUNCE_ONLY 4u  // trace.debug_light: the gathered bounce alone, without the sun's and the sky's direct light
-#define TRACE_LIGHTS_ONLY 8u  // trace.debug_light=lights: the sun, point lights and emitters through their cones alone, no gather
+#define TRACE_LIGHTS_ONLY 8u  // trace.debug_light=lights: the direct light alone: the lights' cones, and the sky through the 16 cones' occlusion
 
 #define OCCLUSION_SSDO 1u      // gather SSDO (else the ssdo pass writes open visibility)
 #define OCCLUSION_CAPSULES 2u  // the capsule-occlusion pass runs

@@ -37,6 +37,13 @@ vec3 cone_radiance(vec3 origin, int dir, int l, uint flags, float split_voxels) 
     float end = cascade.cone.w;
     // The first sample one voxel out: nearer, the cone would sample its own surface's voxel.
     float start = level_voxel(l);
+    if ((flags & TRACE_LIGHTS_ONLY) != 0u) {
+        // trace.debug_light=lights: the sky alone, through what the cone's occlusion lets
+        // through (with the lights' cones, the direct irradiance E_1 as the path tracer has it).
+        ConeResult sky = cone_march(cone_ray(origin, cascade.directions[dir].xyz, dir, tan_half, l, start, end),
+                                    CONE_FETCH_TRANSMITTANCE);
+        return sky.escaped ? sky.transmittance * cascade.sky_radiance.rgb : vec3(0.0);
+    }
     if ((flags & TRACE_NEAR_FAR) != 0u) {
         // P18: the near part from the pre-combined texture, the far part interpolated from the
         // far-cone texture (P14) at the cone's origin, behind what the near part let through.
@@ -83,7 +90,7 @@ PixelLight irradiance_from_level(vec3 p, vec3 n, int l, uint flags, float bias_v
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
         gathered.cone[i] = 0.0;
         float w = max(dot(cascade.directions[i].xyz, n), 0.0);
-        if (w <= 0.0 || (flags & TRACE_LIGHTS_ONLY) != 0u) continue;
+        if (w <= 0.0) continue;
         vec3 radiance = cone_radiance(origin, i, l, flags, split_voxels);
         sum += w * radiance;
         wsum += w;

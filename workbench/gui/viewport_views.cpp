@@ -210,6 +210,9 @@ const ViewDefinition kViews[] = {
     {{"irradiance-low", "screen-trace output at 1/trace.scale resolution; auto-exposed"},
      nullptr, nullptr, low_irradiance_display},
     // The bounce views are the irradiance gathered from one light texture (trace.debug_light).
+    {{"lights", "the direct light alone: irradiance from the sun, point lights and emitters through their shadow "
+                "cones and the sky through the 16 cones' occlusion, no bounce (trace.debug_light=lights); auto-exposed"},
+     "trace.debug_light", "lights", irradiance_display},
     {{"bounce-1", "the first bounce alone: irradiance the cones gather from Direct Light (trace.debug_light=direct, "
                   "no sun or sky); auto-exposed"},
      "trace.debug_light", "direct", irradiance_display},
