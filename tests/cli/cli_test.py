@@ -157,11 +157,12 @@ class ExportCascades(unittest.TestCase):
             files = {e["file"]: e for e in index["files"]}
             self.assertEqual(sorted(files), ["albedo-level0.vti", "albedo-level1.vti",
                                              "occlusion-level0.vti", "occlusion-level1.vti"])
-            # Cornell camera at (0.278, 0.273, -0.8): level 1 (voxel 0.1 m) starts at
-            # (floor(c / 0.1) - 8) * 0.1 = (-0.6, -0.6, -1.6).
+            # Cornell camera at (0.278, 0.273, -0.8) looking along +z; the scene centres the
+            # levels 1.08 m ahead (cascades.centre_ahead), at c = (0.278, 0.273, 0.28): level 1
+            # (voxel 0.1 m) starts at (floor(c / 0.1) - 8) * 0.1 = (-0.6, -0.6, -0.6).
             e = files["albedo-level1.vti"]
             self.assertAlmostEqual(e["spacing"], 0.1, places=6)
-            for got, want in zip(e["origin"], (-0.6, -0.6, -1.6)):
+            for got, want in zip(e["origin"], (-0.6, -0.6, -0.6)):
                 self.assertAlmostEqual(got, want, places=5)
             with open(os.path.join(tmp, "albedo-level1.vti")) as f:
                 head = f.read(2000)
