@@ -10,7 +10,9 @@ namespace cs {
 ImageSnapshot snapshot_image(Image& image) {
     const ImageDesc& d = image.desc();
     CS_CHECK(d.type == VK_IMAGE_TYPE_2D, "snapshot_image takes 2D images");
-    if (d.layers > 1) return snapshot_image_layers(image);
+    // R8 images (the occlusion array, the SSDO's curvature metric) are read layer by layer, a
+    // single layer being one channel.
+    if (d.layers > 1 || d.format == VK_FORMAT_R8_UNORM) return snapshot_image_layers(image);
     std::vector<std::byte> raw = image.read_back();
     ImageSnapshot s;
     s.name = image.name();

@@ -22,7 +22,7 @@ struct ImageSnapshot {
     float at(uint32_t x, uint32_t y, uint32_t c) const { return pixels[(size_t(y) * width + x) * channels + c]; }
 };
 
-// Reads a 2D image (or an R8 2D array, as snapshot_image_layers) back (waits for the device).
+// Reads a 2D image (or an R8 2D image or array, as snapshot_image_layers) back (waits for the device).
 ImageSnapshot snapshot_image(Image& image);
 // Reads a 2D array image of a one-channel format (R8_UNORM) back as one image whose channel c
 // is layer c (e.g. the 16-deep screen occlusion array: channel i is trace direction i).

@@ -4,6 +4,8 @@
 // texel's surface point occludes each of the 16 trace cones from that point by its sphere nearest
 // the cone's axis (sh_visibility.glsl); the open fractions (1 - covered) multiply into the
 // occlusion array, capsule by capsule. A texel on a capsule's own surface skips that capsule.
+// The per-texel rule is sh_visibility.glsl's (capsule_occludes_at, capsule_cone_open), shared
+// with core/passes/occlusion_factors.cpp.
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
@@ -19,12 +21,6 @@ layout(set = 0, binding = 3) uniform sampler2D gbuffer_normal;
 layout(set = 0, binding = 4, r8) uniform image2DArray occlusion;
 layout(set = 0, binding = 5) uniform Capsules { GpuCapsule capsules[CAPSULE_BLOCK]; };
 layout(push_constant) uniform Push { OcclusionPush push; };
-
-float distance_to_segment(vec3 p, vec3 a, vec3 b) {
-    vec3 v = b - a;
-    float s = clamp(dot(p - a, v) / max(dot(v, v), 1e-12), 0.0, 1.0);
-    return length(p - (a + s * v));
-}
 
 void main() {
     ivec2 q = ivec2(gl_GlobalInvocationID.xy);
@@ -44,14 +40,10 @@ void main() {
     for (uint c = 0u; c < count; ++c) {
         vec3 a = capsules[c].a_radius.xyz, b = capsules[c].b.xyz;
         float r = capsules[c].a_radius.w;
-        float d = distance_to_segment(p, a, b);
-        if (d > push.params.w * r || d < 1.05 * r) continue;  // out of range, or on the capsule itself
+        if (!capsule_occludes_at(p, a, b, r, push.params.w)) continue;
         touched = true;
-        for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
-            vec3 axis = cascade.directions[i].xyz;
-            if (dot(axis, n) <= -cos_cone) continue;  // wholly below the horizon: weight 0
-            open[i] *= 1.0 - capsule_cone_occlusion(p, axis, cos_cone, a, b, r);
-        }
+        for (int i = 0; i < CASCADE_DIRECTIONS; ++i)
+            open[i] *= capsule_cone_open(p, n, cascade.directions[i].xyz, cos_cone, a, b, r);
     }
     if (!touched) return;
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {

@@ -6,7 +6,9 @@
 // part turned into a cap, intersected exactly with each cone; the open fractions multiply into
 // the occlusion array, object by object. Ratios are relative to the part of each cone above the
 // surface's horizon, as the SSDO's are, and only the occluder's part above the horizon counts
-// (docs/pipeline-decisions.md, "Dynamic objects").
+// (docs/pipeline-decisions.md, "Dynamic objects"). The per-texel rule is sh_visibility.glsl's
+// (dynamic_grid_sample, dynamic_occluder_cap, dynamic_cone_open), shared with
+// core/passes/occlusion_factors.cpp.
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
@@ -44,43 +46,18 @@ void main() {
         mat4 to_object = objects[o].world_to_object;
         vec3 lo = objects[o].grid_min.xyz, hi = objects[o].grid_max.xyz;
         vec3 po = (to_object * vec4(p, 1.0)).xyz;
-        if (any(lessThan(po, lo)) || any(greaterThan(po, hi))) continue;
-        float res = objects[o].atlas.y;
-        vec3 extent = hi - lo;
-        vec3 texel = extent / res;
-        // One texel off the surface along the normal, so that on the object's own surface the
-        // trilinear filter does not reach the texels inside it (marked fully occluded).
         vec3 no = normalize(mat3(to_object) * n);
-        vec3 uvw = (po + no * max(texel.x, max(texel.y, texel.z)) - lo) / extent;
-        // Fade to nothing over the grid's outer texel: no seam where the grid ends.
-        vec3 inside = min(uvw, 1.0 - uvw) * res;
-        float fade = clamp(min(inside.x, min(inside.y, inside.z)), 0.0, 1.0);
-        if (fade <= 0.0) continue;
-        vec3 t = clamp(uvw * res, vec3(0.5), vec3(res - 0.5));  // stay inside this object's slab
-        vec3 coord = vec3(t.xy / res, (objects[o].atlas.x + t.z) / objects[o].atlas.z);
+        DynamicGridSample g = dynamic_grid_sample(po, no, lo, hi, objects[o].atlas.y);
+        if (g.fade <= 0.0) continue;
+        float res = objects[o].atlas.y;
+        vec3 coord = vec3(g.texel.xy / res, (objects[o].atlas.x + g.texel.z) / objects[o].atlas.z);
         vec4 visible = textureLod(visibility_atlas, coord, 0.0);
-        // The occluded directions' SH: the whole sphere's (4 pi Y0, 0, 0, 0) less the visible.
-        vec4 occluded = vec4(4.0 * SHV_PI * SH_Y0, 0.0, 0.0, 0.0) - visible;
-        float omega = clamp(occluded.x / SH_Y0 * fade, 0.0, 2.0 * SHV_PI);
-        if (omega < 1e-4) continue;
-        vec3 linear = vec3(occluded.w, occluded.y, occluded.z);
-        if (length(linear) < 1e-6) continue;  // no direction to put a cap on (inside, or symmetric)
         // Object -> world for a direction: the transpose of the rigid rotation's inverse.
-        vec3 axis = normalize(transpose(mat3(to_object)) * linear);
-        float cos_occ = 1.0 - omega / (2.0 * SHV_PI);
-        // The share of the occluder above the horizon: on the object's own flat faces it lies
-        // below and the surface is not darkened by what the cosine weight already removes.
-        float above = cap_intersection_solid_angle(cos_occ, 0.0, dot(axis, n)) / cap_solid_angle(cos_occ);
-        if (above <= 1e-4) continue;
+        OccluderCap occ = dynamic_occluder_cap(visible, g.fade, transpose(mat3(to_object)), n);
+        if (occ.above <= 0.0) continue;
         touched = true;
-        for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
-            vec3 cone_axis = cascade.directions[i].xyz;
-            float open_part = cap_intersection_solid_angle(0.0, cos_cone, dot(n, cone_axis));
-            if (open_part <= 1e-6) continue;  // wholly below the horizon: weight 0
-            float covered = cap_intersection_solid_angle(cos_occ, cos_cone, dot(axis, cone_axis)) * above;
-            float v = 1.0 - clamp(covered / open_part, 0.0, 1.0);
-            open[i] *= mix(1.0, v, strength);
-        }
+        for (int i = 0; i < CASCADE_DIRECTIONS; ++i)
+            open[i] *= dynamic_cone_open(occ, n, cascade.directions[i].xyz, cos_cone, strength);
     }
     if (!touched) return;
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {

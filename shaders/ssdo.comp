@@ -10,6 +10,7 @@
 // P25's curvature metric (ssdo-curvature): the larger of the SSDO's occluded fraction of the
 // hemisphere and the normals' turn to the 4 neighbours one texel away (1 - cos), 1 across a
 // depth step of over 5 % or at the sky; 0 on an open plane.
+// P23's screen-space thickness (ssdo-thickness, with ssdo.thickness): see surface_thickness.
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
@@ -23,18 +24,29 @@ layout(set = 0, binding = 3) uniform sampler2D gbuffer_normal;
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D out_sh;
 layout(set = 0, binding = 5, r8) uniform writeonly image2DArray out_occlusion;
 layout(set = 0, binding = 6, r8) uniform writeonly image2D out_curvature;
+layout(set = 0, binding = 7, r32f) uniform writeonly image2D out_thickness;
 layout(push_constant) uniform Push { OcclusionPush push; };
 
 const int SSDO_STEPS = 4;
+const int THICKNESS_AZIMUTHS = 8;
+const int THICKNESS_STEPS = 6;
+const int THICKNESS_BISECTIONS = 4;
+// The thickness directions dip this far below the tangent plane (sin 15 degrees, cos 15 degrees),
+// so on a surface with nothing beside it every sample stays under the surface.
+const float THICKNESS_DIP_SIN = 0.258819;
+const float THICKNESS_DIP_COS = 0.965926;
 
 // Interleaved gradient noise (Jimenez 2014): a per-pixel rotation of the direction set.
 float pixel_noise(ivec2 p) { return fract(52.9829189 * fract(0.06711056 * float(p.x) + 0.00583715 * float(p.y))); }
 
-// 1 when the segment from p along d out to `radius` stays in front of the depth buffer.
+// 1 when the segment from p along d out to `radius` stays in front of the depth buffer. Step s
+// of SSDO_STEPS lies at (s + jitter) / (SSDO_STEPS - 1 + jitter) of the radius, jitter in
+// (0, 1]: the last step at the radius itself, so the SSDO sees as far as ssdo.radius says, and
+// the ones before it jittered per pixel and direction.
 float direction_open(vec3 p, vec3 d, float radius, float jitter) {
     vec2 size = vec2(frame.frame_info.xy);
     for (int s = 0; s < SSDO_STEPS; ++s) {
-        vec3 q = p + d * (radius * (float(s) + jitter) / float(SSDO_STEPS));
+        vec3 q = p + d * (radius * (float(s) + jitter) / (float(SSDO_STEPS - 1) + jitter));
         vec4 clip = frame.view_proj * vec4(q, 1.0);
         if (clip.w <= 0.0) return 1.0;
         vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
@@ -47,6 +59,56 @@ float direction_open(vec3 p, vec3 d, float radius, float jitter) {
         if (behind > 0.02 * radius && behind < radius) return 0.0;
     }
     return 1.0;
+}
+
+// True when the camera sees the point q: it is in front of the depth buffer (by at least `slack`)
+// or against the sky, so it lies outside every object. Off screen or behind the camera it is
+// unknown, and counted as not seen (the thickness then stays thick).
+bool seen_by_camera(vec3 q, float slack) {
+    vec2 size = vec2(frame.frame_info.xy);
+    vec4 clip = frame.view_proj * vec4(q, 1.0);
+    if (clip.w <= 0.0) return false;
+    vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThanEqual(uv, vec2(1.0)))) return false;
+    ivec2 pixel = ivec2(uv * size);
+    float depth = texelFetch(gbuffer_depth, pixel, 0).r;
+    if (depth >= 1.0) return true;  // sky
+    vec3 seen = reconstruct_world_position(pixel, size, depth, frame.inv_view_proj);
+    return length(q - frame.camera_position.xyz) < length(seen - frame.camera_position.xyz) - slack;
+}
+
+// P23's screen-space thickness, metres: twice the distance from p to the nearest way out of its
+// object that the depth buffer shows. THICKNESS_AZIMUTHS directions around the normal, each
+// dipping 15 degrees under the tangent plane, are marched from just under the surface out to
+// ssdo.radius; the first sample the camera sees (seen_by_camera) has left the object, and
+// THICKNESS_BISECTIONS halvings place that exit. Twice the smallest exit's tangential distance
+// is the object's width there (a pole's diameter at its centre line, less towards its
+// silhouette); no exit within the radius gives 2 ssdo.radius, "thick". One depth layer cannot
+// see through a sheet seen face on, so such a sheet reads thick.
+float surface_thickness(vec3 p, vec3 n, vec3 t, vec3 b, float radius, float noise) {
+    float inset = 0.02 * radius;
+    vec3 origin = p - n * inset;
+    float nearest = radius;
+    for (int k = 0; k < THICKNESS_AZIMUTHS; ++k) {
+        float a = 2.0 * PI * (float(k) + noise) / float(THICKNESS_AZIMUTHS);
+        vec3 d = (t * cos(a) + b * sin(a)) * THICKNESS_DIP_COS - n * THICKNESS_DIP_SIN;
+        float inside = 0.0;  // the farthest distance known to be inside
+        for (int s = 1; s <= THICKNESS_STEPS; ++s) {
+            if (inside * THICKNESS_DIP_COS >= nearest) break;  // cannot beat the nearest exit
+            float at = radius * float(s) / float(THICKNESS_STEPS);
+            if (seen_by_camera(origin + d * at, 0.5 * inset)) {
+                float outside = at;
+                for (int h = 0; h < THICKNESS_BISECTIONS; ++h) {
+                    float mid = 0.5 * (inside + outside);
+                    if (seen_by_camera(origin + d * mid, 0.5 * inset)) outside = mid; else inside = mid;
+                }
+                nearest = min(nearest, 0.5 * (inside + outside) * THICKNESS_DIP_COS);
+                break;
+            }
+            inside = at;
+        }
+    }
+    return 2.0 * nearest;
 }
 
 float curvature_metric(ivec2 full, int step, vec3 n, vec3 p, float occluded) {
@@ -74,6 +136,7 @@ void main() {
     if (normal.w == 0.0) {
         imageStore(out_sh, q, vec4(0.0));
         imageStore(out_curvature, q, vec4(1.0));
+        imageStore(out_thickness, q, vec4(0.0));  // no surface
         for (int i = 0; i < CASCADE_DIRECTIONS; ++i) imageStore(out_occlusion, ivec3(q, i), vec4(1.0));
         return;
     }
@@ -96,7 +159,7 @@ void main() {
             for (int side = 0; side < 2; ++side) {
                 float a = phi + PI * float(side);
                 vec3 d = t * (cos(a) * sin_t) + b * (sin(a) * sin_t) + n * cos_t;
-                sh += direction_open(origin, d, radius, 0.5 + 0.5 * fract(noise + 0.618 * float(j))) * sh2_basis(d);
+                sh += direction_open(origin, d, radius, 1.0 - fract(noise + 0.618 * float(j))) * sh2_basis(d);
             }
         }
         sh *= 2.0 * PI / float(2 * pairs);  // each direction stands for 2 pi / N sr
@@ -111,6 +174,12 @@ void main() {
         imageStore(out_occlusion, ivec3(q, i), vec4(mix(1.0, v, strength)));
     }
     imageStore(out_sh, q, sh);
+    float thickness = 2.0 * radius;
+    if ((push.size.w & OCCLUSION_THICKNESS) != 0u) {
+        vec3 t = normalize(abs(n.y) < 0.9 ? cross(n, vec3(0, 1, 0)) : cross(n, vec3(1, 0, 0)));
+        thickness = surface_thickness(p, n, t, cross(n, t), radius, pixel_noise(full));
+    }
+    imageStore(out_thickness, q, vec4(thickness));
     float occluded = 1.0 - clamp(sh2_visible_solid_angle(sh) / (2.0 * PI), 0.0, 1.0);
     imageStore(out_curvature, q, vec4(curvature_metric(full, scale, n, p, occluded)));
 }

@@ -10,58 +10,33 @@ namespace cs {
 
 namespace {
 
-// capsule_occlusion.comp's range test.
-float distance_to_segment(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b) {
-    const glm::vec3 v = b - a;
-    const float s = std::clamp(glm::dot(p - a, v) / std::max(glm::dot(v, v), 1e-12f), 0.0f, 1.0f);
-    return glm::length(p - (a + s * v));
-}
-
-// capsule_occlusion.comp's loop for one texel: every capsule in range multiplies each cone.
+// capsule_occlusion.comp's loop for one texel, through its shared rule: every capsule in range
+// multiplies each cone.
 void capsule_factors(const OcclusionFrame& f, PixelOcclusion& o) {
     for (const CapsuleAt& c : f.capsules) {
-        const float d = distance_to_segment(o.position, c.a, c.b);
-        if (d > f.settings.capsule_range * c.radius || d < 1.05f * c.radius) continue;  // out of range, or on it
+        if (!shv::capsule_occludes_at(o.position, c.a, c.b, c.radius, f.settings.capsule_range)) continue;
         ++o.capsules_near;
-        for (size_t i = 0; i < o.cones.size(); ++i) {
-            if (glm::dot(f.directions[i], o.normal) <= -f.cos_cone) continue;  // below the horizon: weight 0
-            o.cones[i].capsule *= 1.0f - shv::capsule_cone_occlusion(o.position, f.directions[i], f.cos_cone, c.a, c.b, c.radius);
-        }
+        for (size_t i = 0; i < o.cones.size(); ++i)
+            o.cones[i].capsule *= shv::capsule_cone_open(o.position, o.normal, f.directions[i], f.cos_cone, c.a, c.b, c.radius);
     }
 }
 
-// dynamic_occlusion.comp's loop for one texel: every object whose grid holds the sample.
+// dynamic_occlusion.comp's loop for one texel, through its shared rule: every object whose grid
+// holds the sample. The grid is filtered here as the atlas's sampler filters it.
 void dynamic_factors(const OcclusionFrame& f, PixelOcclusion& o) {
     for (size_t k = 0; k < f.objects.size(); ++k) {
         const DynamicVisibilityGrid& grid = *f.objects[k].grid;
         const glm::mat4& to_object = f.objects[k].world_to_object;
         const glm::vec3 po = glm::vec3(to_object * glm::vec4(o.position, 1.0f));
-        if (glm::any(glm::lessThan(po, grid.box.min)) || glm::any(glm::greaterThan(po, grid.box.max))) continue;
-        const float res = float(grid.resolution);
-        const glm::vec3 extent = grid.box.extent(), texel = extent / res;
         const glm::vec3 no = glm::normalize(glm::mat3(to_object) * o.normal);
-        const glm::vec3 uvw = (po + no * std::max(texel.x, std::max(texel.y, texel.z)) - grid.box.min) / extent;
-        const glm::vec3 inside = glm::min(uvw, 1.0f - uvw) * res;
-        const float fade = std::clamp(std::min(inside.x, std::min(inside.y, inside.z)), 0.0f, 1.0f);
-        if (fade <= 0.0f) continue;
-        const glm::vec4 visible = sample_visibility_grid(grid, glm::clamp(uvw * res, glm::vec3(0.5f), glm::vec3(res - 0.5f)));
-        const glm::vec4 occluded = glm::vec4(4.0f * shv::SHV_PI * shv::SH_Y0, 0.0f, 0.0f, 0.0f) - visible;
-        const float omega = std::clamp(occluded.x / shv::SH_Y0 * fade, 0.0f, 2.0f * shv::SHV_PI);
-        if (omega < 1e-4f) continue;
-        const glm::vec3 linear(occluded.w, occluded.y, occluded.z);
-        if (glm::length(linear) < 1e-6f) continue;
-        const glm::vec3 axis = glm::normalize(glm::transpose(glm::mat3(to_object)) * linear);
-        const float cos_occ = 1.0f - omega / (2.0f * shv::SHV_PI);
-        const float above = shv::cap_intersection_solid_angle(cos_occ, 0.0f, glm::dot(axis, o.normal)) / shv::cap_solid_angle(cos_occ);
-        if (above <= 1e-4f) continue;
+        const shv::DynamicGridSample g = shv::dynamic_grid_sample(po, no, grid.box.min, grid.box.max, float(grid.resolution));
+        if (g.fade <= 0.0f) continue;
+        const glm::vec4 visible = sample_visibility_grid(grid, g.texel);
+        const shv::OccluderCap occ = shv::dynamic_occluder_cap(visible, g.fade, glm::transpose(glm::mat3(to_object)), o.normal);
+        if (occ.above <= 0.0f) continue;
         ++o.objects_near;
-        for (size_t i = 0; i < o.cones.size(); ++i) {
-            const float open_part = shv::cap_intersection_solid_angle(0.0f, f.cos_cone, glm::dot(o.normal, f.directions[i]));
-            if (open_part <= 1e-6f) continue;
-            const float covered = shv::cap_intersection_solid_angle(cos_occ, f.cos_cone, glm::dot(axis, f.directions[i])) * above;
-            const float v = 1.0f - std::clamp(covered / open_part, 0.0f, 1.0f);
-            o.cones[i].dynamic *= 1.0f + (v - 1.0f) * f.settings.dynamic_strength;
-        }
+        for (size_t i = 0; i < o.cones.size(); ++i)
+            o.cones[i].dynamic *= shv::dynamic_cone_open(occ, o.normal, f.directions[i], f.cos_cone, f.settings.dynamic_strength);
     }
 }
 

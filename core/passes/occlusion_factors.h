@@ -5,9 +5,10 @@
 // sh_visibility_cpp.h), and keeps the array's value beside them:
 //   - SSDO: from the pass's own SH read back at the texel (ssdo-visibility): the same cap and
 //     cap-cone overlap the shader computed from it, so only the SH's half-float storage differs.
-//   - capsules and dynamic objects: the shaders' per-texel loops re-stated (range tests, the
-//     horizon rule, the baked grid's trilinear lookup one texel off the surface and its fade),
-//     with the capsules and the objects' transforms at the frame's time.
+//   - capsules and dynamic objects: the shaders' per-texel rule, shared with them through
+//     sh_visibility.glsl (capsule_occludes_at and capsule_cone_open; dynamic_grid_sample,
+//     dynamic_occluder_cap and dynamic_cone_open), with the capsules and the objects' transforms
+//     at the frame's time; only the loops over them and the grid's trilinear filter are C++.
 // Chosen over reading the array back with each factor switched off, which would need the
 // frame rendered three more times (and the cascades re-updated each time on this device): the
 // re-evaluation costs microseconds, and the array beside it shows any drift (the R8 array is

@@ -24,6 +24,10 @@ const FloatParam kSsdoStrength{"ssdo.strength", 1.0, 0.0, 1.0,
                                "P19: 1 applies the SSDO visibility in full, 0 leaves every cone open", Liveness::Live};
 const BoolParam kSsdoHalf{"ssdo.half_resolution", true,
                           "P19, P20: the occlusion array at half the width and height (else full resolution)"};
+const BoolParam kThickness{"ssdo.thickness", false,
+                            "P23: measure the screen-space thickness (ssdo-thickness) that frosts thin objects; about "
+                            "as many depth fetches again as the SSDO gather",
+                            Liveness::Live};
 const BoolParam kCapsules{"capsules.occlusion", false,
                           "P20: the character capsules occlude each of the 16 cones at the pixels near them",
                           Liveness::Live};
@@ -58,6 +62,7 @@ void ScreenOcclusion::declare_params(ParamRegistry& p) {
     kSsdoRadius.declare(p);
     kSsdoSamples.declare(p);
     kSsdoStrength.declare(p);
+    kThickness.declare(p);
     kSsdoHalf.declare(p);
     kCapsules.declare(p);
     kCapsuleRange.declare(p);
@@ -76,6 +81,7 @@ ScreenOcclusionSettings ScreenOcclusionSettings::read(const ParamRegistry& p) {
     s.ssdo_radius_m = kSsdoRadius.read(p);
     s.ssdo_samples = std::max(2, kSsdoSamples.read(p) / 2 * 2);
     s.ssdo_strength = kSsdoStrength.read(p);
+    s.thickness = kThickness.read(p);
     s.capsules = kCapsules.read(p);
     s.capsule_range = kCapsuleRange.read(p);
     s.curvature_bias = kCurvatureBias.read(p);
@@ -96,6 +102,7 @@ ScreenOcclusion::ScreenOcclusion(Context& ctx, const ParamRegistry& params, cons
                                        VK_IMAGE_USAGE_STORAGE_BIT);
     ssdo_sh_ = create_image_2d(ctx, "ssdo-visibility", VK_FORMAT_R16G16B16A16_SFLOAT, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     curvature_ = create_image_2d(ctx, "ssdo-curvature", VK_FORMAT_R8_UNORM, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
+    thickness_ = create_image_2d(ctx, "ssdo-thickness", VK_FORMAT_R32_SFLOAT, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     capsule_count_ = uint32_t(std::min<size_t>(scene.capsules.size(), kMaxCapsules));
     for (auto& b : capsules_)
         b = Buffer(ctx, "capsules", sizeof(gpu::GpuCapsule) * kMaxCapsules, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
@@ -134,6 +141,7 @@ gpu::OcclusionPush ScreenOcclusion::push() const {
     uint32_t flags = 0;
     if (settings_.ssdo || settings_.curvature_bias) flags |= OCCLUSION_SSDO;  // P25's metric needs it too
     if (settings_.ssdo) flags |= OCCLUSION_SSDO_CONES;  // only ssdo.enabled occludes the cones
+    if (settings_.thickness) flags |= OCCLUSION_THICKNESS;
     if (settings_.capsules && capsule_count_ > 0) flags |= OCCLUSION_CAPSULES;
     if (settings_.dynamic && dynamic_count_ > 0) flags |= OCCLUSION_DYNAMIC;
     p.size = glm::uvec4(occlusion_.desc().width, occlusion_.desc().height, scale_, flags);

@@ -4,7 +4,8 @@
 //                            visibility cap and intersected with each of the 16 trace cones; writes
 //                            the 16-deep occlusion array (1 = open) and the SH (ssdo-visibility);
 //                            and P25's curvature metric (ssdo-curvature), which raises the cones'
-//                            start bias on flat surfaces (ssdo.curvature_bias).
+//                            start bias on flat surfaces (ssdo.curvature_bias); and P23's
+//                            screen-space thickness (ssdo-thickness, ssdo.thickness).
 //   capsule-occlusion (P20): each character capsule near a pixel occludes each cone by its sphere
 //                            nearest the cone's axis (cap-cap overlap); multiplied into the array.
 //   dynamic-occlusion (P21): each dynamic mesh near a pixel occludes each cone by its visibility
@@ -38,6 +39,7 @@ struct ScreenOcclusionSettings {
     float ssdo_radius_m = 0.5f;
     int ssdo_samples = 12;
     float ssdo_strength = 1.0f;
+    bool thickness = false;  // P23: the screen-space thickness is measured
     bool capsules = false;
     float capsule_range = 6.0f;  // capsule radii
     // P25: the cones' start bias raised towards bias_flat_voxels where the curvature metric is
@@ -50,8 +52,8 @@ struct ScreenOcclusionSettings {
     static ScreenOcclusionSettings read(const ParamRegistry& params);
     // True when any factor can differ from 1, i.e. the array is applied.
     bool any() const { return ssdo || capsules || dynamic; }
-    // True when the ssdo pass runs: for the array or for P25's curvature metric.
-    bool ssdo_pass_runs() const { return any() || curvature_bias; }
+    // True when the ssdo pass runs: for the array, P25's curvature metric or P23's thickness.
+    bool ssdo_pass_runs() const { return any() || curvature_bias || thickness; }
 };
 
 class ScreenOcclusion {
@@ -83,6 +85,9 @@ public:
     Image& occlusion() { return occlusion_; }         // R8 2D array, 16 layers, 1 = open
     Image& ssdo_visibility() { return ssdo_sh_; }     // RGBA16F: the SSDO's 2-band SH (Y00, Y1-1, Y10, Y11)
     Image& curvature() { return curvature_; }         // R8: P25's curvature metric, 0 flat .. 1 creased or occluded
+    // R32F: P23's screen-space thickness, metres, 0 .. 2 ssdo.radius (2 ssdo.radius: thick, or not
+    // measured with ssdo.thickness off); 0 without geometry.
+    Image& thickness() { return thickness_; }
     // P21: one baked grid per dynamic mesh with triangles, in scene order, and their atlas
     // (RGBA16F 3D: the grids stacked along z, grid g's slab from z = g * resolution).
     const std::vector<DynamicVisibilityGrid>& dynamic_grids() const { return dynamic_grids_; }
@@ -110,7 +115,7 @@ private:
     FrameConstantsRing& frame_constants_;
     uint32_t scale_;
     ScreenOcclusionSettings settings_;
-    Image occlusion_, ssdo_sh_, curvature_;
+    Image occlusion_, ssdo_sh_, curvature_, thickness_;
     Buffer capsules_[kFramesInFlight];
     uint32_t capsule_count_ = 0;
     std::vector<DynamicVisibilityGrid> dynamic_grids_;

@@ -1,6 +1,6 @@
 // Pass ssdo (P19, P25; shaders/ssdo.comp): SSDO as 2-band SH per texel of the occlusion array,
 // turned into a visibility cap and intersected with each of the 16 trace cones; and P25's
-// curvature metric. It runs whenever any occlusion or the curvature bias is on, and writes open
+// curvature metric; and P23's screen-space thickness (ssdo.thickness). It runs whenever any occlusion or the curvature bias is on, and writes open
 // cones (1) when ssdo.enabled is false, so the passes after it only multiply.
 #include "core/passes/screen_occlusion.h"
 
@@ -15,7 +15,8 @@ void ScreenOcclusion::make_ssdo() {
         .sampled_image(3, gbuffer_.normal, nearest_)
         .storage_image(4, ssdo_sh_, ImageAccess::StorageWrite)
         .storage_image(5, occlusion_, ImageAccess::StorageWrite)
-        .storage_image(6, curvature_, ImageAccess::StorageWrite);
+        .storage_image(6, curvature_, ImageAccess::StorageWrite)
+        .storage_image(7, thickness_, ImageAccess::StorageWrite);
     ssdo_ = create_pass_pipeline(ctx_, "ssdo", "ssdo.comp", ssdo_bindings_, sizeof(gpu::OcclusionPush));
 }
 

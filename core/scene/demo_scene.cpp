@@ -13,6 +13,7 @@
 //   - 3 walking capsule characters on closed paths that follow the terrain;
 //   - 2 dynamic meshes: a floating block that bobs over the square and a cart that rolls
 //     up and down the street.
+// Params: the occlusion of the 16 cones by SSDO, the capsules and the dynamic meshes (P19-P21).
 #include "core/scene/scene.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -458,6 +459,12 @@ Scene make_demo_scene() {
     scene.camera.fov_y_deg = 60.0f;
     scene.camera.near_m = 0.1f;
     scene.camera.far_m = 1000.0f;
+    // The town is where the characters and the dynamic meshes are: the talk's fine occlusion
+    // (P19-P21) is on here, off by default elsewhere (docs/pipeline-decisions.md, "Occlusion on
+    // in the demo"). A scene's params apply before --set, so --set ssdo.enabled=false still wins.
+    scene.params.push_back({"ssdo.enabled", "true"});
+    scene.params.push_back({"capsules.occlusion", "true"});
+    scene.params.push_back({"dynamic.occlusion", "true"});
     return scene;
 }
 

@@ -94,6 +94,7 @@ CS_GPU_END
 #define OCCLUSION_CAPSULES 2u  // the capsule-occlusion pass runs
 #define OCCLUSION_DYNAMIC 4u   // the dynamic-occlusion pass runs
 #define OCCLUSION_SSDO_CONES 8u  // ssdo.enabled: the SSDO's cones go into the array (else open; it may gather for P25 alone)
+#define OCCLUSION_THICKNESS 16u  // ssdo.thickness: P23's screen-space thickness is measured (else written as 2 ssdo.radius: thick)
 
 #define TONEMAP_ACES 0u
 #define TONEMAP_REINHARD 1u

@@ -2,7 +2,9 @@
 // projection of a cap, the SH -> visibility cone conversion, the exact solid angle of two
 // intersecting caps ("Ambient Aperture Lighting", Oat and Sander 2007, uses a fit; the exact
 // formula is Mazonka 2012, "Solid angle of conical surfaces, polyhedral cones, and intersecting
-// spherical caps", eq. 31), and the occlusion of a trace cone by a sphere or a capsule.
+// spherical caps", eq. 31), the occlusion of a trace cone by a sphere or a capsule, and the
+// per-texel rules of the capsule-occlusion and dynamic-occlusion passes (which
+// core/passes/occlusion_factors.cpp re-evaluates on the CPU for the lobe view's factor table).
 // Shared by the shaders and by C++ (tests/unit/sh_visibility_test.cpp checks each against Monte
 // Carlo integration); C++ includes it inside a namespace with `using namespace cs::glsl`.
 //
@@ -107,6 +109,86 @@ vec3 capsule_sphere_towards(vec3 p, vec3 axis, vec3 a, vec3 b) {
 
 float capsule_cone_occlusion(vec3 p, vec3 axis, float cos_cone, vec3 a, vec3 b, float r) {
     return sphere_cone_occlusion(p, axis, cos_cone, capsule_sphere_towards(p, axis, a, b), r);
+}
+
+// capsule-occlusion's rule at a surface point p (normal n): a capsule counts within `range` of
+// its radii of its axis, and not on its own surface (a texel on the capsule skips it).
+float distance_to_segment(vec3 p, vec3 a, vec3 b) {
+    vec3 v = b - a;
+    float s = clamp(dot(p - a, v) / max(dot(v, v), 1e-12f), 0.0f, 1.0f);
+    return length(p - (a + s * v));
+}
+
+bool capsule_occludes_at(vec3 p, vec3 a, vec3 b, float r, float range) {
+    float d = distance_to_segment(p, a, b);
+    return d <= range * r && d >= 1.05f * r;
+}
+
+// What one capsule leaves open of a cone: a cone wholly below the horizon keeps 1 (its cosine
+// weight is 0 anyway).
+float capsule_cone_open(vec3 p, vec3 n, vec3 cone_axis, float cos_cone, vec3 a, vec3 b, float r) {
+    if (dot(cone_axis, n) <= -cos_cone) return 1.0f;
+    return 1.0f - capsule_cone_occlusion(p, cone_axis, cos_cone, a, b, r);
+}
+
+// dynamic-occlusion's rule. A surface point po (object space, object-space normal no) in a baked
+// grid [lo, hi] of `res` texels a side: where the grid is sampled and how much it counts.
+struct DynamicGridSample {
+    vec3 texel;  // grid coordinates in texels, kept half a texel inside (this object's own slab)
+    float fade;  // 0 outside the grid, rising to 1 over its outer texel: no seam where it ends
+};
+
+DynamicGridSample dynamic_grid_sample(vec3 po, vec3 no, vec3 lo, vec3 hi, float res) {
+    DynamicGridSample g;
+    vec3 extent = hi - lo;
+    vec3 texel = extent / res;
+    g.fade = 0.0f;
+    g.texel = vec3(0.5f);
+    if (any(lessThan(po, lo)) || any(greaterThan(po, hi))) return g;
+    // One texel off the surface along the normal, so that on the object's own surface the
+    // trilinear filter does not reach the texels inside it (marked fully occluded).
+    vec3 uvw = (po + no * max(texel.x, max(texel.y, texel.z)) - lo) / extent;
+    vec3 inside = min(uvw, vec3(1.0f) - uvw) * res;
+    g.fade = clamp(min(inside.x, min(inside.y, inside.z)), 0.0f, 1.0f);
+    g.texel = clamp(uvw * res, vec3(0.5f), vec3(res - 0.5f));
+    return g;
+}
+
+// The occluded part of a baked visibility sample as a cap in world space, and the share of it
+// above the surface's horizon: on the object's own flat faces the occluder lies below, and the
+// surface is not darkened by what the cosine weight already removes. `above` is 0 where there is
+// nothing to occlude with (no occluded solid angle, or no direction to put a cap on).
+struct OccluderCap {
+    vec3 axis;
+    float cos_half;
+    float above;
+};
+
+OccluderCap dynamic_occluder_cap(vec4 visible, float fade, mat3 object_to_world, vec3 n) {
+    OccluderCap c;
+    c.axis = n;
+    c.cos_half = 1.0f;
+    c.above = 0.0f;
+    // The occluded directions' SH: the whole sphere's (4 pi Y0, 0, 0, 0) less the visible.
+    vec4 occluded = vec4(4.0f * SHV_PI * SH_Y0, 0.0f, 0.0f, 0.0f) - visible;
+    float omega = clamp(occluded.x / SH_Y0 * fade, 0.0f, 2.0f * SHV_PI);
+    vec3 linear = vec3(occluded.w, occluded.y, occluded.z);
+    if (omega < 1e-4f || length(linear) < 1e-6f) return c;
+    c.axis = normalize(object_to_world * linear);
+    c.cos_half = 1.0f - omega / (2.0f * SHV_PI);
+    float above = cap_intersection_solid_angle(c.cos_half, 0.0f, dot(c.axis, n)) / cap_solid_angle(c.cos_half);
+    c.above = above > 1e-4f ? above : 0.0f;
+    return c;
+}
+
+// What the occluder leaves open of a cone, relative to the cone's part above the horizon (as
+// the SSDO's ratios are), blended by `strength` (dynamic.strength).
+float dynamic_cone_open(OccluderCap c, vec3 n, vec3 cone_axis, float cos_cone, float strength) {
+    float open_part = cap_intersection_solid_angle(0.0f, cos_cone, dot(n, cone_axis));
+    if (open_part <= 1e-6f) return 1.0f;  // wholly below the horizon: weight 0
+    float covered = cap_intersection_solid_angle(c.cos_half, cos_cone, dot(c.axis, cone_axis)) * c.above;
+    float v = 1.0f - clamp(covered / open_part, 0.0f, 1.0f);
+    return mix(1.0f, v, strength);
 }
 
 #endif

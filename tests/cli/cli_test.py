@@ -72,9 +72,9 @@ class RunWritesEverything(unittest.TestCase):
         names = [p["name"] for p in t["passes"]]
         self.assertEqual(names, CASCADE_PASSES + ["gbuffer"] + OCCLUSION_PASSES + SCREEN_PASSES + ["preview-direct", "tonemap"])
         for p in t["passes"]:
-            # scroll: only on frames where a level moves; preview-direct: a debug view; the
-            # occlusion passes: off by default
-            if p["name"].startswith("cascade-scroll") or p["name"] in ["preview-direct"] + OCCLUSION_PASSES:
+            # scroll: only on frames where a level moves; preview-direct: a debug view. The
+            # occlusion passes run every frame: the demo scene turns them on.
+            if p["name"].startswith("cascade-scroll") or p["name"] == "preview-direct":
                 self.assertEqual(p["samples"], 0, p["name"])
                 continue
             self.assertEqual(p["samples"], 3, p["name"])
@@ -111,8 +111,9 @@ class RunWritesEverything(unittest.TestCase):
         cpu = [e for e in events if e["cat"] == "cpu"]
         # One event per pass run. Frames 0, 1, 2 update levels 5, 0, 1 (ctz), each filled for the
         # first time: the voxelize chain runs once a frame; propagation runs from the level
-        # below the updated one to the top: 1, 5 and 5 runs. No scroll, no preview-direct.
-        single = len(CASCADE_PASSES) - 2 - len(VOXELIZE_CHAIN) - 1 + 1 + len(SCREEN_PASSES) + 1
+        # below the updated one to the top: 1, 5 and 5 runs. No scroll, no preview-direct; the
+        # three occlusion passes once a frame (the demo scene turns them on).
+        single = len(CASCADE_PASSES) - 2 - len(VOXELIZE_CHAIN) - 1 + 1 + len(SCREEN_PASSES) + 1 + len(OCCLUSION_PASSES)
         expected = sum(single + len(VOXELIZE_CHAIN) + propagate_runs for propagate_runs in (1, 5, 5))
         self.assertEqual(len(gpu), expected)
         self.assertEqual(len(cpu), expected)

@@ -195,6 +195,32 @@ DisplayImage curvature_bias_display(const ViewSource& v) {
     return {out, metric.width, metric.height};
 }
 
+// P23's screen-space thickness per texel of the occlusion array, grey: black 0, white
+// 2 ssdo.radius (thick, or no way out of the object within the radius); dark blue without
+// geometry.
+DisplayImage thickness_display(const ViewSource& v) {
+    ScreenOcclusion* o = v.renderer.screen_occlusion();
+    if (!o) return {};
+    const float full = 2.0f * o->settings().ssdo_radius_m;
+    const ImageSnapshot thickness = snapshot_image(o->thickness());
+    const ImageSnapshot normal = snapshot_image(v.renderer.gbuffer().normal);
+    const uint32_t scale = o->scale();
+    std::vector<uint8_t> out(size_t(thickness.width) * thickness.height * 4, 255);
+    for (uint32_t y = 0; y < thickness.height; ++y)
+        for (uint32_t x = 0; x < thickness.width; ++x) {
+            const uint32_t sx = std::min(x * scale + scale / 2, normal.width - 1);
+            const uint32_t sy = std::min(y * scale + scale / 2, normal.height - 1);
+            const size_t i = (size_t(y) * thickness.width + x) * 4;
+            if (normal.at(sx, sy, 3) == 0.0f) {  // sky
+                out[i] = 20, out[i + 1] = 30, out[i + 2] = 70;
+                continue;
+            }
+            const float shown = std::clamp(thickness.at(x, y, 0) / full, 0.0f, 1.0f);
+            out[i] = out[i + 1] = out[i + 2] = uint8_t(shown * 255.0f + 0.5f);
+        }
+    return {out, thickness.width, thickness.height};
+}
+
 // One row per view; everything else about views derives from it.
 const ViewDefinition kViews[] = {
     {{"final", "tonemapped final image (pass tonemap)"}},
@@ -238,6 +264,10 @@ const ViewDefinition kViews[] = {
                         "resolution: black trace.bias (curved, occluded, a depth step), white ssdo.bias_flat (flat), grey "
                         "between; dark blue on the sky; sets ssdo.curvature_bias=true"},
      "ssdo.curvature_bias", "true", curvature_bias_display},
+    {{"ssdo-thickness", "P23: the SSDO's screen-space thickness, the width of the object at each pixel that the "
+                        "depth buffer shows a way out of, at the occlusion array's resolution: black 0, white "
+                        "2 ssdo.radius (thick); dark blue on the sky; sets ssdo.thickness=true"},
+     "ssdo.thickness", "true", thickness_display},
     {{"reference", "the Embree path-traced reference of this camera (progressive, lowest priority; restarts when the "
                    "camera or size changes), through the same tone curve", true}},
     {{"error", "the final image against the reference: signed relative error of luminance, blue -100 %, white 0, "
