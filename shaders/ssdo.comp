@@ -145,10 +145,10 @@ void main() {
                                         frame.inv_view_proj);
     float radius = push.params.x;
     vec4 sh = sh2_cap(n, 0.0);  // open hemisphere
+    vec3 t = normalize(abs(n.y) < 0.9 ? cross(n, vec3(0, 1, 0)) : cross(n, vec3(1, 0, 0)));
+    vec3 b = cross(n, t);
+    float noise = pixel_noise(full);
     if ((push.size.w & OCCLUSION_SSDO) != 0u) {
-        vec3 t = normalize(abs(n.y) < 0.9 ? cross(n, vec3(0, 1, 0)) : cross(n, vec3(1, 0, 0)));
-        vec3 b = cross(n, t);
-        float noise = pixel_noise(full);
         int pairs = max(int(push.params.y) / 2, 1);
         vec3 origin = p + n * (0.02 * radius);
         sh = vec4(0.0);
@@ -175,10 +175,7 @@ void main() {
     }
     imageStore(out_sh, q, sh);
     float thickness = 2.0 * radius;
-    if ((push.size.w & OCCLUSION_THICKNESS) != 0u) {
-        vec3 t = normalize(abs(n.y) < 0.9 ? cross(n, vec3(0, 1, 0)) : cross(n, vec3(1, 0, 0)));
-        thickness = surface_thickness(p, n, t, cross(n, t), radius, pixel_noise(full));
-    }
+    if ((push.size.w & OCCLUSION_THICKNESS) != 0u) thickness = surface_thickness(p, n, t, b, radius, noise);
     imageStore(out_thickness, q, vec4(thickness));
     float occluded = 1.0 - clamp(sh2_visible_solid_angle(sh) / (2.0 * PI), 0.0, 1.0);
     imageStore(out_curvature, q, vec4(curvature_metric(full, scale, n, p, occluded)));
