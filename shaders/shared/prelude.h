@@ -46,6 +46,7 @@ using glm::max;
 using glm::min;
 using glm::mix;
 using glm::normalize;
+using glm::smoothstep;
 using glm::sqrt;
 }  // namespace cs::glsl
 #else

@@ -7,6 +7,7 @@
 #include "cone_trace.glsl"
 #include "direct_light.glsl"
 #include "occlusion_apply.glsl"
+#include "sh_visibility.glsl"
 
 const float SCREEN_PI = 3.14159265358979;
 
@@ -137,7 +138,7 @@ float pixel_bias_voxels(ivec2 pixel) {
     float bias = push.params.x;
     if (push.occlusion.z == 0u) return bias;
     float k = texelFetch(ssdo_curvature, pixel / int(push.occlusion.y), 0).r;
-    return mix(max(push.bias.x, bias), bias, smoothstep(0.0, push.bias.y, k));
+    return curvature_bias_voxels(bias, push.bias.x, push.bias.y, k);
 }
 
 // P17: the starting cascade is the finest level holding p with room for the near part; within

@@ -191,4 +191,12 @@ float dynamic_cone_open(OccluderCap c, vec3 n, vec3 cone_axis, float cos_cone, f
     return mix(1.0f, v, strength);
 }
 
+// P25's rule: the cones' start bias, in voxels, at a texel whose SSDO curvature metric is
+// `metric` (0 flat .. 1 creased, occluded or a depth step): ssdo.bias_flat on flat ground,
+// trace.bias from ssdo.curvature_full up (screen_trace.glsl's pixel_bias_voxels, and the
+// workbench's curvature-bias view).
+float curvature_bias_voxels(float bias, float bias_flat, float curvature_full, float metric) {
+    return mix(max(bias_flat, bias), bias, smoothstep(0.0f, curvature_full, metric));
+}
+
 #endif

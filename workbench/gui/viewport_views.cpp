@@ -160,11 +160,9 @@ DisplayImage occlusion_display(const ViewSource& v) {
 }
 
 // P25's start bias per texel of the occlusion array, grey from the smaller of trace.bias and
-// ssdo.bias_flat (black) to the larger (white); dark blue without geometry. The rule re-states
-// screen_trace.glsl's pixel_bias_voxels (the shader reads it from its push constants and the
-// ssdo-curvature image, so C++ cannot compile it): with the curvature bias on,
-// mix(max(bias_flat, bias), bias, smoothstep(0, curvature_full, metric)); trace.bias everywhere
-// with it off.
+// ssdo.bias_flat (black) to the larger (white); dark blue without geometry. The rule is the
+// shaders' own (sh_visibility.glsl's curvature_bias_voxels, as screen_trace.glsl's
+// pixel_bias_voxels applies it) with the curvature bias on; trace.bias everywhere with it off.
 DisplayImage curvature_bias_display(const ViewSource& v) {
     ScreenOcclusion* o = v.renderer.screen_occlusion();
     ScreenDiffuse* sd = v.renderer.screen_diffuse();
@@ -183,7 +181,7 @@ DisplayImage curvature_bias_display(const ViewSource& v) {
             const uint32_t sx = std::min(x * scale + scale / 2, normal.width - 1);
             const uint32_t sy = std::min(y * scale + scale / 2, normal.height - 1);
             const float k = metric.at(x, y, 0);
-            const float b = st.curvature_bias ? glm::mix(flat, bias, glm::smoothstep(0.0f, st.curvature_full, k)) : bias;
+            const float b = st.curvature_bias ? shv::curvature_bias_voxels(bias, st.bias_flat_voxels, st.curvature_full, k) : bias;
             const size_t i = (size_t(y) * metric.width + x) * 4;
             if (normal.at(sx, sy, 3) == 0.0f) {  // sky: dark blue, so it is not read as trace.bias
                 out[i] = 20, out[i + 1] = 30, out[i + 2] = 70;
