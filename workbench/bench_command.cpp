@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numeric>
 
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
+#include "core/passes/screen_occlusion.h"
 #include "core/snapshot.h"
 #include "workbench/progress_line.h"
 
@@ -138,8 +140,18 @@ struct TraceVariant {
     std::vector<BudgetGroup> groups;  // the passes it affects
     std::vector<double> ms;           // per measured frame, the passes it affects
     std::vector<double> trace_ms;     // per measured frame, the screen-trace group alone
+    std::vector<double> combine_ms;   // per measured frame, the upscale-combine group alone
+    // Per measured frame, the occlusion passes (P19-P21) by name, and their sum; a pass that
+    // did not run in a frame adds no entry for it.
+    std::map<std::string, std::vector<double>> occlusion_ms;
+    std::vector<double> occlusion_sum_ms;
     ImageSnapshot image;
 };
+
+// The occlusion passes (P19-P21, group upscale-combine), in frame order.
+const char* const kOcclusionPasses[] = {"ssdo", "capsule-occlusion", "dynamic-occlusion"};
+// The memory ledger's names for what ScreenOcclusion makes at set-up, sized by the G-buffer.
+const char* const kOcclusionImages[] = {"occlusion-array", "ssdo-visibility", "ssdo-curvature"};
 
 double group_ms(const FrameRecord& r, const PassGraph& graph, const std::vector<BudgetGroup>& groups) {
     double ms = 0.0;
@@ -161,6 +173,28 @@ double relative_rmse(const ImageSnapshot& a, const ImageSnapshot& b, const std::
         }
     }
     return den > 0 ? std::sqrt(num / den) : 0.0;
+}
+
+std::string fmt_ms(double ms) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f ms", ms);
+    return buf;
+}
+
+// Adds this frame's GPU ms of each occlusion pass that ran to `v`, and their sum.
+void record_occlusion_passes(const FrameRecord& r, const PassGraph& graph, TraceVariant& v) {
+    std::map<std::string, double> ms;
+    for (const auto& e : r.events) {
+        const std::string& name = graph.passes()[e.pass].name;
+        for (const char* o : kOcclusionPasses)
+            if (name == o) ms[name] += (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6;
+    }
+    double sum = 0.0;
+    for (const auto& [name, x] : ms) {
+        v.occlusion_ms[name].push_back(x);
+        sum += x;
+    }
+    v.occlusion_sum_ms.push_back(sum);
 }
 
 // Pixels within 2 pixels of a view-depth discontinuity above 5%: where upscaling halos show.
@@ -205,7 +239,11 @@ int bench_trace_command(const BenchOptions& o) {
     // Three renderers: the optimized resolution, full resolution, and the `all` schedule.
     std::vector<std::unique_ptr<ParamRegistry>> params;
     std::vector<std::unique_ptr<Renderer>> renderers;
+    // The occlusion images of renderer 0 alone (every renderer has its own, of the same size):
+    // what the memory ledger gained while it was made.
+    std::map<std::string, uint64_t> occlusion_bytes;
     for (int i = 0; i < 3; ++i) {
+        const std::map<std::string, uint64_t> before = ctx.memory().snapshot();
         auto p = std::make_unique<ParamRegistry>();
         Renderer::declare_params(*p);
         for (const auto& name : session.params.names()) (void)p->set(name, session.params.value_text(name));
@@ -214,6 +252,13 @@ int bench_trace_command(const BenchOptions& o) {
         (void)p->set("view.shading", "preview-direct");  // warm-up lights the cascades only
         renderers.push_back(std::make_unique<Renderer>(ctx, session.scene, *p, session.size.width, session.size.height));
         params.push_back(std::move(p));
+        if (i == 0) {
+            const std::map<std::string, uint64_t> after = ctx.memory().snapshot();
+            for (const char* name : kOcclusionImages) {
+                const auto a = after.find(name), b = before.find(name);
+                occlusion_bytes[name] = (a == after.end() ? 0 : a->second) - (b == before.end() ? 0 : b->second);
+            }
+        }
     }
     const std::vector<BudgetGroup> screen = {BudgetGroup::ScreenTrace, BudgetGroup::UpscaleCombine};
     std::vector<TraceVariant> variants = {
@@ -221,8 +266,13 @@ int bench_trace_command(const BenchOptions& o) {
         {"no-precombined", {{"trace.precombined", "false"}}, 0, screen, {}, {}},
         {"no-near-far", {{"trace.near_far", "false"}}, 0, screen, {}, {}},
         {"full-resolution", {}, 1, screen, {}, {}},
+        // P19-P21 on (they are off by default): the optimized path with the cones' occlusion.
+        {"occlusion", {{"ssdo.enabled", "true"}, {"capsules.occlusion", "true"}, {"dynamic.occlusion", "true"}}, 0,
+         screen, {}, {}},
+        // Last: every variant's image error is against it.
         {"reference", {{"trace.precombined", "false"}, {"trace.near_far", "false"}}, 1, screen, {}, {}},
     };
+    const size_t occlusion_variant = variants.size() - 2;
 
     std::printf("bench: warming the cascades up for %d frames (ctz) and %d (all)\n", warmup, 1 << (count - 1));
     std::fflush(stdout);
@@ -254,16 +304,24 @@ int bench_trace_command(const BenchOptions& o) {
     for (int f = -1; f < o.session.frames; ++f) {
         for (auto& v : variants) {
             ParamRegistry& p = *params[size_t(v.renderer)];
-            for (const auto& [name, value] : v.params) (void)p.set(name, value);
+            // The variant's switches, then back to what the flags set (not to the defaults).
+            std::vector<std::pair<std::string, std::string>> restore;
+            for (const auto& [name, value] : v.params) {
+                restore.emplace_back(name, p.value_text(name));
+                (void)p.set(name, value);
+            }
             Renderer& r = *renderers[size_t(v.renderer)];
             r.render_frame(t);
             r.finish();
             if (f >= 0) {
-                v.ms.push_back(group_ms(r.graph().frame_records().back(), r.graph(), v.groups));
-                v.trace_ms.push_back(group_ms(r.graph().frame_records().back(), r.graph(), {BudgetGroup::ScreenTrace}));
+                const FrameRecord& record = r.graph().frame_records().back();
+                v.ms.push_back(group_ms(record, r.graph(), v.groups));
+                v.trace_ms.push_back(group_ms(record, r.graph(), {BudgetGroup::ScreenTrace}));
+                v.combine_ms.push_back(group_ms(record, r.graph(), {BudgetGroup::UpscaleCombine}));
+                record_occlusion_passes(record, r.graph(), v);
             }
             if (f + 1 == o.session.frames) v.image = snapshot_image(r.radiance());
-            for (const auto& [name, value] : v.params) p.reset(name);
+            for (const auto& [name, value] : restore) (void)p.set(name, value);
         }
         measuring.update(f + 2);
     }
@@ -297,7 +355,7 @@ int bench_trace_command(const BenchOptions& o) {
     const double optimized_ms = median(variants[0].ms);
 
     nlohmann::ordered_json j;
-    j["schema"] = "conescope-bench/1";
+    j["schema"] = "conescope-bench/2";
     j["device"] = {{"name", ctx.info().name}, {"type", ctx.info().type}, {"driver", ctx.info().driver}};
     j["scene"] = session.scene.name;
     j["size"] = {{"width", session.size.width}, {"height", session.size.height}};
@@ -314,6 +372,7 @@ int bench_trace_command(const BenchOptions& o) {
                                  {"passes", "screen-trace + upscale-combine"},
                                  {"median_ms", ms},
                                  {"screen_trace_median_ms", trace},
+                                 {"upscale_combine_median_ms", median(v.combine_ms)},
                                  {"ratio_to_optimized", ms / optimized_ms},
                                  {"relative_rmse", err},
                                  {"edge_relative_rmse", edge_err}});
@@ -354,6 +413,111 @@ int bench_trace_command(const BenchOptions& o) {
                                 {"relative_rmse", tg.error},
                                 {"error_target", tg.error_target},
                                 {"met", met}});
+    }
+
+    // P19-P21: the occlusion passes' cost, and the upscale-combine group's share of the GI frame
+    // beside the talk's (2.5 of 12 ms). The GI frame is every budget group with passes: the
+    // cascade update (ctz, mean over one cycle, measured above on the same renderer), plus the
+    // screen trace and upscale-combine of the variant's measured frames; specular has no passes.
+    {
+        const TraceVariant& on = variants[occlusion_variant];
+        const TraceVariant& off = variants[0];
+        const double talk_share = budget_group_share(BudgetGroup::UpscaleCombine);
+        const double budget = budget_group_ms(BudgetGroup::UpscaleCombine);
+        auto share = [&](const TraceVariant& v) {
+            const double combine = median(v.combine_ms), gi = ctz + median(v.ms);
+            return std::pair{combine, gi > 0 ? combine / gi : 0.0};
+        };
+        const auto [on_combine, on_share] = share(on);
+        const auto [off_combine, off_share] = share(off);
+        const double on_gi = ctz + median(on.ms), off_gi = ctz + median(off.ms);
+        const double occlusion_sum = median(on.occlusion_sum_ms);
+        const double on_over_off = median(on.ms) / optimized_ms;
+        const bool share_met = on_share <= talk_share;
+        // The same against the per-pixel work alone (screen-trace + upscale-combine, 2.5 of the
+        // talk's 5.5 ms), where the cascade update, which does not scale with pixels, is left out.
+        const double talk_pixel_share =
+            budget / (budget_group_ms(BudgetGroup::ScreenTrace) + budget);
+        const double on_pixel_share = median(on.ms) > 0 ? on_combine / median(on.ms) : 0.0;
+        const double off_pixel_share = median(off.ms) > 0 ? off_combine / median(off.ms) : 0.0;
+        std::printf("\nocclusion (P19-P21: ssdo.enabled capsules.occlusion dynamic.occlusion), median GPU ms over "
+                    "%d frames, on against off (`optimized`):\n", o.session.frames);
+        std::printf("  %-44s %12s %12s\n", "", "on", "off");
+        nlohmann::ordered_json passes = nlohmann::ordered_json::array();
+        for (const char* name : kOcclusionPasses) {
+            const auto it = on.occlusion_ms.find(name);
+            if (it == on.occlusion_ms.end()) {
+                std::printf("  %-44s %12s\n", name, "did not run");
+                passes.push_back({{"name", name}, {"median_ms", nullptr}, {"share_of_gi", nullptr}});
+            } else {
+                const double ms = median(it->second);
+                std::printf("  %-44s %12.3f %12s  %5.1f %% of the GI frame\n", name, ms, "-", 100 * ms / on_gi);
+                passes.push_back({{"name", name}, {"median_ms", ms}, {"share_of_gi", ms / on_gi}});
+            }
+        }
+        std::printf("  %-44s %12.3f %12.3f  %5.1f %% of the GI frame\n", "the three, summed per frame", occlusion_sum,
+                    median(off.occlusion_sum_ms), 100 * occlusion_sum / on_gi);
+        std::printf("  %-44s %12.3f %12.3f\n", (std::string("upscale-combine group (talk's budget ") + fmt_ms(budget) + ")").c_str(), on_combine, off_combine);
+        std::printf("  %-44s %12.3f %12.3f\n", "screen-trace group", median(on.trace_ms), median(off.trace_ms));
+        std::printf("  %-44s %12.3f %12.3f\n", "cascade-update (ctz, mean over one cycle)", ctz, ctz);
+        std::printf("  %-44s %12.3f %12.3f\n", "GI frame (3 groups; specular has no passes)", on_gi, off_gi);
+        std::printf("  %-44s %11.1f%% %11.1f%%  talk: %.0f %%: %s\n", "upscale-combine share of the GI frame",
+                    100 * on_share, 100 * off_share, 100 * talk_share, share_met ? "met (at or under)" : "MISSED (over)");
+        std::printf("  %-44s %11.1f%% %11.1f%%  talk: %.0f %%\n", "upscale-combine share of the per-pixel work",
+                    100 * on_pixel_share, 100 * off_pixel_share, 100 * talk_pixel_share);
+        std::printf("  %-44s %11.1fx %11.1fx  (device ms against the talk's PS4 ms)\n",
+                    "upscale-combine against its 2.5 ms budget", on_combine / budget, off_combine / budget);
+        std::printf("  %-44s %11.2fx\n", "on / off, screen-trace + upscale-combine", on_over_off);
+        const double change = relative_rmse(on.image, off.image);
+        std::printf("  %-44s %11.2f%%\n", "image change, rel. RMSE of on against off", change * 100);
+        std::printf("  memory (ledger, one renderer's):");
+        uint64_t occlusion_total = 0;
+        for (const char* name : kOcclusionImages) {
+            std::printf(" %s %.2f MiB%s", name, double(occlusion_bytes[name]) / (1024.0 * 1024.0),
+                        name == kOcclusionImages[2] ? "" : ",");
+            occlusion_total += occlusion_bytes[name];
+        }
+        ScreenOcclusion& so = *renderers[0]->screen_occlusion();
+        std::printf("; array %ux%u x %u layers (1/%u of %ux%u per axis)\n", so.occlusion().desc().width,
+                    so.occlusion().desc().height, ScreenOcclusion::kLayers, so.scale(), session.size.width,
+                    session.size.height);
+        nlohmann::ordered_json memory = nlohmann::ordered_json::object();
+        for (const char* name : kOcclusionImages) memory[name] = occlusion_bytes[name];
+        memory["total_bytes"] = occlusion_total;
+        memory["array"] = {{"width", so.occlusion().desc().width},
+                           {"height", so.occlusion().desc().height},
+                           {"layers", ScreenOcclusion::kLayers},
+                           {"scale", so.scale()}};
+        nlohmann::ordered_json params_on = nlohmann::ordered_json::object();
+        for (const auto& [name, value] : on.params) params_on[name] = value;
+        j["occlusion"] = {
+            {"variant", on.name},
+            {"params", params_on},
+            {"gi_frame", "cascade-update (ctz, mean over one cycle) + screen-trace + upscale-combine (medians over "
+                         "the measured frames); specular has no passes"},
+            {"passes", passes},
+            {"occlusion_median_ms", occlusion_sum},
+            {"upscale_combine_median_ms", on_combine},
+            {"screen_trace_median_ms", median(on.trace_ms)},
+            {"cascade_update_mean_ms", ctz},
+            {"gi_frame_ms", on_gi},
+            {"upscale_combine_share", on_share},
+            {"occlusion_share", on_gi > 0 ? occlusion_sum / on_gi : 0.0},
+            {"talk_share", talk_share},
+            {"budget_ms", budget},
+            {"share_met", share_met},
+            {"per_pixel_share", on_pixel_share},
+            {"talk_per_pixel_share", talk_pixel_share},
+            {"off", {{"variant", off.name},
+                     {"upscale_combine_median_ms", off_combine},
+                     {"screen_trace_median_ms", median(off.trace_ms)},
+                     {"gi_frame_ms", off_gi},
+                     {"upscale_combine_share", off_share},
+                     {"per_pixel_share", off_pixel_share}}},
+            {"on_over_off", on_over_off},
+            {"relative_rmse_to_off", change},
+            {"memory", memory},
+            {"dynamic_bake_ms", so.dynamic_bake_ms()}};
     }
     if (!o.json.empty()) {
         if (auto s = write_text_file(o.json, j.dump(2) + "\n"); !s) {

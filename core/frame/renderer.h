@@ -54,6 +54,7 @@ public:
     ScreenDiffuse* screen_diffuse() { return screen_diffuse_.get(); }
     // The occlusion of the 16 cones, P19-P21 (null without cascades).
     ScreenOcclusion* screen_occlusion() { return screen_occlusion_.get(); }
+    const ScreenOcclusion* screen_occlusion() const { return screen_occlusion_.get(); }
     // True when this frame shows the cone-traced shading (else the preview-direct debug view).
     bool cone_traced() const;
     // Fail-case pixels of the upscale per frame whose GPU work has finished (0 when no upscale).

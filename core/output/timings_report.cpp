@@ -56,6 +56,17 @@ json timings_json(const RunInfo& run, const PassGraph& graph, const MemoryLedger
     j["validation"] = {{"enabled", run.validation}, {"errors", run.validation_errors}};
     j["params"] = run.params;
 
+    // Set-up before the first frame: P21's visibility bake (null without cascades: nothing baked).
+    const DynamicBakeReport& bake = run.dynamic_bake;
+    json grids = json::array();
+    for (const auto& g : bake.grids)
+        grids.push_back({{"mesh", g.mesh}, {"bake_ms", g.bake_ms}, {"interior_texels", g.interior_texels}});
+    j["setup"] = {{"dynamic_bake_ms", bake.baked ? json(bake.total_ms) : json(nullptr)},
+                  {"dynamic_grids", bake.grids.size()},
+                  {"dynamic_bake_resolution", bake.resolution},
+                  {"dynamic_bake_rays", bake.rays},
+                  {"dynamic_meshes", grids}};
+
     json passes = json::array();
     for (uint32_t i = 0; i < graph.passes().size(); ++i) {
         const auto& p = graph.passes()[i];
@@ -176,6 +187,12 @@ std::string timings_table(const RunInfo& run, const PassGraph& graph, const Memo
                           g.budget_ms, g.measured_median_ms, g.share_of_gi * 100, budget_group_share(g.group) * 100,
                           g.measured_median_ms > g.budget_ms ? "  OVER BUDGET" : "");
         }
+        out += line;
+    }
+    if (run.dynamic_bake.baked && !run.dynamic_bake.grids.empty()) {
+        std::snprintf(line, sizeof line, "\nset-up: dynamic-occlusion bake of %zu grid(s), %u^3 texels x %u rays: %.1f ms\n",
+                      run.dynamic_bake.grids.size(), run.dynamic_bake.resolution, run.dynamic_bake.rays,
+                      run.dynamic_bake.total_ms);
         out += line;
     }
     out += "\nmemory " + fmt("%.2f", double(memory.total()) / (1024.0 * 1024.0)) + " MiB in " +

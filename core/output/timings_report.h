@@ -6,11 +6,27 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/graph/pass_graph.h"
 #include "core/vk/context.h"
 
 namespace cs {
+
+// Set-up before the first frame: P21's bake of each dynamic mesh's visibility grid
+// (ScreenOcclusion's constructor, on the CPU with Embree).
+struct DynamicBakeReport {
+    bool baked = false;          // false without cascades: no ScreenOcclusion, nothing baked
+    double total_ms = 0.0;       // wall time of all the bakes
+    uint32_t resolution = 0;     // dynamic.bake_resolution: texels per axis
+    uint32_t rays = 0;           // dynamic.bake_rays: directions per texel
+    struct Grid {
+        std::string mesh;
+        double bake_ms = 0.0;
+        uint32_t interior_texels = 0;
+    };
+    std::vector<Grid> grids;     // one per dynamic mesh with triangles, in scene order
+};
 
 struct RunInfo {
     DeviceInfo device;
@@ -22,6 +38,7 @@ struct RunInfo {
     std::map<std::string, std::string> params;  // every parameter's value in this run
     std::vector<std::vector<int>> cascade_levels_per_frame;  // levels each frame updated (P5)
     std::vector<uint32_t> fail_pixels_per_frame;             // upscale fail cases (P17)
+    DynamicBakeReport dynamic_bake;                          // timings.json `setup`
 };
 
 struct GroupTiming {

@@ -100,8 +100,23 @@ class RunWritesEverything(unittest.TestCase):
         self.assertGreaterEqual(resources["gbuffer-albedo"], 160 * 90 * 8)
         self.assertGreaterEqual(resources["cascade-albedo"], 192 * 192 * 32 * 8)
         self.assertGreaterEqual(resources["cascade-precombined"], 512 * 192 * 32 * 8)
+        # P19-P21's images are in the ledger even with the occlusion off (made at set-up): the
+        # 16-deep array and the SSDO's SH and curvature, at half of 160x90 (ssdo.half_resolution).
+        self.assertGreaterEqual(resources["occlusion-array"], 80 * 45 * 16)
+        self.assertGreaterEqual(resources["ssdo-visibility"], 80 * 45 * 8)
+        self.assertGreaterEqual(resources["ssdo-curvature"], 80 * 45)
         self.assertEqual(t["memory"]["total_bytes"], sum(resources.values()))
         self.assertEqual(t["params"]["tonemap.operator"], "aces")
+        # P21's bake at load, one grid per dynamic mesh of the demo, at the default 16^3 x 128 rays.
+        setup = t["setup"]
+        self.assertEqual(setup["dynamic_grids"], 2)
+        self.assertEqual([m["mesh"] for m in setup["dynamic_meshes"]], ["float-block", "cart"])
+        self.assertEqual((setup["dynamic_bake_resolution"], setup["dynamic_bake_rays"]), (16, 128))
+        self.assertGreater(setup["dynamic_bake_ms"], 0.0)
+        self.assertAlmostEqual(setup["dynamic_bake_ms"], sum(m["bake_ms"] for m in setup["dynamic_meshes"]), places=6)
+        for m in setup["dynamic_meshes"]:
+            self.assertGreater(m["bake_ms"], 0.0, m["mesh"])
+            self.assertLess(m["interior_texels"], 16 ** 3, m["mesh"])
 
     def test_trace_json_has_gpu_and_cpu_tracks(self):
         with open(os.path.join(self.out, "trace.json")) as f:
@@ -135,6 +150,8 @@ class RunsOtherScenes(unittest.TestCase):
                 t = json.load(f)
             self.assertEqual(t["scene"], "cornell")
             self.assertEqual(t["params"]["tonemap.exposure"], "2")
+            self.assertEqual(t["setup"]["dynamic_grids"], 0)  # no dynamic meshes: nothing baked
+            self.assertEqual(t["setup"]["dynamic_meshes"], [])
 
     def test_rerun_into_own_output_directory(self):
         with tempfile.TemporaryDirectory() as tmp:
