@@ -151,7 +151,7 @@ struct TraceVariant {
 // The occlusion passes (P19-P21, group upscale-combine), in frame order.
 const char* const kOcclusionPasses[] = {"ssdo", "capsule-occlusion", "dynamic-occlusion"};
 // The memory ledger's names for what ScreenOcclusion makes at set-up, sized by the G-buffer.
-const char* const kOcclusionImages[] = {"occlusion-array", "ssdo-visibility", "ssdo-curvature"};
+const char* const kOcclusionImages[] = {"occlusion-array", "ssdo-visibility", "ssdo-curvature", "ssdo-thickness"};
 
 double group_ms(const FrameRecord& r, const PassGraph& graph, const std::vector<BudgetGroup>& groups) {
     double ms = 0.0;
@@ -261,16 +261,22 @@ int bench_trace_command(const BenchOptions& o) {
         }
     }
     const std::vector<BudgetGroup> screen = {BudgetGroup::ScreenTrace, BudgetGroup::UpscaleCombine};
+    // The trace's variants compare the trace alone, with the cones' occlusion (P19-P21) off even
+    // where the scene turns it on (demo does); the `occlusion` variant is `optimized` with it on.
+    using Switches = std::vector<std::pair<std::string, std::string>>;
+    auto occlusion_off = [](Switches s) {
+        for (const char* name : {"ssdo.enabled", "capsules.occlusion", "dynamic.occlusion"}) s.push_back({name, "false"});
+        return s;
+    };
     std::vector<TraceVariant> variants = {
-        {"optimized", {}, 0, screen, {}, {}},
-        {"no-precombined", {{"trace.precombined", "false"}}, 0, screen, {}, {}},
-        {"no-near-far", {{"trace.near_far", "false"}}, 0, screen, {}, {}},
-        {"full-resolution", {}, 1, screen, {}, {}},
-        // P19-P21 on (they are off by default): the optimized path with the cones' occlusion.
+        {"optimized", occlusion_off({}), 0, screen, {}, {}},
+        {"no-precombined", occlusion_off({{"trace.precombined", "false"}}), 0, screen, {}, {}},
+        {"no-near-far", occlusion_off({{"trace.near_far", "false"}}), 0, screen, {}, {}},
+        {"full-resolution", occlusion_off({}), 1, screen, {}, {}},
         {"occlusion", {{"ssdo.enabled", "true"}, {"capsules.occlusion", "true"}, {"dynamic.occlusion", "true"}}, 0,
          screen, {}, {}},
         // Last: every variant's image error is against it.
-        {"reference", {{"trace.precombined", "false"}, {"trace.near_far", "false"}}, 1, screen, {}, {}},
+        {"reference", occlusion_off({{"trace.precombined", "false"}, {"trace.near_far", "false"}}), 1, screen, {}, {}},
     };
     const size_t occlusion_variant = variants.size() - 2;
 

@@ -100,11 +100,13 @@ class RunWritesEverything(unittest.TestCase):
         self.assertGreaterEqual(resources["gbuffer-albedo"], 160 * 90 * 8)
         self.assertGreaterEqual(resources["cascade-albedo"], 192 * 192 * 32 * 8)
         self.assertGreaterEqual(resources["cascade-precombined"], 512 * 192 * 32 * 8)
-        # P19-P21's images are in the ledger even with the occlusion off (made at set-up): the
-        # 16-deep array and the SSDO's SH and curvature, at half of 160x90 (ssdo.half_resolution).
+        # P19-P21's images are in the ledger (made at set-up, with the occlusion on or off): the
+        # 16-deep array and the SSDO's SH, curvature and thickness, at half of 160x90
+        # (ssdo.half_resolution).
         self.assertGreaterEqual(resources["occlusion-array"], 80 * 45 * 16)
         self.assertGreaterEqual(resources["ssdo-visibility"], 80 * 45 * 8)
         self.assertGreaterEqual(resources["ssdo-curvature"], 80 * 45)
+        self.assertGreaterEqual(resources["ssdo-thickness"], 80 * 45 * 4)
         self.assertEqual(t["memory"]["total_bytes"], sum(resources.values()))
         self.assertEqual(t["params"]["tonemap.operator"], "aces")
         # P21's bake at load, one grid per dynamic mesh of the demo, at the default 16^3 x 128 rays.
