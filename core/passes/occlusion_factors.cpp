@@ -87,11 +87,17 @@ PixelOcclusion pick_pixel_occlusion(const OcclusionFrame& f, uint32_t x, uint32_
     const shv::VisibilityCap cap = shv::sh2_visibility_cap(o.ssdo_sh, o.normal);
     o.cap_axis = cap.axis;
     o.cap_cos_half = cap.cos_half;
+    // The object the pixel shows (or stands beside): of the grids that hold the sample, the one
+    // whose centre is nearest; with none holding it, the nearest centre.
     float nearest = 1e30f;
+    bool held = false;
     for (size_t k = 0; k < f.objects.size(); ++k) {
         const Aabb& box = f.objects[k].grid->box;
         const glm::vec3 po = glm::vec3(f.objects[k].world_to_object * glm::vec4(o.position, 1.0f));
-        if (const float d = glm::length(po - 0.5f * (box.min + box.max)); d < nearest) nearest = d, o.nearest_object = int(k);
+        const bool holds = glm::all(glm::greaterThanEqual(po, box.min)) && glm::all(glm::lessThanEqual(po, box.max));
+        if (held && !holds) continue;
+        const float d = glm::length(po - 0.5f * (box.min + box.max));
+        if ((holds && !held) || d < nearest) nearest = d, o.nearest_object = int(k), held = held || holds;
     }
     if (!o.array_applied) return o;  // every cone open: the array is neither written nor applied
     // The SSDO gathers whenever ssdo.enabled or P25's curvature bias is on, but its cones go

@@ -77,7 +77,7 @@ struct PixelOcclusion {
     ScreenOcclusionSettings settings;
     int capsules_near = 0;            // capsules within capsules.range of the sample (touching it)
     int objects_near = 0;             // dynamic objects whose grid holds the sample and occlude above its horizon
-    int nearest_object = -1;          // index into OcclusionFrame::objects whose grid centre is nearest the sample (-1 none)
+    int nearest_object = -1;          // index into OcclusionFrame::objects: of the grids holding the sample the one whose centre is nearest, else the nearest centre (-1 none)
     std::array<glm::vec3, CASCADE_DIRECTIONS> directions{};
     float cos_cone = 0.875f;
     std::array<ConeOcclusionFactors, CASCADE_DIRECTIONS> cones{};

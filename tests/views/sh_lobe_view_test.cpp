@@ -10,6 +10,8 @@
 
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "core/cascades/cascade_config.h"
 #include "core/passes/occlusion_factors.h"
 #include "shaders/shared/sh_visibility_cpp.h"
@@ -238,6 +240,35 @@ TEST(OcclusionFactors, ReEvaluatesEachFactorAtTheArrayTexel) {
     const PixelOcclusion off = pick_pixel_occlusion(f, 5, 3);
     EXPECT_FALSE(off.array_applied);
     for (const ConeOcclusionFactors& c : off.cones) EXPECT_FLOAT_EQ(c.product(), 1.0f);
+}
+
+// Picking a pixel picks the dynamic object it shows: of the grids that hold the sample, the one
+// whose centre is nearest, even with another object's (smaller) grid centred nearer outside it;
+// with no grid holding the sample, the nearest centre.
+TEST(OcclusionFactors, PickedPixelPicksTheObjectWhoseGridHoldsIt) {
+    ImageSnapshot depth, normal;
+    depth.width = normal.width = depth.height = normal.height = 8;
+    depth.channels = 1;
+    normal.channels = 4;
+    depth.pixels.assign(64, 0.5f);
+    normal.pixels.assign(64 * 4, 0.0f);
+    for (size_t i = 0; i < 64; ++i) normal.pixels[i * 4 + 1] = normal.pixels[i * 4 + 3] = 1.0f;
+    OcclusionFrame f;
+    f.depth = &depth;
+    f.normal = &normal;
+    f.scale = 1;
+    const glm::vec3 p = pick_pixel_occlusion(f, 5, 3).position;  // identity view-projection
+    DynamicVisibilityGrid big, small;
+    big.box = {glm::vec3(-5.0f), glm::vec3(5.0f)};
+    small.box = {glm::vec3(-0.5f), glm::vec3(0.5f)};
+    big.resolution = small.resolution = 4;
+    auto centred_at = [](glm::vec3 c) { return glm::translate(glm::mat4(1.0f), -c); };  // world -> object
+    f.objects = {{&small, centred_at(p + glm::vec3(0.0f, 2.0f, 0.0f))}, {&big, centred_at(p + glm::vec3(4.0f, 0.0f, 0.0f))}};
+    EXPECT_EQ(pick_pixel_occlusion(f, 5, 3).nearest_object, 1) << "the big grid holds the pixel";
+    f.objects[1].world_to_object = centred_at(p + glm::vec3(6.0f, 0.0f, 0.0f));  // now it does not
+    EXPECT_EQ(pick_pixel_occlusion(f, 5, 3).nearest_object, 0) << "no grid holds it: the nearest centre";
+    f.objects.clear();
+    EXPECT_EQ(pick_pixel_occlusion(f, 5, 3).nearest_object, -1);
 }
 
 }  // namespace

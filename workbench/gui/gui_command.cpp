@@ -477,7 +477,7 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
     cmd.add_flag("--all-levels", o.all_levels, "cascades view: every level nested, each at its own voxel size (cubes)");
     cmd.add_option("--lobe-mode", o.lobe_mode,
                    "lobes view: the picked pixel's SH lobe and cones (pixel), or the baked SH grid of the dynamic object "
-                   "nearest it (object)")
+                   "at it (object: whose grid holds the pixel's point, else the nearest)")
         ->capture_default_str();
     cmd.add_option("--cone-colour", o.cone_colour, "cone view: colour by level, radiance, visibility (1 - near occlusion) or occlusion (the occlusion array, P19-P21)")->capture_default_str();
     cmd.add_option("--pick", o.pick, "scripted run: the render pixel X,Y whose cones the cone view shows (default: the centre)");

@@ -69,7 +69,7 @@ struct WorkerControls {
 
 // A cone pick's result with the placement it was traced in, and the occlusion of its 16 cones
 // factor by factor (P19-P21, re-evaluated on the CPU; core/passes/occlusion_factors.h) with
-// the baked grid of the dynamic object nearest the pixel, for the SH lobe view.
+// the baked grid of the dynamic object at the pixel (whose grid holds it, else the nearest), for the SH lobe view.
 struct ConePick {
     PixelCones cones;
     CascadePlacement placement;

@@ -448,7 +448,7 @@ void lobes_tab(GuiState& s) {
     changed |= ImGui::RadioButton("dynamic object", &mode, 1);
     if (!view.has_object()) ImGui::EndDisabled();
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-        ImGui::SetTooltip(view.has_object() ? "the baked SH visibility grid (P21) of the dynamic object nearest the pixel"
+        ImGui::SetTooltip(view.has_object() ? "the baked SH visibility grid (P21) of the dynamic object at the picked pixel (whose grid holds it)"
                                             : "the scene has no dynamic object");
     if (changed) {
         view.set_mode(mode == 1 ? ShLobeView::Mode::Object : ShLobeView::Mode::Pixel);
