@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <numeric>
 
@@ -480,7 +481,7 @@ int bench_trace_command(const BenchOptions& o) {
         uint64_t occlusion_total = 0;
         for (const char* name : kOcclusionImages) {
             std::printf(" %s %.2f MiB%s", name, double(occlusion_bytes[name]) / (1024.0 * 1024.0),
-                        name == kOcclusionImages[2] ? "" : ",");
+                        name == std::end(kOcclusionImages)[-1] ? "" : ",");
             occlusion_total += occlusion_bytes[name];
         }
         ScreenOcclusion& so = *renderers[0]->screen_occlusion();
