@@ -22,6 +22,7 @@ void main() {
     if (any(greaterThanEqual(v, ivec3(r)))) return;
     for (int f = 0; f < 6; ++f) {
         ivec3 t = cascade_texel(f, l, v);
-        imageStore(out_input, t, vec4(imageLoad(in_occlusion, t).r * imageLoad(in_emission, t).rgb, 0.0));
+        float shown = imageLoad(in_occlusion, t).g;
+        imageStore(out_input, t, vec4(shown * imageLoad(in_emission, t).rgb, shown));
     }
 }

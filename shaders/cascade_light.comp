@@ -57,25 +57,39 @@ ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
     // Each light goes through seen_through_faces() with the same occlusion; the returned
     // opacity is the same for all.
     vec4 si[3], sd[3], sb[3], sbb[3];
+    vec3 occlusion;
     for (int a = 0; a < 3; ++a) {
         vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
-        float occlusion = textureLod(tex_occlusion, uvw, 0.0).r;
+        occlusion[a] = textureLod(tex_occlusion, uvw, 0.0).r;
         bool light = what == CONE_FETCH_LIGHT;
-        si[a] = vec4(light ? textureLod(tex_input, uvw, 0.0).rgb : vec3(0.0), occlusion);
-        sd[a] = vec4(light ? textureLod(tex_direct, uvw, 0.0).rgb : vec3(0.0), occlusion);
-        sb[a] = vec4(light ? textureLod(tex_bounce, uvw, 0.0).rgb : vec3(0.0), occlusion);
-        sbb[a] = vec4(light && gathers_bounce_bounce() ? textureLod(tex_bounce_bounce, uvw, 0.0).rgb : vec3(0.0), occlusion);
+        si[a] = light ? textureLod(tex_input, uvw, 0.0) : vec4(0.0);
+        sd[a] = light ? textureLod(tex_direct, uvw, 0.0) : vec4(0.0);
+        sb[a] = light ? textureLod(tex_bounce, uvw, 0.0) : vec4(0.0);
+        sbb[a] = light && gathers_bounce_bounce() ? textureLod(tex_bounce_bounce, uvw, 0.0) : vec4(0.0);
     }
-    vec4 input_seen = seen_through_faces(ray.direction, ray.face_weights, si[0], si[1], si[2]);
+    vec4 input_seen = seen_through_faces(ray.direction, ray.face_weights, si[0], si[1], si[2], occlusion);
     ConeFetch f = cone_fetch_occlusion(input_seen.a);
     if (what == CONE_FETCH_LIGHT) {
         f.radiance = input_seen.rgb;
-        f.radiance1 = seen_through_faces(ray.direction, ray.face_weights, sd[0], sd[1], sd[2]).rgb;
-        f.radiance2 = seen_through_faces(ray.direction, ray.face_weights, sb[0], sb[1], sb[2]).rgb;
+        f.radiance1 = seen_through_faces(ray.direction, ray.face_weights, sd[0], sd[1], sd[2], occlusion).rgb;
+        f.radiance2 = seen_through_faces(ray.direction, ray.face_weights, sb[0], sb[1], sb[2], occlusion).rgb;
         if (gathers_bounce_bounce())
-            f.radiance3 = seen_through_faces(ray.direction, ray.face_weights, sbb[0], sbb[1], sbb[2]).rgb;
+            f.radiance3 = seen_through_faces(ray.direction, ray.face_weights, sbb[0], sbb[1], sbb[2], occlusion).rgb;
     }
     return f;
+}
+
+// Where a cone along `d` from the surface voxel at `p` starts: half a voxel off the voxel's
+// surfaces that face d, weighted by how much they face it; off their mean normal
+// (`mean_offset`) when none does. A voxel that holds a wall one voxel thick shows its two sides
+// on opposite faces and their mean normal is 0: from its centre, the sun cone of the sunlit side
+// started inside the wall and the wall let 0.4 of the sun through (a level-1 wall 0.8 m thick
+// beside a sunlit floor, issue 12).
+vec3 cone_origin(vec3 p, vec3 d, vec3 lit_normal[6], bool shows[6], vec3 mean_offset, float voxel) {
+    vec3 towards = vec3(0.0);
+    for (int f = 0; f < 6; ++f)
+        if (shows[f]) towards += max(dot(lit_normal[f], d), 0.0) * lit_normal[f];
+    return p + (length(towards) > 1e-3 ? normalize(towards) * 0.5 * voxel : mean_offset);
 }
 
 void main() {
@@ -105,18 +119,21 @@ void main() {
     // face 60 degrees off its surface's normal got half the light it should (furnace probe,
     // issue 12).
     vec3 lit_normal[6];
+    bool shows[6];
     vec3 normal_sum = vec3(0.0);
     for (int f = 0; f < 6; ++f) {
         vec3 n = textureLod(tex_normal, cascade_uvw(f, 6, l, c), 0.0).xyz;
-        bool shows_surface = dot(n, n) > 0.25;
-        lit_normal[f] = shows_surface ? normalize(n) : face_dir(f);
-        if (shows_surface) normal_sum += lit_normal[f];
+        shows[f] = dot(n, n) > 0.25;
+        lit_normal[f] = shows[f] ? normalize(n) : face_dir(f);
+        if (shows[f]) normal_sum += lit_normal[f];
     }
     // Cones start one voxel out so a voxel does not shadow itself, from a point half a voxel off
-    // its surface along the voxel's mean normal (as the screen trace's trace.bias, P25), so a
-    // cone that leaves at a grazing angle does not run along its own surface's voxels.
+    // its surface (as the screen trace's trace.bias, P25), so a cone that leaves at a grazing
+    // angle does not run along its own surface's voxels: off the surfaces that face the cone's
+    // way (cone_origin), so a voxel that holds both sides of a thin wall starts its cones on the
+    // side they leave from, not at the wall's centre where the wall itself shadowed them.
     float start = cascade.cone.y * voxel;
-    vec3 origin = p + (length(normal_sum) > 1e-3 ? normalize(normal_sum) : vec3(0.0)) * 0.5 * voxel;
+    vec3 mean_offset = (length(normal_sum) > 1e-3 ? normalize(normal_sum) : vec3(0.0)) * 0.5 * voxel;
 
     // Input Light gathered (plus the sky through what is left of a cone that escapes), Direct
     // and Bounce Light of the previous step; with bounce.infinite, also the previous step's
@@ -128,6 +145,7 @@ void main() {
     vec3 gathered_bounce[CASCADE_DIRECTIONS];
     vec3 gathered_all[CASCADE_DIRECTIONS];
     for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
+        vec3 origin = cone_origin(p, cascade.directions[i].xyz, lit_normal, shows, mean_offset, voxel);
         ConeResult cone = cone_march(cone_ray(origin, cascade.directions[i].xyz, i, cascade.cone.x, l, start, cascade.cone.w),
                                      CONE_FETCH_LIGHT);
         // Emitters that are lights come in below, each through its own cone: their voxels' Input
@@ -140,10 +158,12 @@ void main() {
     }
     // The sun and the point lights, each through one narrow cone (direct_light.glsl). A point
     // light closer than half a voxel is taken at half a voxel (it lights the voxel, not a point).
-    float sun = sun_visibility(origin, l, start);
+    float sun = sun_visibility(cone_origin(p, cascade.sun_direction.xyz, lit_normal, shows, mean_offset, voxel), l, start);
     vec3 e_lights[6];
     for (int f = 0; f < 6; ++f) e_lights[f] = cascade.sun_irradiance.rgb * sun * max(dot(lit_normal[f], cascade.sun_direction.xyz), 0.0);
     for (uint i = 0u; i < point_light_count(); ++i) {
+        vec3 to_light = lights[i].position_radius.xyz - p;
+        vec3 origin = cone_origin(p, length(to_light) > 1e-6 ? normalize(to_light) : vec3(0.0), lit_normal, shows, mean_offset, voxel);
         PointLightSeen light = point_light_seen(i, p, origin, l, start, 0.5 * voxel);
         for (int f = 0; f < 6; ++f) e_lights[f] += light.irradiance * max(dot(lit_normal[f], light.direction), 0.0);
     }
@@ -156,6 +176,8 @@ void main() {
             brightest = max(brightest, max(unshadowed[f].r, max(unshadowed[f].g, unshadowed[f].b)));
         }
         if (brightest <= 0.0) continue;
+        vec3 to_cluster = emitter_clusters[i].centre_radius.xyz - p;
+        vec3 origin = cone_origin(p, length(to_cluster) > 1e-6 ? normalize(to_cluster) : vec3(0.0), lit_normal, shows, mean_offset, voxel);
         float visibility = emitter_visibility(i, origin, l, start);
         for (int f = 0; f < 6; ++f) e_lights[f] += visibility * unshadowed[f];
     }
@@ -165,10 +187,11 @@ void main() {
         ivec3 t = cascade_texel(f, l, v);
         vec3 uvw = cascade_uvw(f, 6, l, c);
         vec3 albedo = textureLod(tex_albedo, uvw, 0.0).rgb;
-        // The light textures hold radiance premultiplied by the face's occlusion (the covered
-        // part of the voxel is what shines), as Input does; so the filtering of a surface
-        // voxel with the empty air beside it keeps the surface's radiance (cone_march).
-        float coverage = textureLod(tex_occlusion, uvw, 0.0).r;
+        // The light textures hold radiance premultiplied by the face's shown coverage (the
+        // surface in the voxel is what shines), and that coverage in alpha, as Input does; so
+        // the filtering of a surface voxel with the empty air beside it keeps the surface's
+        // radiance (cone_march), and a solid's inner sides add no black (seen_through_faces).
+        float coverage = textureLod(tex_occlusion, uvw, 0.0).g;
         // Its own emission, unless emitters are lights (then the pixel adds it directly).
         vec3 own_input = emitters_are_lights() ? vec3(0.0) : textureLod(tex_input, uvw, 0.0).rgb;
         vec3 e_input = vec3(0.0), e_direct = vec3(0.0), e_bounce = vec3(0.0), e_all = vec3(0.0);
@@ -192,8 +215,8 @@ void main() {
             vec3 boost = min(cascade.bounce.x * max(second - bounce, vec3(0.0)), cascade.bounce.y * second);
             every_bounce = direct + bounce + second + boost;
         }
-        imageStore(out_direct, t, vec4(coverage * direct, 0.0));
-        imageStore(out_bounce, t, vec4(coverage * bounce, 0.0));
-        imageStore(out_bounce_bounce, t, vec4(own_input + coverage * every_bounce, 0.0));
+        imageStore(out_direct, t, vec4(coverage * direct, coverage));
+        imageStore(out_bounce, t, vec4(coverage * bounce, coverage));
+        imageStore(out_bounce_bounce, t, vec4(own_input + coverage * every_bounce, coverage));
     }
 }

@@ -31,11 +31,11 @@ void main() {
         if (any(lessThan(nb, ivec3(0))) || any(greaterThanEqual(nb, ivec3(r)))) continue;
         if (imageLoad(in_normal, cascade_texel(0, l, nb)).w != 1.0) continue;
         ivec3 from = cascade_texel(f, l, nb);
-        float coverage = imageLoad(in_occlusion, from).r;
+        float coverage = imageLoad(in_occlusion, from).g;  // what of it is a surface face f shows
         if (coverage <= 0.0) continue;
         ivec3 to = cascade_texel(f, l, v);
-        imageStore(light_direct, to, vec4(imageLoad(light_direct, from).rgb / coverage, 0.0));
-        imageStore(light_bounce, to, vec4(imageLoad(light_bounce, from).rgb / coverage, 0.0));
-        imageStore(light_bounce_bounce, to, vec4(imageLoad(light_bounce_bounce, from).rgb / coverage, 0.0));
+        imageStore(light_direct, to, vec4(imageLoad(light_direct, from).rgb / coverage, 1.0));
+        imageStore(light_bounce, to, vec4(imageLoad(light_bounce, from).rgb / coverage, 1.0));
+        imageStore(light_bounce_bounce, to, vec4(imageLoad(light_bounce_bounce, from).rgb / coverage, 1.0));
     }
 }

@@ -26,10 +26,12 @@ void main() {
     vec3 weights;
     faces_seen(cascade.directions[dir].xyz, faces, weights);
     vec4 s[3];
+    vec3 occlusion;
     for (int a = 0; a < 3; ++a) {
         ivec3 t = cascade_texel(faces[a], l, v);
-        s[a] = vec4(imageLoad(in_bounce_bounce, t).rgb, imageLoad(in_occlusion, t).r);
+        s[a] = imageLoad(in_bounce_bounce, t);
+        occlusion[a] = imageLoad(in_occlusion, t).r;
     }
     imageStore(out_precombined, cascade_texel(dir, l, v),
-               seen_through_faces(cascade.directions[dir].xyz, weights, s[0], s[1], s[2]));
+               seen_through_faces(cascade.directions[dir].xyz, weights, s[0], s[1], s[2], occlusion));
 }

@@ -7,6 +7,8 @@
 // face f the two points of each column along f's axis are composited front to back as a cone
 // looking at face f sees them (front + (1 - front occlusion) * back), and the 4 columns are
 // averaged: a one-voxel emitter keeps its power in every level instead of halving per level.
+// The shown coverage in alpha (cascade_types.h) is composited alike, so the coarse voxel's
+// light over its coverage is still the radiance of the surfaces its columns meet first.
 // The finer level's answer replaces the coarse one.
 #include "shared/cascade_types.h"
 
@@ -36,7 +38,7 @@ void main() {
     for (int f = 0; f < 6; ++f) {
         int axis = f / 2;
         int front = (f % 2 == 0) ? 1 : 0;  // the half of the column on face f's side
-        vec3 d = vec3(0.0), b = vec3(0.0), bb = vec3(0.0);
+        vec4 d = vec4(0.0), b = vec4(0.0), bb = vec4(0.0);
         for (int j = 0; j < 2; ++j)
             for (int i = 0; i < 2; ++i) {
                 vec3 uvw[2];
@@ -48,14 +50,13 @@ void main() {
                     uvw[k] = cascade_uvw(f, 6, fine, level_coord(fine, lo + (g + 0.5) * 0.5 * s));
                 }
                 float through = 1.0 - textureLod(fine_occlusion, uvw[0], 0.0).r;
-                d += textureLod(fine_direct, uvw[0], 0.0).rgb + through * textureLod(fine_direct, uvw[1], 0.0).rgb;
-                b += textureLod(fine_bounce, uvw[0], 0.0).rgb + through * textureLod(fine_bounce, uvw[1], 0.0).rgb;
-                bb += textureLod(fine_bounce_bounce, uvw[0], 0.0).rgb +
-                      through * textureLod(fine_bounce_bounce, uvw[1], 0.0).rgb;
+                d += textureLod(fine_direct, uvw[0], 0.0) + through * textureLod(fine_direct, uvw[1], 0.0);
+                b += textureLod(fine_bounce, uvw[0], 0.0) + through * textureLod(fine_bounce, uvw[1], 0.0);
+                bb += textureLod(fine_bounce_bounce, uvw[0], 0.0) + through * textureLod(fine_bounce_bounce, uvw[1], 0.0);
             }
         ivec3 t = cascade_texel(f, coarse, v);
-        imageStore(out_direct, t, vec4(d / 4.0, 0.0));
-        imageStore(out_bounce, t, vec4(b / 4.0, 0.0));
-        imageStore(out_bounce_bounce, t, vec4(bb / 4.0, 0.0));
+        imageStore(out_direct, t, d / 4.0);
+        imageStore(out_bounce, t, b / 4.0);
+        imageStore(out_bounce_bounce, t, bb / 4.0);
     }
 }

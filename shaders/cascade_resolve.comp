@@ -89,10 +89,14 @@ void main() {
         vec4 normal = vec4(face_normal, kind);
         float coverage = min(1.0, float(channel(v, ACCUM_COUNT + f)) / 16.0);
         float occlusion = solid ? 1.0 : coverage;
+        // The part of it that is a surface the face shows (cascade_types.h): where the face
+        // shows one, all of it; the inner side of a solid shows none (the first inner layer
+        // shows the surface lent to it, whose light cascade-light-fill lends it too).
+        float shown = dot(face_normal, face_normal) > 0.25 ? occlusion : 0.0;
         ivec3 t = cascade_texel(f, l, v);
         imageStore(out_albedo, t, albedo);
         imageStore(out_normal, t, normal);
-        imageStore(out_occlusion, t, vec4(occlusion));
+        imageStore(out_occlusion, t, vec4(occlusion, shown, 0.0, 0.0));
         imageStore(out_emission, t, vec4(emission, 0.0));
     }
 }

@@ -62,20 +62,25 @@ void faces_seen(vec3 d, CS_OUT(ivec3) faces, CS_OUT(vec3) weights) {
 }
 
 // What a cone along d sees of a voxel through the 3 faces it sees (faces_seen: `weights`), from
-// each face's (premultiplied radiance, occlusion) sample s0, s1, s2 in face order x, y, z.
-// Radiance: the face blend of P13, premultiplied radiance over occlusion, so the light of the
-// covered part. Occlusion: a face's occlusion is the fraction of rays along its axis that cross
+// each face's light sample s0, s1, s2 in face order x, y, z (rgb radiance premultiplied by the
+// shown coverage, a that coverage; cascade_types.h) and the faces' occlusions.
+// Radiance: the face blend of P13 over the surfaces shown, so the light of the surfaces the cone
+// meets. A face that is opaque but shows no surface (the inner side of a solid's surface voxel,
+// P8) adds nothing to it: blended as black over its occlusion, it diluted the surface beside
+// it, so a cone meeting a sunlit floor slab at 45 degrees saw half the floor's radiance and one
+// at a grazing angle almost none (issue 12: a floor slab beside a wall, and the courtyard).
+// Occlusion: a face's occlusion is the fraction of rays along its axis that cross
 // a surface in the voxel, and a ray travelling a voxel along d moves |d_a| of a voxel along axis
 // a, so it crosses surfaces at the rate sum_a |d_a| occlusion_a per voxel of length (what
 // cone_march accumulates). A roof opaque to vertical rays is so to a diagonal cone too (rate
 // |d_y| per voxel, for the 1 / |d_y| voxels it takes to cross it), where a blend of occlusions
 // by |d_a| / sum |d| let up to 1 - 1 / sqrt 3 through: the leak into covered spaces. Returns
 // (radiance * rate, rate), the premultiplied form the march divides back.
-vec4 seen_through_faces(vec3 d, vec3 weights, vec4 s0, vec4 s1, vec4 s2) {
-    float occlusion = weights.x * s0.w + weights.y * s1.w + weights.z * s2.w;
+vec4 seen_through_faces(vec3 d, vec3 weights, vec4 s0, vec4 s1, vec4 s2, vec3 occlusion) {
+    float shown = weights.x * s0.w + weights.y * s1.w + weights.z * s2.w;
     vec3 premultiplied = weights.x * vec3(s0) + weights.y * vec3(s1) + weights.z * vec3(s2);
-    float rate = abs(d.x) * s0.w + abs(d.y) * s1.w + abs(d.z) * s2.w;
-    vec3 radiance = occlusion > 1e-4f ? premultiplied / occlusion : vec3(0.0f);
+    float rate = abs(d.x) * occlusion.x + abs(d.y) * occlusion.y + abs(d.z) * occlusion.z;
+    vec3 radiance = shown > 1e-4f ? premultiplied / shown : vec3(0.0f);
     return vec4(radiance * rate, rate);
 }
 

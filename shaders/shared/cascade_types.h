@@ -7,10 +7,13 @@
 // face: (16 R) x (C R) x R, x = direction * R + i.
 // Faces (P2): 0 +X, 1 -X, 2 +Y, 3 -Y, 4 +Z, 5 -Z. A face value describes the voxel as seen from
 // that side: e.g. the light a +X face stores leaves the voxel towards +X.
-// The light textures (Input, Direct, Bounce, Bounce-Bounce) hold radiance premultiplied by the
-// face's occlusion: the radiance of the covered part times the covered fraction, so filtering
-// (trilinear, P12's propagation, P13's pre-combine) mixes light and coverage alike, and a cone
-// divides one by the other to get the covered part's radiance back (seen_through_faces()).
+// The occlusion texture holds per face, in r, the fraction of rays along the face's axis that
+// cross a surface in the voxel (1 for a solid, P8) and, in g, the part of that which is a surface
+// the face shows (its `shown` coverage: 0 for the inner sides of a solid, whose light is black).
+// The light textures (Input, Direct, Bounce, Bounce-Bounce) hold in rgb radiance premultiplied
+// by the shown coverage and in a that coverage, so filtering (trilinear, P12's propagation,
+// P13's pre-combine, scrolling) mixes light and coverage alike, and a cone divides one by the
+// other to get the shown surfaces' radiance back (seen_through_faces()).
 #ifndef CONESCOPE_SHADERS_SHARED_CASCADE_TYPES_H
 #define CONESCOPE_SHADERS_SHARED_CASCADE_TYPES_H
 

@@ -21,12 +21,13 @@ ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
     }
     // CONE_FETCH_FACES, CONE_FETCH_TRANSMITTANCE: the 3 faces the cone sees.
     vec4 s[3];
+    vec3 occlusion;
     for (int a = 0; a < 3; ++a) {
         vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
-        s[a] = vec4(what == CONE_FETCH_FACES ? textureLod(tex_bounce_bounce, uvw, 0.0).rgb : vec3(0.0),
-                    textureLod(tex_occlusion, uvw, 0.0).r);
+        s[a] = what == CONE_FETCH_FACES ? textureLod(tex_bounce_bounce, uvw, 0.0) : vec4(0.0);
+        occlusion[a] = textureLod(tex_occlusion, uvw, 0.0).r;
     }
-    vec4 seen = seen_through_faces(ray.direction, ray.face_weights, s[0], s[1], s[2]);
+    vec4 seen = seen_through_faces(ray.direction, ray.face_weights, s[0], s[1], s[2], occlusion);
     ConeFetch f = cone_fetch_occlusion(seen.a);
     f.radiance = seen.rgb;
     return f;
