@@ -69,6 +69,9 @@ void faces_seen(vec3 d, CS_OUT(ivec3) faces, CS_OUT(vec3) weights) {
 // P8) adds nothing to it: blended as black over its occlusion, it diluted the surface beside
 // it, so a cone meeting a sunlit floor slab at 45 degrees saw half the floor's radiance and one
 // at a grazing angle almost none (issue 12: a floor slab beside a wall, and the courtyard).
+// The shown coverage counts for no less than SHOWN_COVERAGE_FLOOR of the blended occlusion:
+// a trilinear sample inside a wall, where the only surface within reach is the far side's,
+// would otherwise take that side's full radiance (see the define).
 // Occlusion: a face's occlusion is the fraction of rays along its axis that cross
 // a surface in the voxel, and a ray travelling a voxel along d moves |d_a| of a voxel along axis
 // a, so it crosses surfaces at the rate sum_a |d_a| occlusion_a per voxel of length (what
@@ -76,10 +79,23 @@ void faces_seen(vec3 d, CS_OUT(ivec3) faces, CS_OUT(vec3) weights) {
 // |d_y| per voxel, for the 1 / |d_y| voxels it takes to cross it), where a blend of occlusions
 // by |d_a| / sum |d| let up to 1 - 1 / sqrt 3 through: the leak into covered spaces. Returns
 // (radiance * rate, rate), the premultiplied form the march divides back.
+// How far the blend may discount a solid's inner faces: the shown coverage is taken as at least
+// this fraction of the blended occlusion, so a voxel at most doubles in brightness over the old
+// blend (1: the inner faces count as black, as before issue 12's fifth pass; 0: they do not
+// count at all). Measured (courtyard 96x54 sunlit / shadowed floor / covered walls, leak through
+// 2-voxel walls, Cornell bounce-1 / bounce-2 at 64x36): 1: 0.896 / 0.631 / 0.421, 0.39 %,
+// 0.93 / 0.84; 0.5: 0.926 / 0.717 / 0.629, 0.77 %, 1.05 / 1.03; 0.3: 0.935 / 0.760 / 0.790,
+// 1.36 %; 0: 0.950 / 0.816 / 1.095, 2.5 %, 1.12 / 1.10. Light that leaked into a sealed room's
+// voxels shows at full strength without the floor and is then multiplied by the room's
+// bounces; 0.5 keeps the leak under issue 12's 1 % and the Cornell box's bounces within 5 %.
+#define SHOWN_COVERAGE_FLOOR 0.5f
+
 vec4 seen_through_faces(vec3 d, vec3 weights, vec4 s0, vec4 s1, vec4 s2, vec3 occlusion) {
     float shown = weights.x * s0.w + weights.y * s1.w + weights.z * s2.w;
+    float covered = weights.x * occlusion.x + weights.y * occlusion.y + weights.z * occlusion.z;
     vec3 premultiplied = weights.x * vec3(s0) + weights.y * vec3(s1) + weights.z * vec3(s2);
     float rate = abs(d.x) * occlusion.x + abs(d.y) * occlusion.y + abs(d.z) * occlusion.z;
+    shown = max(shown, SHOWN_COVERAGE_FLOOR * covered);
     vec3 radiance = shown > 1e-4f ? premultiplied / shown : vec3(0.0f);
     return vec4(radiance * rate, rate);
 }

@@ -192,46 +192,54 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         self.assertLess(irr["relative_rmse"], 0.15)
 
     def test_leak_through_two_voxel_walls(self):
-        # The target: under 1 %. 0.37 % at 64x36 (0.16 % while a surface's back occluded too;
+        # The target: under 1 %. 0.77 % at 64x36 (0.37 % while a solid's inner voxel faces
+        # blended in as black, which dimmed the leaked light too; 2.5 % with the inner faces not
+        # counted at all, SHOWN_COVERAGE_FLOOR 0; 0.16 % while a surface's back occluded too;
         # 1.3 % with voxels of the footprint's size, 3.3 % before the linear crossing count).
         self.assertLess(self.q["probe:sealed-box-2"]["probe"]["leak"]["fraction_conescope"], 0.01)
 
     def test_courtyard_regions(self):
-        # Against the reference, at 96x54: sunlit floor 0.893, shadowed floor 0.618, covered
-        # walls 0.394. The targets (within 10, 25 and 25 %) are not met (README "Quality"). Each
-        # lower bound fails if a surface's back goes back to occluding (tried: 0.846, 0.428,
-        # 0.116); with cones sampling voxels of their footprint's size as well it was 0.772,
-        # 0.193, 0.144.
+        # Against the reference, at 96x54: sunlit floor 0.926, shadowed floor 0.717, covered
+        # walls 0.629. The sunlit floor's target (within 10 %) is met and asserted; the other
+        # two (within 25 %) are not (README "Quality"). Each lower bound fails while a solid's
+        # inner voxel faces blend in as black (tried: 0.896, 0.631, 0.421); the sunlit and
+        # shadowed ones also if a surface's back goes back to occluding (0.846, 0.428, 0.116) or
+        # cones sample voxels of their footprint's size (0.772, 0.193, 0.144).
         ratio = {g["name"]: g["ratio"] for g in self.q["probe:courtyard"]["probe"]["regions"]}
-        self.assertGreater(ratio["sunlit-floor"], 0.86)
+        self.assertGreater(ratio["sunlit-floor"], 0.90)
         self.assertLess(ratio["sunlit-floor"], 1.10)
-        self.assertGreater(ratio["shadowed-floor"], 0.52)
+        self.assertGreater(ratio["shadowed-floor"], 0.68)
         self.assertLess(ratio["shadowed-floor"], 1.25)
-        self.assertGreater(ratio["covered-walls"], 0.28)
+        self.assertGreater(ratio["covered-walls"], 0.55)
         self.assertLess(ratio["covered-walls"], 1.25)
 
     def test_furnace_bounces(self):
-        # The white furnace (exact final 2): bounce-1 0.863 and bounce-2 0.764 of the path
-        # tracer at 64x36. Both fail with a face lit about its own axis instead of its surface's
+        # The white furnace (exact final 2): bounce-1 0.933 and bounce-2 0.895 of the path
+        # tracer at 64x36 (0.863 and 0.764 while a solid's inner voxel faces blended in as
+        # black and a thin wall's voxel started its cones at the wall's centre). Both fail with a face lit about its own axis instead of its surface's
         # normal (tried: 0.648, 0.569), with a surface's back occluding (0.687, 0.517), and
         # bounce-1 with a voxel's emitter light leaving out every triangle whose plane, rather
         # than the triangle itself, comes within 0.87 voxel (0.822, 0.727).
-        self.assertGreater(self.stage("probe:furnace", "bounce-1")["mean_ratio"], 0.84)
-        self.assertGreater(self.stage("probe:furnace", "bounce-2")["mean_ratio"], 0.74)
+        self.assertGreater(self.stage("probe:furnace", "bounce-1")["mean_ratio"], 0.90)
+        self.assertGreater(self.stage("probe:furnace", "bounce-2")["mean_ratio"], 0.85)
         self.assertLess(self.stage("probe:furnace", "final")["mean_ratio"], 1.05)
 
     def test_cornell_irradiance(self):
-        # 0.871 of the reference at 64x36 (0.10 before issue 12). The target, within 5 %, is not met.
-        self.assertGreater(self.stage("cornell", "irradiance")["mean_ratio"], 0.6)
+        # 0.947 of the reference at 64x36 (0.887 while a solid's inner voxel faces blended in as
+        # black, 0.10 before issue 12).
+        self.assertGreater(self.stage("cornell", "irradiance")["mean_ratio"], 0.92)
         self.assertLess(self.stage("cornell", "irradiance")["mean_ratio"], 1.05)
 
     def test_cornell_bounces(self):
-        # bounce-1 0.954 and bounce-2 0.814 of the reference at 64x36, with the cascades centred
+        # bounce-1 1.048 and bounce-2 1.029 of the reference at 64x36, with the cascades centred
         # 1.08 m ahead of the published camera (the scene's cascades.centre_ahead), so level 0
-        # holds the box; centred on the eye, the box falls in the 8-16 cm levels: 0.742, 0.635.
-        self.assertGreater(self.stage("cornell", "bounce-1")["mean_ratio"], 0.85)
+        # holds the box; centred on the eye, the box falls in the 8-16 cm levels (0.742, 0.635
+        # before the inner-face fix). bounce-2 was 0.839 while a solid's inner voxel faces
+        # blended in as black; with them not counted at all (SHOWN_COVERAGE_FLOOR 0) 1.12, 1.10.
+        self.assertGreater(self.stage("cornell", "bounce-1")["mean_ratio"], 0.90)
         self.assertLess(self.stage("cornell", "bounce-1")["mean_ratio"], 1.10)
-        self.assertGreater(self.stage("cornell", "bounce-2")["mean_ratio"], 0.72)
+        self.assertGreater(self.stage("cornell", "bounce-2")["mean_ratio"], 0.92)
+        self.assertLess(self.stage("cornell", "bounce-2")["mean_ratio"], 1.10)
 
 
 class LeakProbe(unittest.TestCase):

@@ -180,13 +180,15 @@ TEST_F(CascadesTest, BouncesInAClosedWhiteBoxEachAddLess) {
                     ASSERT_GE(at(bb, f, 0, i, j, k, 0) + 1e-3f, at(direct, f, 0, i, j, k, 0) + at(bounce, f, 0, i, j, k, 0));
 }
 
-// bounce.infinite: Bounce-Bounce gathers last step's Bounce-Bounce, so after enough steps it
-// holds every bounce. In a closed white room each bounce brings back about q = (first bounce /
-// direct) of the one before, so every bounce sums to about direct / (1 - q), against the talk's
-// direct + 1st + 2nd bounce, which leaves out q^3 / (1 - q) of it. A white room (albedo 1) so
-// that q is large. Measured: q 0.39, every bounce within 0.3 % of the series, the talk's 5.4 %
-// under it; the tolerance is 2 % (the higher bounces are spread more evenly than the first, so
-// their q is not exactly the first's).
+// bounce.infinite: Bounce-Bounce gathers last step's Bounce-Bounce, so each step adds one more
+// bounce. In a closed white room each bounce brings back about q = (first bounce / direct) of
+// the one before, so after n steps every bounce sums to direct (1 - q^n) / (1 - q), against the
+// talk's direct + 1st + 2nd bounce. A white room (albedo 1) so that q is large: a closed room of
+// albedo 1 returns nearly all its light (the lamp's albedo is 0.8). Measured: q 0.926, so 12
+// steps hold 0.60 of every bounce; Bounce-Bounce within 0.1 % of the 12-step series, the talk's
+// three bounces 0.34 of it. The tolerance is 2 % (the higher bounces are spread more evenly than
+// the first, so their q is not exactly the first's). Until a solid's inner voxel faces stopped
+// adding black to the face blend (issue 12) q was 0.39 in this albedo-1 room.
 TEST_F(CascadesTest, InfiniteBouncesSumTheSeries) {
     Scene s = empty_scene(glm::vec3(1.605f));
     s.materials[0].albedo = glm::vec3(1.0f);
@@ -212,9 +214,12 @@ TEST_F(CascadesTest, InfiniteBouncesSumTheSeries) {
         return sum;
     };
     const auto talk = sums(false, 6), every = sums(true, 12);
-    const double q = every[1] / every[0], series = every[0] / (1.0 - q);
+    const int steps = 12;  // schedule=all: level 0 is lit once a frame
+    const double q = every[1] / every[0], series = every[0] * (1.0 - std::pow(q, steps)) / (1.0 - q);
     std::printf("closed white room: direct %.2f, first bounce %.2f (q %.3f); Bounce-Bounce: talk %.2f, "
-                "every bounce %.2f, series direct / (1 - q) %.2f\n", every[0], every[1], q, talk[2], every[2], series);
+                "every bounce %.2f, series direct (1 - q^%d) / (1 - q) %.2f\n", every[0], every[1], q, talk[2],
+                every[2], steps, series);
+    EXPECT_GT(q, 0.85) << "a closed room of albedo 1 returns most of its light at each bounce";
     EXPECT_NEAR(every[2], series, 0.02 * series);
     EXPECT_LT(talk[2], 0.97 * series) << "the talk's three bounces should fall short of the series";
 }
@@ -275,7 +280,7 @@ TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
 
 // The pre-combined texture (P13) against its definition, worked out here from the face
 // textures: per direction d, the radiance is the face blend of premultiplied light over the
-// face blend of occlusion, and the alpha is the rate at which a ray along d crosses surfaces,
+// face blend of the surfaces shown (at least half the blend of occlusion), and the alpha is the rate at which a ray along d crosses surfaces,
 // sum_a |d_a| occlusion_a per voxel of length, with the radiance premultiplied by that rate.
 TEST_F(CascadesTest, PrecombinedIsEachDirectionsViewOfItsThreeFaces) {
     Scene s = empty_scene(glm::vec3(1.605f));
@@ -298,17 +303,21 @@ TEST_F(CascadesTest, PrecombinedIsEachDirectionsViewOfItsThreeFaces) {
         for (int k = 0; k < kR; ++k)
             for (int j = 0; j < kR; ++j)
                 for (int i = 0; i < kR; ++i) {
-                    double occlusion = 0, rate = 0;
+                    double occlusion = 0, rate = 0, shown = 0;
                     glm::dvec3 premultiplied(0.0);
                     for (int a = 0; a < 3; ++a) {
                         const double o = at(occ, faces[a], 0, i, j, k, 0);
                         occlusion += w[a] * o;
                         rate += std::abs(dir[a]) * o;
+                        shown += w[a] * at(bb, faces[a], 0, i, j, k, 3);  // the light's alpha: shown coverage
                         for (int c = 0; c < 3; ++c) premultiplied[c] += w[a] * at(bb, faces[a], 0, i, j, k, c);
                     }
                     if (std::abs(rate - occlusion) > 0.05) ++unlike_a_blend;
+                    // The surfaces shown, counted as no less than half the blended occlusion
+                    // (cascade.glsl's SHOWN_COVERAGE_FLOOR).
+                    shown = std::max(shown, 0.5 * occlusion);
                     for (int c = 0; c < 4; ++c) {
-                        const double want = c == 3 ? rate : (occlusion > 1e-4 ? premultiplied[c] / occlusion * rate : 0.0);
+                        const double want = c == 3 ? rate : (shown > 1e-4 ? premultiplied[c] / shown * rate : 0.0);
                         const double got = at(pre, d, 0, i, j, k, c);
                         max_err = std::max(max_err, std::abs(got - want) / std::max(1.0, std::abs(want)));
                         ++checked;
