@@ -27,6 +27,7 @@ add_library(cs_core STATIC
   graph/barrier_plan.cpp
   graph/binding_table.cpp
   graph/timing.cpp
+  graph/fetch_counter.cpp
   passes/gbuffer_pass.cpp
   passes/preview_direct_pass.cpp
   passes/tonemap_pass.cpp
@@ -42,6 +43,9 @@ add_library(cs_core STATIC
   passes/dynamic_occlusion.cpp
   passes/dynamic_occlusion_bake.cpp
   passes/occlusion_factors.cpp
+  passes/roofline_sample.cpp
+  passes/roofline_bandwidth.cpp
+  passes/roofline.cpp
   frame/renderer.cpp
   render/scene_gpu.cpp
   render/mesh_pipeline.cpp

@@ -27,6 +27,8 @@ set(CONESCOPE_SHADER_SOURCES
   fail_args.comp
   fail_trace.comp
   combine.comp
+  roofline_sample.comp
+  roofline_bandwidth.comp
 )
 set(CONESCOPE_SHADER_SOURCES "${CONESCOPE_SHADER_SOURCES}" CACHE INTERNAL "")
 cs_compile_shaders(TARGET cs_shaders OUTPUT_DIR "${CONESCOPE_SPIRV_DIR}" SOURCES ${CONESCOPE_SHADER_SOURCES})

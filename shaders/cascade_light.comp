@@ -23,6 +23,9 @@
 // a step never reads its own output (P10: no feedback).
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
+// The counting variant (shared/fetch_count.glsl) counts every 3D sample.
+#define FETCH_COUNT_BINDING 15
+#include "shared/fetch_count.glsl"
 
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 layout(set = 0, binding = 0) uniform Cascade { CascadeConstants cascade; };
@@ -59,12 +62,12 @@ ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
     vec4 si[3], sd[3], sb[3], sbb[3];
     for (int a = 0; a < 3; ++a) {
         vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
-        float occlusion = textureLod(tex_occlusion, uvw, 0.0).r;
+        float occlusion = COUNTED(textureLod(tex_occlusion, uvw, 0.0)).r;
         bool light = what == CONE_FETCH_LIGHT;
-        si[a] = vec4(light ? textureLod(tex_input, uvw, 0.0).rgb : vec3(0.0), occlusion);
-        sd[a] = vec4(light ? textureLod(tex_direct, uvw, 0.0).rgb : vec3(0.0), occlusion);
-        sb[a] = vec4(light ? textureLod(tex_bounce, uvw, 0.0).rgb : vec3(0.0), occlusion);
-        sbb[a] = vec4(light && gathers_bounce_bounce() ? textureLod(tex_bounce_bounce, uvw, 0.0).rgb : vec3(0.0), occlusion);
+        si[a] = vec4(light ? COUNTED(textureLod(tex_input, uvw, 0.0)).rgb : vec3(0.0), occlusion);
+        sd[a] = vec4(light ? COUNTED(textureLod(tex_direct, uvw, 0.0)).rgb : vec3(0.0), occlusion);
+        sb[a] = vec4(light ? COUNTED(textureLod(tex_bounce, uvw, 0.0)).rgb : vec3(0.0), occlusion);
+        sbb[a] = vec4(light && gathers_bounce_bounce() ? COUNTED(textureLod(tex_bounce_bounce, uvw, 0.0)).rgb : vec3(0.0), occlusion);
     }
     vec4 input_seen = seen_through_faces(ray.direction, ray.face_weights, si[0], si[1], si[2]);
     ConeFetch f = cone_fetch_occlusion(input_seen.a);
@@ -78,13 +81,13 @@ ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
     return f;
 }
 
-void main() {
+void light_voxel() {
     int r = cascade_resolution();
     int l = push.level.x;
     ivec3 v = ivec3(gl_GlobalInvocationID);
     if (any(greaterThanEqual(v, ivec3(r)))) return;
     vec3 c = vec3(v) + 0.5;
-    float surface = textureLod(tex_normal, cascade_uvw(0, 6, l, c), 0.0).w;
+    float surface = COUNTED(textureLod(tex_normal, cascade_uvw(0, 6, l, c), 0.0)).w;
     // Only surface voxels gather light; the first inner layer takes its surface neighbour's
     // (cascade-light-fill, after this pass), the rest stays dark.
     if (surface < 1.0) {
@@ -107,7 +110,7 @@ void main() {
     vec3 lit_normal[6];
     vec3 normal_sum = vec3(0.0);
     for (int f = 0; f < 6; ++f) {
-        vec3 n = textureLod(tex_normal, cascade_uvw(f, 6, l, c), 0.0).xyz;
+        vec3 n = COUNTED(textureLod(tex_normal, cascade_uvw(f, 6, l, c), 0.0)).xyz;
         bool shows_surface = dot(n, n) > 0.25;
         lit_normal[f] = shows_surface ? normalize(n) : face_dir(f);
         if (shows_surface) normal_sum += lit_normal[f];
@@ -164,13 +167,13 @@ void main() {
         vec3 n = lit_normal[f];
         ivec3 t = cascade_texel(f, l, v);
         vec3 uvw = cascade_uvw(f, 6, l, c);
-        vec3 albedo = textureLod(tex_albedo, uvw, 0.0).rgb;
+        vec3 albedo = COUNTED(textureLod(tex_albedo, uvw, 0.0)).rgb;
         // The light textures hold radiance premultiplied by the face's occlusion (the covered
         // part of the voxel is what shines), as Input does; so the filtering of a surface
         // voxel with the empty air beside it keeps the surface's radiance (cone_march).
-        float coverage = textureLod(tex_occlusion, uvw, 0.0).r;
+        float coverage = COUNTED(textureLod(tex_occlusion, uvw, 0.0)).r;
         // Its own emission, unless emitters are lights (then the pixel adds it directly).
-        vec3 own_input = emitters_are_lights() ? vec3(0.0) : textureLod(tex_input, uvw, 0.0).rgb;
+        vec3 own_input = emitters_are_lights() ? vec3(0.0) : COUNTED(textureLod(tex_input, uvw, 0.0)).rgb;
         vec3 e_input = vec3(0.0), e_direct = vec3(0.0), e_bounce = vec3(0.0), e_all = vec3(0.0);
         float wsum = 0.0;
         for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
@@ -196,4 +199,9 @@ void main() {
         imageStore(out_bounce, t, vec4(coverage * bounce, 0.0));
         imageStore(out_bounce_bounce, t, vec4(own_input + coverage * every_bounce, 0.0));
     }
+}
+
+void main() {
+    light_voxel();
+    fetch_count_flush();
 }

@@ -6,6 +6,8 @@
 // Upscaled (trace.scale > 1), it also writes the direct part and each cone's luminance, so the
 // upscale can apply the full-resolution occlusion array per cone; at trace.scale = 1 it applies
 // the array itself.
+// The counting variant (shared/fetch_count.glsl) counts every 3D sample of the cascades.
+#define FETCH_COUNT_BINDING 20
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
@@ -19,7 +21,7 @@ layout(set = 0, binding = 15, rgba32ui) uniform writeonly uimage2D out_cone_weig
 #include "shared/cascade.glsl"
 #include "shared/screen_trace.glsl"
 
-void main() {
+void trace_pixel() {
     ivec2 q = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(q), push.size.xy))) return;
     int scale = int(push.size.z);
@@ -51,4 +53,9 @@ void main() {
     imageStore(out_irradiance, q, vec4(light.total, 1.0));
     imageStore(out_direct, q, vec4(light.direct, 1.0));
     imageStore(out_cone_weights, q, pack_cone_weights(light.cone));
+}
+
+void main() {
+    trace_pixel();
+    fetch_count_flush();
 }

@@ -11,10 +11,13 @@
 
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
+#include "core/cascades/cascade_config.h"
+#include "core/passes/roofline.h"
 #include "core/passes/screen_occlusion.h"
 #include "core/snapshot.h"
 #include "workbench/progress_line.h"
 
+#include <chrono>
 #include <cmath>
 
 namespace cs {
@@ -142,6 +145,7 @@ struct TraceVariant {
     std::vector<double> ms;           // per measured frame, the passes it affects
     std::vector<double> trace_ms;     // per measured frame, the screen-trace group alone
     std::vector<double> combine_ms;   // per measured frame, the upscale-combine group alone
+    std::vector<double> screen_trace_pass_ms;  // per measured frame, the pass `screen-trace` alone
     // Per measured frame, the occlusion passes (P19-P21) by name, and their sum; a pass that
     // did not run in a frame adds no entry for it.
     std::map<std::string, std::vector<double>> occlusion_ms;
@@ -174,6 +178,22 @@ double relative_rmse(const ImageSnapshot& a, const ImageSnapshot& b, const std::
         }
     }
     return den > 0 ? std::sqrt(num / den) : 0.0;
+}
+
+// GPU ms of the pass `name` in one frame (its runs summed); 0 where it did not run.
+double pass_ms(const FrameRecord& r, const PassGraph& graph, const std::string& name) {
+    double ms = 0.0;
+    for (const auto& e : r.events)
+        if (graph.passes()[e.pass].name == name) ms += (e.gpu_end_ns - e.gpu_begin_ns) * 1e-6;
+    return ms;
+}
+
+// The largest absolute difference between two images' channels (0: identical).
+double max_abs_difference(const ImageSnapshot& a, const ImageSnapshot& b) {
+    if (a.pixels.size() != b.pixels.size()) return INFINITY;
+    double d = 0.0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) d = std::max(d, double(std::abs(a.pixels[i] - b.pixels[i])));
+    return d;
 }
 
 std::string fmt_ms(double ms) {
@@ -236,6 +256,15 @@ int bench_trace_command(const BenchOptions& o) {
     Context& ctx = *session.ctx;
     const int count = session.params.get_int("cascades.count");
     const int warmup = std::max(1 << (count - 1), 8) * 2;  // two ctz cycles: every level lit twice
+
+    // The device's roofline first, on a device with nothing else of ours on it.
+    const Roofline roofline =
+        measure_roofline(ctx, cascade_config_from(session.params), RooflineSettings::read(session.params));
+    std::printf("bench: roofline: %.1f M trilinear samples/s (roofline-sample, %s, %llu samples a run, counted %llu), "
+                "%.2f GB/s (roofline-bandwidth, %.0f MiB copied); medians of %d runs after a warm-up\n",
+                roofline.samples_per_s * 1e-6, roofline.volume.c_str(),
+                (unsigned long long)roofline.samples_dispatched, (unsigned long long)roofline.samples_per_run,
+                roofline.bytes_per_s * 1e-9, double(roofline.bytes_per_run / 2) / (1024.0 * 1024.0), roofline.repeats);
 
     // Three renderers: the optimized resolution, full resolution, and the `all` schedule.
     std::vector<std::unique_ptr<ParamRegistry>> params;
@@ -325,6 +354,7 @@ int bench_trace_command(const BenchOptions& o) {
                 v.ms.push_back(group_ms(record, r.graph(), v.groups));
                 v.trace_ms.push_back(group_ms(record, r.graph(), {BudgetGroup::ScreenTrace}));
                 v.combine_ms.push_back(group_ms(record, r.graph(), {BudgetGroup::UpscaleCombine}));
+                v.screen_trace_pass_ms.push_back(pass_ms(record, r.graph(), "screen-trace"));
                 record_occlusion_passes(record, r.graph(), v);
             }
             if (f + 1 == o.session.frames) v.image = snapshot_image(r.radiance());
@@ -332,9 +362,37 @@ int bench_trace_command(const BenchOptions& o) {
         }
         measuring.update(f + 2);
     }
+    // The screen trace's exact sample count: one frame of `optimized` with the counting variant,
+    // outside the timed frames (same paused cascades, same switches); its image must be the
+    // timed frames' own.
+    uint64_t trace_samples = 0;
+    double trace_counting_difference = 0.0;
+    {
+        TraceVariant& v = variants[0];
+        ParamRegistry& p = *params[size_t(v.renderer)];
+        std::vector<std::pair<std::string, std::string>> restore;
+        for (const auto& [name, value] : v.params) {
+            restore.emplace_back(name, p.value_text(name));
+            (void)p.set(name, value);
+        }
+        Renderer& r = *renderers[size_t(v.renderer)];
+        r.set_fetch_counting(true);
+        const uint64_t before = r.read_fetch_counts()["screen-trace"];
+        r.render_frame(t);
+        r.finish();
+        trace_samples = r.read_fetch_counts()["screen-trace"] - before;
+        r.set_fetch_counting(false);
+        trace_counting_difference = max_abs_difference(snapshot_image(r.radiance()), v.image);
+        for (const auto& [name, value] : restore) (void)p.set(name, value);
+    }
+
     // The schedule: the amortized cascade update of ctz against all, over one ctz cycle.
     const int cycle = 1 << (count - 1);
     std::vector<double> cascade_ms[2];
+    // Per frame of the `all` renderer (every level updated every frame, the same work each frame
+    // of this static scene): the cascade passes put against the roofline.
+    const char* const kCascadeRooflinePasses[] = {"cascade-light", "cascade-far"};
+    std::map<std::string, std::vector<double>> all_pass_ms;
     for (int i : {0, 2}) {
         (void)params[size_t(i)]->set("cascades.paused", "false");
         (void)params[size_t(i)]->set("view.shading", "preview-direct");
@@ -345,12 +403,60 @@ int bench_trace_command(const BenchOptions& o) {
             r.render_frame((warmup + f) * kFrameSeconds);
             r.finish();
             cascade_ms[k].push_back(group_ms(r.graph().frame_records().back(), r.graph(), {BudgetGroup::CascadeUpdate}));
+            if (k == 1)
+                for (const char* name : kCascadeRooflinePasses)
+                    all_pass_ms[name].push_back(pass_ms(r.graph().frame_records().back(), r.graph(), name));
         }
+    // Their exact sample counts: one more `all` frame with the counting variants, not timed.
+    std::map<std::string, uint64_t> cascade_samples;
+    {
+        Renderer& r = *renderers[2];
+        r.set_fetch_counting(true);
+        const std::map<std::string, uint64_t> before = r.read_fetch_counts();
+        r.render_frame((warmup + cycle) * kFrameSeconds);
+        r.finish();
+        const std::map<std::string, uint64_t> after = r.read_fetch_counts();
+        r.set_fetch_counting(false);
+        for (const char* name : kCascadeRooflinePasses) cascade_samples[name] = after.at(name) - before.at(name);
+    }
     (void)params[2]->set("cascades.paused", "true");
     (void)params[2]->set("view.shading", "cone-traced");
     renderers[2]->render_frame(t);
     renderers[2]->finish();
     const ImageSnapshot schedule_all_image = snapshot_image(renderers[2]->radiance());
+
+    // Profiling overhead (issue 13): the GI frame with the graph's per-pass timestamps and debug
+    // labels on against off, interleaved in pairs (on-off, off-on, ...) on the `all` renderer,
+    // unpaused, cone-traced, occlusion off: every frame updates every level and traces every
+    // pixel, the same work each frame (static camera, same scene time). Profiling off leaves no
+    // timestamps, so both are timed alike by CPU wall time around render_frame() + finish():
+    // recording, submit, the device's work, the fence wait, and (on) the timestamp read-back.
+    const int overhead_pairs = std::max(3, o.session.frames);
+    std::vector<double> overhead_on_ms, overhead_off_ms, overhead_ratios;
+    {
+        Renderer& r = *renderers[2];
+        (void)params[2]->set("cascades.paused", "false");
+        for (const char* name : {"ssdo.enabled", "capsules.occlusion", "dynamic.occlusion"}) (void)params[2]->set(name, "false");
+        auto timed_frame = [&](bool profiling) {
+            r.graph().set_profiling(profiling);
+            const auto start = std::chrono::steady_clock::now();
+            r.render_frame(t);
+            r.finish();
+            return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        };
+        (void)timed_frame(false);  // unmeasured: the first unpaused cone-traced frame of this renderer
+        ProgressLine progress("bench: profiling on/off", "frame", 2 * overhead_pairs);
+        for (int k = 0; k < overhead_pairs; ++k) {
+            const bool on_first = k % 2 == 0;
+            const double first = timed_frame(on_first), second = timed_frame(!on_first);
+            const double on = on_first ? first : second, off = on_first ? second : first;
+            overhead_on_ms.push_back(on);
+            overhead_off_ms.push_back(off);
+            overhead_ratios.push_back(on / off);
+            progress.update(2 * (k + 1));
+        }
+        r.graph().set_profiling(true);
+    }
 
     const ImageSnapshot& reference = variants.back().image;
     const std::vector<uint8_t> edges = depth_edge_mask(*renderers[1]);
@@ -362,7 +468,7 @@ int bench_trace_command(const BenchOptions& o) {
     const double optimized_ms = median(variants[0].ms);
 
     nlohmann::ordered_json j;
-    j["schema"] = "conescope-bench/2";
+    j["schema"] = "conescope-bench/3";
     j["device"] = {{"name", ctx.info().name}, {"type", ctx.info().type}, {"driver", ctx.info().driver}};
     j["scene"] = session.scene.name;
     j["size"] = {{"width", session.size.width}, {"height", session.size.height}};
@@ -525,6 +631,91 @@ int bench_trace_command(const BenchOptions& o) {
             {"relative_rmse_to_off", change},
             {"memory", memory},
             {"dynamic_bake_ms", so.dynamic_bake_ms()}};
+    }
+
+    // Issue 13: the device's roofline, and each pass's achieved rate against it: samples it
+    // takes (counted exactly by its counting variant in a frame of its own) over its median GPU
+    // time in the timed frames.
+    {
+        std::printf("\nroofline (%s, medians of %d runs after a warm-up):\n", ctx.info().name.c_str(), roofline.repeats);
+        std::printf("  %-20s %14.1f M trilinear samples/s  (%s volume, %llu samples a run in %.3f ms; "
+                    "counted %llu)\n", "roofline-sample", roofline.samples_per_s * 1e-6, roofline.volume.c_str(),
+                    (unsigned long long)roofline.samples_dispatched, roofline.sample_ms_median,
+                    (unsigned long long)roofline.samples_per_run);
+        std::printf("  %-20s %14.2f GB/s  (%llu bytes read + written a run in %.3f ms)\n", "roofline-bandwidth",
+                    roofline.bytes_per_s * 1e-9, (unsigned long long)roofline.bytes_per_run, roofline.copy_ms_median);
+        j["roofline"] = {{"sample_pass", "roofline-sample"},
+                         {"volume", roofline.volume},
+                         {"samples_dispatched", roofline.samples_dispatched},
+                         {"samples_counted", roofline.samples_per_run},
+                         {"sample_ms", roofline.sample_ms},
+                         {"sample_ms_median", roofline.sample_ms_median},
+                         {"samples_per_s", roofline.samples_per_s},
+                         {"bandwidth_pass", "roofline-bandwidth"},
+                         {"bytes_per_run", roofline.bytes_per_run},
+                         {"copy_ms", roofline.copy_ms},
+                         {"copy_ms_median", roofline.copy_ms_median},
+                         {"bytes_per_s", roofline.bytes_per_s},
+                         {"repeats", roofline.repeats}};
+        struct Achieved {
+            std::string pass, variant, frames;
+            uint64_t samples;
+            double ms;
+        };
+        std::vector<Achieved> achieved = {
+            {"screen-trace", variants[0].name, "paused cascades, median over the measured frames", trace_samples,
+             median(variants[0].screen_trace_pass_ms)}};
+        for (const char* name : kCascadeRooflinePasses)
+            achieved.push_back({name, "schedule-all", "every level each frame, median over one ctz cycle's frames",
+                                cascade_samples[name], median(all_pass_ms[name])});
+        std::printf("\nachieved / roofline (3D samples per frame counted by each pass's counting variant in one "
+                    "untimed frame; over its median GPU ms):\n");
+        std::printf("  %-16s %-16s %14s %12s %14s %10s\n", "pass", "variant", "samples/frame", "GPU ms", "M samples/s",
+                    "fraction");
+        double trace_fraction = 0.0;
+        for (const Achieved& a : achieved) {
+            const double rate = a.ms > 0 ? double(a.samples) / (a.ms * 1e-3) : 0.0;
+            const double fraction = roofline.samples_per_s > 0 ? rate / roofline.samples_per_s : 0.0;
+            if (a.pass == "screen-trace") trace_fraction = fraction;
+            std::printf("  %-16s %-16s %14llu %12.3f %14.1f %9.1f%%\n", a.pass.c_str(), a.variant.c_str(),
+                        (unsigned long long)a.samples, a.ms, rate * 1e-6, fraction * 100);
+            nlohmann::ordered_json e = {{"pass", a.pass},
+                                        {"variant", a.variant},
+                                        {"frames", a.frames},
+                                        {"samples_per_frame", a.samples},
+                                        {"count", "exact: the pass's counting variant (shaders/shared/fetch_count.glsl), "
+                                                  "one frame outside the timed ones"},
+                                        {"median_ms", a.ms},
+                                        {"samples_per_s", rate},
+                                        {"fraction_of_roofline", fraction}};
+            if (a.pass == "screen-trace") e["counting_image_max_difference"] = trace_counting_difference;
+            j["achieved"].push_back(e);
+        }
+        std::printf("  screen-trace's counting frame against its timed frames: largest channel difference %g%s\n",
+                    trace_counting_difference, trace_counting_difference == 0.0 ? " (identical)" : "");
+        std::printf("  screen-trace at %.1f %% of the roofline: %s 2/3 (66.7 %%)\n", trace_fraction * 100,
+                    trace_fraction >= 2.0 / 3.0 ? "reaches" : "below");
+    }
+    {
+        const double on = median(overhead_on_ms), off = median(overhead_off_ms), ratio = median(overhead_ratios);
+        const bool met = ratio <= 1.02;
+        std::printf("\nprofiling overhead (per-pass timestamps + debug labels on against off; `all` renderer, every "
+                    "level + trace each frame; CPU wall ms of record + submit + wait, %d interleaved pairs):\n",
+                    overhead_pairs);
+        std::printf("  on %.1f ms, off %.1f ms (medians); on / off %.4f (median of the pairs' ratios), target <= 1.02: %s\n",
+                    on, off, ratio, met ? "met" : "MISSED");
+        j["profiling_overhead"] = {
+            {"frame", "schedule all (every level updated), cone-traced, occlusion off, static camera and scene time"},
+            {"timing", "CPU wall time of render_frame() + finish(): recording, submit, device work, fence wait and "
+                       "(profiling on) the timestamp read-back"},
+            {"pairs", overhead_pairs},
+            {"on_ms", overhead_on_ms},
+            {"off_ms", overhead_off_ms},
+            {"on_median_ms", on},
+            {"off_median_ms", off},
+            {"on_over_off", ratio},
+            {"target", 1.02},
+            {"met", met}};
     }
     if (!o.json.empty()) {
         if (auto s = write_text_file(o.json, j.dump(2) + "\n"); !s) {

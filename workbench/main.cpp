@@ -8,6 +8,7 @@
 #include "core/params.h"
 #include "core/vk/context.h"
 #include "workbench/bench_command.h"
+#include "core/passes/roofline.h"
 #include "core/graph/binding_table.h"
 #include "workbench/capture_commands.h"
 #include "workbench/gui/gui_command.h"
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
     cs::BenchOptions bench_trace;
     bench_trace.session.frames = 5;
     bench_trace.session.out = "";
+    bench_trace.session.declare_more_params = cs::RooflineSettings::declare_params;  // roofline.*
     CLI::App* bench_cmd = app.add_subcommand(
         "bench", "measure the screen trace's optimizations against what they replace, side by side in one process");
     bench_cmd->require_subcommand(0, 1);

@@ -75,6 +75,7 @@ int open_session(const SessionOptions& o, const std::string& command, Session& s
         return bad_input(s.error().message);
 
     Renderer::declare_params(session.params);
+    if (o.declare_more_params) o.declare_more_params(session.params);
     for (const auto& [name, value] : session.scene.params)
         if (auto s = session.params.set(name, value); !s) return bad_input(o.scene + ": params: " + s.error().message);
     for (const auto& assignment : o.sets)

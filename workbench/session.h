@@ -3,6 +3,7 @@
 // the device starts, and the opened session they give.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,6 +32,9 @@ struct SessionOptions {
     bool validate = false;
     bool force = false;
     bool frame_count_used = true;  // false: the command renders until closed (an interactive gui)
+    // Parameters a command has beside the renderer's (e.g. `bench`'s roofline.*), declared
+    // before the scene's and --set's values are applied, so --set checks them the same way.
+    std::function<void(ParamRegistry&)> declare_more_params;
 };
 
 // Adds the shared flags to a subcommand (set `options.out` and `frames` defaults first).

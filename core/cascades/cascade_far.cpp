@@ -8,8 +8,9 @@ void Cascades::make_far() {
     CascadeComputePass& pass = pipelines_->far;
     pass.bindings.uniform(0, constants_)
         .sampled_image(1, textures_.precombined, linear_)
-        .storage_image(2, textures_.far, kLevelRegion);
-    make_cascade_pipeline(ctx_, "cascade_far.comp", pass);
+        .storage_image(2, textures_.far, kLevelRegion)
+        .storage_buffer(3, far_fetches_.buffer(), BufferAccess::StorageReadWrite);
+    make_cascade_pipeline(ctx_, "cascade_far.comp", pass, true);
 }
 
 PassDesc Cascades::far_pass() {

@@ -23,8 +23,9 @@ void Cascades::make_light() {
         .storage_buffer(11, scene_.lights(), BufferAccess::StorageRead)
         .storage_buffer(12, scene_.emitter_clusters(), BufferAccess::StorageRead)
         .storage_buffer(13, scene_.emitter_triangles(), BufferAccess::StorageRead)
-        .sampled_image(14, t.bounce_bounce, linear_);
-    make_cascade_pipeline(ctx_, "cascade_light.comp", pass);
+        .sampled_image(14, t.bounce_bounce, linear_)
+        .storage_buffer(15, light_fetches_.buffer(), BufferAccess::StorageReadWrite);
+    make_cascade_pipeline(ctx_, "cascade_light.comp", pass, true);
 }
 
 PassDesc Cascades::light_pass() {

@@ -19,6 +19,9 @@ inline constexpr ImageAccess kLevelRead = ImageAccess::StorageRead;
 struct CascadeComputePass {
     BindingTable bindings;
     ComputePipeline pipeline;
+    // The counting variant (shaders/shared/fetch_count.glsl), for passes whose shader has one;
+    // recorded instead of `pipeline` while Cascades::set_fetch_counting is on.
+    ComputePipeline counting;
 };
 
 struct Cascades::Pipelines {
@@ -30,6 +33,8 @@ struct Cascades::Pipelines {
 
 // The compute pipeline of `shader_file` (pass name: the file name in kebab case), checked
 // against `pass.bindings`, with the cascade passes' push constants (the level).
-void make_cascade_pipeline(Context& ctx, const std::string& shader_file, CascadeComputePass& pass);
+// With `counting_variant`, also its fetch-counting variant (COUNT_FETCHES = 1).
+void make_cascade_pipeline(Context& ctx, const std::string& shader_file, CascadeComputePass& pass,
+                           bool counting_variant = false);
 
 }  // namespace cs

@@ -22,10 +22,13 @@ Image make_volume(Context& ctx, const std::string& name, uint32_t w, uint32_t h,
 
 }  // namespace
 
-void make_cascade_pipeline(Context& ctx, const std::string& shader_file, CascadeComputePass& pass) {
+void make_cascade_pipeline(Context& ctx, const std::string& shader_file, CascadeComputePass& pass,
+                           bool counting_variant) {
     std::string name = shader_file.substr(0, shader_file.find('.'));
     std::replace(name.begin(), name.end(), '_', '-');
     pass.pipeline = create_pass_pipeline(ctx, name, shader_file, pass.bindings, sizeof(gpu::CascadePush));
+    if (counting_variant)
+        pass.counting = create_pass_pipeline(ctx, name, shader_file, pass.bindings, sizeof(gpu::CascadePush), {1u});
 }
 
 std::vector<std::pair<std::string, Image*>> CascadeTextures::inspectable() {
@@ -33,6 +36,10 @@ std::vector<std::pair<std::string, Image*>> CascadeTextures::inspectable() {
             {"emission", &emission}, {"input", &input},   {"direct", &direct},
             {"bounce", &bounce},   {"bounce-bounce", &bounce_bounce}, {"precombined", &precombined},
             {"far", &far}};
+}
+
+std::map<std::string, uint64_t> Cascades::read_fetch_counts() {
+    return {{"cascade-light", light_fetches_.read()}, {"cascade-far", far_fetches_.read()}};
 }
 
 const std::vector<std::string>& Cascades::pass_names() {
@@ -80,6 +87,8 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     levels_.resize(size_t(config.count));
     linear_ = create_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
 
+    light_fetches_ = FetchCounter(ctx, "cascade-light-fetch-count");
+    far_fetches_ = FetchCounter(ctx, "cascade-far-fetch-count");
     // Each pass's binding table and pipeline (its own file, named like its shader).
     pipelines_ = std::make_unique<Pipelines>();
     make_scroll();
@@ -204,7 +213,8 @@ PassDesc Cascades::per_level_pass(const char* name, const char* stages, const Ca
     PassDesc desc{name, BudgetGroup::CascadeUpdate, stages, PassKind::Compute, pass.bindings};
     const std::vector<int>* which = levels ? levels : &updated_;
     desc.record = [this, &pass, groups_z_per_level, which](PassContext& pc) {
-        record_per_level(pc, pass.pipeline, *which, groups_z_per_level);
+        const bool counting = count_fetches_ && pass.counting.pipeline != VK_NULL_HANDLE;
+        record_per_level(pc, counting ? pass.counting : pass.pipeline, *which, groups_z_per_level);
     };
     desc.enabled = std::move(enabled);
     return desc;

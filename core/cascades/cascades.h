@@ -8,12 +8,15 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <string>
 #include <memory>
 #include <vector>
 
 #include "core/cascades/cascade_config.h"
 #include "core/render/frame_resources.h"
 #include "core/render/scene_gpu.h"
+#include "core/graph/fetch_counter.h"
 #include "core/graph/pass_graph.h"
 #include "core/vk/pipeline.h"
 #include "shaders/shared/cascade_types.h"
@@ -70,6 +73,14 @@ public:
 
     // Pass names in frame order.
     static const std::vector<std::string>& pass_names();
+
+    // Issue 13's exact fetch counts: while on, cascade-light and cascade-far record their
+    // counting variants (shaders/shared/fetch_count.glsl: the same work and results, plus one
+    // atomic add per invocation), which add every 3D texture sample they take to a counter.
+    // Leave it off for timed frames.
+    void set_fetch_counting(bool on) { count_fetches_ = on; }
+    // 3D samples counted so far, by pass name (cumulative: take differences). Waits for the device.
+    std::map<std::string, uint64_t> read_fetch_counts();
 
 private:
     struct Pipelines;
@@ -128,6 +139,8 @@ private:
     std::vector<int> relit_;
     int propagate_from_ = 0;  // the finest level cascade-propagate reads this frame
     bool paused_ = false;
+    bool count_fetches_ = false;
+    FetchCounter light_fetches_, far_fetches_;
 };
 
 }  // namespace cs

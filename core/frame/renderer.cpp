@@ -135,4 +135,16 @@ void Renderer::finish() {
     for (uint32_t slot = 0; slot < kFramesInFlight; ++slot) collect_fail_count(slot);
 }
 
+void Renderer::set_fetch_counting(bool on) {
+    if (cascades_) cascades_->set_fetch_counting(on);
+    if (screen_diffuse_) screen_diffuse_->set_fetch_counting(on);
+}
+
+std::map<std::string, uint64_t> Renderer::read_fetch_counts() {
+    std::map<std::string, uint64_t> counts;
+    if (cascades_) counts = cascades_->read_fetch_counts();
+    if (screen_diffuse_) counts["screen-trace"] = screen_diffuse_->read_fetch_count();
+    return counts;
+}
+
 }  // namespace cs

@@ -4,6 +4,7 @@
 // then tonemap; all in one graph so timings, barriers and labels come for free.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <utility>
 
@@ -55,6 +56,12 @@ public:
     // The occlusion of the 16 cones, P19-P21 (null without cascades).
     ScreenOcclusion* screen_occlusion() { return screen_occlusion_.get(); }
     const ScreenOcclusion* screen_occlusion() const { return screen_occlusion_.get(); }
+    // Issue 13: the counting variants of screen-trace, cascade-light and cascade-far (exact 3D
+    // sample counts, shaders/shared/fetch_count.glsl) for the coming frames; off for timed ones.
+    void set_fetch_counting(bool on);
+    // Samples counted so far by those passes, by pass name (cumulative: take the difference
+    // around the counted frames); empty without cascades. Waits for the device.
+    std::map<std::string, uint64_t> read_fetch_counts();
     // True when this frame shows the cone-traced shading (else the preview-direct debug view).
     bool cone_traced() const;
     // Fail-case pixels of the upscale per frame whose GPU work has finished (0 when no upscale).

@@ -248,12 +248,13 @@ std::vector<ShaderBinding> reflect_or_throw(const std::string& pass, const std::
 }  // namespace
 
 ComputePipeline create_pass_pipeline(Context& ctx, const std::string& pass, const std::string& shader_file,
-                                     const BindingTable& table, uint32_t push_constant_bytes) {
+                                     const BindingTable& table, uint32_t push_constant_bytes,
+                                     const std::vector<uint32_t>& specialization) {
     Spirv code;
     const auto reflected = reflect_or_throw(pass, shader_file, &code);
     if (auto s = table.check_against_shader(reflected, pass, shader_file); !s) throw SetupError(s.error().message);
     return create_compute_pipeline(ctx, pass, code, table.layout_bindings(VK_SHADER_STAGE_COMPUTE_BIT),
-                                   push_constant_bytes);
+                                   push_constant_bytes, specialization);
 }
 
 PipelineLayout create_pass_layout(Context& ctx, const std::string& pass, const std::vector<std::string>& shader_files,

@@ -104,8 +104,10 @@ struct SetupError : std::runtime_error {
 
 // Loads `shader_file`'s SPIR-V, checks `table` against its reflection and makes the compute
 // pipeline (debug name `pass`) with a push-descriptor layout from the table. Throws SetupError.
+// `specialization`: the shader's specialization constants by constant_id (create_compute_pipeline).
 ComputePipeline create_pass_pipeline(Context& ctx, const std::string& pass, const std::string& shader_file,
-                                     const BindingTable& table, uint32_t push_constant_bytes);
+                                     const BindingTable& table, uint32_t push_constant_bytes,
+                                     const std::vector<uint32_t>& specialization = {});
 // For a graphics pass: checks `table` against the union of its shaders' bindings (a binding
 // in two stages must agree) and makes the push-descriptor layout. Throws SetupError.
 PipelineLayout create_pass_layout(Context& ctx, const std::string& pass, const std::vector<std::string>& shader_files,

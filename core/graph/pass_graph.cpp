@@ -207,8 +207,10 @@ void PassGraph::execute() {
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
-    vkCmdResetQueryPool(slot.cmd, slot.queries, 0, 2 * kMaxRunsPerFrame + 1);
-    vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, 0);
+    if (profiling_) {
+        vkCmdResetQueryPool(slot.cmd, slot.queries, 0, 2 * kMaxRunsPerFrame + 1);
+        vkCmdWriteTimestamp2(slot.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, slot.queries, 0);
+    }
 
     slot.record = FrameRecord{};
     slot.record.frame = frame_;
@@ -242,6 +244,11 @@ void PassGraph::record_run(Slot& slot, uint32_t pass_index, uint32_t iteration, 
     CS_CHECK(query + 1 <= 2 * kMaxRunsPerFrame, "more pass runs in one frame than the timestamp pool holds");
     const PassDesc& pass = passes_[pass_index];
     PassContext pc{ctx_, slot.cmd, current_slot_, frame_, iteration, &pass};
+    if (!profiling_) {
+        insert_barriers(slot.cmd, pass);
+        pass.record(pc);
+        return;
+    }
     PassEvent event;
     event.pass = pass_index;
     event.iteration = iteration;

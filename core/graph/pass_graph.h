@@ -107,6 +107,12 @@ public:
     const std::vector<FrameRecord>& frame_records() const { return records_; }
     uint64_t frames_submitted() const { return frame_; }
     void clear_timings();
+    // Profiling (on by default): the per-pass timestamps and debug labels. Off, a frame records
+    // its passes and barriers alone: no timestamp, no label, no CPU timing, and no FrameRecord
+    // or timing history; `conescope bench` measures what profiling costs by turning it off
+    // (issue 13). Takes effect from the next execute().
+    void set_profiling(bool on) { profiling_ = on; }
+    bool profiling() const { return profiling_; }
 
 private:
     struct Slot {
@@ -144,6 +150,7 @@ private:
     bool gpu_epoch_set_ = false;
     uint64_t timestamp_mask_ = ~0ull;
     bool contiguous_timing_ = false;  // see collect(): CPU devices (lavapipe)
+    bool profiling_ = true;
 };
 
 // True when `name` is kebab-case: lower-case letters and digits in words joined by single '-'.

@@ -14,6 +14,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/graph/fetch_counter.h"
 #include "core/render/frame_resources.h"
 #include "core/graph/pass_graph.h"
 #include "core/vk/pipeline.h"
@@ -61,6 +62,13 @@ public:
     Image& irradiance() { return scale_ == 1 ? low_ : full_; }
     Image& fail_mask() { return fail_mask_; }
 
+    // Issue 13's exact fetch count: while on, screen-trace records its counting variant
+    // (shaders/shared/fetch_count.glsl: the same image, plus one atomic add per invocation),
+    // which adds every 3D sample of the cascades it takes to a counter. Off for timed frames.
+    void set_fetch_counting(bool on) { count_fetches_ = on; }
+    // 3D samples screen-trace has counted so far (cumulative: take differences). Waits for the device.
+    uint64_t read_fetch_count() { return trace_fetches_.read(); }
+
 private:
     gpu::TracePush trace_push(uint32_t width, uint32_t height) const;
     // The light texture the cones gather, as an index into {Bounce-Bounce, Direct, Bounce}
@@ -101,6 +109,9 @@ private:
     UniqueHandle<VkSampler> nearest_, linear_;
     BindingTable trace_bindings_, upscale_bindings_, fail_args_bindings_, fail_trace_bindings_, combine_bindings_;
     ComputePipeline trace_, upscale_, fail_args_, fail_trace_, combine_;
+    ComputePipeline trace_counting_;
+    FetchCounter trace_fetches_;
+    bool count_fetches_ = false;
 };
 
 }  // namespace cs

@@ -52,20 +52,25 @@ gpu::TracePush ScreenDiffuse::trace_push(uint32_t width, uint32_t height) const 
 }
 
 void ScreenDiffuse::make_screen_trace() {
+    trace_fetches_ = FetchCounter(ctx_, "screen-trace-fetch-count");
     trace_bindings_ = screen_bindings()
                           .storage_image(8, low_, ImageAccess::StorageWrite)
                           .storage_image(14, low_direct_, ImageAccess::StorageWrite)
-                          .storage_image(15, low_cone_weights_, ImageAccess::StorageWrite);
+                          .storage_image(15, low_cone_weights_, ImageAccess::StorageWrite)
+                          .storage_buffer(20, trace_fetches_.buffer(), BufferAccess::StorageReadWrite);
     trace_ = create_pass_pipeline(ctx_, "screen-trace", "screen_trace.comp", trace_bindings_, sizeof(gpu::TracePush));
+    trace_counting_ = create_pass_pipeline(ctx_, "screen-trace", "screen_trace.comp", trace_bindings_,
+                                           sizeof(gpu::TracePush), {1u});
 }
 
 PassDesc ScreenDiffuse::screen_trace_pass(std::function<bool()> enabled) {
     PassDesc desc{"screen-trace", BudgetGroup::ScreenTrace, "P17 P18 P25", PassKind::Compute, trace_bindings_};
     desc.record = [this](PassContext& pc) {
         const gpu::TracePush push = trace_push(low_.desc().width, low_.desc().height);
-        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, trace_.pipeline);
-        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, trace_.layout.layout);
-        vkCmdPushConstants(pc.cmd, trace_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        const ComputePipeline& pipeline = count_fetches_ ? trace_counting_ : trace_;
+        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout.layout);
+        vkCmdPushConstants(pc.cmd, pipeline.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         vkCmdDispatch(pc.cmd, group_count(push.size.x, 8), group_count(push.size.y, 8), 1);
     };
     desc.enabled = std::move(enabled);

@@ -58,7 +58,7 @@ ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, c
 
 ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, const Spirv& code,
                                         const std::vector<VkDescriptorSetLayoutBinding>& bindings,
-                                        uint32_t push_constant_bytes) {
+                                        uint32_t push_constant_bytes, const std::vector<uint32_t>& specialization) {
     ComputePipeline result;
     result.layout = create_push_descriptor_layout(ctx, bindings, VK_SHADER_STAGE_COMPUTE_BIT, push_constant_bytes);
     auto module = create_shader_module(ctx, code);
@@ -67,6 +67,12 @@ ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, c
     info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     info.stage.module = module;
     info.stage.pName = "main";
+    std::vector<VkSpecializationMapEntry> entries;
+    for (uint32_t i = 0; i < specialization.size(); ++i)
+        entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+    VkSpecializationInfo spec{uint32_t(entries.size()), entries.data(), specialization.size() * sizeof(uint32_t),
+                              specialization.data()};
+    if (!specialization.empty()) info.stage.pSpecializationInfo = &spec;
     info.layout = result.layout.layout;
     VkPipeline pipeline = VK_NULL_HANDLE;
     VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));

@@ -36,9 +36,12 @@ struct ComputePipeline {
     UniqueHandle<VkPipeline> pipeline;
 };
 
+// `specialization[i]` is the value of the shader's 32-bit specialization constant constant_id i
+// (e.g. shaders/shared/fetch_count.glsl's COUNT_FETCHES); empty: the shader's defaults.
 ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, const Spirv& code,
                                         const std::vector<VkDescriptorSetLayoutBinding>& bindings,
-                                        uint32_t push_constant_bytes = 0);
+                                        uint32_t push_constant_bytes = 0,
+                                        const std::vector<uint32_t>& specialization = {});
 ComputePipeline create_compute_pipeline(Context& ctx, const std::string& name, const Spirv& code,
                                         const std::vector<VkDescriptorType>& bindings,
                                         uint32_t push_constant_bytes = 0);

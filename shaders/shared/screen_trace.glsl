@@ -4,6 +4,7 @@
 #ifndef CONESCOPE_SHADERS_SHARED_SCREEN_TRACE_GLSL
 #define CONESCOPE_SHADERS_SHARED_SCREEN_TRACE_GLSL
 
+#include "fetch_count.glsl"
 #include "cone_trace.glsl"
 #include "direct_light.glsl"
 #include "occlusion_apply.glsl"
@@ -14,7 +15,7 @@ const float SCREEN_PI = 3.14159265358979;
 // What the screen trace's cones sample per step (cone_trace.glsl's cone_march calls it).
 ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
     if (what == CONE_FETCH_PRECOMBINED) {
-        vec4 s = textureLod(precombined, cascade_uvw(ray.direction_index, CASCADE_DIRECTIONS, at.level, at.coord), 0.0);
+        vec4 s = COUNTED(textureLod(precombined, cascade_uvw(ray.direction_index, CASCADE_DIRECTIONS, at.level, at.coord), 0.0));
         ConeFetch f = cone_fetch_occlusion(s.a);
         f.radiance = s.rgb;
         return f;
@@ -23,8 +24,8 @@ ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
     vec4 s[3];
     for (int a = 0; a < 3; ++a) {
         vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
-        s[a] = vec4(what == CONE_FETCH_FACES ? textureLod(tex_bounce_bounce, uvw, 0.0).rgb : vec3(0.0),
-                    textureLod(tex_occlusion, uvw, 0.0).r);
+        s[a] = vec4(what == CONE_FETCH_FACES ? COUNTED(textureLod(tex_bounce_bounce, uvw, 0.0)).rgb : vec3(0.0),
+                    COUNTED(textureLod(tex_occlusion, uvw, 0.0)).r);
     }
     vec4 seen = seen_through_faces(ray.direction, ray.face_weights, s[0], s[1], s[2]);
     ConeFetch f = cone_fetch_occlusion(seen.a);
@@ -53,7 +54,7 @@ vec3 cone_radiance(vec3 origin, int dir, int l, uint flags, float split_voxels) 
         ConeResult near = (flags & TRACE_PRECOMBINED) != 0u ? cone_march(ray, CONE_FETCH_PRECOMBINED)
                                                             : cone_march(ray, CONE_FETCH_FACES);
         if (near.escaped) return near.radiance + (1.0 - near.opacity) * cascade.sky_radiance.rgb;
-        vec4 far = textureLod(far_cones, cascade_uvw(dir, CASCADE_DIRECTIONS, l, level_coord(l, origin)), 0.0);
+        vec4 far = COUNTED(textureLod(far_cones, cascade_uvw(dir, CASCADE_DIRECTIONS, l, level_coord(l, origin)), 0.0));
         return near.radiance + (1.0 - near.opacity) * far.rgb;
     }
     ConeRay ray = cone_ray(origin, cascade.directions[dir].xyz, dir, tan_half, l, start, end);
