@@ -13,6 +13,7 @@ add_executable(gpu_tests
   gpu/screen_trace_test.cpp
   gpu/cone_footprint_test.cpp
   gpu/screen_occlusion_test.cpp
+  gpu/roofline_test.cpp
 )
 target_compile_options(gpu_tests PRIVATE ${CS_WARNINGS})
 target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -71,6 +72,14 @@ add_test(NAME cli_tests
   COMMAND ${Python3_EXECUTABLE} -m unittest -v cli_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli_tests PROPERTIES
+  ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;CONESCOPE_SPIRV_BUILD_DIR=${CONESCOPE_SPIRV_DIR}"
+  LABELS cli TIMEOUT 600)
+
+# `conescope bench`'s roofline, achieved/roofline and profiling overhead (issue 13), small.
+add_test(NAME bench_cli_tests
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v bench_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(bench_cli_tests PROPERTIES
   ENVIRONMENT "CONESCOPE=$<TARGET_FILE:conescope>;CONESCOPE_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;CONESCOPE_SPIRV_BUILD_DIR=${CONESCOPE_SPIRV_DIR}"
   LABELS cli TIMEOUT 600)
 

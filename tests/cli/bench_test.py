@@ -1,0 +1,67 @@
+"""`conescope bench` (schema conescope-bench/3): the roofline, achieved-against-roofline per pass
+and the profiling overhead, at a size small enough to be quick (160x90, 2 levels of 16^3, one
+measured frame, small micro-passes). Checks the JSON's new fields for sane values and that a bad
+roofline.* value is refused with its name."""
+import json
+import os
+import subprocess
+import tempfile
+import unittest
+
+EXE = os.environ["CONESCOPE"]
+SMALL_BENCH = ["bench", "--scene", "cornell", "--size", "160x90", "--frames", "1",
+               "--set", "cascades.count=2", "--set", "cascades.resolution=16",
+               "--set", "roofline.invocations=16384", "--set", "roofline.bandwidth_mib=4", "--set", "roofline.repeats=3"]
+
+
+def conescope(*args, timeout=600):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=timeout)
+
+
+class BenchRoofline(unittest.TestCase):
+    def test_json_has_roofline_achieved_and_overhead(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "bench.json")
+            r = conescope(*SMALL_BENCH, "--validate", "--json", out)
+            self.assertEqual(r.returncode, 0, r.stderr[-2000:] + r.stdout[-2000:])
+            with open(out) as f:
+                j = json.load(f)
+            self.assertEqual(j["schema"], "conescope-bench/3")
+            roof = j["roofline"]
+            self.assertEqual(roof["volume"], "RGBA16F 96x32x16")
+            self.assertEqual(roof["samples_counted"], roof["samples_dispatched"])
+            self.assertEqual(roof["samples_dispatched"], 16384 * 64)
+            self.assertEqual(len(roof["sample_ms"]), 3)
+            self.assertGreater(roof["samples_per_s"], 0)
+            self.assertGreater(roof["bytes_per_s"], 0)
+            self.assertEqual(roof["bytes_per_run"], 2 * 4 * 1024 * 1024)
+            passes = {a["pass"]: a for a in j["achieved"]}
+            self.assertEqual(sorted(passes), ["cascade-far", "cascade-light", "screen-trace"])
+            for name, a in passes.items():
+                self.assertGreater(a["samples_per_frame"], 0, name)
+                self.assertGreater(a["samples_per_s"], 0, name)
+                self.assertGreater(a["fraction_of_roofline"], 0, name)
+                self.assertLessEqual(a["fraction_of_roofline"], 1.5, name)
+            self.assertEqual(passes["screen-trace"]["counting_image_max_difference"], 0)
+            o = j["profiling_overhead"]
+            self.assertEqual(o["pairs"], 3)
+            self.assertEqual(len(o["on_ms"]), 3)
+            self.assertEqual(len(o["off_ms"]), 3)
+            self.assertGreater(o["off_median_ms"], 0)
+            # Sane, not the target: on a shared 2-core machine the ratio moves by a few percent.
+            self.assertGreater(o["on_over_off"], 0.5)
+            self.assertLess(o["on_over_off"], 2.0)
+            self.assertIn("achieved / roofline", r.stdout)
+            self.assertIn("profiling overhead", r.stdout)
+
+    def test_bad_roofline_value_is_refused(self):
+        r = conescope("bench", "--set", "roofline.repeats=0")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("roofline.repeats", r.stderr)
+        r = conescope("bench", "--set", "roofline.bandwidth_mib=lots")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("roofline.bandwidth_mib", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
