@@ -57,10 +57,11 @@ class BenchRoofline(unittest.TestCase):
     def test_bad_roofline_value_is_refused(self):
         r = conescope("bench", "--set", "roofline.repeats=0")
         self.assertEqual(r.returncode, 2)
-        self.assertIn("roofline.repeats", r.stderr)
+        self.assertIn("roofline.repeats: 0 is out of range [1, 100]", r.stderr)
         r = conescope("bench", "--set", "roofline.bandwidth_mib=lots")
         self.assertEqual(r.returncode, 2)
         self.assertIn("roofline.bandwidth_mib", r.stderr)
+        self.assertNotIn("unknown parameter", r.stderr)
 
 
 if __name__ == "__main__":

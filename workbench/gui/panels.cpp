@@ -298,8 +298,19 @@ void draw_timings_panel(GuiState& s) {
             }
             ImGui::TextColored(kDim, "GI frame %.1f ms (talk: 12 on a PS4). Red: over the ms budget; orange: over the share",
                                totals.gi_total);
+            // Issue 13: achieved / roofline per traced pass, once measured (a button: it takes
+            // the micro-passes and one counted frame on the worker).
+            const std::shared_ptr<const RooflineReport> roofline = s.worker ? s.worker->roofline() : nullptr;
+            if (s.worker && ImGui::SmallButton(roofline ? "measure roofline again" : "measure roofline"))
+                s.worker->request_roofline();
+            if (roofline) {
+                ImGui::SameLine();
+                ImGui::TextColored(kDim, "roofline %.1f M trilinear samples/s (%s), %.2f GB/s; samples counted in frame %llu",
+                                   roofline->samples_per_s * 1e-6, roofline->volume.c_str(), roofline->bytes_per_s * 1e-9,
+                                   (unsigned long long)roofline->frame);
+            }
             // Per pass, the selected one plotted.
-            if (ImGui::BeginTable("passes", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV,
+            if (ImGui::BeginTable("passes", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV,
                                   ImVec2(0, 150))) {
                 ImGui::TableSetupScrollFreeze(0, 1);
                 ImGui::TableSetupColumn("pass", ImGuiTableColumnFlags_WidthFixed, 160);
@@ -307,6 +318,7 @@ void draw_timings_panel(GuiState& s) {
                 ImGui::TableSetupColumn("GPU ms med/min/max");
                 ImGui::TableSetupColumn("CPU ms med/min/max");
                 ImGui::TableSetupColumn("n", ImGuiTableColumnFlags_WidthFixed, 30);
+                ImGui::TableSetupColumn("achieved / roofline", ImGuiTableColumnFlags_WidthFixed, 150);
                 ImGui::TableHeadersRow();
                 for (size_t i = 0; i < r->passes.size(); ++i) {
                     const PassTiming& p = r->passes[i];
@@ -326,6 +338,13 @@ void draw_timings_panel(GuiState& s) {
                     ImGui::Text("%.2f / %.2f / %.2f", p.cpu.median, p.cpu.min, p.cpu.max);
                     ImGui::TableNextColumn();
                     ImGui::Text("%zu", p.gpu.count);
+                    ImGui::TableNextColumn();
+                    // The counted frame's samples over the pass's median GPU ms, against the roofline.
+                    if (roofline && p.gpu.median > 0 && roofline->samples.count(p.name)) {
+                        const double rate = double(roofline->samples.at(p.name)) / (p.gpu.median * 1e-3);
+                        ImGui::Text("%.1f / %.1f M/s (%.1f %%)", rate * 1e-6, roofline->samples_per_s * 1e-6,
+                                    100.0 * rate / roofline->samples_per_s);
+                    }
                     if (p.gpu.count == 0) ImGui::PopStyleColor();
                     if (flagged) ImGui::PopStyleColor();
                 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/passes/roofline.h"
 #include "core/cascades/cascade_config.h"
 #include "core/cascades/cascades.h"
 #include "core/frame/renderer.h"
@@ -109,6 +110,19 @@ std::shared_ptr<const ConePick> RenderWorker::pick() const {
     return pick_;
 }
 
+void RenderWorker::request_roofline() {
+    {
+        std::lock_guard lock(mutex_);
+        roofline_request_ = true;
+    }
+    wake_.notify_all();
+}
+
+std::shared_ptr<const RooflineReport> RenderWorker::roofline() const {
+    std::lock_guard lock(mutex_);
+    return roofline_;
+}
+
 void RenderWorker::start_recording(const std::string& path) {
     {
         std::lock_guard lock(mutex_);
@@ -164,6 +178,7 @@ private:
         std::optional<std::string> record;
         bool stop_record = false;
         std::optional<std::pair<uint32_t, uint32_t>> pick;
+        bool roofline = false;
     };
 
     Requests take_requests();
@@ -181,6 +196,7 @@ private:
     void add_device_state(FrameReport& report);
     void take_volume_snapshots(const std::vector<std::string>& textures);
     void take_pick(uint32_t x, uint32_t y);
+    void take_roofline();
     void take_occlusion(ScreenOcclusion& o, const ImageSnapshot& depth, const ImageSnapshot& normal, const glm::mat4& inv_view_proj,
                         uint32_t x, uint32_t y, ConePick& pick);
     void set_error(const std::string& e);
@@ -216,7 +232,8 @@ RenderWorkerThread::Requests RenderWorkerThread::take_requests() {
     w_.wake_.wait_for(lock, std::chrono::milliseconds(50), [&] {
         const bool more = w_.pending_.max_frames == 0 || frames_total_ < w_.pending_.max_frames;
         return w_.stop_ || w_.pending_generation_ != applied_generation_ || (more && (!w_.pending_.paused || w_.steps_ > 0)) ||
-               w_.volume_request_ || w_.pick_request_ || w_.record_request_ || w_.stop_record_request_;
+               w_.volume_request_ || w_.pick_request_ || w_.record_request_ || w_.stop_record_request_ ||
+               w_.roofline_request_;
     });
     if (w_.stop_) {
         r.stop = true;
@@ -233,6 +250,8 @@ RenderWorkerThread::Requests RenderWorkerThread::take_requests() {
     w_.stop_record_request_ = false;
     r.pick = w_.pick_request_;
     w_.pick_request_.reset();
+    r.roofline = w_.roofline_request_;
+    w_.roofline_request_ = false;
     return r;
 }
 
@@ -557,9 +576,32 @@ void RenderWorkerThread::run() {
         }
         if (requests.volume) take_volume_snapshots(*requests.volume);
         if (requests.pick) take_pick(requests.pick->first, requests.pick->second);
+        if (requests.roofline) take_roofline();
     }
     end_recording("the window closed");
     renderer_.reset();
+}
+
+// The micro-passes, then one frame of the renderer with its counting variants (not reported:
+// its timings would be the counting pipelines').
+void RenderWorkerThread::take_roofline() {
+    if (!renderer_ || !renderer_->cascades()) return;
+    renderer_->finish();
+    const Roofline roof = measure_roofline(*w_.ctx(), renderer_->cascades()->config(), RooflineSettings{});
+    auto report = std::make_shared<RooflineReport>();
+    report->samples_per_s = roof.samples_per_s;
+    report->bytes_per_s = roof.bytes_per_s;
+    report->volume = roof.volume;
+    renderer_->set_fetch_counting(true);
+    const std::map<std::string, uint64_t> before = renderer_->read_fetch_counts();
+    renderer_->render_frame(time_s_);
+    renderer_->finish();
+    const std::map<std::string, uint64_t> after = renderer_->read_fetch_counts();
+    renderer_->set_fetch_counting(false);
+    report->frame = renderer_->graph().frames_submitted();
+    for (const auto& [name, n] : after) report->samples[name] = n - before.at(name);
+    std::lock_guard lock(w_.mutex_);
+    w_.roofline_ = std::move(report);
 }
 
 void RenderWorker::run() { RenderWorkerThread(*this).run(); }

@@ -79,6 +79,19 @@ struct ConePick {
     glm::vec3 point_in_object{0.0f};              // the pixel's sample point in that object's space
 };
 
+// The Timings panel's "measure roofline" (issue 13): the device's roofline
+// (core/passes/roofline.h) and the 3D samples one counted frame of each traced pass took (its
+// counting variant, in a frame of its own right after the micro-passes), so the panel shows
+// each pass's achieved rate, samples over its median GPU ms, against the roofline. With the
+// ctz schedule a cascade pass's count is of the levels that frame updated.
+struct RooflineReport {
+    double samples_per_s = 0.0;  // roofline-sample
+    double bytes_per_s = 0.0;    // roofline-bandwidth
+    std::string volume;
+    uint64_t frame = 0;          // the counted frame (renderer's frame number)
+    std::map<std::string, uint64_t> samples;  // by pass name
+};
+
 // The Record button's state, as the worker last left it.
 struct RecordingStatus {
     bool active = false;
@@ -112,6 +125,9 @@ public:
     // Asks for the cones of pixel (x, y) of the render (full resolution).
     void request_pick(uint32_t x, uint32_t y);
     std::shared_ptr<const ConePick> pick() const;
+    // Asks for the roofline and one counted frame (RooflineReport); roofline() gives it once taken.
+    void request_roofline();
+    std::shared_ptr<const RooflineReport> roofline() const;
     // A rebuild that failed, or other trouble worth showing ("" when none).
     std::string error() const;
     // Shader hot reload: the last compile error ("file:line: error: ..."; "" when the last
@@ -149,6 +165,8 @@ private:
     std::vector<std::shared_ptr<const CascadeVolume>> volumes_;
     std::optional<std::pair<uint32_t, uint32_t>> pick_request_;
     std::shared_ptr<const ConePick> pick_;
+    bool roofline_request_ = false;
+    std::shared_ptr<const RooflineReport> roofline_;
     std::string error_;
     std::string shader_error_, shader_status_;
     std::string scene_source_;
