@@ -23,6 +23,9 @@
 // a step never reads its own output (P10: no feedback).
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
+// The counting variant (shared/fetch_count.glsl) counts every 3D sample.
+#define FETCH_COUNT_BINDING 15
+#include "shared/fetch_count.glsl"
 
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 layout(set = 0, binding = 0) uniform Cascade { CascadeConstants cascade; };
@@ -60,12 +63,12 @@ ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
     vec3 occlusion;
     for (int a = 0; a < 3; ++a) {
         vec3 uvw = cascade_uvw(ray.faces[a], 6, at.level, at.coord);
-        occlusion[a] = textureLod(tex_occlusion, uvw, 0.0).r;
+        occlusion[a] = COUNTED(textureLod(tex_occlusion, uvw, 0.0)).r;
         bool light = what == CONE_FETCH_LIGHT;
-        si[a] = light ? textureLod(tex_input, uvw, 0.0) : vec4(0.0);
-        sd[a] = light ? textureLod(tex_direct, uvw, 0.0) : vec4(0.0);
-        sb[a] = light ? textureLod(tex_bounce, uvw, 0.0) : vec4(0.0);
-        sbb[a] = light && gathers_bounce_bounce() ? textureLod(tex_bounce_bounce, uvw, 0.0) : vec4(0.0);
+        si[a] = light ? COUNTED(textureLod(tex_input, uvw, 0.0)) : vec4(0.0);
+        sd[a] = light ? COUNTED(textureLod(tex_direct, uvw, 0.0)) : vec4(0.0);
+        sb[a] = light ? COUNTED(textureLod(tex_bounce, uvw, 0.0)) : vec4(0.0);
+        sbb[a] = light && gathers_bounce_bounce() ? COUNTED(textureLod(tex_bounce_bounce, uvw, 0.0)) : vec4(0.0);
     }
     vec4 input_seen = seen_through_faces(ray.direction, ray.face_weights, si[0], si[1], si[2], occlusion);
     ConeFetch f = cone_fetch_occlusion(input_seen.a);
@@ -92,13 +95,13 @@ vec3 cone_origin(vec3 p, vec3 d, vec3 lit_normal[6], bool shows[6], vec3 mean_of
     return p + (length(towards) > 1e-3 ? normalize(towards) * 0.5 * voxel : mean_offset);
 }
 
-void main() {
+void light_voxel() {
     int r = cascade_resolution();
     int l = push.level.x;
     ivec3 v = ivec3(gl_GlobalInvocationID);
     if (any(greaterThanEqual(v, ivec3(r)))) return;
     vec3 c = vec3(v) + 0.5;
-    float surface = textureLod(tex_normal, cascade_uvw(0, 6, l, c), 0.0).w;
+    float surface = COUNTED(textureLod(tex_normal, cascade_uvw(0, 6, l, c), 0.0)).w;
     // Only surface voxels gather light; the first inner layer takes its surface neighbour's
     // (cascade-light-fill, after this pass), the rest stays dark.
     if (surface < 1.0) {
@@ -122,7 +125,7 @@ void main() {
     bool shows[6];
     vec3 normal_sum = vec3(0.0);
     for (int f = 0; f < 6; ++f) {
-        vec3 n = textureLod(tex_normal, cascade_uvw(f, 6, l, c), 0.0).xyz;
+        vec3 n = COUNTED(textureLod(tex_normal, cascade_uvw(f, 6, l, c), 0.0)).xyz;
         shows[f] = dot(n, n) > 0.25;
         lit_normal[f] = shows[f] ? normalize(n) : face_dir(f);
         if (shows[f]) normal_sum += lit_normal[f];
@@ -186,14 +189,14 @@ void main() {
         vec3 n = lit_normal[f];
         ivec3 t = cascade_texel(f, l, v);
         vec3 uvw = cascade_uvw(f, 6, l, c);
-        vec3 albedo = textureLod(tex_albedo, uvw, 0.0).rgb;
+        vec3 albedo = COUNTED(textureLod(tex_albedo, uvw, 0.0)).rgb;
         // The light textures hold radiance premultiplied by the face's shown coverage (the
         // surface in the voxel is what shines), and that coverage in alpha, as Input does; so
         // the filtering of a surface voxel with the empty air beside it keeps the surface's
         // radiance (cone_march), and a solid's inner sides add no black (seen_through_faces).
-        float coverage = textureLod(tex_occlusion, uvw, 0.0).g;
+        float coverage = COUNTED(textureLod(tex_occlusion, uvw, 0.0)).g;
         // Its own emission, unless emitters are lights (then the pixel adds it directly).
-        vec3 own_input = emitters_are_lights() ? vec3(0.0) : textureLod(tex_input, uvw, 0.0).rgb;
+        vec3 own_input = emitters_are_lights() ? vec3(0.0) : COUNTED(textureLod(tex_input, uvw, 0.0)).rgb;
         vec3 e_input = vec3(0.0), e_direct = vec3(0.0), e_bounce = vec3(0.0), e_all = vec3(0.0);
         float wsum = 0.0;
         for (int i = 0; i < CASCADE_DIRECTIONS; ++i) {
@@ -219,4 +222,9 @@ void main() {
         imageStore(out_bounce, t, vec4(coverage * bounce, coverage));
         imageStore(out_bounce_bounce, t, vec4(own_input + coverage * every_bounce, coverage));
     }
+}
+
+void main() {
+    light_voxel();
+    fetch_count_flush();
 }
