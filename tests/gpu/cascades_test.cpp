@@ -184,11 +184,12 @@ TEST_F(CascadesTest, BouncesInAClosedWhiteBoxEachAddLess) {
 // bounce. In a closed white room each bounce brings back about q = (first bounce / direct) of
 // the one before, so after n steps every bounce sums to direct (1 - q^n) / (1 - q), against the
 // talk's direct + 1st + 2nd bounce. A white room (albedo 1) so that q is large: a closed room of
-// albedo 1 returns nearly all its light (the lamp's albedo is 0.8). Measured: q 0.926, so 12
-// steps hold 0.60 of every bounce; Bounce-Bounce within 0.1 % of the 12-step series, the talk's
-// three bounces 0.34 of it. The tolerance is 2 % (the higher bounces are spread more evenly than
-// the first, so their q is not exactly the first's). Until a solid's inner voxel faces stopped
-// adding black to the face blend (issue 12) q was 0.39 in this albedo-1 room.
+// albedo 1 returns nearly all its light (the lamp's albedo is 0.8). Measured: q 0.698;
+// Bounce-Bounce within 0.8 % of the 12-step series, the talk's three bounces 0.67 of it. The
+// tolerance is 2 % (the higher bounces are spread more evenly than the first, so their q is not
+// exactly the first's). q was 0.39 while a solid's inner voxel faces blended in as black, and
+// is 0.926 with them not counted at all (cascade.glsl's SHOWN_COVERAGE_FLOOR 0, which lets the
+// sealed room leak): the floor of 0.5 is what still keeps q from 1 here.
 TEST_F(CascadesTest, InfiniteBouncesSumTheSeries) {
     Scene s = empty_scene(glm::vec3(1.605f));
     s.materials[0].albedo = glm::vec3(1.0f);
@@ -219,7 +220,7 @@ TEST_F(CascadesTest, InfiniteBouncesSumTheSeries) {
     std::printf("closed white room: direct %.2f, first bounce %.2f (q %.3f); Bounce-Bounce: talk %.2f, "
                 "every bounce %.2f, series direct (1 - q^%d) / (1 - q) %.2f\n", every[0], every[1], q, talk[2],
                 every[2], steps, series);
-    EXPECT_GT(q, 0.85) << "a closed room of albedo 1 returns most of its light at each bounce";
+    EXPECT_GT(q, 0.6) << "a closed room of albedo 1 returns most of its light at each bounce";
     EXPECT_NEAR(every[2], series, 0.02 * series);
     EXPECT_LT(talk[2], 0.97 * series) << "the talk's three bounces should fall short of the series";
 }
