@@ -1,7 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Pass `cascade-inject` (P9, Input Light): the radiance each voxel face emits by itself,
-// premultiplied by the face's occlusion like every light texture (cascade_types.h). Point
+// premultiplied by the face's shown coverage, and that coverage in alpha, like every light
+// texture (cascade_types.h). Point
 // lights are not injected: the light pass lights surface voxels by them through shadow cones
 // (docs/pipeline-decisions.md).
 #include "shared/cascade_types.h"

@@ -18,7 +18,7 @@
 //                                                                        (bounce.infinite on)
 // With bounce.infinite, Bounce-Bounce is a radiosity iteration across steps: each update of
 // the level adds one more bounce, converging to all of them (docs/pipeline-decisions.md).
-// Stored premultiplied by the face's occlusion (cascade_types.h). Everything read is last
+// Stored premultiplied by the face's shown coverage, which alpha holds (cascade_types.h). Everything read is last
 // step's (the `*_current` textures); results go to `*_next` and are copied back afterwards, so
 // a step never reads its own output (P10: no feedback).
 #include "shared/gpu_types.h"

@@ -4,7 +4,7 @@
 // the resolve gave its surface neighbour's attributes, also takes its light, so trilinear
 // samples between a surface voxel and the solid behind it read the surface's radiance and not
 // a blend with black. Per face f of a solid interior voxel whose neighbour on f's side is a
-// surface voxel: that neighbour's face-f light, unpremultiplied by its occlusion (the solid
+// surface voxel: that neighbour's face-f light, unpremultiplied by its shown coverage (the solid
 // voxel is opaque, occlusion 1). Runs on the `*_next` textures after cascade-light, in place:
 // it reads only surface voxels and writes only interior ones.
 #include "shared/cascade_types.h"
