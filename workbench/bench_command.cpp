@@ -137,6 +137,28 @@ namespace cs {
 
 namespace {
 
+// A variant's live switches set on a renderer's parameters for as long as this lives, then put
+// back to what the flags set (not to the defaults).
+class VariantSwitches {
+public:
+    VariantSwitches(ParamRegistry& params, const std::vector<std::pair<std::string, std::string>>& switches)
+        : params_(params) {
+        for (const auto& [name, value] : switches) {
+            restore_.emplace_back(name, params_.value_text(name));
+            (void)params_.set(name, value);
+        }
+    }
+    ~VariantSwitches() {
+        for (const auto& [name, value] : restore_) (void)params_.set(name, value);
+    }
+    VariantSwitches(const VariantSwitches&) = delete;
+    VariantSwitches& operator=(const VariantSwitches&) = delete;
+
+private:
+    ParamRegistry& params_;
+    std::vector<std::pair<std::string, std::string>> restore_;
+};
+
 struct TraceVariant {
     std::string name;
     std::vector<std::pair<std::string, std::string>> params;  // live switches on its renderer
@@ -339,13 +361,7 @@ int bench_trace_command(const BenchOptions& o) {
     ProgressLine measuring("bench: measured", "frame", o.session.frames + 1);
     for (int f = -1; f < o.session.frames; ++f) {
         for (auto& v : variants) {
-            ParamRegistry& p = *params[size_t(v.renderer)];
-            // The variant's switches, then back to what the flags set (not to the defaults).
-            std::vector<std::pair<std::string, std::string>> restore;
-            for (const auto& [name, value] : v.params) {
-                restore.emplace_back(name, p.value_text(name));
-                (void)p.set(name, value);
-            }
+            const VariantSwitches switches(*params[size_t(v.renderer)], v.params);
             Renderer& r = *renderers[size_t(v.renderer)];
             r.render_frame(t);
             r.finish();
@@ -358,7 +374,6 @@ int bench_trace_command(const BenchOptions& o) {
                 record_occlusion_passes(record, r.graph(), v);
             }
             if (f + 1 == o.session.frames) v.image = snapshot_image(r.radiance());
-            for (const auto& [name, value] : restore) (void)p.set(name, value);
         }
         measuring.update(f + 2);
     }
@@ -369,12 +384,7 @@ int bench_trace_command(const BenchOptions& o) {
     double trace_counting_difference = 0.0;
     {
         TraceVariant& v = variants[0];
-        ParamRegistry& p = *params[size_t(v.renderer)];
-        std::vector<std::pair<std::string, std::string>> restore;
-        for (const auto& [name, value] : v.params) {
-            restore.emplace_back(name, p.value_text(name));
-            (void)p.set(name, value);
-        }
+        const VariantSwitches switches(*params[size_t(v.renderer)], v.params);
         Renderer& r = *renderers[size_t(v.renderer)];
         r.set_fetch_counting(true);
         const uint64_t before = r.read_fetch_counts()["screen-trace"];
@@ -383,7 +393,6 @@ int bench_trace_command(const BenchOptions& o) {
         trace_samples = r.read_fetch_counts()["screen-trace"] - before;
         r.set_fetch_counting(false);
         trace_counting_difference = max_abs_difference(snapshot_image(r.radiance()), v.image);
-        for (const auto& [name, value] : restore) (void)p.set(name, value);
     }
 
     // The schedule: the amortized cascade update of ctz against all, over one ctz cycle.
