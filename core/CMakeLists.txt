@@ -16,6 +16,10 @@ add_library(cs_core STATIC
   cascades/cascade_propagate.cpp
   cascades/cascade_precombine.cpp
   cascades/cascade_far.cpp
+  cascades/cascade_sh.cpp
+  cascades/cascade_jfa_seed.cpp
+  cascades/cascade_jfa_step.cpp
+  cascades/cascade_distance.cpp
   cascades/cascade_export.cpp
   cascades/cone_footprint.cpp
   vk/context.cpp

@@ -19,6 +19,10 @@ set(CONESCOPE_SHADER_SOURCES
   cascade_precombine.comp
   cascade_far.comp
   cascade_scroll.comp
+  cascade_sh.comp
+  cascade_jfa_seed.comp
+  cascade_jfa_step.comp
+  cascade_distance.comp
   ssdo.comp
   capsule_occlusion.comp
   dynamic_occlusion.comp

@@ -10,6 +10,7 @@ add_executable(gpu_tests
   gpu/gbuffer_test.cpp
   gpu/shader_compiler_test.cpp
   gpu/cascades_test.cpp
+  gpu/specular_test.cpp
   gpu/screen_trace_test.cpp
   gpu/cone_footprint_test.cpp
   gpu/screen_occlusion_test.cpp
@@ -33,6 +34,7 @@ add_executable(unit_tests
   unit/barrier_plan_test.cpp
   unit/progress_line_test.cpp
   unit/sh_visibility_test.cpp
+  unit/sh_cascade_test.cpp
   unit/dynamic_bake_test.cpp
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})

@@ -25,7 +25,8 @@ struct CascadeComputePass {
 };
 
 struct Cascades::Pipelines {
-    CascadeComputePass scroll, solid_fill, resolve, inject, light, light_fill, propagate, precombine, far;
+    CascadeComputePass scroll, solid_fill, resolve, inject, light, light_fill, propagate, precombine, far, sh, jfa_seed,
+        jfa_step, distance;
     BindingTable voxelize_bindings;
     PipelineLayout voxelize_layout;
     UniqueHandle<VkPipeline> voxelize;
@@ -36,5 +37,8 @@ struct Cascades::Pipelines {
 // With `counting_variant`, also its fetch-counting variant (COUNT_FETCHES = 1).
 void make_cascade_pipeline(Context& ctx, const std::string& shader_file, CascadeComputePass& pass,
                            bool counting_variant = false);
+
+// Runs of cascade-jfa-step at resolution R: jfa_step_count() of shaders/shared/jump_flood.glsl.
+int jfa_step_runs(int resolution);
 
 }  // namespace cs

@@ -46,7 +46,7 @@ const std::vector<std::string>& Cascades::pass_names() {
     static const std::vector<std::string> names = {
         "cascade-scroll", "cascade-scroll-commit", "cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill",
         "cascade-resolve", "cascade-inject", "cascade-light", "cascade-light-fill", "cascade-light-commit", "cascade-propagate",
-        "cascade-precombine", "cascade-far"};
+        "cascade-precombine", "cascade-far", "cascade-sh", "cascade-jfa-seed", "cascade-jfa-step", "cascade-distance"};
     return names;
 }
 
@@ -70,13 +70,17 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     t.bounce_bounce_next = make_volume(ctx, "cascade-bounce-bounce-light-next", 6 * r, c * r, r, rgba16);
     t.precombined = make_volume(ctx, "cascade-precombined", 16 * r, c * r, r, rgba16);
     t.far = make_volume(ctx, "cascade-far", 16 * r, c * r, r, rgba16);
+    t.sh = make_volume(ctx, "cascade-sh", 4 * r, c * r, r, rgba16);
+    t.distance = make_volume(ctx, "cascade-distance", r, c * r, r, rgba16);
+    t.jfa_seeds = make_volume(ctx, "cascade-jfa-seeds", 4 * r, c * r, r, VK_FORMAT_R32_UINT);
     t.voxel_accum = make_volume(ctx, "cascade-voxel-accumulators", 8 * r, 9 * r, r, VK_FORMAT_R32_SINT);
     t.voxel_winding = make_volume(ctx, "cascade-voxel-winding", 4 * r, 4 * r, 3 * r, VK_FORMAT_R32_SINT);
 
     // Everything starts at zero: empty, dark levels.
     std::vector<Image*> all = {&t.albedo, &t.normal, &t.occlusion, &t.emission, &t.input, &t.direct,
                                &t.bounce, &t.bounce_bounce, &t.direct_next, &t.bounce_next,
-                               &t.bounce_bounce_next, &t.precombined, &t.far, &t.voxel_accum, &t.voxel_winding};
+                               &t.bounce_bounce_next, &t.precombined, &t.far, &t.sh, &t.distance, &t.jfa_seeds,
+                               &t.voxel_accum, &t.voxel_winding};
     ctx.submit_and_wait([&](VkCommandBuffer cmd) {
         for (Image* image : all) clear_image_to_zero(cmd, *image);
     });
@@ -101,6 +105,10 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     make_propagate();
     make_precombine();
     make_far();
+    make_sh();
+    make_jfa_seed();
+    make_jfa_step();
+    make_distance();
 }
 
 Cascades::~Cascades() = default;
@@ -157,13 +165,13 @@ void Cascades::prepare_frame(uint32_t slot, uint64_t frame, const glm::vec3& cam
 }
 
 void Cascades::record_per_level(PassContext& pc, const ComputePipeline& pipeline, const std::vector<int>& levels,
-                                uint32_t groups_z_per_level) {
+                                uint32_t groups_z_per_level, int push_y) {
     const uint32_t r = uint32_t(config_.resolution);
     vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
     pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout.layout);
     // The levels' regions of the volumes are disjoint: one dispatch after another, no barrier.
     for (int l : levels) {
-        gpu::CascadePush constants{glm::ivec4(l, 0, 0, 0)};
+        gpu::CascadePush constants{glm::ivec4(l, push_y, 0, 0)};
         vkCmdPushConstants(pc.cmd, pipeline.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
         vkCmdDispatch(pc.cmd, r / 4, r / 4, groups_z_per_level);
     }
@@ -236,6 +244,13 @@ void Cascades::add_passes(PassGraph& graph) {
     graph.add_repeated({propagate_pass()}, [this] { return uint32_t(std::max(0, config_.count - 1 - propagate_from_)); });
     graph.add_pass(precombine_pass());
     graph.add_pass(far_pass());
+    graph.add_pass(sh_pass());
+    // P24's distance fields: the seeds, one jump-flood step a run (each reads what the last
+    // wrote), then the distances.
+    graph.add_pass(jfa_seed_pass());
+    const uint32_t jfa_runs = uint32_t(jfa_step_runs(config_.resolution));
+    graph.add_repeated({jfa_step_pass()}, [this, jfa_runs] { return updated_.empty() ? 0u : jfa_runs; });
+    graph.add_pass(distance_pass());
 }
 
 }  // namespace cs

@@ -3,7 +3,8 @@
 //   cascade-scroll -> cascade-scroll-commit ->
 //   [cascade-voxelize-clear -> cascade-voxelize -> cascade-solid-fill -> cascade-resolve] per level ->
 //   cascade-inject -> cascade-light -> cascade-light-commit -> [cascade-propagate] per level step ->
-//   cascade-precombine -> cascade-far
+//   cascade-precombine -> cascade-far -> cascade-sh ->
+//   cascade-jfa-seed -> [cascade-jfa-step] per jump-flood step -> cascade-distance (group specular)
 // Each frame the schedule (P5) picks the levels to update; every pass then works on those.
 #pragma once
 
@@ -33,6 +34,11 @@ struct CascadeTextures {
     Image direct_next, bounce_next, bounce_bounce_next;  // this step's results (P10: no feedback)
     Image precombined;                                // P13: rgb Bounce-Bounce, a occlusion, per direction
     Image far;                                        // P14: rgb far-cone radiance, a far-cone opacity
+    // P24 (issue 15). sh: (4R) x (CR) x R, the L1 SH of each voxel's outgoing light
+    // (shaders/shared/sh_cascade.glsl). distance: R x (CR) x R, r the geometry and g the light
+    // distance field in voxels of the level; jfa_seeds: (4R) x (CR) x R r32ui, jump-flood
+    // scratch (shaders/shared/jump_flood.glsl).
+    Image sh, distance, jfa_seeds;
     Image voxel_accum, voxel_winding;                 // voxelization scratch (r32i)
 
     // The textures a user inspects (export, views), with stable names.
@@ -96,6 +102,10 @@ private:
     void make_propagate();
     void make_precombine();
     void make_far();
+    void make_sh();
+    void make_jfa_seed();
+    void make_jfa_step();
+    void make_distance();
     PassDesc scroll_pass();
     PassDesc voxelize_clear_pass();
     PassDesc voxelize_pass();
@@ -107,6 +117,10 @@ private:
     PassDesc propagate_pass();
     PassDesc precombine_pass();
     PassDesc far_pass();
+    PassDesc sh_pass();
+    PassDesc jfa_seed_pass();
+    PassDesc jfa_step_pass();
+    PassDesc distance_pass();
     void record_voxelize(PassContext& pc);
 
     // What several passes share (cascades.cpp).
@@ -119,8 +133,9 @@ private:
     PassDesc per_level_pass(const char* name, const char* stages, const CascadeComputePass& pass,
                             uint32_t groups_z_per_level, std::function<bool()> enabled,
                             const std::vector<int>* levels = nullptr);
+    // `push_y`: the push constants' level.y (a pass's second parameter), the same for every level.
     void record_per_level(PassContext& pc, const ComputePipeline& pipeline, const std::vector<int>& levels,
-                          uint32_t groups_z_per_level);
+                          uint32_t groups_z_per_level, int push_y = 0);
     void record_level_dispatch(PassContext& pc, const ComputePipeline& pipeline, int level, glm::uvec3 groups);
 
     Context& ctx_;
