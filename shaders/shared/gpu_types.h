@@ -83,6 +83,18 @@ struct OcclusionPush {
     vec4 dynamic;  // x: dynamic.strength (0..1); yzw: unused
 };
 
+// Push constants of the specular pass (P24).
+struct SpecularPush {
+    uvec4 size;    // x, y: size of the images it writes; z: specular.scale (full-resolution pixels per texel); w: specular.cones
+    vec4 march;    // x: specular.steps (per cone); y: specular.hit_threshold (voxels); z: specular.roughness_cutoff; w: specular.glossy_below
+    vec4 bias;     // x: start offset along the normal (voxels of level 0); yzw: unused
+};
+
+// Push constants of the combine pass.
+struct CombinePush {
+    uvec4 flags;  // x: 1 when the specular pass ran (its images are this frame's); y: specular.scale; zw: unused
+};
+
 CS_GPU_END
 
 #define TRACE_PRECOMBINED 1u
@@ -115,5 +127,7 @@ CS_GPU_ASSERT_SIZE(GpuCapsule, 32);
 CS_GPU_ASSERT_SIZE(GpuDynamicObject, 112);
 CS_GPU_ASSERT_OFFSET(GpuDynamicObject, atlas, 96);
 CS_GPU_ASSERT_SIZE(OcclusionPush, 64);
+CS_GPU_ASSERT_SIZE(SpecularPush, 48);
+CS_GPU_ASSERT_SIZE(CombinePush, 16);
 
 #endif

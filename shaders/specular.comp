@@ -1,0 +1,226 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Pass `specular` (P24, group specular): the reflected light per pixel (at 1/specular.scale of
+// the width and height), by marching the cascades' distance fields along the reflected view
+// direction and reading the SH cascades where the march meets a surface ("ray march through
+// these distance fields; sample from SH cascades to accumulate radiance").
+//   - One cone along the mirror direction below specular.glossy_below roughness; above it,
+//     specular.cones cones along GGX half vectors (fixed Hammersley points), averaged by n.l
+//     ("multiple SH cones"); above specular.roughness_cutoff no march: the lobe is wide enough
+//     that the diffuse irradiance / pi stands in for the radiance it gathers.
+//   - The march: sphere tracing with the smaller of the geometry and light distances (so a
+//     small emitter is never stepped over), less the cone's radius at that distance (cone-safe
+//     for rough lobes); each step samples the finest level that holds the footprint
+//     (level_for_footprint), so the march hops to the next coarser level at a level's bounds.
+//     Within specular.hit_threshold voxels (plus the radius) of a seed, the SH there is looked
+//     up along the ray (sh_cascade_seen): the surfaces shown towards the ray end it with their
+//     radiance, a surface seen from behind or edge-on is passed. A cone that leaves the top level
+//     or the cones' end sees the sky; one that runs out of steps ends there, dark.
+//   - The sun and the point lights add their GGX highlights, shadowed by the same narrow cones
+//     the diffuse uses (direct_light.glsl); the emitters come in through the SH cascades.
+// Writes: specular: rgb the reflected radiance (lobe albedo times what the march gathered, plus
+// the highlights); diffuse-factor: rgb what of the diffuse stays, (1 - lobe albedo) (1 - metal);
+// march: r steps taken (all cones), g the first cone's hit distance (m; -1 sky, -2 out of
+// steps), b cones marched, a 1 where geometry has a specular lobe.
+#include "shared/gpu_types.h"
+#include "shared/cascade_types.h"
+#include "shared/common.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
+layout(set = 0, binding = 1) uniform Cascade { CascadeConstants cascade; };
+layout(set = 0, binding = 2) uniform sampler2D gbuffer_depth;
+layout(set = 0, binding = 3) uniform sampler2D gbuffer_normal;
+layout(set = 0, binding = 4) uniform sampler2D gbuffer_albedo;
+layout(set = 0, binding = 5) uniform sampler2D gbuffer_material;
+layout(set = 0, binding = 6) uniform sampler3D tex_sh;
+layout(set = 0, binding = 7) uniform sampler3D tex_distance;
+layout(set = 0, binding = 8) uniform sampler3D tex_occlusion;
+layout(set = 0, binding = 9) uniform sampler2D diffuse_irradiance;
+layout(set = 0, binding = 10) readonly buffer Lights { GpuPointLight lights[]; };
+layout(set = 0, binding = 11) readonly buffer EmitterClusters { uvec4 emitter_header; GpuEmitterCluster emitter_clusters[]; };
+layout(set = 0, binding = 12) readonly buffer EmitterTriangles { GpuEmitterTriangle emitter_triangles[]; };
+layout(set = 0, binding = 13) uniform sampler2D split_sum_table;
+layout(set = 0, binding = 14, rgba16f) uniform writeonly image2D out_specular;
+layout(set = 0, binding = 15, rgba16f) uniform writeonly image2D out_diffuse_factor;
+layout(set = 0, binding = 16, rgba16f) uniform writeonly image2D out_march;
+layout(push_constant) uniform Push { SpecularPush push; };
+
+#include "shared/cascade.glsl"
+#include "shared/fetch_count.glsl"
+#include "shared/cone_trace.glsl"
+#include "shared/sh_cascade.glsl"
+#include "shared/specular_brdf.glsl"
+
+// The lights' shadow cones see occlusion alone (CONE_FETCH_TRANSMITTANCE).
+ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
+    vec4 s = vec4(0.0);
+    vec3 occlusion;
+    for (int a = 0; a < 3; ++a) occlusion[a] = textureLod(tex_occlusion, cascade_uvw(ray.faces[a], 6, at.level, at.coord), 0.0).r;
+    vec4 seen = seen_through_faces(ray.direction, ray.face_weights, s, s, s, occlusion);
+    return cone_fetch_occlusion(seen.a);
+}
+
+#include "shared/direct_light.glsl"
+
+ShVoxel sh_sample(int l, vec3 p) {
+    vec3 c = level_coord(l, p);
+    ShVoxel s;
+    s.c0 = textureLod(tex_sh, cascade_uvw(0, SH_CASCADE_SLOTS, l, c), 0.0);
+    s.c1 = textureLod(tex_sh, cascade_uvw(1, SH_CASCADE_SLOTS, l, c), 0.0);
+    s.c2 = textureLod(tex_sh, cascade_uvw(2, SH_CASCADE_SLOTS, l, c), 0.0);
+    s.c3 = textureLod(tex_sh, cascade_uvw(3, SH_CASCADE_SLOTS, l, c), 0.0);
+    return s;
+}
+
+struct March {
+    vec3 radiance;
+    float hit_distance;  // m; -1: the sky; -2: out of steps
+    int steps;
+};
+
+// Marches one cone from `origin` along unit `d`; hits nearer than `t_min` are its own surface's.
+March march_cone(vec3 origin, vec3 d, float tan_half, float t_min) {
+    March m;
+    m.steps = 0;
+    float v0 = level_voxel(0);
+    int max_steps = int(push.march.x);
+    float threshold = push.march.y;
+    float t = 0.0;
+    while (m.steps < max_steps) {
+        vec3 p = origin + d * t;
+        float diameter = max(2.0 * t * tan_half, v0);
+        int l = t > cascade.cone.w ? -1 : level_for_footprint(p, diameter, 0);
+        if (l < 0) {
+            m.radiance = cascade.sky_radiance.rgb;
+            m.hit_distance = -1.0;
+            return m;
+        }
+        ++m.steps;
+        float voxel = level_voxel(l);
+        vec2 fields = textureLod(tex_distance, cascade_uvw(0, 1, l, level_coord(l, p)), 0.0).rg;
+        // Distances are between voxel centres: the nearest seed voxel's surface may be up to
+        // half a diagonal (0.87 voxel) nearer; one voxel keeps the step safe.
+        float safe = (min(fields.r, fields.g) - 1.0) * voxel;
+        float radius = 0.5 * diameter;
+        if (safe < threshold * voxel + radius && t >= t_min) {
+            vec4 seen = sh_cascade_seen(sh_sample(l, p), d);
+            if (seen.a > 0.0) {
+                m.radiance = seen.rgb;
+                m.hit_distance = t;
+                return m;
+            }
+            t += 0.5 * voxel;  // a surface seen from behind or edge-on: pass it
+            continue;
+        }
+        t += max(safe - radius, 0.5 * voxel);
+    }
+    m.radiance = vec3(0.0);
+    m.hit_distance = -2.0;
+    return m;
+}
+
+// A frame around n: (t, b, n).
+void basis_around(vec3 n, out vec3 t, out vec3 b) {
+    vec3 up = abs(n.y) < 0.99 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+    t = normalize(cross(up, n));
+    b = cross(n, t);
+}
+
+float radical_inverse(uint i) { return float(bitfieldReverse(i)) * 2.3283064365386963e-10; }
+
+void main() {
+    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(uvec2(q), push.size.xy))) return;
+    int scale = int(push.size.z);
+    ivec2 full = min(q * scale + scale / 2, ivec2(frame.frame_info.xy) - 1);
+    vec4 normal_w = texelFetch(gbuffer_normal, full, 0);
+    vec4 material = texelFetch(gbuffer_material, full, 0);
+    vec3 albedo = texelFetch(gbuffer_albedo, full, 0).rgb;
+    vec3 f0 = specular_f0(albedo, material.g, material.b);
+    if (normal_w.w == 0.0 || !has_specular(f0)) {
+        imageStore(out_specular, q, vec4(0.0));
+        imageStore(out_diffuse_factor, q, vec4(1.0));
+        imageStore(out_march, q, vec4(0.0, -1.0, 0.0, 0.0));
+        return;
+    }
+    vec3 n = normalize(normal_w.xyz);
+    vec3 p = reconstruct_world_position(full, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, full, 0).r,
+                                        frame.inv_view_proj);
+    vec3 v = normalize(frame.camera_position.xyz - p);
+    float n_dot_v = max(dot(n, v), 1e-3);
+    float roughness = material.r;
+    float alpha = specular_alpha(roughness);
+    vec3 lobe_albedo = specular_albedo(f0, textureLod(split_sum_table, specular_lut_uv(n_dot_v, roughness), 0.0).rg);
+
+    float v0 = level_voxel(0);
+    vec3 origin = p + n * push.bias.x * v0;
+    vec3 gathered = vec3(0.0);
+    int steps = 0, cones = 0;
+    float first_hit = -1.0;
+    if (roughness > push.march.z) {
+        // Beyond the cutoff: the lobe is nearly the cosine lobe, whose mean radiance is E / pi.
+        ivec2 dsize = textureSize(diffuse_irradiance, 0);
+        gathered = texelFetch(diffuse_irradiance, min(full * dsize / ivec2(frame.frame_info.xy), dsize - 1), 0).rgb / PI;
+    } else if (roughness < push.march.w) {
+        vec3 r = reflect(-v, n);
+        float t_min = min(1.5 * v0 / max(dot(n, r), 0.05), 8.0 * v0);
+        March m = march_cone(origin, r, specular_cone_tan(roughness), t_min);
+        gathered = m.radiance;
+        steps = m.steps;
+        first_hit = m.hit_distance;
+        cones = 1;
+    } else {
+        vec3 t, b;
+        basis_around(n, t, b);
+        int count = int(push.size.w);
+        float weight_sum = 0.0;
+        float tan_half = specular_cone_tan(roughness) / sqrt(float(count));
+        for (int i = 0; i < count; ++i) {
+            vec3 h_local = ggx_half_vector((float(i) + 0.5) / float(count), radical_inverse(uint(i) + 1u), alpha);
+            vec3 h = normalize(t * h_local.x + b * h_local.y + n * h_local.z);
+            vec3 l = reflect(-v, h);
+            float n_dot_l = dot(n, l);
+            if (n_dot_l <= 0.0) continue;
+            float t_min = min(1.5 * v0 / max(n_dot_l, 0.05), 8.0 * v0);
+            March m = march_cone(origin, l, tan_half, t_min);
+            gathered += n_dot_l * m.radiance;
+            weight_sum += n_dot_l;
+            steps += m.steps;
+            if (cones == 0) first_hit = m.hit_distance;
+            ++cones;
+        }
+        gathered = weight_sum > 0.0 ? gathered / weight_sum : vec3(0.0);
+    }
+    vec3 reflected = lobe_albedo * gathered;
+
+    // The highlights of the sun and the point lights (GGX, shadowed as the diffuse is).
+    float highlight_alpha = specular_alpha(max(roughness, SPECULAR_MIN_HIGHLIGHT_ROUGHNESS));
+    int level = max(level_for_footprint(p, v0, 0), 0);
+    float start = cascade.cone.y * level_voxel(level);
+    vec3 light_origin = p + n * 0.5 * level_voxel(level);
+    if (cascade.sun_direction.w > 0.0) {
+        vec3 l = cascade.sun_direction.xyz;
+        float n_dot_l = dot(n, l);
+        if (n_dot_l > 0.0) {
+            vec3 h = normalize(v + l);
+            float brdf = ggx_distribution(max(dot(n, h), 0.0), highlight_alpha) *
+                         smith_visibility(n_dot_v, n_dot_l, highlight_alpha);
+            vec3 e = cascade.sun_irradiance.rgb * n_dot_l * sun_visibility(light_origin, level, start);
+            reflected += fresnel_schlick(f0, max(dot(v, h), 0.0)) * brdf * e;
+        }
+    }
+    for (uint i = 0u; i < point_light_count(); ++i) {
+        PointLightSeen light = point_light_seen(i, p, light_origin, level, start, 0.5 * v0);
+        float n_dot_l = dot(n, light.direction);
+        if (n_dot_l <= 0.0) continue;
+        vec3 h = normalize(v + light.direction);
+        float brdf = ggx_distribution(max(dot(n, h), 0.0), highlight_alpha) *
+                     smith_visibility(n_dot_v, n_dot_l, highlight_alpha);
+        reflected += fresnel_schlick(f0, max(dot(v, h), 0.0)) * brdf * light.irradiance * n_dot_l;
+    }
+
+    imageStore(out_specular, q, vec4(reflected, 1.0));
+    imageStore(out_diffuse_factor, q, vec4((vec3(1.0) - lobe_albedo) * (1.0 - material.g), 1.0));
+    imageStore(out_march, q, vec4(float(steps), first_hit, float(cones), 1.0));
+}
