@@ -183,7 +183,8 @@ Status read_header(SqliteDb& db, const Damage& damaged, CaptureHeader& h) {
         if (!is_hex16(h.scene_hash)) return damaged("scene_hash '" + h.scene_hash + "' is not 16 hex digits");
         if (!h.scene_blob.empty() && fnv1a_hex(h.scene_blob) != h.scene_hash)
             return damaged("the embedded scene's hash " + fnv1a_hex(h.scene_blob) + " is not the recorded " + h.scene_hash);
-        if (h.scene_blob.empty() && h.scene_source != "builtin:demo" && h.scene_source != "builtin:cornell")
+        if (h.scene_blob.empty() &&
+            !(h.scene_source.rfind("builtin:", 0) == 0 && is_builtin_scene_name(h.scene_source.substr(8))))
             return damaged("no embedded scene, and scene_source '" + h.scene_source + "' is not a built-in scene");
         h.params = json_string_map(q->column_text(19), "params_json");
         auto more = q->step();
@@ -362,12 +363,18 @@ Result<std::unique_ptr<CaptureReader>> CaptureReader::load(SqliteDb db, const st
 Result<Scene> CaptureReader::scene() const {
     if (!header_.scene_blob.empty()) return decode_scene(header_.scene_blob, label_);
     // A built-in scene by reference: this build's must be the one recorded, bit for bit.
-    Scene scene = header_.scene_source == "builtin:demo" ? make_demo_scene() : make_cornell_scene();
+    auto made = make_builtin_scene(header_.scene_source.substr(8));  // "builtin:NAME", checked on open
+    if (!made) return make_error(label_ + ": " + made.error().message);
+    Scene scene = std::move(made.value());
     const std::string now = fnv1a_hex(encode_scene(scene));
-    if (now != header_.scene_hash)
-        return make_error(label_ + ": the built-in scene '" + scene.name + "' has changed since this capture was recorded (hash " +
-                          header_.scene_hash + ", now " + now + "); re-record it (or record with --embed-scene)");
-    return scene;
+    if (now == header_.scene_hash) return scene;
+    // Recorded before the blob carried the materials' specular terms: the hash is of layout 1.
+    // Where that matches, the scene replays as recorded, its specular terms at their defaults
+    // (Lambertian), exactly as an embedded layout-1 blob decodes.
+    const std::vector<uint8_t> before_specular = encode_scene(scene, 1);
+    if (fnv1a_hex(before_specular) == header_.scene_hash) return decode_scene(before_specular, label_);
+    return make_error(label_ + ": the built-in scene '" + scene.name + "' has changed since this capture was recorded (hash " +
+                      header_.scene_hash + ", now " + now + "); re-record it (or record with --embed-scene)");
 }
 
 Result<std::vector<std::string>> CaptureReader::image_names(uint32_t frame) const {

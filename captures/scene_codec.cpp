@@ -1,5 +1,7 @@
 #include "captures/scene_codec.h"
 
+#include "core/check.h"
+
 #include <cstring>
 #include <limits>
 
@@ -7,8 +9,8 @@ namespace cs {
 
 namespace {
 
-// Version of the blob layout, written first; bumped with any change to the fields below.
-constexpr uint32_t kSceneBlobVersion = 1;
+// The blob's layout version (scene_codec.h: kSceneBlobVersion) is written first; bump it with
+// any change to the fields below, and keep reading the older layouts.
 constexpr uint32_t kMaxCount = 1u << 26;  // refuses absurd counts before allocating
 
 struct Writer {
@@ -78,12 +80,16 @@ std::string fnv1a_hex(const void* data, size_t size) {
     return s;
 }
 
-std::vector<uint8_t> encode_scene(const Scene& s) {
+std::vector<uint8_t> encode_scene(const Scene& s, uint32_t version) {
+    CS_CHECK(version >= kOldestSceneBlobVersion && version <= kSceneBlobVersion, "scene blob layout version out of range");
     Writer w;
-    w.u32(kSceneBlobVersion);
+    w.u32(version);
     w.str(s.name);
     w.u32(uint32_t(s.materials.size()));
-    for (const auto& m : s.materials) w.str(m.name), w.vec3(m.albedo), w.vec3(m.emission);
+    for (const auto& m : s.materials) {
+        w.str(m.name), w.vec3(m.albedo), w.vec3(m.emission);
+        if (version >= 2) w.f32(m.roughness), w.f32(m.metalness), w.f32(m.specular);
+    }
     w.u32(uint32_t(s.meshes.size()));
     for (const auto& m : s.meshes) {
         w.str(m.name);
@@ -110,13 +116,17 @@ std::vector<uint8_t> encode_scene(const Scene& s) {
 Result<Scene> decode_scene(const std::vector<uint8_t>& blob, const std::string& label) {
     Reader r{blob};
     const uint32_t version = r.u32();
-    if (!r.failed && version != kSceneBlobVersion)
+    if (!r.failed && (version < kOldestSceneBlobVersion || version > kSceneBlobVersion))
         return make_error(label + ": embedded scene has layout version " + std::to_string(version) +
-                          "; this conescope reads version " + std::to_string(kSceneBlobVersion));
+                          "; this conescope reads versions " + std::to_string(kOldestSceneBlobVersion) + " to " +
+                          std::to_string(kSceneBlobVersion));
     Scene s;
     s.name = r.str();
-    s.materials.resize(r.count(28));
-    for (auto& m : s.materials) m.name = r.str(), m.albedo = r.vec3(), m.emission = r.vec3();
+    s.materials.resize(r.count(version >= 2 ? 40 : 28));
+    for (auto& m : s.materials) {
+        m.name = r.str(), m.albedo = r.vec3(), m.emission = r.vec3();
+        if (version >= 2) m.roughness = r.f32(), m.metalness = r.f32(), m.specular = r.f32();
+    }
     s.meshes.resize(r.count(4 + 4 + 4 + 1 + 4));
     for (auto& m : s.meshes) {
         m.name = r.str();

@@ -12,8 +12,17 @@
 
 namespace cs {
 
-std::vector<uint8_t> encode_scene(const Scene& scene);
-// Decodes and validates (validate_scene); `label` names the blob's origin in errors.
+// Layouts of the blob (FORMAT.md): 1 without the materials' specular terms, 2 with them
+// (roughness, metalness, specular after each material's emission).
+inline constexpr uint32_t kSceneBlobVersion = 2;        // what encode_scene writes by default
+inline constexpr uint32_t kOldestSceneBlobVersion = 1;  // the oldest decode_scene reads
+
+// `version` kOldestSceneBlobVersion..kSceneBlobVersion; layout 1 leaves out the specular terms
+// (what a capture recorded before them hashed: see CaptureReader::scene).
+std::vector<uint8_t> encode_scene(const Scene& scene, uint32_t version = kSceneBlobVersion);
+// Decodes either layout and validates (validate_scene); a layout-1 blob's materials get the
+// default specular terms (roughness 1, metalness 0, specular 0: Lambertian, as recorded).
+// `label` names the blob's origin in errors.
 Result<Scene> decode_scene(const std::vector<uint8_t>& blob, const std::string& label);
 
 // FNV-1a 64 as 16 hex digits: a content hash for change detection (not cryptographic).

@@ -35,6 +35,7 @@ void main() {
     probe.frame.tonemap = v(550.0);
     probe.material.albedo = v(600.0);
     probe.material.emission = v(610.0);
+    probe.material.specular = v(620.0);
     probe.light.position_radius = v(700.0);
     probe.light.intensity = v(710.0);
     probe.draw.model = m(800.0);

@@ -37,6 +37,9 @@ add_executable(unit_tests
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)
+# The committed captures of the previous layouts (capture_file_test's old-version cases).
+target_compile_definitions(unit_tests PRIVATE CONESCOPE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                              CONESCOPE_SAMPLES="${CMAKE_SOURCE_DIR}/captures/samples")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
 # The workbench's views without rendering (no X server needed): VTK data built from snapshots,

@@ -194,7 +194,7 @@ int record_command(const RecordOptions& o) {
     Context& ctx = *session.ctx;
 
     // A scene file is always embedded (files change and move); a built-in scene is named.
-    const bool builtin = o.session.scene == "demo" || o.session.scene == "cornell";
+    const bool builtin = is_builtin_scene_name(o.session.scene);
     const CaptureHeader header =
         make_capture_header(ctx, session.scene, capture_scene_source(o.session.scene), !builtin || o.embed_scene, session.params,
                             session.size.width, session.size.height, uint32_t(o.session.frames), o.camera_path, o.tolerance);

@@ -22,7 +22,7 @@ using nlohmann::ordered_json;
 const char* conescope_version() { return CONESCOPE_VERSION; }
 
 std::string capture_scene_source(const std::string& scene) {
-    if (scene == "demo" || scene == "cornell") return "builtin:" + scene;
+    if (is_builtin_scene_name(scene)) return "builtin:" + scene;
     return is_probe_scene_name(scene) ? scene : std::filesystem::absolute(scene).string();
 }
 

@@ -19,12 +19,13 @@ namespace cs {
 // The version string captures record ("0.1").
 const char* conescope_version();
 
-// What a capture records as the source of the scene --scene named: "builtin:demo" or
-// "builtin:cornell", a probe scene's name, or the scene file's absolute path.
+// What a capture records as the source of the scene --scene named: "builtin:NAME" for a
+// built-in scene (is_builtin_scene_name: demo, cornell, cornell-mirror), a probe scene's name,
+// or the scene file's absolute path.
 std::string capture_scene_source(const std::string& scene_option);
 
 // The header of a new capture: provenance from the device, the scene (embedded when `embed`,
-// else named by `scene_source`, which must then be "builtin:demo" or "builtin:cornell") and
+// else named by `scene_source`, which must then be a "builtin:NAME") and
 // every parameter's value at frame 0.
 CaptureHeader make_capture_header(const Context& ctx, const Scene& scene, const std::string& scene_source, bool embed,
                                   const ParamRegistry& params, uint32_t width, uint32_t height, uint32_t frames_planned,

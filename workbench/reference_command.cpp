@@ -18,7 +18,7 @@ namespace cs {
 namespace fs = std::filesystem;
 
 void add_reference_flags(CLI::App& app, ReferenceOptions& o) {
-    app.add_option("--scene", o.scene, "demo, cornell, probe:NAME, or a .obj/.gltf/.glb/.json scene file")
+    app.add_option("--scene", o.scene, "demo, cornell, cornell-mirror, probe:NAME, or a .obj/.gltf/.glb/.json scene file")
         ->capture_default_str();
     app.add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str();
     app.add_option("--spp", o.spp, "samples per pixel (1 to 1000000)")->capture_default_str();

@@ -12,7 +12,7 @@
 namespace cs {
 
 void add_session_flags(CLI::App& app, SessionOptions& o) {
-    app.add_option("--scene", o.scene, "demo, cornell, probe:NAME (analytic probe scenes), or a .obj/.gltf/.glb/.json scene file")->capture_default_str();
+    app.add_option("--scene", o.scene, "demo, cornell, cornell-mirror, probe:NAME (analytic probe scenes), or a .obj/.gltf/.glb/.json scene file")->capture_default_str();
     app.add_option("--frames", o.frames, "frames to render (30 Hz scene time)")->capture_default_str();
     app.add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str();
     app.add_option("--eye", o.eye, "camera position X,Y,Z in metres (overrides the scene's)");

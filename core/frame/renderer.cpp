@@ -50,6 +50,7 @@ Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint3
     gbuffer_.normal = create_image_2d(ctx, "gbuffer-normal", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
     gbuffer_.albedo = create_image_2d(ctx, "gbuffer-albedo", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
     gbuffer_.emission = create_image_2d(ctx, "gbuffer-emission", VK_FORMAT_R16G16B16A16_SFLOAT, width, height, color);
+    gbuffer_.material = create_image_2d(ctx, "gbuffer-material", VK_FORMAT_R8G8B8A8_UNORM, width, height, color);
     radiance_ = create_image_2d(ctx, "final-radiance", VK_FORMAT_R16G16B16A16_SFLOAT, width, height,
                             VK_IMAGE_USAGE_STORAGE_BIT);
     ldr_ = create_image_2d(ctx, "final-ldr", VK_FORMAT_R8G8B8A8_UNORM, width, height, VK_IMAGE_USAGE_STORAGE_BIT);

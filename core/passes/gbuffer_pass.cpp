@@ -15,7 +15,8 @@ GBufferPass::GBufferPass(Context& ctx, SceneGpu& scene, GBuffer& gbuffer, FrameC
     desc.vertex_shader = "gbuffer.vert";
     desc.fragment_shader = "gbuffer.frag";
     desc.layout = layout_.layout;
-    desc.color_formats = {gbuffer.normal.desc().format, gbuffer.albedo.desc().format, gbuffer.emission.desc().format};
+    desc.color_formats = {gbuffer.normal.desc().format, gbuffer.albedo.desc().format, gbuffer.emission.desc().format,
+                          gbuffer.material.desc().format};
     desc.depth_format = gbuffer.depth.desc().format;
     pipeline_ = create_mesh_pipeline(ctx, desc);
 }
@@ -28,7 +29,8 @@ void GBufferPass::add_to(PassGraph& graph) {
     desc.images = {{&gbuffer_.depth, ImageAccess::DepthAttachment},
                    {&gbuffer_.normal, ImageAccess::ColorAttachment},
                    {&gbuffer_.albedo, ImageAccess::ColorAttachment},
-                   {&gbuffer_.emission, ImageAccess::ColorAttachment}};
+                   {&gbuffer_.emission, ImageAccess::ColorAttachment},
+                   {&gbuffer_.material, ImageAccess::ColorAttachment}};
     desc.bindings = bindings_;
     for (const auto& mesh : scene_.meshes()) {
         desc.buffers.push_back({const_cast<Buffer*>(&mesh.vertices), BufferAccess::Vertex});
@@ -40,15 +42,17 @@ void GBufferPass::add_to(PassGraph& graph) {
 
 void GBufferPass::record(PassContext& pc) {
     const uint32_t width = gbuffer_.depth.desc().width, height = gbuffer_.depth.desc().height;
-    VkRenderingAttachmentInfo colors[3] = {};
-    Image* color_images[3] = {&gbuffer_.normal, &gbuffer_.albedo, &gbuffer_.emission};
-    for (int i = 0; i < 3; ++i) {
+    // In the order of gbuffer.frag's outputs (locations 0..3).
+    Image* color_images[] = {&gbuffer_.normal, &gbuffer_.albedo, &gbuffer_.emission, &gbuffer_.material};
+    constexpr uint32_t kColorCount = sizeof(color_images) / sizeof(color_images[0]);
+    VkRenderingAttachmentInfo colors[kColorCount] = {};
+    for (uint32_t i = 0; i < kColorCount; ++i) {
         colors[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
         colors[i].imageView = color_images[i]->view();
         colors[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         colors[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
         colors[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        colors[i].clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // normal.w = 0 marks "no geometry"
+        colors[i].clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // normal.w = material.a = 0 marks "no geometry"
     }
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     depth.imageView = gbuffer_.depth.view();
@@ -59,7 +63,7 @@ void GBufferPass::record(PassContext& pc) {
     VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
     rendering.renderArea = {{0, 0}, {width, height}};
     rendering.layerCount = 1;
-    rendering.colorAttachmentCount = 3;
+    rendering.colorAttachmentCount = kColorCount;
     rendering.pColorAttachments = colors;
     rendering.pDepthAttachment = &depth;
     vkCmdBeginRendering(pc.cmd, &rendering);

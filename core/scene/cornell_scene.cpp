@@ -11,6 +11,10 @@
 // Normals are computed from each quad's geometry (Newell's method) and oriented: the walls,
 // floor, ceiling and light towards the inside of the box, the blocks' faces away from the
 // block's centre. Each quad's triangles are wound counter-clockwise seen from its normal side.
+//
+// Materials: the published reflectances are diffuse, so every material has the default
+// specular 0 (no specular lobe). "cornell-mirror" (make_cornell_mirror_scene) adds one material,
+// "mirror", for the tall block: a silver-ish metal (albedo 0.95, metalness 1, roughness 0.02).
 #include "core/scene/scene.h"
 
 #include <array>
@@ -84,11 +88,9 @@ Mesh block_mesh(const char* name, const std::array<Quad, 5>& faces, uint32_t mat
     return mesh;
 }
 
-}  // namespace
-
-Scene make_cornell_scene() {
+Scene cornell_box(bool mirror) {
     Scene scene;
-    scene.name = "cornell";
+    scene.name = mirror ? "cornell-mirror" : "cornell";
     // The box is 0.56 m across: level 0 voxels of 2 cm (a 0.64 m level) resolve it; the
     // default 0.4 m is for the town. A scene's params apply before --set.
     scene.params.push_back({"cascades.voxel_size", "0.02"});
@@ -146,7 +148,15 @@ Scene make_cornell_scene() {
         mm({265.0f, 0.0f, 296.0f, 265.0f, 330.0f, 296.0f, 423.0f, 330.0f, 247.0f, 423.0f, 0.0f, 247.0f}),
     };
     scene.meshes.push_back(block_mesh("short-block", short_block, white));
-    scene.meshes.push_back(block_mesh("tall-block", tall_block, white));
+    uint32_t tall = white;
+    if (mirror) {
+        Material m{"mirror", glm::vec3(0.95f), glm::vec3(0.0f)};
+        m.metalness = 1.0f;
+        m.roughness = 0.02f;
+        tall = static_cast<uint32_t>(scene.materials.size());
+        scene.materials.push_back(m);
+    }
+    scene.meshes.push_back(block_mesh("tall-block", tall_block, tall));
 
     // Lit only by the emissive light quad.
     scene.sun.irradiance = glm::vec3(0.0f);
@@ -163,5 +173,10 @@ Scene make_cornell_scene() {
     scene.camera.far_m = 10.0f;
     return scene;
 }
+
+}  // namespace
+
+Scene make_cornell_scene() { return cornell_box(false); }
+Scene make_cornell_mirror_scene() { return cornell_box(true); }
 
 }  // namespace cs

@@ -14,6 +14,10 @@
 //   - 2 dynamic meshes: a floating block that bobs over the square and a cart that rolls
 //     up and down the street.
 // Params: the occlusion of the 16 cones by SSDO, the capsules and the dynamic meshes (P19-P21).
+// Materials (for P24's specular): the cobbles of the street and square are polished stone
+// (roughness 0.15, F0 0.04), the floating block and the lamp posts metal (metalness 1, roughness
+// 0.3 and 0.4), slate roofs semi-gloss (0.5); plaster, stone, wood and red roofs rough (0.7 to
+// 0.9, F0 0.04); grass, flat roofs and the lamp heads rough with no specular lobe.
 #include "core/scene/scene.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -130,10 +134,19 @@ struct Builder {
     }
 };
 
+// The specular terms of a material: perceptual roughness, metalness, dielectric F0.
+struct Gloss {
+    float roughness = 0.9f, metalness = 0.0f, specular = 0.04f;
+};
+constexpr Gloss kRough{0.9f, 0.0f, 0.04f};
+constexpr Gloss kMatte{0.9f, 0.0f, 0.0f};  // no specular lobe
+
 struct Materials {
     std::vector<Material>& list;
-    uint32_t add(const char* name, glm::vec3 albedo, glm::vec3 emission = glm::vec3(0.0f)) {
-        list.push_back({name, albedo, emission});
+    uint32_t add(const char* name, glm::vec3 albedo, Gloss gloss, glm::vec3 emission = glm::vec3(0.0f)) {
+        Material m{name, albedo, emission};
+        m.roughness = gloss.roughness, m.metalness = gloss.metalness, m.specular = gloss.specular;
+        list.push_back(m);
         return static_cast<uint32_t>(list.size() - 1);
     }
 };
@@ -341,22 +354,22 @@ Scene make_demo_scene() {
     Scene scene;
     scene.name = "demo";
     Materials mat{scene.materials};
-    const uint32_t grass = mat.add("grass", {0.42f, 0.48f, 0.30f});
-    const uint32_t cobble = mat.add("cobble", {0.50f, 0.47f, 0.43f});
+    const uint32_t grass = mat.add("grass", {0.42f, 0.48f, 0.30f}, kMatte);
+    const uint32_t cobble = mat.add("cobble", {0.50f, 0.47f, 0.43f}, {0.15f, 0.0f, 0.04f});
     BuildingMaterials bm{};
-    bm.walls[0] = mat.add("plaster-red", {0.75f, 0.22f, 0.18f});
-    bm.walls[1] = mat.add("plaster-yellow", {0.85f, 0.72f, 0.30f});
-    bm.walls[2] = mat.add("plaster-blue", {0.25f, 0.40f, 0.75f});
-    bm.walls[3] = mat.add("plaster-white", {0.85f, 0.85f, 0.82f});
-    bm.roof_red = mat.add("roof-red", {0.55f, 0.15f, 0.12f});
-    bm.roof_slate = mat.add("roof-slate", {0.25f, 0.27f, 0.32f});
-    bm.roof_flat = mat.add("roof-flat", {0.45f, 0.45f, 0.45f});
-    const uint32_t stone = mat.add("stone", {0.60f, 0.58f, 0.55f});
-    const uint32_t lamp_post = mat.add("lamp-post", {0.15f, 0.15f, 0.15f});
-    const uint32_t lamp_glow = mat.add("lamp-glow", {0.90f, 0.85f, 0.70f}, {12.0f, 9.0f, 5.4f});
-    const uint32_t block = mat.add("float-block", {0.30f, 0.60f, 0.90f});
-    const uint32_t wood = mat.add("cart-wood", {0.45f, 0.30f, 0.18f});
-    const uint32_t wheel = mat.add("cart-wheel", {0.12f, 0.12f, 0.12f});
+    bm.walls[0] = mat.add("plaster-red", {0.75f, 0.22f, 0.18f}, kRough);
+    bm.walls[1] = mat.add("plaster-yellow", {0.85f, 0.72f, 0.30f}, kRough);
+    bm.walls[2] = mat.add("plaster-blue", {0.25f, 0.40f, 0.75f}, kRough);
+    bm.walls[3] = mat.add("plaster-white", {0.85f, 0.85f, 0.82f}, kRough);
+    bm.roof_red = mat.add("roof-red", {0.55f, 0.15f, 0.12f}, {0.7f, 0.0f, 0.04f});
+    bm.roof_slate = mat.add("roof-slate", {0.25f, 0.27f, 0.32f}, {0.5f, 0.0f, 0.04f});
+    bm.roof_flat = mat.add("roof-flat", {0.45f, 0.45f, 0.45f}, kMatte);
+    const uint32_t stone = mat.add("stone", {0.60f, 0.58f, 0.55f}, {0.8f, 0.0f, 0.04f});
+    const uint32_t lamp_post = mat.add("lamp-post", {0.15f, 0.15f, 0.15f}, {0.4f, 1.0f, 0.04f});
+    const uint32_t lamp_glow = mat.add("lamp-glow", {0.90f, 0.85f, 0.70f}, kMatte, {12.0f, 9.0f, 5.4f});
+    const uint32_t block = mat.add("float-block", {0.30f, 0.60f, 0.90f}, {0.3f, 1.0f, 0.04f});
+    const uint32_t wood = mat.add("cart-wood", {0.45f, 0.30f, 0.18f}, {0.8f, 0.0f, 0.04f});
+    const uint32_t wheel = mat.add("cart-wheel", {0.12f, 0.12f, 0.12f}, {0.6f, 0.0f, 0.04f});
 
     add_terrain(scene, grass, cobble);
 

@@ -10,9 +10,14 @@
 //   primitive. POSITION is required (float VEC3); NORMAL is optional (flat normals otherwise);
 //   indices may be of any integer component type; non-indexed primitives are triangle lists.
 // - Materials: baseColorFactor.rgb -> albedo, emissiveFactor (times the
-//   KHR_materials_emissive_strength extension's emissiveStrength) -> emission. Textures are
-//   not decoded (the base colour factor is used alone). Primitives without a material get the
-//   default material (kDefaultMaterialName, albedo 0.8).
+//   KHR_materials_emissive_strength extension's emissiveStrength) -> emission;
+//   pbrMetallicRoughness roughnessFactor -> roughness, metallicFactor -> metalness (glTF's
+//   defaults, 1 and 1, where the file gives none: a glTF material that says nothing is a rough
+//   metal), dielectric F0 (specular) 0.04, glTF's, times KHR_materials_specular's
+//   specularFactor where present (its specularColorFactor is ignored). Factors outside [0, 1] are
+//   refused (validate_scene). Textures are not decoded (the base colour, metallic-roughness and
+//   specular textures are ignored; the factors are used alone). Primitives without a material
+//   get the default material (kDefaultMaterialName, albedo 0.8, roughness 1, no specular lobe).
 // - Accessors and buffer views are bounds-checked here (a malformed file must not crash).
 // - tinygltf's error and warning text goes into the Error when loading fails.
 // - The scene gets set_mesh_file_defaults() (camera framing the bounds, dim sky and a sun).
@@ -201,6 +206,18 @@ public:
                 emission *= float(s.GetNumberAsDouble());
             }
             mat.emission = emission;
+            mat.roughness = float(m.pbrMetallicRoughness.roughnessFactor);
+            mat.metalness = float(m.pbrMetallicRoughness.metallicFactor);
+            mat.specular = 0.04f;
+            auto spec = m.extensions.find("KHR_materials_specular");
+            if (spec != m.extensions.end() && spec->second.IsObject() && spec->second.Has("specularFactor")) {
+                const tinygltf::Value& f = spec->second.Get("specularFactor");
+                if (!f.IsNumber()) {
+                    return make_error(path_ + ": material '" + mat.name +
+                                      "': KHR_materials_specular.specularFactor must be a number");
+                }
+                mat.specular *= float(f.GetNumberAsDouble());
+            }
             scene_.materials.push_back(mat);
         }
         return ok_status();
@@ -354,7 +371,8 @@ private:
 };
 
 bool ignorable_extension(const std::string& ext) {
-    // Extensions that only change appearance in ways this Lambertian, untextured model ignores.
+    // Extensions that only change appearance in ways this untextured model ignores (or reads
+    // itself: KHR_materials_emissive_strength, KHR_materials_specular).
     return ext.rfind("KHR_materials_", 0) == 0 || ext.rfind("KHR_texture_", 0) == 0 ||
            ext.rfind("EXT_texture_", 0) == 0 || ext == "KHR_lights_punctual";
 }

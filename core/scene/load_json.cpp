@@ -4,6 +4,9 @@
 //     "mesh": "town.glb",                      // required; .obj, .gltf or .glb, relative to this file
 //     "default_albedo": [0.7, 0.7, 0.7],       // albedo of the mesh's default material (faces
 //                                              // without a material); ignored if it has none
+//     "default_roughness": 0.5,                // roughness of the same default material, [0, 1]
+//     "materials": {"NAME": {"albedo": [r,g,b], "emission": [r,g,b], "roughness": 0.2,
+//                            "metalness": 0.0, "specular": 0.04}},
 //     "camera": {"eye": [x,y,z], "target": [x,y,z], "fov_y_deg": 50},
 //     "sun": {"direction": [x,y,z],            // towards the sun; normalised on load
 //             "irradiance": [r,g,b], "angular_diameter_deg": 0.53},
@@ -19,6 +22,15 @@
 // "point_lights" replaces the (empty) list of the mesh file. "params" values (numbers, booleans,
 // strings) are kept as text in file order: strings as written, booleans as true/false, numbers
 // as nlohmann's dump() prints them (the shortest text that reads back to the same double).
+//
+// Materials: "default_albedo" and "default_roughness" touch only the mesh's default material
+// (kDefaultMaterialName, which faces without a material get), never the file's own materials,
+// whose roughness their file gives (MTL Pr or Ns, glTF roughnessFactor): override those by name
+// in "materials". Each "materials" entry names a material of the mesh file ("(default)" is the
+// default material's name where it has one) and sets any of albedo ([0, 1] per channel),
+// emission (>= 0), roughness, metalness and specular (the dielectric F0), each in [0, 1]; what it
+// leaves out keeps the file's value. "materials" is applied after the default_* keys, so it wins for
+// "(default)". A name the mesh file does not define is an error that lists the names it does.
 //
 // Unknown and duplicate keys are errors (typos must not pass silently), as are wrong types and
 // out-of-range values; every error names the file and the key path, and parse errors give
@@ -128,14 +140,29 @@ public:
         return v;
     }
 
+    float unit_number(const Json& j, const std::string& key) const {
+        const float v = number(j, key);
+        if (v < 0.0f || v > 1.0f) fail("'" + key + "' must be in [0, 1], got " + j.dump());
+        return v;
+    }
+
 private:
     std::string file_;
+};
+
+// One entry of "materials": what it overrides of the named material.
+struct MaterialOverride {
+    std::string name;
+    std::optional<glm::vec3> albedo, emission;
+    std::optional<float> roughness, metalness, specular;
 };
 
 // Everything the JSON asks for, read and checked before the mesh is loaded.
 struct Overrides {
     std::string mesh;
     std::optional<glm::vec3> default_albedo;
+    std::optional<float> default_roughness;
+    std::vector<MaterialOverride> materials;
     std::optional<glm::vec3> eye, target;
     std::optional<float> fov;
     std::optional<glm::vec3> sun_direction, sun_irradiance;
@@ -148,7 +175,8 @@ struct Overrides {
 Overrides read_overrides(const Reader& r, const Json& root) {
     Overrides o;
     if (!root.is_object()) r.fail("the top level must be an object, got " + describe(root));
-    r.check_keys(root, "", {"mesh", "default_albedo", "camera", "sun", "sky", "point_lights", "params"});
+    r.check_keys(root, "", {"mesh", "default_albedo", "default_roughness", "materials", "camera", "sun", "sky",
+                            "point_lights", "params"});
 
     if (!root.contains("mesh")) r.fail("missing required key 'mesh' (the .obj, .gltf or .glb file to load)");
     if (!root["mesh"].is_string()) r.fail("'mesh' must be a string, got " + describe(root["mesh"]));
@@ -156,6 +184,25 @@ Overrides read_overrides(const Reader& r, const Json& root) {
     if (o.mesh.empty()) r.fail("'mesh' must not be empty");
 
     if (root.contains("default_albedo")) o.default_albedo = r.unit_range(root["default_albedo"], "default_albedo");
+    if (root.contains("default_roughness")) {
+        o.default_roughness = r.unit_number(root["default_roughness"], "default_roughness");
+    }
+    if (root.contains("materials")) {
+        const Json& materials = r.object(root["materials"], "materials");
+        for (auto it = materials.begin(); it != materials.end(); ++it) {
+            const std::string key = "materials." + it.key();
+            const Json& m = r.object(it.value(), key);
+            r.check_keys(m, key + ".", {"albedo", "emission", "roughness", "metalness", "specular"});
+            MaterialOverride mo;
+            mo.name = it.key();
+            if (m.contains("albedo")) mo.albedo = r.unit_range(m["albedo"], key + ".albedo");
+            if (m.contains("emission")) mo.emission = r.non_negative(m["emission"], key + ".emission");
+            if (m.contains("roughness")) mo.roughness = r.unit_number(m["roughness"], key + ".roughness");
+            if (m.contains("metalness")) mo.metalness = r.unit_number(m["metalness"], key + ".metalness");
+            if (m.contains("specular")) mo.specular = r.unit_number(m["specular"], key + ".specular");
+            o.materials.push_back(std::move(mo));
+        }
+    }
 
     if (root.contains("camera")) {
         const Json& cam = r.object(root["camera"], "camera");
@@ -330,10 +377,25 @@ Result<Scene> load_json_impl(const std::string& path) {
     Scene scene = std::move(loaded.value());
     scene.name = path;
 
-    if (o.default_albedo) {
-        for (Material& m : scene.materials) {
-            if (m.name == kDefaultMaterialName) m.albedo = *o.default_albedo;
+    for (Material& m : scene.materials) {
+        if (m.name != kDefaultMaterialName) continue;
+        if (o.default_albedo) m.albedo = *o.default_albedo;
+        if (o.default_roughness) m.roughness = *o.default_roughness;
+    }
+    for (const MaterialOverride& mo : o.materials) {
+        auto found = std::find_if(scene.materials.begin(), scene.materials.end(),
+                                  [&](const Material& m) { return m.name == mo.name; });
+        if (found == scene.materials.end()) {
+            std::string list;
+            for (const Material& m : scene.materials) list += (list.empty() ? "'" : ", '") + m.name + "'";
+            return make_error(path + ": 'materials." + mo.name + "': the mesh file '" + o.mesh +
+                              "' has no material '" + mo.name + "' (its materials: " + list + ")");
         }
+        if (mo.albedo) found->albedo = *mo.albedo;
+        if (mo.emission) found->emission = *mo.emission;
+        if (mo.roughness) found->roughness = *mo.roughness;
+        if (mo.metalness) found->metalness = *mo.metalness;
+        if (mo.specular) found->specular = *mo.specular;
     }
     if (o.eye) scene.camera.eye = *o.eye;
     if (o.target) scene.camera.target = *o.target;

@@ -2,7 +2,14 @@
 //
 // - Materials are keyed on `usemtl` (tinyobjloader's per-face material ids), never on `g`/`o`
 //   groups: many files (McGuire's Cornell box among them) put faces in the "wrong" group.
-//   Kd -> albedo, Ke -> emission; everything else in the MTL is ignored (Lambertian model).
+//   Kd -> albedo, Ke -> emission, and the specular terms (docs/pipeline-decisions.md, "The
+//   material model"): `Pr` -> roughness and `Pm` -> metalness (the PBR extension, tinyobjloader's
+//   `roughness` and `metallic`); without `Pr`, roughness from the Blinn-Phong exponent `Ns`:
+//   alpha = sqrt(2 / (Ns + 2)), roughness = sqrt(alpha), Ns clamped to >= 0 (neither: roughness
+//   1); `Ks` -> dielectric F0 = clamp(max(Ks), 0, 1) * 0.08 (Blender writes its Principled
+//   "Specular" slider, 0.5 for F0 0.04, as Ks), so Ks 0 or none is no specular lobe. Pr or Pm
+//   outside [0, 1] is refused (validate_scene). Everything else in the MTL (textures, Ka, d,
+//   illum, ...) is ignored.
 //   Faces before any `usemtl` get the default material (kDefaultMaterialName, albedo 0.8).
 //   A `usemtl` naming a material no library defines is an error, as is an `mtllib` that
 //   cannot be found (typos must not silently render grey).
@@ -18,8 +25,10 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -201,6 +210,45 @@ Status prescan_obj(const std::string& path, const std::string& text, PreScan& sc
     return ok_status();
 }
 
+// tinyobjloader gives Pr and Ns defaults (0 and 1) when a material has no such line, so which
+// materials set them is read from the libraries here, by material name as tinyobjloader takes it
+// (the rest of the `newmtl` line, trailing blanks trimmed).
+struct MtlKeys {
+    std::set<std::string> with_pr, with_ns;
+};
+
+void scan_mtl(const std::filesystem::path& file, MtlKeys& keys) {
+    std::ifstream in(file, std::ios::binary);
+    std::string line, current;
+    bool named = false;
+    while (std::getline(in, line)) {
+        const size_t end = line.find_last_not_of(" \t\r\n");
+        line.erase(end == std::string::npos ? 0 : end + 1);
+        const size_t start = line.find_first_not_of(" \t");
+        if (start == std::string::npos) continue;
+        const std::string body = line.substr(start);
+        auto key_is = [&](const char* key) {
+            const size_t n = std::strlen(key);
+            return body.compare(0, n, key) == 0 && body.size() > n && (body[n] == ' ' || body[n] == '\t');
+        };
+        if (key_is("newmtl")) {
+            current = body.substr(7);
+            named = true;
+        } else if (named && key_is("Pr")) {
+            keys.with_pr.insert(current);
+        } else if (named && key_is("Ns")) {
+            keys.with_ns.insert(current);
+        }
+    }
+}
+
+// Perceptual roughness of a Blinn-Phong exponent: the Beckmann-equivalent alpha sqrt(2 / (Ns + 2))
+// (Walter et al. 2007's correspondence, which GGX shares near the peak), roughness = sqrt(alpha).
+float roughness_from_ns(float ns) {
+    const float alpha = std::sqrt(2.0f / (std::max(ns, 0.0f) + 2.0f));
+    return std::clamp(std::sqrt(alpha), 0.0f, 1.0f);
+}
+
 std::string unique_name(std::string name, std::set<std::string>& used) {
     if (name == kDefaultMaterialName) name += "-file";
     std::string candidate = name;
@@ -226,12 +274,18 @@ Result<Scene> load_obj_impl(const std::string& path) {
     if (scan.faces == 0) return make_error(path + ": no faces (an OBJ scene needs at least one 'f' line)");
 
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    MtlKeys mtl_keys;
     for (const auto& [names, line] : scan.mtllibs) {
         if (names.empty()) {
             return make_error(path + ":" + std::to_string(line) + ": mtllib without a file name");
         }
         bool found = false;
-        for (const std::string& n : names) found = found || std::filesystem::exists(dir / n, ec);
+        for (const std::string& n : names) {
+            if (std::filesystem::exists(dir / n, ec)) {
+                found = true;
+                scan_mtl(dir / n, mtl_keys);
+            }
+        }
         if (!found) {
             std::string list;
             for (const std::string& n : names) list += (list.empty() ? "" : ", ") + (dir / n).string();
@@ -271,6 +325,14 @@ Result<Scene> load_obj_impl(const std::string& path) {
         mat.name = unique_name(m.name.empty() ? std::string("material") : m.name, used_names);
         mat.albedo = glm::vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
         mat.emission = glm::vec3(m.emission[0], m.emission[1], m.emission[2]);
+        if (mtl_keys.with_pr.count(m.name)) {
+            mat.roughness = m.roughness;
+        } else if (mtl_keys.with_ns.count(m.name)) {
+            mat.roughness = roughness_from_ns(m.shininess);
+        }
+        mat.metalness = m.metallic;
+        const float ks = std::max({m.specular[0], m.specular[1], m.specular[2]});
+        mat.specular = std::clamp(ks, 0.0f, 1.0f) * 0.08f;
         scene.materials.push_back(mat);
     }
     for (const auto& [name, line] : scan.usemtl) {

@@ -12,7 +12,8 @@ namespace cs {
 namespace {
 
 constexpr const char* kAccepted =
-    "accepted: 'demo', 'cornell', 'probe:NAME' (e.g. probe:area-light), or a file ending in .obj, .gltf, .glb or .json";
+    "accepted: 'demo', 'cornell', 'cornell-mirror', 'probe:NAME' (e.g. probe:area-light), or a file ending in .obj, "
+    ".gltf, .glb or .json";
 
 std::string lower_extension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -23,9 +24,19 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace
 
+bool is_builtin_scene_name(const std::string& name) {
+    return name == "demo" || name == "cornell" || name == "cornell-mirror";
+}
+
+Result<Scene> make_builtin_scene(const std::string& name) {
+    if (name == "demo") return make_demo_scene();
+    if (name == "cornell") return make_cornell_scene();
+    if (name == "cornell-mirror") return make_cornell_mirror_scene();
+    return make_error("'" + name + "' is not a built-in scene (built-in: 'demo', 'cornell', 'cornell-mirror')");
+}
+
 Result<Scene> load_scene(const std::string& name_or_path) {
-    if (name_or_path == "demo") return make_demo_scene();
-    if (name_or_path == "cornell") return make_cornell_scene();
+    if (is_builtin_scene_name(name_or_path)) return make_builtin_scene(name_or_path);
     if (is_probe_scene_name(name_or_path)) {
         auto probe = make_probe_scene(name_or_path);
         if (!probe) return probe.error();

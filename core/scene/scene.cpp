@@ -173,6 +173,15 @@ Status validate_scene(const Scene& scene, const std::string& source) {
         if (!non_negative(m.emission)) {
             return make_error(where + ": emission " + vec_text(m.emission) + " is negative");
         }
+        const std::pair<const char*, float> unit_fields[] = {
+            {"roughness", m.roughness}, {"metalness", m.metalness}, {"specular", m.specular}};
+        for (const auto& [field, value] : unit_fields) {
+            if (!(value >= 0.0f && value <= 1.0f)) {  // NaN fails both
+                std::ostringstream os;
+                os << value;
+                return make_error(where + ": " + field + " " + os.str() + " is outside [0, 1]");
+            }
+        }
     }
 
     const size_t material_count = scene.materials.size();

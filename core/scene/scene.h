@@ -21,10 +21,19 @@
 
 namespace cs {
 
+// The material model (docs/pipeline-decisions.md, "The material model"): a Lambertian diffuse
+// lobe of `albedo` plus a GGX specular lobe. The light transport today uses the diffuse lobe
+// alone; the specular fields reach the G-buffer's `material` attachment for P24.
 struct Material {
     std::string name;
-    glm::vec3 albedo{0.8f};    // diffuse reflectance, [0,1] per channel
+    glm::vec3 albedo{0.8f};    // diffuse reflectance, [0,1] per channel (a metal's F0 where metalness 1)
     glm::vec3 emission{0.0f};  // emitted radiance
+    float roughness = 1.0f;    // perceptual roughness, [0,1]; GGX alpha = roughness^2
+    float metalness = 0.0f;    // [0,1]; F0 = mix(vec3(specular), albedo, metalness)
+    // Dielectric reflectance at normal incidence (F0), [0,1]; 0.04 for plastic or glass. The
+    // default 0 means no specular lobe: a material that says nothing is Lambertian, as every
+    // scene was before the specular terms (and as the Embree reference still is).
+    float specular = 0.0f;
 };
 
 struct Vertex {
@@ -116,7 +125,7 @@ struct Aabb {
 };
 
 struct Scene {
-    std::string name;  // "demo", "cornell", or the file's path
+    std::string name;  // "demo", "cornell", "cornell-mirror", a probe's name, or the file's path
     std::vector<Material> materials;
     std::vector<Mesh> meshes;
     std::vector<Capsule> capsules;
@@ -138,11 +147,19 @@ struct Scene {
 //            characters and two moving objects.
 //   cornell: the Cornell box from Cornell's published measurements (millimetres converted to
 //            metres), lit only by its emissive ceiling light.
+//   cornell-mirror: the same box with the tall block a mirror (material "mirror": albedo 0.95,
+//            metalness 1, roughness 0.02); the walls, the short block and the light unchanged.
 Scene make_demo_scene();
 Scene make_cornell_scene();
+Scene make_cornell_mirror_scene();
 
-// Loads a scene by name or path: "demo", "cornell", or a file ending in .obj, .gltf, .glb or
-// .json. Errors name the file and, where known, the line or byte offset and what was wrong.
+// The built-in scene names (besides the probes, probe_scenes.h): "demo", "cornell",
+// "cornell-mirror". make_builtin_scene(name) makes one; for other names it returns an error.
+bool is_builtin_scene_name(const std::string& name);
+Result<Scene> make_builtin_scene(const std::string& name);
+
+// Loads a scene by name or path: "demo", "cornell", "cornell-mirror", a probe scene, or a file
+// ending in .obj, .gltf, .glb or .json. Errors name the file and, where known, the line or byte offset and what was wrong.
 Result<Scene> load_scene(const std::string& name_or_path);
 
 Result<Scene> load_obj_scene(const std::string& path);

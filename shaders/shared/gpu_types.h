@@ -22,9 +22,11 @@ struct FrameConstants {
     vec4 tonemap;         // x: exposure (linear multiplier), y: operator id (TONEMAP_*), zw: unused
 };
 
+// One per cs::Material (core/scene/scene.h states the model and the ranges).
 struct GpuMaterial {
-    vec4 albedo;    // rgb: diffuse reflectance; a: unused
+    vec4 albedo;    // rgb: diffuse reflectance; a: perceptual roughness [0,1] (GGX alpha = a^2)
     vec4 emission;  // rgb: emitted radiance; a: unused
+    vec4 specular;  // x: metalness [0,1]; y: dielectric F0 [0,1] (0: no specular lobe); zw: unused
 };
 
 struct GpuPointLight {
@@ -105,7 +107,7 @@ CS_GPU_ASSERT_OFFSET(FrameConstants, inv_view_proj, 192);
 CS_GPU_ASSERT_OFFSET(FrameConstants, camera_position, 256);
 CS_GPU_ASSERT_OFFSET(FrameConstants, frame_info, 320);
 CS_GPU_ASSERT_OFFSET(FrameConstants, tonemap, 336);
-CS_GPU_ASSERT_SIZE(GpuMaterial, 32);
+CS_GPU_ASSERT_SIZE(GpuMaterial, 48);
 CS_GPU_ASSERT_SIZE(GpuPointLight, 32);
 CS_GPU_ASSERT_SIZE(DrawConstants, 64);
 CS_GPU_ASSERT_SIZE(GpuEmitterCluster, 48);

@@ -82,6 +82,55 @@ TEST_F(GBufferTest, CornellHoldsTheWallsAlbedoNormalAndDepth) {
     EXPECT_NEAR(max_emission, 17.0f, 0.02f);
 }
 
+// The material attachment (RGBA8: roughness, metalness, dielectric F0, 1 where geometry) of two
+// quads of known terms in the plane z = 0, side by side (x in [-2, 0] and [0, 2], y in [-1, 1]),
+// seen from (0, 0, 5) with a 60 degree field: the view spans +-2.89 m at z = 0, so the quads
+// fill the middle rows and the top and bottom rows are empty. Tolerance: the 8-bit
+// quantisation, 1/255 (rounding gives at most half of it).
+TEST_F(GBufferTest, MaterialAttachmentHoldsRoughnessMetalnessAndF0) {
+    Scene s;
+    s.name = "test-two-materials";
+    s.materials = {{"brushed", glm::vec3(0.9f, 0.6f, 0.3f), glm::vec3(0.0f)}, {"plastic", glm::vec3(0.2f), glm::vec3(0.0f)}};
+    s.materials[0].roughness = 0.25f, s.materials[0].metalness = 0.75f, s.materials[0].specular = 0.04f;
+    s.materials[1].roughness = 0.8f, s.materials[1].metalness = 0.0f, s.materials[1].specular = 0.5f;
+    Mesh m;
+    m.name = "quads";
+    for (uint32_t q = 0; q < 2; ++q) {
+        const float x0 = q == 0 ? -2.0f : 0.0f, x1 = x0 + 2.0f;
+        const uint32_t base = uint32_t(m.vertices.size());
+        for (glm::vec2 c : {glm::vec2(x0, -1), glm::vec2(x1, -1), glm::vec2(x1, 1), glm::vec2(x0, 1)})
+            m.vertices.push_back({glm::vec3(c, 0.0f), glm::vec3(0, 0, 1), q});
+        m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+    s.meshes.push_back(m);
+    s.camera.eye = {0, 0, 5};
+    s.camera.target = {0, 0, 0};
+    s.camera.fov_y_deg = 60;
+    ParamRegistry params;
+    auto r = render(s, 64, 64, params);
+    const ImageSnapshot material = snapshot_image(r->gbuffer().material);
+    ASSERT_EQ(r->gbuffer().material.desc().format, VK_FORMAT_R8G8B8A8_UNORM);
+    const float tol = 1.0f / 255.0f;
+    // Image-left is -x (camera looks along -z, up +y): "brushed" at x = 20, "plastic" at x = 44.
+    for (uint32_t y : {26u, 32u, 38u}) {
+        EXPECT_NEAR(material.at(20, y, 0), 0.25f, tol) << "brushed roughness";
+        EXPECT_NEAR(material.at(20, y, 1), 0.75f, tol) << "brushed metalness";
+        EXPECT_NEAR(material.at(20, y, 2), 0.04f, tol) << "brushed F0";
+        EXPECT_EQ(material.at(20, y, 3), 1.0f) << "geometry";
+        EXPECT_NEAR(material.at(44, y, 0), 0.8f, tol) << "plastic roughness";
+        EXPECT_NEAR(material.at(44, y, 1), 0.0f, tol) << "plastic metalness";
+        EXPECT_NEAR(material.at(44, y, 2), 0.5f, tol) << "plastic F0";
+        EXPECT_EQ(material.at(44, y, 3), 1.0f) << "geometry";
+    }
+    // Rows 0..4 see no geometry: all cleared to 0.
+    for (uint32_t x = 0; x < 64; x += 7)
+        for (int c = 0; c < 4; ++c) EXPECT_EQ(material.at(x, 2, c), 0.0f) << x << " channel " << c;
+    // The albedo attachment keeps the whole albedo (the metal's too).
+    const ImageSnapshot albedo = snapshot_image(r->gbuffer().albedo);
+    expect_near(pixel_rgb(albedo, 20, 32), {0.9f, 0.6f, 0.3f}, 2e-3f, "brushed albedo");
+    expect_near(pixel_rgb(albedo, 44, 32), glm::vec3(0.2f), 2e-3f, "plastic albedo");
+}
+
 // A square of side 20 m in the plane z = 0 facing +z, albedo 0.5, seen from (0, 0, 5).
 Scene plane_scene() {
     Scene s;

@@ -54,6 +54,7 @@ TEST_F(StructLayoutTest, GlslAndCppAgreeOnEveryField) {
     expect_vec(p.frame.tonemap, 550, "tonemap");
     expect_vec(p.material.albedo, 600, "material.albedo");
     expect_vec(p.material.emission, 610, "material.emission");
+    expect_vec(p.material.specular, 620, "material.specular");
     expect_vec(p.light.position_radius, 700, "light.position_radius");
     expect_vec(p.light.intensity, 710, "light.intensity");
     expect_mat(p.draw.model, 800, "draw.model");

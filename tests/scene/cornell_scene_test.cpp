@@ -167,6 +167,48 @@ TEST(CornellSceneTest, WindingAgreesWithNormals) {
     }
 }
 
+// The published walls and blocks are diffuse: no specular lobe anywhere in "cornell".
+TEST(CornellSceneTest, PublishedMaterialsHaveNoSpecularLobe) {
+    for (const Material& m : cornell().materials) {
+        EXPECT_EQ(m.specular, 0.0f) << m.name;
+        EXPECT_EQ(m.metalness, 0.0f) << m.name;
+        EXPECT_EQ(m.roughness, 1.0f) << m.name;
+    }
+}
+
+// "cornell-mirror": the same box, bit for bit, but the tall block's faces use one more material,
+// a silver-ish mirror (albedo 0.95, metalness 1, roughness 0.02).
+TEST(CornellSceneTest, MirrorVariantMakesOnlyTheTallBlockAMirror) {
+    const Scene mirror = make_cornell_mirror_scene();
+    EXPECT_EQ(mirror.name, "cornell-mirror");
+    ASSERT_EQ(mirror.materials.size(), cornell().materials.size() + 1);
+    for (size_t i = 0; i < cornell().materials.size(); ++i) {
+        EXPECT_EQ(mirror.materials[i].name, cornell().materials[i].name);
+        EXPECT_EQ(mirror.materials[i].albedo, cornell().materials[i].albedo);
+        EXPECT_EQ(mirror.materials[i].specular, 0.0f);
+    }
+    const Material& m = mirror.materials.back();
+    EXPECT_EQ(m.name, "mirror");
+    EXPECT_EQ(m.albedo, glm::vec3(0.95f));
+    EXPECT_EQ(m.metalness, 1.0f);
+    EXPECT_EQ(m.roughness, 0.02f);
+    ASSERT_EQ(mirror.meshes.size(), cornell().meshes.size());
+    for (size_t i = 0; i < mirror.meshes.size(); ++i) {
+        const Mesh& a = cornell().meshes[i];
+        const Mesh& b = mirror.meshes[i];
+        ASSERT_EQ(a.name, b.name);
+        ASSERT_EQ(a.vertices.size(), b.vertices.size());
+        EXPECT_EQ(a.indices, b.indices);
+        for (size_t v = 0; v < a.vertices.size(); ++v) {
+            EXPECT_EQ(a.vertices[v].position, b.vertices[v].position);
+            const uint32_t want = a.name == "tall-block" ? uint32_t(mirror.materials.size() - 1) : a.vertices[v].material;
+            EXPECT_EQ(b.vertices[v].material, want) << a.name;
+        }
+    }
+    EXPECT_EQ(mirror.params, cornell().params);
+    EXPECT_TRUE(validate_scene(mirror, "cornell-mirror").ok());
+}
+
 TEST(CornellSceneTest, IsDeterministic) {
     const Scene a = make_cornell_scene();
     const Scene b = make_cornell_scene();

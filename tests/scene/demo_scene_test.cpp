@@ -179,6 +179,34 @@ TEST(DemoSceneTest, NamesAreUniqueAndColoursVaried) {
     EXPECT_LT(house_materials.size(), 2 * house_count);
 }
 
+// P24's material: some glossy surfaces, a metal and rough ones, all with valid terms.
+TEST(DemoSceneTest, HasGlossyMetalAndRoughMaterials) {
+    const Scene& s = demo();
+    auto find = [&](const std::string& name) -> const Material* {
+        for (const Material& m : s.materials)
+            if (m.name == name) return &m;
+        return nullptr;
+    };
+    const Material* cobble = find("cobble");
+    ASSERT_NE(cobble, nullptr);
+    EXPECT_EQ(cobble->roughness, 0.15f);
+    EXPECT_EQ(cobble->specular, 0.04f);
+    EXPECT_EQ(cobble->metalness, 0.0f);
+    const Material* block = find("float-block");
+    ASSERT_NE(block, nullptr);
+    EXPECT_EQ(block->metalness, 1.0f);
+    EXPECT_EQ(block->roughness, 0.3f);
+    int glossy = 0, rough = 0, lambertian = 0;
+    for (const Material& m : s.materials) {
+        if (m.roughness <= 0.3f) ++glossy;
+        if (m.roughness >= 0.8f) ++rough;
+        if (m.specular == 0.0f && m.metalness == 0.0f) ++lambertian;
+    }
+    EXPECT_GE(glossy, 2);
+    EXPECT_GE(rough, 5);
+    EXPECT_GE(lambertian, 1);
+}
+
 TEST(DemoSceneTest, WindingAgreesWithNormals) {
     for (const Mesh& m : demo().meshes) {
         for (size_t t = 0; t < m.indices.size(); t += 3) {

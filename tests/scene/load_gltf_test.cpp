@@ -284,6 +284,66 @@ TEST(LoadGltfTest, BadContentIsAnErrorNotACrash) {
     }
 }
 
+const Material* find_material(const Scene& s, const std::string& name) {
+    for (const Material& m : s.materials)
+        if (m.name == name) return &m;
+    return nullptr;
+}
+
+// pbrMetallicRoughness: the fixture gives no roughnessFactor or metallicFactor, so glTF's
+// defaults (1, 1) apply; specular is glTF's dielectric F0 0.04. The default material (the
+// triangle) keeps the scene model's defaults: no specular lobe.
+TEST(LoadGltfTest, MetallicRoughnessFactorsAndDefaults) {
+    TempDir dir;
+    auto plain = load_gltf_scene(data("quad.gltf"));
+    ASSERT_TRUE(plain.ok()) << plain.error().message;
+    const Material* red = find_material(*plain, "glowing-red");
+    ASSERT_NE(red, nullptr);
+    EXPECT_EQ(red->roughness, 1.0f);
+    EXPECT_EQ(red->metalness, 1.0f);
+    EXPECT_NEAR(red->specular, 0.04f, 1e-7f);
+    const Material* grey = find_material(*plain, kDefaultMaterialName);
+    ASSERT_NE(grey, nullptr);
+    EXPECT_EQ(grey->roughness, 1.0f);
+    EXPECT_EQ(grey->metalness, 0.0f);
+    EXPECT_EQ(grey->specular, 0.0f);
+
+    auto set = load_edited(dir, [](json& j) {
+        j["materials"][0]["pbrMetallicRoughness"]["roughnessFactor"] = 0.25;
+        j["materials"][0]["pbrMetallicRoughness"]["metallicFactor"] = 0.0;
+        j["materials"][0]["extensions"]["KHR_materials_specular"] = {{"specularFactor", 0.5}};
+    });
+    ASSERT_TRUE(set.ok()) << set.error().message;
+    red = find_material(*set, "glowing-red");
+    ASSERT_NE(red, nullptr);
+    EXPECT_EQ(red->roughness, 0.25f);
+    EXPECT_EQ(red->metalness, 0.0f);
+    EXPECT_NEAR(red->specular, 0.02f, 1e-7f);  // 0.04 x specularFactor 0.5
+}
+
+TEST(LoadGltfTest, FactorsOutsideZeroToOneAreRefusedNamingTheMaterial) {
+    TempDir dir;
+    struct Case {
+        std::function<void(json&)> edit;
+        std::string expect;
+    } cases[] = {
+        {[](json& j) { j["materials"][0]["pbrMetallicRoughness"]["roughnessFactor"] = 1.5; }, "roughness 1.5"},
+        {[](json& j) { j["materials"][0]["pbrMetallicRoughness"]["metallicFactor"] = -1; }, "metalness -1"},
+        {[](json& j) { j["materials"][0]["extensions"]["KHR_materials_specular"] = {{"specularFactor", 40}}; },
+         "specular 1.6"},
+        {[](json& j) { j["materials"][0]["extensions"]["KHR_materials_specular"] = {{"specularFactor", "high"}}; },
+         "specularFactor must be a number"},
+    };
+    for (const Case& c : cases) {
+        std::string path;
+        auto r = load_edited(dir, c.edit, &path);
+        ASSERT_FALSE(r.ok()) << c.expect;
+        EXPECT_TRUE(contains(r.error().message, path)) << r.error().message;
+        EXPECT_TRUE(contains(r.error().message, "material 'glowing-red'")) << r.error().message;
+        EXPECT_TRUE(contains(r.error().message, c.expect)) << r.error().message;
+    }
+}
+
 TEST(LoadGltfTest, MirroringTransformKeepsWindingAndNormalsConsistent) {
     TempDir dir;
     auto r = load_edited(dir, [](json& j) { j["nodes"][2]["matrix"] = {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; });

@@ -55,17 +55,31 @@ TEST(LoadJsonTest, FullFileSetsEveryKey) {
     EXPECT_EQ(s.name, path);
     // "mesh": "../box.obj", relative to the JSON file's directory.
     EXPECT_EQ(s.triangle_count(), 12u);
-    // "default_albedo" replaced the default material's albedo only.
-    bool saw_default = false;
+    // "default_albedo" and "default_roughness" replaced the default material's only; "materials"
+    // set what each entry names and left the rest as box.mtl gives it.
+    int seen = 0;
     for (const Material& m : s.materials) {
         if (m.name == kDefaultMaterialName) {
-            saw_default = true;
+            ++seen;
             expect_near(m.albedo, {0.5f, 0.6f, 0.7f});
+            EXPECT_FLOAT_EQ(m.roughness, 0.3f);
+            EXPECT_EQ(m.specular, 0.0f);
         } else if (m.name == "white") {
+            ++seen;
             expect_near(m.albedo, glm::vec3(0.7f));
+            EXPECT_FLOAT_EQ(m.roughness, 0.2f);  // not box.mtl's Ns 10 (0.639), nor default_roughness
+            EXPECT_FLOAT_EQ(m.specular, 0.04f);
+            EXPECT_EQ(m.metalness, 0.0f);
+        } else if (m.name == "glow") {
+            ++seen;
+            expect_near(m.albedo, {0.1f, 0.2f, 0.3f});
+            expect_near(m.emission, {5, 6, 7});
+            EXPECT_EQ(m.metalness, 1.0f);
+            EXPECT_EQ(m.roughness, 1.0f);  // box.mtl's glow has no Ns or Pr
+            EXPECT_EQ(m.specular, 0.0f);
         }
     }
-    EXPECT_TRUE(saw_default);
+    EXPECT_EQ(seen, 3);
     expect_near(s.camera.eye, {3, 2, 5});
     expect_near(s.camera.target, {0.5f, 0.5f, 0.5f});
     EXPECT_FLOAT_EQ(s.camera.fov_y_deg, 45.0f);
@@ -138,7 +152,8 @@ TEST(LoadJsonTest, UnknownKeyIsAnError) {
     auto r = load_json_scene(path);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().message,
-              path + ": unknown key 'camra' (known: mesh, default_albedo, camera, sun, sky, point_lights, params)");
+              path + ": unknown key 'camra' (known: mesh, default_albedo, default_roughness, materials, camera, sun, sky, "
+                     "point_lights, params)");
 }
 
 TEST(LoadJsonTest, WrongTypeNamesTheKeyPath) {
@@ -198,6 +213,21 @@ TEST(LoadJsonTest, OtherBadInputs) {
          "'point_lights[0].position[1]' must be a number, got an array of 1"},
         {"{" + mesh + ", \"default_albedo\": [1.2, 0.5, 0.5]}", "'default_albedo' must be in [0, 1]"},
         {"{" + mesh + ", \"default_albedo\": [-0.1, 0.5, 0.5]}", "'default_albedo' must be in [0, 1]"},
+        {"{" + mesh + ", \"default_roughness\": 1.5}", "'default_roughness' must be in [0, 1], got 1.5"},
+        {"{" + mesh + ", \"default_roughness\": \"low\"}", "'default_roughness' must be a number, got a string"},
+        {"{" + mesh + ", \"materials\": [1]}", "'materials' must be an object, got an array of 1"},
+        {"{" + mesh + ", \"materials\": {\"white\": 0.5}}", "'materials.white' must be an object, got a number"},
+        {"{" + mesh + ", \"materials\": {\"white\": {\"roughness\": -0.1}}}",
+         "'materials.white.roughness' must be in [0, 1], got -0.1"},
+        {"{" + mesh + ", \"materials\": {\"white\": {\"metalness\": 2}}}", "'materials.white.metalness' must be in [0, 1], got 2"},
+        {"{" + mesh + ", \"materials\": {\"white\": {\"specular\": 1.01}}}", "'materials.white.specular' must be in [0, 1]"},
+        {"{" + mesh + ", \"materials\": {\"white\": {\"albedo\": [2, 0, 0]}}}", "'materials.white.albedo' must be in [0, 1]"},
+        {"{" + mesh + ", \"materials\": {\"white\": {\"emission\": [-1, 0, 0]}}}",
+         "'materials.white.emission' must not be negative"},
+        {"{" + mesh + ", \"materials\": {\"white\": {\"gloss\": 1}}}",
+         "unknown key 'materials.white.gloss' (known: albedo, emission, roughness, metalness, specular)"},
+        {"{" + mesh + ", \"materials\": {\"whit\": {\"roughness\": 0.5}}}",
+         "'materials.whit': the mesh file '" + data("box.obj") + "' has no material 'whit' (its materials: 'white', 'glow', '(default)')"},
         {"{" + mesh + ", \"point_lights\": {}}", "'point_lights' must be an array, got an object"},
         {"{" + mesh + ", \"point_lights\": [{\"intensity\": [1, 1, 1]}]}", "'point_lights[0]' needs a 'position'"},
         {"{" + mesh + ", \"point_lights\": [{\"position\": [0, 1, 0], \"intensity\": [1, -1, 1]}]}",

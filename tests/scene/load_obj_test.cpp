@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <unistd.h>
 
@@ -98,6 +100,68 @@ TEST(LoadObjTest, KdIsAlbedoKeIsEmissionAndDefaultIsGrey) {
         }
     }
     EXPECT_TRUE(saw_white && saw_glow && saw_default);
+}
+
+// The specular terms (load_obj.cpp's header): box.mtl's "white" (Ks 0 0 0, Ns 10, no Pr) has no
+// specular lobe and the roughness of Ns 10, sqrt(sqrt(2 / 12)) = 0.6389; "glow" (no Ns, Pr or
+// Ks) and the default material keep the defaults (roughness 1, metalness 0, specular 0).
+TEST(LoadObjTest, CornellLikeMtlHasNoSpecularAndRoughnessFromNs) {
+    auto r = load_obj_scene(data("box.obj"));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    int seen = 0;
+    for (const Material& m : r->materials) {
+        EXPECT_EQ(m.specular, 0.0f) << m.name;
+        EXPECT_EQ(m.metalness, 0.0f) << m.name;
+        if (m.name == "white") {
+            EXPECT_NEAR(m.roughness, std::sqrt(std::sqrt(2.0f / 12.0f)), 1e-6f);
+            EXPECT_NEAR(m.roughness, 0.6389f, 1e-4f);
+            ++seen;
+        } else {
+            EXPECT_EQ(m.roughness, 1.0f) << m.name;
+            ++seen;
+        }
+    }
+    EXPECT_EQ(seen, 3);
+}
+
+TEST(LoadObjTest, PrPmAndKsGiveRoughnessMetalnessAndF0) {
+    TempDir dir;
+    dir.write("pbr.mtl",
+              "newmtl plastic\nKd 0.5 0.5 0.5\nKs 0.5 0.5 0.5\nNs 900\nPr 0.25\n"  // Pr wins over Ns
+              "newmtl gold\nKd 1 0.78 0.34\nKs 0.2 0.9 0.1\nPm 1\nPr 0\n"        // max(Ks) = 0.9
+              "newmtl shiny\nKd 0.2 0.2 0.2\nKs 2 2 2\nNs 1000\n"                  // Ks clamped to 1
+              "newmtl dull\nKd 0.2 0.2 0.2\nNs 0\n");
+    std::string obj = "mtllib pbr.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (const char* m : {"plastic", "gold", "shiny", "dull"}) obj += std::string("usemtl ") + m + "\nf 1 2 3\n";
+    auto r = load_obj_scene(dir.write("pbr.obj", obj));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    std::map<std::string, Material> by_name;
+    for (const Material& m : r->materials) by_name[m.name] = m;
+    ASSERT_EQ(by_name.count("plastic") + by_name.count("gold") + by_name.count("shiny") + by_name.count("dull"), 4u);
+    EXPECT_EQ(by_name["plastic"].roughness, 0.25f);
+    EXPECT_EQ(by_name["plastic"].metalness, 0.0f);
+    EXPECT_NEAR(by_name["plastic"].specular, 0.04f, 1e-7f);  // Blender's Specular 0.5 = F0 0.04
+    EXPECT_EQ(by_name["gold"].roughness, 0.0f);              // Pr 0 is a mirror, not "no Pr"
+    EXPECT_EQ(by_name["gold"].metalness, 1.0f);
+    EXPECT_NEAR(by_name["gold"].specular, 0.9f * 0.08f, 1e-7f);
+    // Ns 1000: alpha = sqrt(2 / 1002) = 0.04468, roughness = 0.2114.
+    EXPECT_NEAR(by_name["shiny"].roughness, std::sqrt(std::sqrt(2.0f / 1002.0f)), 1e-6f);
+    EXPECT_NEAR(by_name["shiny"].specular, 0.08f, 1e-7f);
+    EXPECT_EQ(by_name["dull"].roughness, 1.0f);  // Ns 0: alpha 1
+    EXPECT_EQ(by_name["dull"].specular, 0.0f);   // no Ks
+}
+
+TEST(LoadObjTest, PrOrPmOutsideZeroToOneIsRefusedNamingTheMaterial) {
+    for (const char* line : {"Pr 1.5", "Pm -0.5"}) {
+        TempDir dir;
+        dir.write("bad.mtl", std::string("newmtl rough\nKd 0.5 0.5 0.5\n") + line + "\n");
+        const std::string path = dir.write("bad.obj", "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl rough\nf 1 2 3\n");
+        auto r = load_obj_scene(path);
+        ASSERT_FALSE(r.ok()) << line;
+        EXPECT_TRUE(contains(r.error().message, path)) << r.error().message;
+        EXPECT_TRUE(contains(r.error().message, "material 'rough'")) << r.error().message;
+        EXPECT_TRUE(contains(r.error().message, line[1] == 'r' ? "roughness 1.5" : "metalness -0.5")) << r.error().message;
+    }
 }
 
 TEST(LoadObjTest, FlatNormalsWithoutVn) {

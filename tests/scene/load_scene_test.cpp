@@ -42,6 +42,18 @@ TEST(LoadSceneTest, BuiltIns) {
     ASSERT_TRUE(cornell.ok()) << cornell.error().message;
     EXPECT_EQ(cornell->name, "cornell");
     EXPECT_EQ(cornell->triangle_count(), 32u);
+    auto mirror = load_scene("cornell-mirror");
+    ASSERT_TRUE(mirror.ok()) << mirror.error().message;
+    EXPECT_EQ(mirror->name, "cornell-mirror");
+    EXPECT_EQ(mirror->triangle_count(), 32u);
+    for (const char* name : {"demo", "cornell", "cornell-mirror"}) {
+        EXPECT_TRUE(is_builtin_scene_name(name)) << name;
+        auto made = make_builtin_scene(name);
+        ASSERT_TRUE(made.ok()) << name;
+        EXPECT_EQ(made->name, name);
+    }
+    EXPECT_FALSE(is_builtin_scene_name("probe:sun"));
+    EXPECT_FALSE(make_builtin_scene("cornel").ok());
 }
 
 TEST(LoadSceneTest, DispatchesOnExtension) {
@@ -67,7 +79,7 @@ TEST(LoadSceneTest, UnknownExtensionNamesPathAndListsAccepted) {
     const std::string& msg = s.error().message;
     EXPECT_TRUE(contains(msg, "town.fbx")) << msg;
     EXPECT_TRUE(contains(msg, ".fbx")) << msg;
-    for (const char* accepted : {"demo", "cornell", ".obj", ".gltf", ".glb", ".json"}) {
+    for (const char* accepted : {"demo", "'cornell'", "'cornell-mirror'", ".obj", ".gltf", ".glb", ".json"}) {
         EXPECT_TRUE(contains(msg, accepted)) << accepted << " not in: " << msg;
     }
     auto no_ext = load_scene("demoo");

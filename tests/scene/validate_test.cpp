@@ -45,6 +45,26 @@ TEST(ValidateTest, GoodSceneAndBuiltInsPass) {
     EXPECT_TRUE(demo.ok()) << demo.error().message;
     const Status cornell = validate_scene(make_cornell_scene(), "cornell");
     EXPECT_TRUE(cornell.ok()) << cornell.error().message;
+    const Status mirror = validate_scene(make_cornell_mirror_scene(), "cornell-mirror");
+    EXPECT_TRUE(mirror.ok()) << mirror.error().message;
+}
+
+// The specular terms are factors in [0, 1]; outside it, or NaN, the error names the material
+// and the field. The ends of the range pass.
+TEST(ValidateTest, RefusesSpecularTermsOutsideZeroToOne) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    expect_error([](Scene& s) { s.materials[0].roughness = 1.5f; }, {"material 'grey'", "roughness 1.5", "[0, 1]"});
+    expect_error([](Scene& s) { s.materials[0].roughness = -0.01f; }, {"material 'grey'", "roughness"});
+    expect_error([=](Scene& s) { s.materials[0].roughness = nan; }, {"material 'grey'", "roughness nan"});
+    expect_error([](Scene& s) { s.materials[0].metalness = 2.0f; }, {"material 'grey'", "metalness 2"});
+    expect_error([=](Scene& s) { s.materials[0].metalness = nan; }, {"material 'grey'", "metalness"});
+    expect_error([](Scene& s) { s.materials[0].specular = -1.0f; }, {"material 'grey'", "specular -1"});
+    expect_error([=](Scene& s) { s.materials[0].specular = nan; }, {"material 'grey'", "specular"});
+    Scene ends = good_scene();
+    ends.materials[0].roughness = 0.0f, ends.materials[0].metalness = 1.0f, ends.materials[0].specular = 1.0f;
+    EXPECT_TRUE(validate_scene(ends, "src").ok());
+    ends.materials[0].roughness = 1.0f, ends.materials[0].metalness = 0.0f, ends.materials[0].specular = 0.0f;
+    EXPECT_TRUE(validate_scene(ends, "src").ok());
 }
 
 TEST(ValidateTest, CatchesBrokenInvariants) {

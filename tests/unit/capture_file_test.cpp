@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <glm/gtc/packing.hpp>
@@ -74,7 +75,7 @@ CaptureFrame test_frame(uint32_t n) {
 }
 
 TEST(SceneCodec, RoundTripsBuiltInScenesExactly) {
-    for (const Scene& scene : {make_demo_scene(), make_cornell_scene()}) {
+    for (const Scene& scene : {make_demo_scene(), make_cornell_scene(), make_cornell_mirror_scene()}) {
         const std::vector<uint8_t> blob = encode_scene(scene);
         auto decoded = decode_scene(blob, "test");
         ASSERT_TRUE(decoded.ok()) << decoded.error().message;
@@ -82,6 +83,82 @@ TEST(SceneCodec, RoundTripsBuiltInScenesExactly) {
         EXPECT_EQ(decoded->triangle_count(), scene.triangle_count());
         EXPECT_EQ(decoded->capsules.size(), scene.capsules.size());
         EXPECT_EQ(decoded->params, scene.params);
+    }
+}
+
+// Layout 2 carries each material's roughness, metalness and specular F0, bit for bit.
+TEST(SceneCodec, RoundTripsTheSpecularTerms) {
+    Scene scene = make_cornell_mirror_scene();
+    scene.materials[0].roughness = 0.15f, scene.materials[0].metalness = 0.25f, scene.materials[0].specular = 0.04f;
+    const std::vector<uint8_t> blob = encode_scene(scene);
+    uint32_t version = 0;
+    std::memcpy(&version, blob.data(), 4);
+    EXPECT_EQ(version, 2u);
+    auto decoded = decode_scene(blob, "test");
+    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+    ASSERT_EQ(decoded->materials.size(), scene.materials.size());
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        EXPECT_EQ(decoded->materials[i].roughness, scene.materials[i].roughness) << i;
+        EXPECT_EQ(decoded->materials[i].metalness, scene.materials[i].metalness) << i;
+        EXPECT_EQ(decoded->materials[i].specular, scene.materials[i].specular) << i;
+    }
+    EXPECT_EQ(decoded->materials.back().name, "mirror");
+    EXPECT_EQ(decoded->materials.back().metalness, 1.0f);
+    EXPECT_EQ(decoded->materials.back().roughness, 0.02f);
+}
+
+// Layout 1 is what the code before the specular terms wrote: the committed sample captures hold
+// the hashes of the built-in scenes' layout-1 blobs, and this build's layout-1 encoding of the
+// same scenes must hash the same (the demo gained gloss, nothing else). A layout-1 blob decodes
+// with the default terms: Lambertian, as it was recorded.
+TEST(SceneCodec, LayoutOneIsThePreviousVersionAndDecodesWithDefaults) {
+    EXPECT_EQ(fnv1a_hex(encode_scene(make_cornell_scene(), 1)), "e6753fd4f0f2782c");  // samples/cornell-*.capture
+    EXPECT_EQ(fnv1a_hex(encode_scene(make_demo_scene(), 1)), "4d52852283709416");     // samples/demo-orbit.capture
+    const Scene demo = make_demo_scene();
+    const std::vector<uint8_t> old = encode_scene(demo, 1);
+    EXPECT_EQ(old.size() + 12 * demo.materials.size(), encode_scene(demo).size());
+    auto decoded = decode_scene(old, "old");
+    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+    ASSERT_EQ(decoded->materials.size(), demo.materials.size());
+    for (size_t i = 0; i < demo.materials.size(); ++i) {
+        const Material& m = decoded->materials[i];
+        EXPECT_EQ(m.name, demo.materials[i].name);
+        EXPECT_EQ(m.albedo, demo.materials[i].albedo);
+        EXPECT_EQ(m.emission, demo.materials[i].emission);
+        EXPECT_EQ(m.roughness, 1.0f) << m.name;
+        EXPECT_EQ(m.metalness, 0.0f) << m.name;
+        EXPECT_EQ(m.specular, 0.0f) << m.name;
+    }
+    EXPECT_EQ(decoded->triangle_count(), demo.triangle_count());
+    EXPECT_EQ(encode_scene(*decoded, 1), old);
+    for (size_t n = 0; n < old.size(); n += 97) {  // a cut layout-1 blob is refused like a cut layout-2 one
+        EXPECT_FALSE(decode_scene(std::vector<uint8_t>(old.begin(), old.begin() + long(n)), "cut").ok()) << n;
+    }
+}
+
+// tests/data/captures/small-valid.capture embeds a layout-1 Cornell box; the sample captures name
+// built-in scenes by a layout-1 hash. Both still give their scene, with the default terms.
+TEST(CaptureFile, CapturesOfThePreviousLayoutStillLoad) {
+    auto embedded = CaptureReader::open(std::string(CONESCOPE_TEST_DATA) + "/captures/small-valid.capture");
+    ASSERT_TRUE(embedded.ok()) << embedded.error().message;
+    ASSERT_FALSE((*embedded)->header().scene_blob.empty());
+    EXPECT_EQ((*embedded)->header().scene_blob[0], 1);  // layout 1
+    auto scene = (*embedded)->scene();
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    EXPECT_EQ(scene->triangle_count(), make_cornell_scene().triangle_count());
+    for (const Material& m : scene->materials) EXPECT_EQ(m.specular, 0.0f) << m.name;
+
+    for (const char* sample : {"demo-orbit.capture", "cornell-static.capture"}) {
+        auto named = CaptureReader::open(std::string(CONESCOPE_SAMPLES) + "/" + sample);
+        ASSERT_TRUE(named.ok()) << named.error().message;
+        ASSERT_TRUE((*named)->header().scene_blob.empty()) << sample;
+        auto s = (*named)->scene();
+        ASSERT_TRUE(s.ok()) << sample << ": " << s.error().message;
+        for (const Material& m : s->materials) {
+            EXPECT_EQ(m.roughness, 1.0f) << sample << " " << m.name;
+            EXPECT_EQ(m.metalness, 0.0f) << sample << " " << m.name;
+            EXPECT_EQ(m.specular, 0.0f) << sample << " " << m.name;
+        }
     }
 }
 

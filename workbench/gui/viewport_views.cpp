@@ -77,6 +77,25 @@ std::vector<uint8_t> start_level_rgba(const ImageSnapshot& depth, const ImageSna
     return out;
 }
 
+// One channel of the G-buffer's material attachment as grey (0 black, 1 white); black where no
+// geometry (alpha 0), so the sky does not read as roughness 0.
+std::vector<uint8_t> material_channel_rgba(const ImageSnapshot& m, size_t channel) {
+    std::vector<uint8_t> out(size_t(m.width) * m.height * 4, 255);
+    for (size_t i = 0; i < size_t(m.width) * m.height; ++i) {
+        const bool geometry = m.pixels[i * 4 + 3] != 0.0f;
+        const float value = geometry ? std::clamp(m.pixels[i * 4 + channel], 0.0f, 1.0f) : 0.0f;
+        out[i * 4] = out[i * 4 + 1] = out[i * 4 + 2] = uint8_t(value * 255.0f + 0.5f);
+    }
+    return out;
+}
+
+DisplayImage roughness_display(const ViewSource& v) {
+    return {material_channel_rgba(snapshot_image(v.renderer.gbuffer().material), 0)};
+}
+DisplayImage metalness_display(const ViewSource& v) {
+    return {material_channel_rgba(snapshot_image(v.renderer.gbuffer().material), 1)};
+}
+
 DisplayImage albedo_display(const ViewSource& v) { return {display_rgba8(snapshot_image(v.renderer.gbuffer().albedo))}; }
 DisplayImage emission_display(const ViewSource& v) { return {display_rgba8(snapshot_image(v.renderer.gbuffer().emission))}; }
 DisplayImage normal_display(const ViewSource& v) { return {normal_rgba(snapshot_image(v.renderer.gbuffer().normal))}; }
@@ -226,6 +245,10 @@ const ViewDefinition kViews[] = {
     {{"normal", "G-buffer world normal, xyz * 0.5 + 0.5"}, nullptr, nullptr, normal_display},
     {{"depth", "G-buffer view distance, near bright, log scale"}, nullptr, nullptr, depth_display},
     {{"emission", "G-buffer emitted radiance"}, nullptr, nullptr, emission_display},
+    {{"roughness", "G-buffer perceptual roughness as grey: black 0 (mirror), white 1; black without geometry"},
+     nullptr, nullptr, roughness_display},
+    {{"metalness", "G-buffer metalness as grey: black 0 (dielectric), white 1 (metal); black without geometry"},
+     nullptr, nullptr, metalness_display},
     // The final image of the preview-direct debug shading.
     {{"direct", "unshadowed direct light only: the final image with view.shading=preview-direct"},
      "view.shading", "preview-direct"},
