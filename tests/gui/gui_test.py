@@ -593,6 +593,49 @@ class ReferenceViews(unittest.TestCase):
 
 
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class MaterialViews(unittest.TestCase):
+    """The `roughness` and `metalness` views (the G-buffer's material attachment as grey) on
+    `cornell-mirror`, one G-buffer frame each (cascades off): the tall block is the mirror
+    (roughness 0.02, metalness 1), the back wall diffuse (roughness 1, metalness 0), and pixels
+    without geometry, outside the box, are black in both."""
+
+    def scripted(self, view):
+        with tempfile.TemporaryDirectory() as tmp:
+            shot = os.path.join(tmp, "shot.png")
+            r = under_xvfb("gui", "--scene", "cornell-mirror", *RENDER, "--frames", "1", "--set", "cascades.enabled=false",
+                           "--view", view, "--screenshot", shot)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "shot.layout.json")) as f:
+                layout = json.load(f)
+            self.assertEqual(layout["viewport_view"], view)
+            return read_png(shot), layout["rects"]["viewport-image"]
+
+    def grey_at(self, png, rect, x, y):
+        """The viewport image's pixel over render pixel (x, y) of the 160x90 frame."""
+        px = pixel(png, int(rect["x"] + (x + 0.5) / 160 * rect["w"]), int(rect["y"] + (y + 0.5) / 90 * rect["h"]))
+        self.assertEqual(px[0], px[1])
+        self.assertEqual(px[1], px[2])
+        return px[0]
+
+    # Render pixels, from the published camera (fov 39.31 degrees, 16:9): the tall block's front
+    # face near (0.344, 0.165, 0.27) m at (72, 57); the back wall above the blocks at (80, 28);
+    # the left edge of the frame, beside the box, at (2, 45).
+    BLOCK, WALL, OUTSIDE = (72, 57), (80, 28), (2, 45)
+
+    def test_roughness_view(self):
+        png, rect = self.scripted("roughness")
+        self.assertLessEqual(self.grey_at(png, rect, *self.BLOCK), 8)   # 0.02 * 255 = 5
+        self.assertGreaterEqual(self.grey_at(png, rect, *self.WALL), 250)
+        self.assertEqual(self.grey_at(png, rect, *self.OUTSIDE), 0)
+
+    def test_metalness_view(self):
+        png, rect = self.scripted("metalness")
+        self.assertGreaterEqual(self.grey_at(png, rect, *self.BLOCK), 250)
+        self.assertLessEqual(self.grey_at(png, rect, *self.WALL), 3)
+        self.assertEqual(self.grey_at(png, rect, *self.OUTSIDE), 0)
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
 class ShaderHotReloadAndConeView(unittest.TestCase):
     """One scripted run (to keep the suite short) on the cones tab, picking a ground pixel, that
     also edits a shader."""
