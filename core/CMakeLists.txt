@@ -37,6 +37,8 @@ add_library(cs_core STATIC
   passes/tonemap_pass.cpp
   passes/screen_diffuse.cpp
   passes/screen_trace.cpp
+  passes/specular.cpp
+  passes/specular_lut.cpp
   passes/upscale.cpp
   passes/fail_args.cpp
   passes/fail_trace.cpp

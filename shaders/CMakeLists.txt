@@ -30,6 +30,7 @@ set(CONESCOPE_SHADER_SOURCES
   upscale.comp
   fail_args.comp
   fail_trace.comp
+  specular.comp
   combine.comp
   roofline_sample.comp
   roofline_bandwidth.comp

@@ -1,8 +1,10 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Pass `combine` (upscale-combine): outgoing radiance = albedo / pi * irradiance + emission;
-// the sky where there is no geometry. The occlusion textures of P19-P21 (SSDO, capsules,
-// dynamic objects) will multiply the irradiance here, before the albedo.
+// the sky where there is no geometry. Where the specular pass ran this frame (P24), the diffuse
+// is multiplied by what of it the specular lobe leaves (its diffuse factor: (1 - lobe albedo)
+// (1 - metalness)) and the reflected light is added, both from the specular images' nearest
+// texel (1/specular.scale). A material without specular has a factor of exactly 1 and adds 0.
 #include "shared/gpu_types.h"
 #include "shared/common.glsl"
 
@@ -13,6 +15,9 @@ layout(set = 0, binding = 2) uniform sampler2D gbuffer_albedo;
 layout(set = 0, binding = 3) uniform sampler2D gbuffer_emission;
 layout(set = 0, binding = 4) uniform sampler2D irradiance;
 layout(set = 0, binding = 5, rgba16f) uniform writeonly image2D out_radiance;
+layout(set = 0, binding = 6) uniform sampler2D specular_radiance;
+layout(set = 0, binding = 7) uniform sampler2D specular_diffuse_factor;
+layout(push_constant) uniform Push { CombinePush push; };
 
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
@@ -22,7 +27,13 @@ void main() {
         return;
     }
     vec3 e = texelFetch(irradiance, pixel, 0).rgb;
-    // (P19-P21: e *= occlusion here.)
-    vec3 radiance = texelFetch(gbuffer_albedo, pixel, 0).rgb / PI * e + texelFetch(gbuffer_emission, pixel, 0).rgb;
+    vec3 diffuse = texelFetch(gbuffer_albedo, pixel, 0).rgb / PI * e;
+    vec3 radiance = texelFetch(gbuffer_emission, pixel, 0).rgb;
+    if (push.flags.x != 0u) {
+        ivec2 s = min(pixel / int(push.flags.y), textureSize(specular_radiance, 0) - 1);
+        radiance += texelFetch(specular_diffuse_factor, s, 0).rgb * diffuse + texelFetch(specular_radiance, s, 0).rgb;
+    } else {
+        radiance += diffuse;
+    }
     imageStore(out_radiance, pixel, vec4(radiance, 1.0));
 }

@@ -13,9 +13,10 @@
 //     for rough lobes); each step samples the finest level that holds the footprint
 //     (level_for_footprint), so the march hops to the next coarser level at a level's bounds.
 //     Within specular.hit_threshold voxels (plus the radius) of a seed, the SH there is looked
-//     up along the ray (sh_cascade_seen): the surfaces shown towards the ray end it with their
-//     radiance, a surface seen from behind or edge-on is passed. A cone that leaves the top level
-//     or the cones' end sees the sky; one that runs out of steps ends there, dark.
+//     up along the ray (sh_cascade_seen): a surface shown towards the ray covers the part of the
+//     cone within reach of it, with its radiance, a surface seen from behind or edge-on is
+//     passed (march_cone). What gets through to where the cone leaves the top level or reaches
+//     the cones' end sees the sky; a cone that runs out of steps ends there, dark beyond.
 //   - The sun and the point lights add their GGX highlights, shadowed by the same narrow cones
 //     the diffuse uses (direct_light.glsl); the emitters come in through the SH cascades.
 // Writes: specular: rgb the reflected radiance (lobe albedo times what the march gathered, plus
@@ -80,9 +81,18 @@ struct March {
 };
 
 // Marches one cone from `origin` along unit `d`; hits nearer than `t_min` are its own surface's.
+// A surface shown towards the cone covers the part of its cross-section that lies within the
+// hit threshold of it: all of it once the axis is that near, none when it is a radius further.
+// Covered parts composite front to back (a rough lobe's wide cone sees a small bright surface in
+// part, not all or nothing); the march ends once less than 2 % gets through, and what gets
+// through the whole march sees the sky. After a part-covering step the next is a cone radius
+// on, so a surface is counted about once per radius the cone travels alongside it.
 March march_cone(vec3 origin, vec3 d, float tan_half, float t_min) {
     March m;
     m.steps = 0;
+    m.radiance = vec3(0.0);
+    m.hit_distance = -2.0;
+    float transmittance = 1.0;
     float v0 = level_voxel(0);
     int max_steps = int(push.march.x);
     float threshold = push.march.y;
@@ -92,8 +102,8 @@ March march_cone(vec3 origin, vec3 d, float tan_half, float t_min) {
         float diameter = max(2.0 * t * tan_half, v0);
         int l = t > cascade.cone.w ? -1 : level_for_footprint(p, diameter, 0);
         if (l < 0) {
-            m.radiance = cascade.sky_radiance.rgb;
-            m.hit_distance = -1.0;
+            m.radiance += transmittance * cascade.sky_radiance.rgb;
+            if (m.hit_distance == -2.0) m.hit_distance = -1.0;
             return m;
         }
         ++m.steps;
@@ -103,20 +113,23 @@ March march_cone(vec3 origin, vec3 d, float tan_half, float t_min) {
         // half a diagonal (0.87 voxel) nearer; one voxel keeps the step safe.
         float safe = (min(fields.r, fields.g) - 1.0) * voxel;
         float radius = 0.5 * diameter;
-        if (safe < threshold * voxel + radius && t >= t_min) {
+        float reach = threshold * voxel;
+        if (safe < reach + radius && t >= t_min) {
             vec4 seen = sh_cascade_seen(sh_sample(l, p), d);
             if (seen.a > 0.0) {
-                m.radiance = seen.rgb;
-                m.hit_distance = t;
-                return m;
+                float cover = clamp(1.0 - (safe - reach) / radius, 0.0, 1.0);
+                m.radiance += transmittance * cover * seen.rgb;
+                transmittance *= 1.0 - cover;
+                if (m.hit_distance < 0.0) m.hit_distance = t;
+                if (transmittance < 0.02) return m;
+                t += max(radius, 0.5 * voxel);
+                continue;
             }
             t += 0.5 * voxel;  // a surface seen from behind or edge-on: pass it
             continue;
         }
         t += max(safe - radius, 0.5 * voxel);
     }
-    m.radiance = vec3(0.0);
-    m.hit_distance = -2.0;
     return m;
 }
 

@@ -9,6 +9,7 @@
 #include "core/passes/preview_direct_pass.h"
 #include "core/passes/screen_diffuse.h"
 #include "core/passes/screen_occlusion.h"
+#include "core/passes/specular.h"
 #include "core/passes/tonemap_pass.h"
 
 namespace cs {
@@ -34,6 +35,7 @@ void Renderer::declare_params(ParamRegistry& params) {
     declare_cascade_params(params);
     ScreenDiffuse::declare_params(params);
     ScreenOcclusion::declare_params(params);
+    SpecularPass::declare_params(params);
     kShading.declare(params);
     TonemapPass::declare_params(params);
 }
@@ -68,9 +70,13 @@ Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint3
     if (cascades_) {
         screen_occlusion_ = std::make_unique<ScreenOcclusion>(ctx, params, scene_, *cascades_, gbuffer_, constants_);
         screen_occlusion_->add_passes(*graph_, [this] { return cone_traced(); });
+        specular_images_ = std::make_unique<SpecularImages>(SpecularImages::create(ctx, params, width, height));
         screen_diffuse_ = std::make_unique<ScreenDiffuse>(ctx, params, *cascades_, *screen_occlusion_, gbuffer_,
-                                                          constants_, radiance_);
-        screen_diffuse_->add_passes(*graph_, [this] { return cone_traced(); });
+                                                          constants_, radiance_, *specular_images_);
+        specular_ = std::make_unique<SpecularPass>(ctx, params, *cascades_, gbuffer_, constants_,
+                                                   screen_diffuse_->irradiance(), *specular_images_);
+        screen_diffuse_->add_passes(*graph_, [this] { return cone_traced(); },
+                                    [this](PassGraph& graph) { graph.add_pass(specular_->pass([this] { return cone_traced(); })); });
     }
     preview_pass_->add_to(*graph_, [this] { return !cone_traced(); });
     tonemap_pass_->add_to(*graph_);
@@ -117,6 +123,10 @@ void Renderer::render_frame(double t_seconds) {
     constants_.write(slot, frame_constants(t_seconds, frame));
     cone_traced_view_ = kShading.read(params_) == 0;
     if (screen_diffuse_) screen_diffuse_->set_settings(ScreenTraceSettings::read(params_));
+    if (specular_) {
+        specular_->set_settings(SpecularSettings::read(params_));
+        screen_diffuse_->set_specular_on(specular_->settings().enabled);
+    }
     if (screen_occlusion_)
         screen_occlusion_->prepare_frame(slot, t_seconds, camera_.eye, ScreenOcclusionSettings::read(params_));
     if (cascades_) {

@@ -21,6 +21,8 @@ class GBufferPass;
 class PreviewDirectPass;
 class ScreenDiffuse;
 class ScreenOcclusion;
+class SpecularPass;
+struct SpecularImages;
 class TonemapPass;
 
 class Renderer {
@@ -56,6 +58,9 @@ public:
     // The occlusion of the 16 cones, P19-P21 (null without cascades).
     ScreenOcclusion* screen_occlusion() { return screen_occlusion_.get(); }
     const ScreenOcclusion* screen_occlusion() const { return screen_occlusion_.get(); }
+    // P24's specular march and its images (null without cascades).
+    SpecularPass* specular() { return specular_.get(); }
+    SpecularImages* specular_images() { return specular_images_.get(); }
     // Issue 13: the counting variants of screen-trace, cascade-light and cascade-far (exact 3D
     // sample counts, shaders/shared/fetch_count.glsl) for the coming frames; off for timed ones.
     void set_fetch_counting(bool on);
@@ -87,6 +92,8 @@ private:
     std::unique_ptr<Cascades> cascades_;
     std::unique_ptr<ScreenOcclusion> screen_occlusion_;
     std::unique_ptr<ScreenDiffuse> screen_diffuse_;
+    std::unique_ptr<SpecularImages> specular_images_;
+    std::unique_ptr<SpecularPass> specular_;
     std::vector<uint32_t> fail_counts_;
     bool cone_traced_view_ = true;  // view.shading, read once a frame
     int64_t slot_frame_[kFramesInFlight] = {-1, -1};  // the frame each slot last carried

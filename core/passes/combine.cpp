@@ -1,6 +1,8 @@
-// Pass combine (P17; shaders/combine.comp): radiance = albedo / pi * irradiance + emission;
-// sky where there is no geometry.
+// Pass combine (P17, P24; shaders/combine.comp): radiance = albedo / pi * irradiance + emission,
+// and where the specular pass ran, its reflected light, with the diffuse reduced by what the
+// specular lobe reflects; sky where there is no geometry.
 #include "core/passes/screen_diffuse.h"
+#include "core/passes/specular.h"
 
 namespace cs {
 
@@ -10,8 +12,10 @@ void ScreenDiffuse::make_combine() {
         .sampled_image(2, gbuffer_.albedo, nearest_)
         .sampled_image(3, gbuffer_.emission, nearest_)
         .sampled_image(4, irradiance(), nearest_)
-        .storage_image(5, radiance_, ImageAccess::StorageWrite);
-    combine_ = create_pass_pipeline(ctx_, "combine", "combine.comp", combine_bindings_, 0);
+        .storage_image(5, radiance_, ImageAccess::StorageWrite)
+        .sampled_image(6, specular_.radiance, nearest_)
+        .sampled_image(7, specular_.diffuse_factor, nearest_);
+    combine_ = create_pass_pipeline(ctx_, "combine", "combine.comp", combine_bindings_, sizeof(gpu::CombinePush));
 }
 
 PassDesc ScreenDiffuse::combine_pass(std::function<bool()> enabled) {
@@ -19,6 +23,8 @@ PassDesc ScreenDiffuse::combine_pass(std::function<bool()> enabled) {
     desc.record = [this](PassContext& pc) {
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, combine_.pipeline);
         pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, combine_.layout.layout);
+        gpu::CombinePush push{glm::uvec4(specular_on_ ? 1u : 0u, specular_.scale, 0u, 0u)};
+        vkCmdPushConstants(pc.cmd, combine_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         vkCmdDispatch(pc.cmd, group_count(radiance_.desc().width, 8), group_count(radiance_.desc().height, 8), 1);
     };
     desc.enabled = std::move(enabled);

@@ -56,8 +56,10 @@ ScreenTraceSettings ScreenTraceSettings::read(const ParamRegistry& p) {
 }
 
 ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades& cascades, ScreenOcclusion& occlusion,
-                             GBuffer& gbuffer, FrameConstantsRing& frame_constants, Image& radiance)
+                             GBuffer& gbuffer, FrameConstantsRing& frame_constants, Image& radiance,
+                             SpecularImages& specular)
     : ctx_(ctx), cascades_(cascades), occlusion_(occlusion), gbuffer_(gbuffer), frame_constants_(frame_constants), radiance_(radiance),
+      specular_(specular),
       scale_(uint32_t(kScale.read(params))), settings_(ScreenTraceSettings::read(params)) {
     const uint32_t w = gbuffer.depth.desc().width, h = gbuffer.depth.desc().height;
     low_ = create_image_2d(ctx, "screen-trace-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, (w + scale_ - 1) / scale_,
@@ -99,7 +101,8 @@ uint32_t ScreenDiffuse::fail_count(uint32_t slot) const {
     return count;
 }
 
-void ScreenDiffuse::add_passes(PassGraph& graph, std::function<bool()> enabled) {
+void ScreenDiffuse::add_passes(PassGraph& graph, std::function<bool()> enabled,
+                               const std::function<void(PassGraph&)>& before_combine) {
     const bool upscaling = scale_ > 1;
     auto upscaling_on = [enabled, upscaling] { return upscaling && enabled(); };
     graph.add_pass(screen_trace_pass(enabled));
@@ -108,6 +111,7 @@ void ScreenDiffuse::add_passes(PassGraph& graph, std::function<bool()> enabled) 
     graph.add_pass(fail_args_pass(upscaling_on));
     graph.add_pass(fail_trace_pass(upscaling_on));
     graph.add_pass(fail_count_readback_pass(upscaling_on));
+    before_combine(graph);
     graph.add_pass(combine_pass(enabled));
 }
 

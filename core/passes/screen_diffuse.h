@@ -24,6 +24,7 @@ namespace cs {
 class Cascades;
 class ParamRegistry;
 class ScreenOcclusion;
+struct SpecularImages;
 
 // The live trace parameters, read once a frame (ScreenDiffuse::set_settings).
 struct ScreenTraceSettings {
@@ -44,12 +45,16 @@ public:
 
     // trace.scale is read here (it sizes the images); the other trace parameters are live.
     // `occlusion`'s array (P19-P21) multiplies the cones where it is on.
+    // `specular`: what the specular pass (P24) writes, which combine adds where it ran.
     ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades& cascades, ScreenOcclusion& occlusion,
-                  GBuffer& gbuffer, FrameConstantsRing& frame_constants, Image& radiance);
+                  GBuffer& gbuffer, FrameConstantsRing& frame_constants, Image& radiance, SpecularImages& specular);
     ~ScreenDiffuse();
 
     // `enabled` says, each frame, whether the cone-traced shading is the one shown.
-    void add_passes(PassGraph& graph, std::function<bool()> enabled);
+    // `before_combine` adds the passes whose results combine reads besides the trace's (specular).
+    void add_passes(PassGraph& graph, std::function<bool()> enabled, const std::function<void(PassGraph&)>& before_combine);
+    // This frame: whether the specular pass ran (combine then adds its images).
+    void set_specular_on(bool on) { specular_on_ = on; }
     // This frame's live parameters.
     void set_settings(const ScreenTraceSettings& settings) { settings_ = settings; }
     const ScreenTraceSettings& settings() const { return settings_; }  // the latest frame's
@@ -99,6 +104,8 @@ private:
     GBuffer& gbuffer_;
     FrameConstantsRing& frame_constants_;
     Image& radiance_;
+    SpecularImages& specular_;
+    bool specular_on_ = false;
     uint32_t scale_;
     ScreenTraceSettings settings_;
     // low_: the unoccluded irradiance; low_direct_ its direct part and low_cone_weights_ each

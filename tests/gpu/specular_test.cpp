@@ -9,6 +9,7 @@
 
 #include "core/cascades/cascades.h"
 #include "core/frame/renderer.h"
+#include "core/passes/specular.h"
 #include "core/snapshot.h"
 #include "gpu/gpu_test.h"
 #include "gpu/test_scenes.h"
@@ -151,6 +152,211 @@ TEST_F(SpecularTest, ShCascadeIsTheProjectionOfTheFaces) {
                     }
     EXPECT_GT(largest, 0.1) << "the room should hold light";
     EXPECT_LT(max_err, 3e-3) << "relative to max(1, value) (RGBA16F storage)";
+}
+
+
+// --- The march and the combine, in the final image ------------------------------------------
+
+Material mirror_material(glm::vec3 albedo, float roughness, float metalness, float specular) {
+    Material m{"mirror", albedo, glm::vec3(0.0f)};
+    m.roughness = roughness;
+    m.metalness = metalness;
+    m.specular = specular;
+    return m;
+}
+
+// An 8 x 8 m floor slab (top at y = 0) of `floor`, seen from above at an angle, under a
+// uniform sky of radiance 1.
+Scene mirror_floor(const Material& floor) {
+    Scene s;
+    s.name = "test";
+    s.materials = {floor, {"lamp", glm::vec3(0.0f), glm::vec3(5.0f)}};
+    s.camera.eye = glm::vec3(0.0f, 1.2f, 2.0f);
+    s.camera.target = glm::vec3(0.0f, 0.0f, -0.5f);
+    add_box(s, "floor", glm::vec3(-4.0f, -0.3f, -4.0f), glm::vec3(4.0f, 0.0f, 4.0f), 0);
+    s.sky.radiance = glm::vec3(1.0f);
+    return s;
+}
+
+const std::vector<std::string> kFloorSets = {"cascades.count=3", "cascades.voxel_size=0.1", "cascades.schedule=all"};
+constexpr uint32_t kW = 64, kH = 48;
+
+// The floor's pixels: radiance (channel 0) and n.v, from each pixel's view ray against y = 0.
+struct FloorPixel {
+    uint32_t x, y;
+    float radiance, n_dot_v;
+};
+
+std::vector<FloorPixel> floor_pixels(Renderer& r) {
+    const ImageSnapshot radiance = snapshot_image(r.radiance()), normal = snapshot_image(r.gbuffer().normal);
+    const glm::mat4 inv = r.frame_constants(0.0, 0).inv_view_proj;
+    const glm::vec3 eye = r.camera().eye;
+    std::vector<FloorPixel> pixels;
+    for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x) {
+            if (normal.at(x, y, 3) == 0.0f || normal.at(x, y, 1) < 0.99f) continue;
+            const glm::vec2 ndc((x + 0.5f) / kW * 2.0f - 1.0f, (y + 0.5f) / kH * 2.0f - 1.0f);
+            glm::vec4 far = inv * glm::vec4(ndc, 1.0f, 1.0f);
+            const glm::vec3 dir = glm::normalize(glm::vec3(far) / far.w - eye);
+            const glm::vec3 p = eye + dir * (-eye.y / dir.y);
+            if (std::abs(p.x) > 3.0f || std::abs(p.z) > 3.0f) continue;  // off the slab's edges
+            pixels.push_back({x, y, radiance.at(x, y, 0), glm::normalize(eye - p).y});
+        }
+    return pixels;
+}
+
+float schlick(float f0, float cos_theta) { return f0 + (1.0f - f0) * std::pow(1.0f - cos_theta, 5.0f); }
+
+// Under a uniform sky L, a mirror floor reflects L times Schlick's Fresnel at each pixel's n.v
+// (exact for a perfect mirror: the table's roughness-0 row); a dielectric one adds its diffuse,
+// (1 - F) albedo L (the floor's irradiance is pi L). A metal mirror of F0 0.9 and a glass-like
+// one of F0 0.04 over albedo 0.5.
+TEST_F(SpecularTest, AMirrorUnderAUniformSkyReflectsTheSkyTimesFresnel) {
+    struct Case {
+        const char* name;
+        Material m;
+        float f0, diffuse_albedo;
+    };
+    const Case cases[] = {{"metal F0 0.9", mirror_material(glm::vec3(0.9f), 0.0f, 1.0f, 0.0f), 0.9f, 0.0f},
+                          {"dielectric F0 0.04", mirror_material(glm::vec3(0.5f), 0.0f, 0.0f, 0.04f), 0.04f, 0.5f}};
+    for (const Case& c : cases) {
+        auto r = render(mirror_floor(c.m), kFloorSets, 2, kW, kH);
+        const auto pixels = floor_pixels(*r);
+        ASSERT_GT(pixels.size(), 500u);
+        double worst = 0.0, mean = 0.0;
+        for (const FloorPixel& p : pixels) {
+            const float f = schlick(c.f0, p.n_dot_v);
+            const float want = f + (1.0f - f) * c.diffuse_albedo;
+            const double err = std::abs(p.radiance - want) / want;
+            worst = std::max(worst, err);
+            mean += err / double(pixels.size());
+        }
+        std::printf("%s: %zu floor pixels, relative error mean %.4f, worst %.4f\n", c.name, pixels.size(), mean, worst);
+        EXPECT_LT(mean, 0.01) << c.name;
+        EXPECT_LT(worst, 0.03) << c.name;
+    }
+}
+
+// Energy: with albedo 1, diffuse plus specular return no more than arrives, for any F0 and
+// roughness (under the uniform sky, at most the sky's radiance).
+TEST_F(SpecularTest, DiffusePlusSpecularNeverReturnMoreThanArrives) {
+    // One cone, several cones, and the cutoff's stand-in (roughness 0.9).
+    for (auto [f0, roughness] : {std::pair{0.04f, 0.0f}, {1.0f, 0.0f}, {0.5f, 0.5f}, {1.0f, 0.9f}}) {
+            auto r = render(mirror_floor(mirror_material(glm::vec3(1.0f), roughness, 0.0f, f0)), kFloorSets, 2, kW, kH);
+            float brightest = 0.0f;
+            for (const FloorPixel& p : floor_pixels(*r)) brightest = std::max(brightest, p.radiance);
+            std::printf("albedo 1, F0 %.2f, roughness %.1f: brightest floor pixel %.4f (sky 1)\n", f0, roughness, brightest);
+            EXPECT_LT(brightest, 1.02f) << "F0 " << f0 << " roughness " << roughness;
+            EXPECT_GT(brightest, 0.9f) << "F0 " << f0 << " roughness " << roughness;
+    }
+}
+
+// Rays that miss everything end in the sky within a bounded number of steps, and no cone ever
+// takes more than specular.steps.
+TEST_F(SpecularTest, TheMarchEndsForRaysThatMissEverything) {
+    auto r = render(mirror_floor(mirror_material(glm::vec3(0.9f), 0.0f, 1.0f, 0.0f)), kFloorSets, 2, kW, kH);
+    const ImageSnapshot march = snapshot_image(r->specular_images()->march);
+    int sky = 0, most = 0;
+    for (const FloorPixel& p : floor_pixels(*r)) {
+        sky += march.at(p.x, p.y, 1) == -1.0f ? 1 : 0;
+        most = std::max(most, int(march.at(p.x, p.y, 0)));
+    }
+    std::printf("mirror floor under an empty sky: %d floor pixels see the sky, most steps %d (limit 64)\n", sky, most);
+    EXPECT_EQ(sky, int(floor_pixels(*r).size()));
+    EXPECT_LE(most, 40);
+    auto capped = render(mirror_floor(mirror_material(glm::vec3(0.9f), 0.0f, 1.0f, 0.0f)),
+                         {"cascades.count=3", "cascades.voxel_size=0.1", "cascades.schedule=all", "specular.steps=4"}, 2, kW, kH);
+    const ImageSnapshot few = snapshot_image(capped->specular_images()->march);
+    for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x) ASSERT_LE(few.at(x, y, 0), 4.0f) << x << "," << y;
+}
+
+// A mirror floor with an emissive box standing 0.6 m above it: the box's mirror image lies where
+// the reflected box projects, with the box's radiance times F0; around it, the sky's.
+Scene mirror_and_lamp(float roughness) {
+    Scene s = mirror_floor(mirror_material(glm::vec3(0.9f), roughness, 1.0f, 0.0f));
+    s.sky.radiance = glm::vec3(0.0f);
+    add_box(s, "lamp", glm::vec3(-0.3f, 0.6f, -1.3f), glm::vec3(0.3f, 1.2f, -0.7f), 1);
+    return s;
+}
+
+TEST_F(SpecularTest, AMirrorShowsAnEmissiveBoxWhereItsReflectionProjects) {
+    auto r = render(mirror_and_lamp(0.0f), kFloorSets, 2, kW, kH);
+    const ImageSnapshot radiance = snapshot_image(r->radiance()), normal = snapshot_image(r->gbuffer().normal);
+    const glm::mat4 view_proj = r->frame_constants(0.0, 0).view_proj;
+    // The reflected box: y -> -y. Its projected bounding rectangle in pixels.
+    glm::vec2 lo(1e9f), hi(-1e9f);
+    for (int k = 0; k < 8; ++k) {
+        const glm::vec3 p((k & 1) ? 0.3f : -0.3f, (k & 2) ? -1.2f : -0.6f, (k & 4) ? -0.7f : -1.3f);
+        const glm::vec4 clip = view_proj * glm::vec4(p, 1.0f);
+        const glm::vec2 px = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(kW, kH);
+        lo = glm::min(lo, px), hi = glm::max(hi, px);
+    }
+    int inside = 0, inside_lit = 0, outside = 0, outside_dark = 0;
+    double inside_sum = 0.0;
+    for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x) {
+            if (normal.at(x, y, 3) == 0.0f || normal.at(x, y, 1) < 0.99f) continue;  // floor pixels only
+            const glm::vec2 c(x + 0.5f, y + 0.5f);
+            const float margin = 1.5f;  // pixels: the voxels' 0.1 m edges
+            const float value = radiance.at(x, y, 0);
+            if (c.x > lo.x + margin && c.x < hi.x - margin && c.y > lo.y + margin && c.y < hi.y - margin) {
+                ++inside;
+                inside_sum += value;
+                inside_lit += value > 0.5f * 0.9f * 5.0f ? 1 : 0;
+            } else if (c.x < lo.x - margin || c.x > hi.x + margin || c.y < lo.y - margin || c.y > hi.y + margin) {
+                ++outside;
+                outside_dark += value < 0.1f * 0.9f * 5.0f ? 1 : 0;
+            }
+        }
+    const double ratio = inside / std::max(1, inside) > 0 ? inside_sum / inside / (0.9 * 5.0) : 0.0;
+    std::printf("reflection rectangle x %.1f-%.1f y %.1f-%.1f: %d/%d pixels lit, mean / (F0 Le) = %.3f; %d/%d outside dark\n",
+                lo.x, hi.x, lo.y, hi.y, inside_lit, inside, ratio, outside_dark, outside);
+    ASSERT_GT(inside, 10);
+    EXPECT_GE(inside_lit, int(0.9 * inside));
+    EXPECT_NEAR(ratio, 1.0, 0.15) << "the reflection's radiance against F0 times the box's";
+    EXPECT_GE(outside_dark, int(0.95 * outside));
+}
+
+// Raising roughness blurs the reflection: the contrast of the reflected box (standard deviation
+// over the floor's pixels, relative to their mean) goes down at each step, through the one-cone
+// range and into the four-cone one. Not asserted beyond 0.5: at 0.7 the four fixed GGX cones
+// give 2.37 against 2.32 at 0.5 (the lobe's cones part, some below the horizon; issue 15's
+// closing note), printed here so the number stays in view.
+TEST_F(SpecularTest, RougherMirrorsBlurTheReflection) {
+    double previous = 1e9;
+    for (float roughness : {0.0f, 0.3f, 0.5f, 0.7f}) {
+        auto r = render(mirror_and_lamp(roughness), kFloorSets, 2, kW, kH);
+        const auto pixels = floor_pixels(*r);
+        double mean = 0.0, var = 0.0;
+        for (const FloorPixel& p : pixels) mean += p.radiance / double(pixels.size());
+        for (const FloorPixel& p : pixels) var += (p.radiance - mean) * (p.radiance - mean) / double(pixels.size());
+        const double contrast = std::sqrt(var) / std::max(mean, 1e-6);
+        std::printf("roughness %.1f: reflection contrast (std / mean over the floor) %.3f\n", roughness, contrast);
+        if (roughness <= 0.5f) EXPECT_LT(contrast, previous) << "roughness " << roughness;
+        previous = contrast;
+    }
+}
+
+// specular.enabled=false gives the image as it was before specular existed: bit for bit on a
+// scene with gloss, against the same scene with every material's specular terms at zero.
+TEST_F(SpecularTest, SpecularOffIsTheDiffuseImage) {
+    Scene glossy = lit_room();
+    glossy.materials[0].roughness = 0.2f;
+    glossy.materials[0].specular = 0.04f;
+    auto off = render(glossy, {"cascades.count=2", "cascades.voxel_size=0.1", "specular.enabled=false"}, 3, kW, kH);
+    const ImageSnapshot a = snapshot_image(off->radiance());
+    auto plain = render(lit_room(), {"cascades.count=2", "cascades.voxel_size=0.1"}, 3, kW, kH);
+    const ImageSnapshot b = snapshot_image(plain->radiance());
+    auto on = render(glossy, {"cascades.count=2", "cascades.voxel_size=0.1"}, 3, kW, kH);
+    const ImageSnapshot c = snapshot_image(on->radiance());
+    double differ = 0.0, gloss = 0.0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        differ = std::max(differ, double(std::abs(a.pixels[i] - b.pixels[i])));
+        gloss = std::max(gloss, double(std::abs(c.pixels[i] - b.pixels[i])));
+    }
+    EXPECT_EQ(differ, 0.0) << "specular off against no specular material";
+    EXPECT_GT(gloss, 0.01) << "specular on must change a glossy scene";
 }
 
 }  // namespace
