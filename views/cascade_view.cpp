@@ -1,5 +1,7 @@
 #include "views/cascade_view.h"
 
+#include "core/cascades/cascade_config.h"
+
 #include <vtkActor.h>
 #include <vtkCellData.h>
 #include <vtkCellDataToPointData.h>
@@ -60,7 +62,7 @@ vtkSmartPointer<vtkColorTransferFunction> colour_map(const std::string& name, do
 
 const std::vector<std::string>& cascade_texture_names() {
     static const std::vector<std::string> names = {"albedo", "normal", "occlusion", "emission", "input",
-                                                   "direct", "bounce", "bounce-bounce", "precombined", "far"};
+                                                   "direct", "bounce", "bounce-bounce", "precombined", "far", "sh", "distance"};
     return names;
 }
 
@@ -170,12 +172,8 @@ OpeningMeasure measure_opening(const CascadeVolume& v, const glm::vec3* eye, flo
 namespace {
 
 std::string slot_name(int slots, int slot) {
-    static const char* faces[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
-    if (slot == kEverySlot) return slots == 6 ? "(largest face)" : "(largest direction)";
-    if (slots == 6 && slot >= 0 && slot < 6) return faces[slot];
-    char name[16];
-    std::snprintf(name, sizeof(name), "dir-%02d", slot);
-    return name;
+    if (slot == kEverySlot) return slots == 6 ? "(largest face)" : slots == 16 ? "(largest direction)" : "(largest)";
+    return cascade_slot_name(slots, slot);
 }
 
 std::string describe(const OpeningMeasure& m, int slots) {

@@ -172,6 +172,7 @@ struct TraceVariant {
     // did not run in a frame adds no entry for it.
     std::map<std::string, std::vector<double>> occlusion_ms;
     std::vector<double> occlusion_sum_ms;
+    std::vector<double> specular_ms;  // per measured frame, the pass `specular` (P24; the cascades are paused)
     ImageSnapshot image;
 };
 
@@ -372,6 +373,7 @@ int bench_trace_command(const BenchOptions& o) {
                 v.combine_ms.push_back(group_ms(record, r.graph(), {BudgetGroup::UpscaleCombine}));
                 v.screen_trace_pass_ms.push_back(pass_ms(record, r.graph(), "screen-trace"));
                 record_occlusion_passes(record, r.graph(), v);
+                v.specular_ms.push_back(pass_ms(record, r.graph(), "specular"));
             }
             if (f + 1 == o.session.frames) v.image = snapshot_image(r.radiance());
         }
@@ -398,6 +400,7 @@ int bench_trace_command(const BenchOptions& o) {
     // The schedule: the amortized cascade update of ctz against all, over one ctz cycle.
     const int cycle = 1 << (count - 1);
     std::vector<double> cascade_ms[2];
+    std::vector<double> jump_flood_ms[2];
     // Per frame of the `all` renderer (every level updated every frame, the same work each frame
     // of this static scene): the cascade passes put against the roofline.
     const char* const kCascadeRooflinePasses[] = {"cascade-light", "cascade-far"};
@@ -412,6 +415,9 @@ int bench_trace_command(const BenchOptions& o) {
             r.render_frame((warmup + f) * kFrameSeconds);
             r.finish();
             cascade_ms[k].push_back(group_ms(r.graph().frame_records().back(), r.graph(), {BudgetGroup::CascadeUpdate}));
+            // P24's distance fields (group specular; the specular pass itself is off in these
+            // preview-shaded frames), per frame of each schedule.
+            jump_flood_ms[k].push_back(group_ms(r.graph().frame_records().back(), r.graph(), {BudgetGroup::Specular}));
             if (k == 1)
                 for (const char* name : kCascadeRooflinePasses)
                     all_pass_ms[name].push_back(pass_ms(r.graph().frame_records().back(), r.graph(), name));
@@ -477,7 +483,7 @@ int bench_trace_command(const BenchOptions& o) {
     const double optimized_ms = median(variants[0].ms);
 
     nlohmann::ordered_json j;
-    j["schema"] = "conescope-bench/3";
+    j["schema"] = "conescope-bench/4";
     j["device"] = {{"name", ctx.info().name}, {"type", ctx.info().type}, {"driver", ctx.info().driver}};
     j["scene"] = session.scene.name;
     j["size"] = {{"width", session.size.width}, {"height", session.size.height}};
@@ -540,7 +546,8 @@ int bench_trace_command(const BenchOptions& o) {
     // P19-P21: the occlusion passes' cost, and the upscale-combine group's share of the GI frame
     // beside the talk's (2.5 of 12 ms). The GI frame is every budget group with passes: the
     // cascade update (ctz, mean over one cycle, measured above on the same renderer), plus the
-    // screen trace and upscale-combine of the variant's measured frames; specular has no passes.
+    // screen trace and upscale-combine of the variant's measured frames (the specular group's
+    // share is reported in its own section below).
     {
         const TraceVariant& on = variants[occlusion_variant];
         const TraceVariant& off = variants[0];
@@ -582,7 +589,7 @@ int bench_trace_command(const BenchOptions& o) {
         std::printf("  %-44s %12.3f %12.3f\n", (std::string("upscale-combine group (talk's budget ") + fmt_ms(budget) + ")").c_str(), on_combine, off_combine);
         std::printf("  %-44s %12.3f %12.3f\n", "screen-trace group", median(on.trace_ms), median(off.trace_ms));
         std::printf("  %-44s %12.3f %12.3f\n", "cascade-update (ctz, mean over one cycle)", ctz, ctz);
-        std::printf("  %-44s %12.3f %12.3f\n", "GI frame (3 groups; specular has no passes)", on_gi, off_gi);
+        std::printf("  %-44s %12.3f %12.3f\n", "GI frame (3 groups; specular below)", on_gi, off_gi);
         std::printf("  %-44s %11.1f%% %11.1f%%  talk: %.0f %%: %s\n", "upscale-combine share of the GI frame",
                     100 * on_share, 100 * off_share, 100 * talk_share, share_met ? "met (at or under)" : "MISSED (over)");
         std::printf("  %-44s %11.1f%% %11.1f%%  talk: %.0f %%\n", "upscale-combine share of the per-pixel work",
@@ -616,7 +623,7 @@ int bench_trace_command(const BenchOptions& o) {
             {"variant", on.name},
             {"params", params_on},
             {"gi_frame", "cascade-update (ctz, mean over one cycle) + screen-trace + upscale-combine (medians over "
-                         "the measured frames); specular has no passes"},
+                         "the measured frames); the specular group is left out here (its own section)"},
             {"passes", passes},
             {"occlusion_median_ms", occlusion_sum},
             {"upscale_combine_median_ms", on_combine},
@@ -640,6 +647,75 @@ int bench_trace_command(const BenchOptions& o) {
             {"relative_rmse_to_off", change},
             {"memory", memory},
             {"dynamic_bake_ms", so.dynamic_bake_ms()}};
+    }
+
+    // P24 (issue 15): the specular group's cost and share of the GI frame against the talk's
+    // 3.5 of 12 ms, the jump flood per level, and the specular textures' memory.
+    {
+        const TraceVariant& v = variants[0];  // `optimized`
+        const double march = median(v.specular_ms);
+        // The jump flood runs for each level that updates: the `all` frames update every level.
+        const double flood_all = mean(jump_flood_ms[1]), flood_ctz = mean(jump_flood_ms[0]);
+        const double flood_per_level = flood_all / double(count);
+        const double group = march + flood_ctz;
+        const double gi = ctz + median(v.ms) + group;
+        const double share = gi > 0 ? group / gi : 0.0, talk = budget_group_share(BudgetGroup::Specular);
+        const double per_pixel = median(v.ms) + march > 0 ? march / (median(v.ms) + march) : 0.0;
+        const double talk_per_pixel = budget_group_ms(BudgetGroup::Specular) /
+                                      (budget_group_ms(BudgetGroup::Specular) + budget_group_ms(BudgetGroup::ScreenTrace) +
+                                       budget_group_ms(BudgetGroup::UpscaleCombine));
+        std::printf("\nspecular (P24), `optimized`, median GPU ms over %d frames (the march) and means over one ctz "
+                    "cycle (the jump flood):\n", o.session.frames);
+        std::printf("  %-44s %12.3f\n", "specular (the march)", march);
+        std::printf("  %-44s %12.3f  (all levels a frame: %.3f, %d levels)\n", "jump flood per level (seed+steps+distance)",
+                    flood_per_level, flood_all, count);
+        std::printf("  %-44s %12.3f\n", "jump flood per ctz frame", flood_ctz);
+        std::printf("  %-44s %11.1f%%  talk: %.0f %%\n", "specular share of the GI frame", share * 100, talk * 100);
+        std::printf("  %-44s %11.1f%%  talk: %.0f %% (3.5 of 9 ms)\n", "march share of the per-pixel work", per_pixel * 100,
+                    talk_per_pixel * 100);
+        const std::map<std::string, uint64_t> ledger = ctx.memory().snapshot();
+        const char* const kCascadeSide[] = {"cascade-sh", "cascade-distance", "cascade-jfa-seeds", "specular-split-sum"};
+        const char* const kPerPixel[] = {"specular-radiance", "specular-diffuse-factor", "specular-march", "gbuffer-material"};
+        // The ledger holds every renderer of this bench, and these images are the same size in
+        // each (only trace.scale differs between them): one renderer's is the total over their count.
+        const double renderers_alive = double(renderers.size());
+        nlohmann::ordered_json memory = nlohmann::ordered_json::object();
+        double cascade_side = 0.0, per_pixel_bytes = 0.0;
+        for (const char* name : kCascadeSide) {
+            const auto it = ledger.find(name);
+            const double bytes = it == ledger.end() ? 0.0 : double(it->second) / renderers_alive;
+            memory[name] = bytes;
+            cascade_side += bytes;
+        }
+        for (const char* name : kPerPixel) {
+            const auto it = ledger.find(name);
+            const double bytes = it == ledger.end() ? 0.0 : double(it->second) / renderers_alive;
+            memory[name] = bytes;
+            per_pixel_bytes += bytes;
+        }
+        const double pixels = double(session.size.width) * session.size.height;
+        const double at_1080p = cascade_side + per_pixel_bytes * (1920.0 * 1080.0) / pixels;
+        std::printf("  memory (one renderer): cascade side %.1f MiB, per pixel %.1f MiB at %ux%u, %.1f MiB at 1920x1080 "
+                    "(per-pixel images scaled by the pixel count)\n",
+                    cascade_side / 1048576.0, per_pixel_bytes / 1048576.0, session.size.width, session.size.height,
+                    at_1080p / 1048576.0);
+        memory["cascade_side_bytes"] = cascade_side;
+        memory["per_pixel_bytes"] = per_pixel_bytes;
+        memory["at_1920x1080_bytes"] = at_1080p;
+        j["specular"] = {{"variant", v.name},
+                         {"march_median_ms", march},
+                         {"jump_flood_per_level_ms", flood_per_level},
+                         {"jump_flood_all_levels_ms", flood_all},
+                         {"jump_flood_ctz_frame_ms", flood_ctz},
+                         {"group_ms", group},
+                         {"gi_frame", "cascade-update (ctz, mean over one cycle) + screen-trace + upscale-combine "
+                                      "(medians) + specular (the march's median + the jump flood's ctz mean)"},
+                         {"gi_frame_ms", gi},
+                         {"share", share},
+                         {"talk_share", talk},
+                         {"per_pixel_share", per_pixel},
+                         {"talk_per_pixel_share", talk_per_pixel},
+                         {"memory", memory}};
     }
 
     // Issue 13: the device's roofline, and each pass's achieved rate against it: samples it

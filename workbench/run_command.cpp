@@ -133,7 +133,7 @@ int run_command(const RunOptions& o) {
 
 int export_cascades_command(const ExportOptions& o) {
     static const std::vector<std::string> known = {"albedo", "normal", "occlusion", "emission", "input",
-                                                   "direct", "bounce", "bounce-bounce", "precombined", "far"};
+                                                   "direct", "bounce", "bounce-bounce", "precombined", "far", "sh", "distance"};
     for (const auto& name : o.only) {
         if (std::find(known.begin(), known.end(), name) == known.end()) {
             std::string list;

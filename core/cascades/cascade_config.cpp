@@ -119,4 +119,13 @@ glm::vec3 face_direction(int face) {
     return d;
 }
 
+std::string cascade_slot_name(int slots, int slot) {
+    static const char* faces[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+    static const char* coefficients[] = {"Y00", "Y1-1", "Y10", "Y11"};
+    if (slots == 6 && slot >= 0 && slot < 6) return faces[slot];
+    if (slots == 4 && slot >= 0 && slot < 4) return coefficients[slot];
+    if (slots == 1) return "voxel";
+    return (slot < 10 ? "dir-0" : "dir-") + std::to_string(slot);
+}
+
 }  // namespace cs

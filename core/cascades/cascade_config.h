@@ -61,6 +61,12 @@ inline constexpr float kConeCosHalf = 0.875f;
 // of degree <= 5 equals its average over the sphere.
 const std::array<glm::vec3, kCascadeDirections>& cascade_directions();
 
+// The name of slot `slot` of a cascade texture with `slots` slots across x: a face (+x ... -z)
+// of the 6-face textures, a direction (dir-00 ... dir-15) of the pre-combined and far ones, an
+// SH coefficient (Y00, Y1-1 (y), Y10 (z), Y11 (x)) of the SH cascades, `voxel` for the one-slot
+// distance fields.
+std::string cascade_slot_name(int slots, int slot);
+
 // Unit normal of face f: 0 +X, 1 -X, 2 +Y, 3 -Y, 4 +Z, 5 -Z.
 glm::vec3 face_direction(int face);
 

@@ -15,13 +15,13 @@ namespace cs {
 
 namespace {
 
-const char* kFaceNames[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
 
 // Components worth exporting per texture: occlusion is a scalar, normal keeps its flag in w,
 // pre-combined and far keep their opacity in a; the rest are rgb.
 int components_of(const std::string& name) {
     if (name == "occlusion") return 1;
-    if (name == "normal" || name == "precombined" || name == "far") return 4;
+    if (name == "normal" || name == "precombined" || name == "far" || name == "sh") return 4;
+    if (name == "distance") return 2;  // geometry, lights
     return 3;
 }
 
@@ -76,7 +76,7 @@ Status export_cascades(Cascades& cascades, const Scene& scene, double time_s, co
             std::vector<VtkArray> arrays;
             for (uint32_t s = 0; s < slots; ++s) {
                 VtkArray a;
-                a.name = slots == 6 ? kFaceNames[s] : (s < 10 ? "dir-0" : "dir-") + std::to_string(s);
+                a.name = slots == 1 ? "geometry-lights" : cascade_slot_name(int(slots), int(s));
                 a.components = components;
                 a.values.reserve(size_t(r) * r * r * size_t(components));
                 for (uint32_t k = 0; k < r; ++k)
@@ -97,7 +97,7 @@ Status export_cascades(Cascades& cascades, const Scene& scene, double time_s, co
                              {"level", l},
                              {"origin", {origin.x, origin.y, origin.z}},
                              {"spacing", voxel},
-                             {"arrays", slots == 6 ? "faces" : "directions"}});
+                             {"arrays", slots == 6 ? "faces" : slots == 16 ? "directions" : slots == 4 ? "sh-coefficients" : "fields"}});
         }
     }
     if (auto st = export_scene_mesh(scene, time_s, dir + "/scene.vtp"); !st) return st;

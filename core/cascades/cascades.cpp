@@ -35,7 +35,7 @@ std::vector<std::pair<std::string, Image*>> CascadeTextures::inspectable() {
     return {{"albedo", &albedo},   {"normal", &normal},   {"occlusion", &occlusion},
             {"emission", &emission}, {"input", &input},   {"direct", &direct},
             {"bounce", &bounce},   {"bounce-bounce", &bounce_bounce}, {"precombined", &precombined},
-            {"far", &far}};
+            {"far", &far},         {"sh", &sh},           {"distance", &distance}};
 }
 
 std::map<std::string, uint64_t> Cascades::read_fetch_counts() {

@@ -1,5 +1,5 @@
-"""`conescope bench` (schema conescope-bench/3): the roofline, achieved-against-roofline per pass
-and the profiling overhead, at a size small enough to be quick (160x90, 2 levels of 16^3, one
+"""`conescope bench` (schema conescope-bench/4): the roofline, achieved-against-roofline per pass,
+the profiling overhead and the specular group (P24, on cornell-mirror's mirror block), at a size small enough to be quick (160x90, 2 levels of 16^3, one
 measured frame, small micro-passes). Checks the JSON's new fields for sane values and that a bad
 roofline.* value is refused with its name."""
 import json
@@ -9,7 +9,7 @@ import tempfile
 import unittest
 
 EXE = os.environ["CONESCOPE"]
-SMALL_BENCH = ["bench", "--scene", "cornell", "--size", "160x90", "--frames", "1",
+SMALL_BENCH = ["bench", "--scene", "cornell-mirror", "--size", "160x90", "--frames", "1",
                "--set", "cascades.count=2", "--set", "cascades.resolution=16",
                "--set", "roofline.invocations=16384", "--set", "roofline.bandwidth_mib=4", "--set", "roofline.repeats=3"]
 
@@ -26,7 +26,7 @@ class BenchRoofline(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr[-2000:] + r.stdout[-2000:])
             with open(out) as f:
                 j = json.load(f)
-            self.assertEqual(j["schema"], "conescope-bench/3")
+            self.assertEqual(j["schema"], "conescope-bench/4")
             roof = j["roofline"]
             self.assertEqual(roof["volume"], "RGBA16F 96x32x16")
             self.assertEqual(roof["samples_counted"], roof["samples_dispatched"])
@@ -51,6 +51,23 @@ class BenchRoofline(unittest.TestCase):
             # Sane, not the target: on a shared 2-core machine the ratio moves by a few percent.
             self.assertGreater(o["on_over_off"], 0.5)
             self.assertLess(o["on_over_off"], 2.0)
+            spec = j["specular"]
+            self.assertGreater(spec["march_median_ms"], 0)
+            self.assertGreater(spec["jump_flood_per_level_ms"], 0)
+            self.assertAlmostEqual(spec["jump_flood_all_levels_ms"], 2 * spec["jump_flood_per_level_ms"], places=6)
+            self.assertGreater(spec["share"], 0)
+            self.assertLess(spec["share"], 1)
+            self.assertAlmostEqual(spec["talk_share"], 3.5 / 12, places=6)
+            mem = spec["memory"]
+            # R = 16, 2 levels: SH (4R x 2R x R RGBA16F), distance (R x 2R x R RGBA16F), seeds
+            # (4R x 2R x R r32ui), the 32 x 32 RGBA16F split-sum table.
+            self.assertEqual(mem["cascade_side_bytes"], 4 * 16 * 32 * 16 * 8 + 16 * 32 * 16 * 8 + 4 * 16 * 32 * 16 * 4 + 32 * 32 * 8)
+            # Three RGBA16F images at 160x90 and the G-buffer's RGBA8 material attachment (the
+            # ledger holds what was allocated: within 5 % of the texels, for alignment).
+            texels = 3 * 160 * 90 * 8 + 160 * 90 * 4
+            self.assertGreaterEqual(mem["per_pixel_bytes"], texels)
+            self.assertLess(mem["per_pixel_bytes"], 1.05 * texels)
+            self.assertIn("specular (P24)", r.stdout)
             self.assertIn("achieved / roofline", r.stdout)
             self.assertIn("profiling overhead", r.stdout)
 

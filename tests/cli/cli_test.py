@@ -13,10 +13,12 @@ DATA = os.environ["CONESCOPE_TEST_DATA"]
 SMALL = ["--size", "160x90", "--frames", "3"]
 VOXELIZE_CHAIN = ["cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill", "cascade-resolve"]
 CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", *VOXELIZE_CHAIN, "cascade-inject", "cascade-light",
-                  "cascade-light-fill", "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far"]
+                  "cascade-light-fill", "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far",
+                  "cascade-sh", "cascade-jfa-seed", "cascade-jfa-step", "cascade-distance"]
 # P19-P21: off by default, so they take no samples here.
 OCCLUSION_PASSES = ["ssdo", "capsule-occlusion", "dynamic-occlusion"]
-SCREEN_PASSES = ["screen-trace", "fail-reset", "upscale", "fail-args", "fail-trace", "fail-count-readback", "combine"]
+SCREEN_PASSES = ["screen-trace", "fail-reset", "upscale", "fail-args", "fail-trace", "fail-count-readback", "specular",
+                 "combine"]
 
 
 def conescope(*args, timeout=300):
@@ -90,7 +92,9 @@ class RunWritesEverything(unittest.TestCase):
         self.assertGreater(groups["cascade-update"]["measured_median_ms"], 0.0)
         self.assertGreater(groups["screen-trace"]["measured_median_ms"], 0.0)
         self.assertGreater(groups["upscale-combine"]["measured_median_ms"], 0.0)
-        self.assertIsNone(groups["specular"]["measured_median_ms"])
+        # P24: the jump flood (3 passes) and the march.
+        self.assertGreater(groups["specular"]["measured_median_ms"], 0.0)
+        self.assertEqual(groups["specular"]["passes"], 4)
         # P5 (ctz): frames 0, 1, 2 update levels 5, 0, 1.
         self.assertEqual([f["cascade_levels"] for f in t["per_frame"]], [[5], [0], [1]])
         for f in t["per_frame"]:
@@ -129,9 +133,11 @@ class RunWritesEverything(unittest.TestCase):
         # One event per pass run. Frames 0, 1, 2 update levels 5, 0, 1 (ctz), each filled for the
         # first time: the voxelize chain runs once a frame; propagation runs from the level
         # below the updated one to the top: 1, 5 and 5 runs. No scroll, no preview-direct; the
-        # three occlusion passes once a frame (the demo scene turns them on).
-        single = len(CASCADE_PASSES) - 2 - len(VOXELIZE_CHAIN) - 1 + 1 + len(SCREEN_PASSES) + 1 + len(OCCLUSION_PASSES)
-        expected = sum(single + len(VOXELIZE_CHAIN) + propagate_runs for propagate_runs in (1, 5, 5))
+        # three occlusion passes once a frame (the demo scene turns them on). The jump flood's step
+        # runs log2(R) + 1 times a frame (R = 32 here: 6).
+        single = len(CASCADE_PASSES) - 2 - len(VOXELIZE_CHAIN) - 2 + 1 + len(SCREEN_PASSES) + 1 + len(OCCLUSION_PASSES)
+        jfa_runs = 6
+        expected = sum(single + len(VOXELIZE_CHAIN) + propagate_runs + jfa_runs for propagate_runs in (1, 5, 5))
         self.assertEqual(len(gpu), expected)
         self.assertEqual(len(cpu), expected)
         propagate = [e for e in gpu if e["name"] == "cascade-propagate"]

@@ -333,7 +333,9 @@ TEST_F(SpecularTest, RougherMirrorsBlurTheReflection) {
         for (const FloorPixel& p : pixels) var += (p.radiance - mean) * (p.radiance - mean) / double(pixels.size());
         const double contrast = std::sqrt(var) / std::max(mean, 1e-6);
         std::printf("roughness %.1f: reflection contrast (std / mean over the floor) %.3f\n", roughness, contrast);
-        if (roughness <= 0.5f) EXPECT_LT(contrast, previous) << "roughness " << roughness;
+        if (roughness <= 0.5f) {
+            EXPECT_LT(contrast, previous) << "roughness " << roughness;
+        }
         previous = contrast;
     }
 }

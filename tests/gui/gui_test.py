@@ -636,6 +636,34 @@ class MaterialViews(unittest.TestCase):
 
 
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class SpecularViews(unittest.TestCase):
+    """P24's march views on `cornell-mirror` with the cascades on: the mirror block has a
+    specular lobe (the march's heat map), the diffuse back wall has none (dark grey, 40)."""
+
+    BLOCK, WALL = MaterialViews.BLOCK, MaterialViews.WALL
+
+    def rgb_at(self, view):
+        with tempfile.TemporaryDirectory() as tmp:
+            shot = os.path.join(tmp, "shot.png")
+            r = under_xvfb("gui", "--scene", "cornell-mirror", *RENDER, "--frames", "3", "--view", view,
+                           "--screenshot", shot)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "shot.layout.json")) as f:
+                layout = json.load(f)
+            self.assertEqual(layout["viewport_view"], view)
+            png, rect = read_png(shot), layout["rects"]["viewport-image"]
+            at = lambda x, y: pixel(png, int(rect["x"] + (x + 0.5) / 160 * rect["w"]),
+                                    int(rect["y"] + (y + 0.5) / 90 * rect["h"]))[:3]
+            return at(*self.BLOCK), at(*self.WALL)
+
+    def test_steps_and_hit_distance_show_the_mirror_alone(self):
+        for view in ("specular-steps", "specular-hit-distance"):
+            block, wall = self.rgb_at(view)
+            self.assertEqual(tuple(wall), (40, 40, 40), view)
+            self.assertNotEqual(tuple(block), (40, 40, 40), view)
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
 class ShaderHotReloadAndConeView(unittest.TestCase):
     """One scripted run (to keep the suite short) on the cones tab, picking a ground pixel, that
     also edits a shader."""

@@ -9,6 +9,7 @@
 #include "core/output/image_writer.h"
 #include "core/passes/screen_diffuse.h"
 #include "core/passes/screen_occlusion.h"
+#include "core/passes/specular.h"
 #include "core/snapshot.h"
 #include "views/view.h"
 #include "shaders/shared/sh_visibility_cpp.h"
@@ -94,6 +95,49 @@ DisplayImage roughness_display(const ViewSource& v) {
 }
 DisplayImage metalness_display(const ViewSource& v) {
     return {material_channel_rgba(snapshot_image(v.renderer.gbuffer().material), 1)};
+}
+
+// P24's specular images (1/specular.scale), shown at their own size.
+DisplayImage specular_display(const ViewSource& v) {
+    SpecularImages* images = v.renderer.specular_images();
+    if (!images) return {};
+    ImageSnapshot radiance = snapshot_image(images->radiance);
+    return {auto_exposed_rgba(radiance), radiance.width, radiance.height};
+}
+
+// A heat map of one channel of the specular march image: black 0 .. blue .. red .. yellow at
+// `full`; pixels without a specular lobe dark grey; `sky_colour` for the values below 0 (a hit
+// distance of -1, the sky; -2, out of steps: magenta).
+DisplayImage specular_march_display(const ViewSource& v, size_t channel, float full) {
+    SpecularImages* images = v.renderer.specular_images();
+    if (!images) return {};
+    const ImageSnapshot march = snapshot_image(images->march);
+    std::vector<uint8_t> out(size_t(march.width) * march.height * 4, 255);
+    for (size_t i = 0; i < size_t(march.width) * march.height; ++i) {
+        uint8_t* o = &out[i * 4];
+        const float value = march.pixels[i * 4 + channel];
+        if (march.pixels[i * 4 + 3] == 0.0f) {
+            o[0] = o[1] = o[2] = 40;
+        } else if (value == -1.0f) {
+            o[0] = 90, o[1] = 140, o[2] = 220;  // the sky
+        } else if (value < -1.5f) {
+            o[0] = 255, o[1] = 0, o[2] = 255;  // out of steps
+        } else {
+            const float t = std::clamp(value / full, 0.0f, 1.0f);
+            o[0] = uint8_t(255.0f * std::clamp(2.0f * t, 0.0f, 1.0f));
+            o[1] = uint8_t(255.0f * std::clamp(2.0f * t - 1.0f, 0.0f, 1.0f));
+            o[2] = uint8_t(255.0f * std::clamp(1.0f - 2.0f * std::abs(t - 0.25f), 0.0f, 1.0f));
+        }
+    }
+    return {out, march.width, march.height};
+}
+DisplayImage specular_steps_display(const ViewSource& v) {
+    const float steps = v.renderer.specular() ? float(v.renderer.specular()->settings().steps) : 64.0f;
+    return specular_march_display(v, 0, steps);
+}
+DisplayImage specular_hit_distance_display(const ViewSource& v) {
+    const float reach = v.renderer.cascades() ? 0.5f * v.renderer.cascades()->config().level_extent(0) : 2.0f;
+    return specular_march_display(v, 1, reach);
 }
 
 DisplayImage albedo_display(const ViewSource& v) { return {display_rgba8(snapshot_image(v.renderer.gbuffer().albedo))}; }
@@ -249,6 +293,15 @@ const ViewDefinition kViews[] = {
      nullptr, nullptr, roughness_display},
     {{"metalness", "G-buffer metalness as grey: black 0 (dielectric), white 1 (metal); black without geometry"},
      nullptr, nullptr, metalness_display},
+    {{"specular", "P24: the reflected light the specular pass adds (the march through the distance fields and SH "
+                  "cascades, times the lobe's albedo, plus the lights' highlights), at 1/specular.scale; auto-exposed"},
+     nullptr, nullptr, specular_display},
+    {{"specular-steps", "P24: sphere-tracing steps per pixel, all cones, heat map black 0 .. yellow specular.steps; "
+                        "dark grey: no specular lobe"},
+     nullptr, nullptr, specular_steps_display},
+    {{"specular-hit-distance", "P24: distance to what the first cone met, heat map black 0 .. yellow half level 0's "
+                               "extent; blue: the sky, magenta: out of steps, dark grey: no specular lobe"},
+     nullptr, nullptr, specular_hit_distance_display},
     // The final image of the preview-direct debug shading.
     {{"direct", "unshadowed direct light only: the final image with view.shading=preview-direct"},
      "view.shading", "preview-direct"},

@@ -7,13 +7,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/cascades/cascade_config.h"
 #include "workbench/gui/gui_state.h"
 
 namespace cs {
 
 namespace {
 
-const char* kFaces[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
 const ImVec4 kDim(0.6f, 0.6f, 0.6f, 1.0f);
 
 ImTextureID as_id(unsigned texture) { return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture)); }
@@ -168,12 +168,10 @@ void cascades_tab(GuiState& s) {
     changed |= ImGui::SliderInt("level", &st.level, 0, std::max(levels - 1, 0));
     ImGui::SameLine();
     const int slots = vol ? vol->slots : 6;
-    char slot_name[16];
-    if (st.slot == kEverySlot) std::snprintf(slot_name, sizeof(slot_name), "largest");
-    else if (slots == 6) std::snprintf(slot_name, sizeof(slot_name), "%s", kFaces[std::clamp(st.slot, 0, 5)]);
-    else std::snprintf(slot_name, sizeof(slot_name), "dir-%02d", st.slot);
+    const std::string slot_name = st.slot == kEverySlot ? "largest" : cascade_slot_name(slots, st.slot);
     ImGui::SetNextItemWidth(90);
-    changed |= ImGui::SliderInt(slots == 6 ? "face" : "direction", &st.slot, kEverySlot, slots - 1, slot_name);
+    const char* slot_label = slots == 6 ? "face" : slots == 16 ? "direction" : slots == 4 ? "SH coefficient" : "slot";
+    changed |= ImGui::SliderInt(slot_label, &st.slot, kEverySlot, slots - 1, slot_name.c_str());
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("one face (direction), or at the far left the largest of them all: every voxel any face shows");
     ImGui::SameLine();
@@ -250,7 +248,7 @@ void cascades_tab(GuiState& s) {
                                   v->voxel.y, v->voxel.z, v->centre.x, v->centre.y, v->centre.z);
             const glm::vec4 value = shown_value(v->values, st.slot, st.component);
             if (!v->values.empty())
-                std::snprintf(text + n, sizeof(text) - size_t(n), " %s = (%.3f, %.3f, %.3f, %.3f)", slot_name, value.r,
+                std::snprintf(text + n, sizeof(text) - size_t(n), " %s = (%.3f, %.3f, %.3f, %.3f)", slot_name.c_str(), value.r,
                               value.g, value.b, value.a);
             s.picked_voxel_text = text;
         } else {
