@@ -25,7 +25,7 @@ const IntParam kSteps{"specular.steps", 64, 4, 512, "most sphere-tracing steps p
 const FloatParam kHitThreshold{"specular.hit_threshold", 0.25, 0.0, 4.0,
                                "a cone meets a surface within this many voxels (plus its own radius) of a seed",
                                Liveness::Live};
-const IntParam kCones{"specular.cones", 4, 1, 8, "cones per pixel for rough lobes (roughness >= specular.glossy_below)",
+const IntParam kCones{"specular.cones", 8, 1, 16, "cones per pixel for rough lobes (roughness >= specular.glossy_below)",
                       Liveness::Live};
 const FloatParam kGlossyBelow{"specular.glossy_below", 0.3, 0.0, 1.0,
                               "roughness under which one cone along the mirror direction stands for the lobe",

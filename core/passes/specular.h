@@ -24,7 +24,7 @@ struct SpecularSettings {
     bool enabled = true;
     int steps = 64;               // per cone
     float hit_threshold = 0.25f;  // voxels
-    int cones = 4;                // for rough lobes
+    int cones = 8;                // for rough lobes
     float glossy_below = 0.3f;    // roughness under which one cone along the mirror direction
     float roughness_cutoff = 0.8f;  // above: no march, the diffuse irradiance / pi stands in
     float bias_voxels = 1.0f;     // the march starts this many level-0 voxels off the surface

@@ -320,9 +320,9 @@ TEST_F(SpecularTest, AMirrorShowsAnEmissiveBoxWhereItsReflectionProjects) {
 
 // Raising roughness blurs the reflection: the contrast of the reflected box (standard deviation
 // over the floor's pixels, relative to their mean) goes down at each step, through the one-cone
-// range and into the four-cone one. Not asserted beyond 0.5: at 0.7 the four fixed GGX cones
-// give 2.37 against 2.32 at 0.5 (the lobe's cones part, some below the horizon; issue 15's
-// closing note), printed here so the number stays in view.
+// range into the several-cone one. Measured at the defaults (8 cones): 3.117, 3.113, 2.055,
+// 1.736; with 4 cones 0.7 came out at 2.37 against 2.32 at 0.5 (the few fixed cones part on a
+// wide lobe into displaced copies rather than a blur), which is why the default is 8.
 TEST_F(SpecularTest, RougherMirrorsBlurTheReflection) {
     double previous = 1e9;
     for (float roughness : {0.0f, 0.3f, 0.5f, 0.7f}) {
@@ -333,9 +333,7 @@ TEST_F(SpecularTest, RougherMirrorsBlurTheReflection) {
         for (const FloorPixel& p : pixels) var += (p.radiance - mean) * (p.radiance - mean) / double(pixels.size());
         const double contrast = std::sqrt(var) / std::max(mean, 1e-6);
         std::printf("roughness %.1f: reflection contrast (std / mean over the floor) %.3f\n", roughness, contrast);
-        if (roughness <= 0.5f) {
-            EXPECT_LT(contrast, previous) << "roughness " << roughness;
-        }
+        EXPECT_LT(contrast, previous) << "roughness " << roughness;
         previous = contrast;
     }
 }
