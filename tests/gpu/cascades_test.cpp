@@ -29,22 +29,13 @@ void add_room(Scene& s, uint32_t material, float wall = 0.2f) {
     add_box(s, "room-inner", glm::vec3(0.4f), glm::vec3(2.8f), material, true);
 }
 
-class CascadesTest : public GpuTest {
+class CascadesTest : public RendererTest {
 public:
-    // Renders `frames` frames with the given parameter overrides (resolution 32 always).
+    // Renders `frames` frames at 32x32 with the given parameter overrides (resolution 32 always).
     std::unique_ptr<Renderer> render(const Scene& scene, std::vector<std::string> sets, int frames) {
-        params_ = std::make_unique<ParamRegistry>();
-        Renderer::declare_params(*params_);
         sets.push_back("cascades.resolution=" + std::to_string(kR));
-        for (const auto& s : sets) EXPECT_TRUE(params_->set_assignment(s).ok()) << s;
-        auto r = std::make_unique<Renderer>(ctx(), scene, *params_, 32, 32);
-        for (int f = 0; f < frames; ++f) r->render_frame(f / 30.0);
-        r->finish();
-        return r;
+        return RendererTest::render(scene, sets, frames, 32, 32);
     }
-
-protected:
-    std::unique_ptr<ParamRegistry> params_;
 };
 
 // Value of `slot` (face 0..5 or direction 0..15), level l, voxel (i,j,k), channel c.

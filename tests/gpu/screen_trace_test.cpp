@@ -11,23 +11,7 @@
 namespace cs::test {
 namespace {
 
-class ScreenTraceTest : public GpuTest {
-public:
-    std::unique_ptr<Renderer> render(const Scene& scene, std::vector<std::string> sets, int frames, uint32_t w = 160,
-                                     uint32_t h = 90) {
-        params_ = std::make_unique<ParamRegistry>();
-        Renderer::declare_params(*params_);
-        for (const auto& [name, value] : scene.params) EXPECT_TRUE(params_->set(name, value).ok()) << name;
-        for (const auto& s : sets) EXPECT_TRUE(params_->set_assignment(s).ok()) << s;
-        auto r = std::make_unique<Renderer>(ctx(), scene, *params_, w, h);
-        for (int f = 0; f < frames; ++f) r->render_frame(f / 30.0);
-        r->finish();
-        return r;
-    }
-
-protected:
-    std::unique_ptr<ParamRegistry> params_;
-};
+class ScreenTraceTest : public RendererTest {};
 
 // Relative RMSE of linear radiance (rgb), sqrt(sum |a - b|^2 / sum |b|^2).
 double relative_rmse(const ImageSnapshot& a, const ImageSnapshot& b) {

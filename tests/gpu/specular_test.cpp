@@ -29,22 +29,14 @@ namespace shared = specular_shared;
 
 constexpr int kR = 32;
 
-class SpecularTest : public GpuTest {
+// Every render at cascade resolution kR.
+class SpecularTest : public RendererTest {
 public:
     std::unique_ptr<Renderer> render(const Scene& scene, std::vector<std::string> sets, int frames, uint32_t w = 32,
                                      uint32_t h = 32) {
-        params_ = std::make_unique<ParamRegistry>();
-        Renderer::declare_params(*params_);
         sets.push_back("cascades.resolution=" + std::to_string(kR));
-        for (const auto& s : sets) EXPECT_TRUE(params_->set_assignment(s).ok()) << s;
-        auto r = std::make_unique<Renderer>(ctx(), scene, *params_, w, h);
-        for (int f = 0; f < frames; ++f) r->render_frame(f / 30.0);
-        r->finish();
-        return r;
+        return RendererTest::render(scene, sets, frames, w, h);
     }
-
-protected:
-    std::unique_ptr<ParamRegistry> params_;
 };
 
 float at(const VolumeSnapshot& v, int slot, int l, int i, int j, int k, int c) {
