@@ -17,8 +17,9 @@
 //     cone within reach of it, with its radiance, a surface seen from behind or edge-on is
 //     passed (march_cone). What gets through to where the cone leaves the top level or reaches
 //     the cones' end sees the sky; a cone that runs out of steps ends there, dark beyond.
-//   - The sun and the point lights add their GGX highlights, shadowed by the same narrow cones
-//     the diffuse uses (direct_light.glsl); the emitters come in through the SH cascades.
+//   - The sun and the point lights add their GGX highlights, shadowed through the geometry
+//     distance field by a cone as wide as the light (field_visibility); the emitters come in
+//     through the SH cascades.
 // Writes: specular: rgb the reflected radiance (lobe albedo times what the march gathered, plus
 // the highlights); diffuse-factor: rgb what of the diffuse stays, (1 - lobe albedo) (1 - metal);
 // march: r steps taken (all cones), g the first cone's hit distance (m; -1 sky, -2 out of
@@ -36,11 +37,8 @@ layout(set = 0, binding = 4) uniform sampler2D gbuffer_albedo;
 layout(set = 0, binding = 5) uniform sampler2D gbuffer_material;
 layout(set = 0, binding = 6) uniform sampler3D tex_sh;
 layout(set = 0, binding = 7) uniform sampler3D tex_distance;
-layout(set = 0, binding = 8) uniform sampler3D tex_occlusion;
 layout(set = 0, binding = 9) uniform sampler2D diffuse_irradiance;
 layout(set = 0, binding = 10) readonly buffer Lights { GpuPointLight lights[]; };
-layout(set = 0, binding = 11) readonly buffer EmitterClusters { uvec4 emitter_header; GpuEmitterCluster emitter_clusters[]; };
-layout(set = 0, binding = 12) readonly buffer EmitterTriangles { GpuEmitterTriangle emitter_triangles[]; };
 layout(set = 0, binding = 13) uniform sampler2D split_sum_table;
 layout(set = 0, binding = 14, rgba16f) uniform writeonly image2D out_specular;
 layout(set = 0, binding = 15, rgba16f) uniform writeonly image2D out_diffuse_factor;
@@ -48,21 +46,9 @@ layout(set = 0, binding = 16, rgba16f) uniform writeonly image2D out_march;
 layout(push_constant) uniform Push { SpecularPush push; };
 
 #include "shared/cascade.glsl"
-#include "shared/fetch_count.glsl"
-#include "shared/cone_trace.glsl"
 #include "shared/sh_cascade.glsl"
 #include "shared/specular_brdf.glsl"
 
-// The lights' shadow cones see occlusion alone (CONE_FETCH_TRANSMITTANCE).
-ConeFetch cone_fetch(int what, ConeRay ray, ConeStep at) {
-    vec4 s = vec4(0.0);
-    vec3 occlusion;
-    for (int a = 0; a < 3; ++a) occlusion[a] = textureLod(tex_occlusion, cascade_uvw(ray.faces[a], 6, at.level, at.coord), 0.0).r;
-    vec4 seen = seen_through_faces(ray.direction, ray.face_weights, s, s, s, occlusion);
-    return cone_fetch_occlusion(seen.a);
-}
-
-#include "shared/direct_light.glsl"
 
 ShVoxel sh_sample(int l, vec3 p) {
     vec3 c = level_coord(l, p);
@@ -132,6 +118,46 @@ March march_cone(vec3 origin, vec3 d, float tan_half, float t_min) {
     }
     return m;
 }
+
+// What of a light along unit `d` reaches `origin` (0..1), through the geometry distance field: a
+// cone as wide as the light, each surface covering the part of it within reach of the surface
+// (march_cone's rule, without the SH: any surface blocks), composited; from t_min to t_max.
+// The field takes long steps through empty space, where the diffuse's shadow cones
+// (direct_light.glsl) take half-voxel steps of three faces each: measured on demo at 320x180,
+// the highlights cost 42 of the pass's 65 ms through those cones.
+float field_visibility(vec3 origin, vec3 d, float tan_half, float t_min, float t_max) {
+    float transmittance = 1.0;
+    float v0 = level_voxel(0);
+    float threshold = push.march.y;
+    float t = t_min;
+    for (int steps = 0; steps < int(push.march.x) && t < t_max; ++steps) {
+        vec3 p = origin + d * t;
+        float diameter = max(2.0 * t * tan_half, v0);
+        int l = level_for_footprint(p, diameter, 0);
+        if (l < 0) break;  // left the top level: the light's way is open
+        float voxel = level_voxel(l);
+        float field = textureLod(tex_distance, cascade_uvw(0, 1, l, level_coord(l, p)), 0.0).r;
+        // Steps keep the march's safe bound (a seed voxel's surface may be 0.87 voxel nearer
+        // than its centre); blocking takes the nearest surface as half a voxel off its centre,
+        // which is exact along an axis: the safe bound would shadow everything within a voxel
+        // and a quarter of a surface, fattening shadows at the coarse levels.
+        float safe = (field - 1.0) * voxel;
+        float near = (field - 0.5) * voxel;
+        float radius = 0.5 * diameter;
+        float reach = threshold * voxel;
+        if (near < reach + radius) {
+            transmittance *= 1.0 - clamp(1.0 - (near - reach) / radius, 0.0, 1.0);
+            if (transmittance < 0.02) return 0.0;
+            t += max(radius, 0.5 * voxel);
+        } else {
+            t += max(safe - radius, 0.5 * voxel);
+        }
+    }
+    return transmittance;
+}
+
+// Hits nearer than this along d are the pixel's own surface's.
+float own_surface_distance(vec3 n, vec3 d) { return min(1.5 * level_voxel(0) / max(dot(n, d), 0.05), 8.0 * level_voxel(0)); }
 
 // A frame around n: (t, b, n).
 void basis_around(vec3 n, out vec3 t, out vec3 b) {
@@ -207,11 +233,9 @@ void main() {
     }
     vec3 reflected = lobe_albedo * gathered;
 
-    // The highlights of the sun and the point lights (GGX, shadowed as the diffuse is).
+    // The highlights of the sun and the point lights (GGX), shadowed through the geometry
+    // distance field by a cone as wide as the light.
     float highlight_alpha = specular_alpha(max(roughness, SPECULAR_MIN_HIGHLIGHT_ROUGHNESS));
-    int level = max(level_for_footprint(p, v0, 0), 0);
-    float start = cascade.cone.y * level_voxel(level);
-    vec3 light_origin = p + n * 0.5 * level_voxel(level);
     if (cascade.sun_direction.w > 0.0) {
         vec3 l = cascade.sun_direction.xyz;
         float n_dot_l = dot(n, l);
@@ -219,18 +243,27 @@ void main() {
             vec3 h = normalize(v + l);
             float brdf = ggx_distribution(max(dot(n, h), 0.0), highlight_alpha) *
                          smith_visibility(n_dot_v, n_dot_l, highlight_alpha);
-            vec3 e = cascade.sun_irradiance.rgb * n_dot_l * sun_visibility(light_origin, level, start);
+            float visible = field_visibility(origin, l, cascade.sun_irradiance.w, own_surface_distance(n, l), cascade.cone.w);
+            vec3 e = cascade.sun_irradiance.rgb * n_dot_l * visible;
             reflected += fresnel_schlick(f0, max(dot(v, h), 0.0)) * brdf * e;
         }
     }
-    for (uint i = 0u; i < point_light_count(); ++i) {
-        PointLightSeen light = point_light_seen(i, p, light_origin, level, start, 0.5 * v0);
-        float n_dot_l = dot(n, light.direction);
+    for (uint i = 0u; i < frame.frame_info.z; ++i) {
+        vec3 to_light = lights[i].position_radius.xyz - p;
+        float d = length(to_light);
+        if (d < 1e-6) continue;
+        vec3 l = to_light / d;
+        float n_dot_l = dot(n, l);
         if (n_dot_l <= 0.0) continue;
-        vec3 h = normalize(v + light.direction);
+        // I / d^2, d at least the light's radius and half a voxel (as point_light_seen).
+        float radius = max(lights[i].position_radius.w, 0.5 * v0);
+        float visible = field_visibility(origin, l, lights[i].position_radius.w / d, own_surface_distance(n, l),
+                                         d - radius - v0);
+        vec3 irradiance = lights[i].intensity.rgb / max(d * d, radius * radius) * visible;
+        vec3 h = normalize(v + l);
         float brdf = ggx_distribution(max(dot(n, h), 0.0), highlight_alpha) *
                      smith_visibility(n_dot_v, n_dot_l, highlight_alpha);
-        reflected += fresnel_schlick(f0, max(dot(v, h), 0.0)) * brdf * light.irradiance * n_dot_l;
+        reflected += fresnel_schlick(f0, max(dot(v, h), 0.0)) * brdf * irradiance * n_dot_l;
     }
 
     imageStore(out_specular, q, vec4(reflected, 1.0));

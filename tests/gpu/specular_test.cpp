@@ -20,6 +20,9 @@ namespace cs::test::specular_shared {
 using namespace cs::glsl;
 #include "shaders/shared/jump_flood.glsl"
 #include "shaders/shared/sh_cascade.glsl"
+using glm::cos;
+using glm::sin;
+#include "shaders/shared/specular_brdf.glsl"
 }  // namespace cs::test::specular_shared
 
 namespace cs::test {
@@ -349,6 +352,78 @@ TEST_F(SpecularTest, SpecularOffIsTheDiffuseImage) {
     }
     EXPECT_EQ(differ, 0.0) << "specular off against no specular material";
     EXPECT_GT(gloss, 0.01) << "specular on must change a glossy scene";
+}
+
+// A point light's highlight on a rough metal floor (F0 0.9, roughness 0.3, no sky: the floor's
+// radiance is the highlight alone, its diffuse factor 0) against GGX worked out here from the
+// shared BRDF (shaders/shared/specular_brdf.glsl) at every floor pixel; and a slab between the
+// light and the floor shadows it (through the distance field, field_visibility).
+TEST_F(SpecularTest, APointLightsHighlightIsGgxAndTheFieldShadowsIt) {
+    namespace b = shared;
+    const glm::vec3 light(0.0f, 1.0f, -1.0f);
+    const float intensity = 10.0f;
+    auto scene = [&](bool blocked) {
+        Scene s = mirror_floor(mirror_material(glm::vec3(0.9f), 0.3f, 1.0f, 0.0f));
+        s.sky.radiance = glm::vec3(0.0f);
+        s.point_lights.push_back({light, glm::vec3(intensity), 0.02f});
+        // A black slab: its underside, which the floor reflects, sends nothing back.
+        s.materials.push_back({"black", glm::vec3(0.0f), glm::vec3(0.0f)});
+        if (blocked) add_box(s, "slab", glm::vec3(-0.2f, 0.6f, -1.2f), glm::vec3(0.2f, 0.7f, -0.8f), 2);
+        return s;
+    };
+    auto open_r = render(scene(false), kFloorSets, 2, kW, kH);
+    // The roughness the pass reads: the G-buffer's RGBA8 holds 0.3 as 76/255.
+    const ImageSnapshot material = snapshot_image(open_r->gbuffer().material);
+    const glm::vec3 eye = open_r->camera().eye;
+    const glm::mat4 inv = open_r->frame_constants(0.0, 0).inv_view_proj;
+    const ImageSnapshot open_img = snapshot_image(open_r->radiance());
+    const ImageSnapshot open_depth = snapshot_image(open_r->gbuffer().depth);
+    const std::vector<FloorPixel> pixels = floor_pixels(*open_r);
+    open_r.reset();  // its parameters go with the next render
+    auto blocked_r = render(scene(true), kFloorSets, 2, kW, kH);
+    const ImageSnapshot blocked_img = snapshot_image(blocked_r->radiance());
+    const ImageSnapshot blocked_depth = snapshot_image(blocked_r->gbuffer().depth);
+    double worst = 0.0, peak = 0.0;
+    int compared = 0, shadowed = 0, shadowed_dark = 0, beside = 0, beside_kept = 0;
+    for (const FloorPixel& px : pixels) {
+        const glm::vec2 ndc((px.x + 0.5f) / kW * 2.0f - 1.0f, (px.y + 0.5f) / kH * 2.0f - 1.0f);
+        glm::vec4 far = inv * glm::vec4(ndc, 1.0f, 1.0f);
+        const glm::vec3 dir = glm::normalize(glm::vec3(far) / far.w - eye);
+        const glm::vec3 p = eye + dir * (-eye.y / dir.y);
+        const glm::vec3 n(0, 1, 0), v = glm::normalize(eye - p), to = light - p;
+        const float d = glm::length(to);
+        const glm::vec3 l = to / d, h = glm::normalize(v + l);
+        const float alpha = b::specular_alpha(material.at(px.x, px.y, 0));
+        const float want = b::fresnel_schlick(glm::vec3(0.9f), glm::dot(v, h)).x *
+                           b::ggx_distribution(h.y, alpha) * b::smith_visibility(v.y, l.y, alpha) * intensity / (d * d) * l.y;
+        const float got = open_img.at(px.x, px.y, 0);
+        peak = std::max(peak, double(want));
+        if (want > 0.05f) {
+            worst = std::max(worst, std::abs(got - want) / double(want));
+            ++compared;
+        }
+        // The slab's shadow: where the segment to the light crosses the slab's plane y = 0.65.
+        const glm::vec3 c = p + to * ((0.65f - p.y) / to.y);
+        const float inside = std::max(std::abs(c.x) - 0.2f, std::abs(c.z + 1.0f) - 0.2f);  // < 0: under it
+        const float blocked = blocked_img.at(px.x, px.y, 0);
+        // Only the floor seen past the slab (its top faces up too).
+        if (want < 0.05f || blocked_depth.at(px.x, px.y, 0) != open_depth.at(px.x, px.y, 0)) continue;
+        if (inside < -0.08f) {
+            ++shadowed;
+            shadowed_dark += blocked < 0.05f * want ? 1 : 0;
+        } else if (inside > 0.15f) {
+            ++beside;
+            beside_kept += std::abs(blocked - got) < 0.05f * got ? 1 : 0;
+        }
+    }
+    std::printf("point light highlight: %d pixels compared, peak %.3f, worst relative error %.4f; slab: %d/%d shadowed "
+                "pixels dark, %d/%d beside it unchanged\n",
+                compared, peak, worst, shadowed_dark, shadowed, beside_kept, beside);
+    ASSERT_GT(compared, 200);
+    EXPECT_LT(worst, 0.02);
+    ASSERT_GT(shadowed, 5);
+    EXPECT_GE(shadowed_dark, int(0.9 * shadowed));
+    EXPECT_GE(beside_kept, int(0.95 * beside));
 }
 
 }  // namespace
