@@ -46,7 +46,7 @@ gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
 # The workbench's views without rendering (no X server needed): VTK data built from snapshots,
 # and the CPU cone re-evaluation the cone view draws.
-add_executable(views_tests views/views_test.cpp views/sh_lobe_view_test.cpp)
+add_executable(views_tests views/views_test.cpp views/sh_lobe_view_test.cpp views/distance_field_view_test.cpp)
 target_compile_options(views_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(views_tests PRIVATE cs_views GTest::gtest_main)
 vtk_module_autoinit(TARGETS views_tests MODULES ${VTK_LIBRARIES})

@@ -5,6 +5,7 @@ add_library(cs_views STATIC
   cascade_view.cpp
   cone_view.cpp
   sh_lobe_view.cpp
+  distance_field_view.cpp
 )
 target_include_directories(cs_views PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(cs_views PRIVATE ${CS_WARNINGS})

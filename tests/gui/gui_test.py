@@ -664,6 +664,45 @@ class SpecularViews(unittest.TestCase):
 
 
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class DistanceView(unittest.TestCase):
+    """The `distance` tab (P24's jump-flood distance fields) in one scripted run on `cornell`: it
+    opens on level 0's geometry field, draws the slice (R x R voxel centres), an isosurface and
+    gradient arrows, and a click on the slice reads the voxel it was aimed at."""
+
+    def test_distance_tab_draws_the_field_and_a_pick_reads_it(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            shot = os.path.join(tmp, "shot.png")
+            r = under_xvfb("gui", "--scene", "cornell", *RENDER, "--frames", "3", "--view", "distance", "--screenshot", shot)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(tmp, "shot.layout.json")) as f:
+                layout = json.load(f)
+            png = read_png(shot)
+        self.assertEqual(layout["view_tab"], "distance")
+        self.assertIn("tab/distance", layout["rects"])
+        view = layout["distance_view"]
+        self.assertTrue(view["shown"], view)
+        self.assertEqual((view["level"], view["field"]), (0, "geometry"))
+        side = int(round(view["slice_points"] ** 0.5))
+        self.assertGreaterEqual(side, 8)
+        self.assertEqual(side * side, view["slice_points"])
+        self.assertGreater(view["iso_points"], 0, "the box's walls have no 2-voxel isosurface")
+        self.assertGreater(view["glyphs"], 0)
+        self.assertIn("voxels to the nearest surface", view["legend"]["ramp_label"])
+        # The view's image is not blank.
+        rect = layout["rects"]["view-image"]
+        _, spread, colours = region_stats(png, int(rect["x"]), int(rect["y"]), int(rect["w"]), int(rect["h"]))
+        self.assertGreater(colours, 20, "the distance view looks empty")
+        # The aimed click read a voxel of the level, its geometry distance the texture's there when
+        # the click landed on the slice itself (the isosurface in front may take it).
+        pick = view["pick"]
+        self.assertIsNotNone(pick, "the slice's middle voxel is off screen")
+        self.assertIn("voxel", pick, pick)
+        if pick["voxel"] == pick["aimed_at"]:
+            self.assertAlmostEqual(pick["geometry"], pick["aimed_value"], places=3)
+        self.assertGreaterEqual(pick["geometry"], 0.0)
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
 class ShaderHotReloadAndConeView(unittest.TestCase):
     """One scripted run (to keep the suite short) on the cones tab, picking a ground pixel, that
     also edits a shader."""

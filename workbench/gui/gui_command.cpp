@@ -48,10 +48,12 @@ int bad_input(const std::string& message) {
 std::string known_views() {
     std::string list;
     for (const auto& v : viewport_views()) list += std::string(list.empty() ? "" : ", ") + v.name;
-    return list + ", cascades, cones, lobes";
+    return list + ", cascades, cones, lobes, distance";
 }
 
-bool is_3d_view(const std::string& view) { return view == "cascades" || view == "cones" || view == "lobes"; }
+bool is_3d_view(const std::string& view) {
+    return view == "cascades" || view == "cones" || view == "lobes" || view == "distance";
+}
 
 // --screenshot: a .png in an existing folder, in a scripted run; it and its sidecar new (or --force).
 int check_screenshot_option(const GuiOptions& o) {
@@ -174,7 +176,7 @@ void init_gui_state(GuiState& s, GLFWwindow* window, const Session& session, con
     s.controls.height = session.size.height;
     s.controls.view = is_3d_view(o.view) ? "final" : o.view;
     s.controls.max_frames = o.scripted ? uint64_t(o.session.frames) : 0;
-    s.view_tab = o.view == "cones" || o.view == "lobes" ? o.view : "cascades";
+    s.view_tab = o.view == "cones" || o.view == "lobes" || o.view == "distance" ? o.view : "cascades";
     s.cascade_texture = o.texture;
     s.cascade_settings.as_volume = o.cascade_mode == "volume";
     s.cascade_settings.all_levels = o.all_levels;
@@ -187,6 +189,7 @@ void init_gui_state(GuiState& s, GLFWwindow* window, const Session& session, con
     const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
     s.cascade_view.set_scene_mesh(mesh);
     s.cone_view.set_context_mesh(mesh);
+    s.distance_view.set_scene_mesh(mesh);
 }
 
 // --capture: the capture in the Capture panel, its --capture-frame shown.
@@ -250,7 +253,8 @@ public:
             phase_ = Script::Views;
         } else if (phase_ == Script::Views) {
             const bool cascades_on = s_.controls.params.get_bool("cascades.enabled");
-            if (!cascades_on || (s_.shown_volume && s_.shown_pick && !s_.view_dirty)) {
+            const bool volume_in = s_.view_tab == "distance" ? s_.shown_distance != nullptr : s_.shown_volume != nullptr;
+            if (!cascades_on || (volume_in && s_.shown_pick && !s_.view_dirty)) {
                 phase_ = Script::Settle;
                 settle_started_ = seconds_since_start();
                 std::printf("gui: views filled\n");
@@ -467,7 +471,7 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
     cmd.get_option("--size")->description("render size WIDTHxHEIGHT (the window is 1280x800)");
     cmd.add_option("--screenshot", o.screenshot,
                    "scripted run: write a PNG of the whole window, and its panel layout as NAME.layout.json");
-    cmd.add_option("--view", o.view, "viewport view (" + known_views() + "; the last three pick the 3D view tab)")
+    cmd.add_option("--view", o.view, "viewport view (" + known_views() + "; the last four pick the 3D view tab)")
         ->capture_default_str();
     cmd.add_option("--texture", o.texture,
                    "cascade texture the cascades view shows (auto: of occupancy and the light textures, the one that shows "

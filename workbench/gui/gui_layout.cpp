@@ -1,5 +1,6 @@
 #include "workbench/gui/gui_layout.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -127,6 +128,47 @@ nlohmann::ordered_json lobe_view_json(GuiState& s, bool shown) {
     return j;
 }
 
+// What the distance view showed: its settings, what it drew, and a pick aimed at the slice's
+// middle voxel (what the click read there; null when that voxel is off screen).
+nlohmann::ordered_json distance_view_json(GuiState& s, bool shown) {
+    DistanceFieldView& view = s.distance_view;
+    const DistanceFieldSettings& st = view.settings();
+    nlohmann::ordered_json j = {{"shown", shown},
+                                {"image", {view.width(), view.height()}},
+                                {"level", st.level},
+                                {"field", distance_field_name(st.field)},
+                                {"iso", st.iso},
+                                {"slice_axis", st.slice_axis},
+                                {"slice_index", st.slice_index},
+                                {"iso_points", view.iso_points()},
+                                {"slice_points", view.slice_points()},
+                                {"glyphs", view.glyph_count()},
+                                {"distance_max", view.distance_max()}};
+    nlohmann::ordered_json pick = nullptr;
+    if (const CascadeVolume* v = view.volume(); v && st.level < v->level_count() && v->resolution > 0) {
+        glm::ivec3 voxel(v->resolution / 2);
+        voxel[st.slice_axis] = std::clamp(st.slice_index, 0, v->resolution - 1);
+        const CascadeLevelBounds& b = v->levels[size_t(st.level)];
+        const glm::vec3 c = b.min + (glm::vec3(voxel) + 0.5f) * b.voxel;
+        const double world[3] = {c.x, c.y, c.z};
+        int px = 0, py = 0;
+        if (view.screen_position(world, px, py)) {
+            pick = {{"pixel", {px, py}}, {"aimed_at", {voxel.x, voxel.y, voxel.z}},
+                    {"aimed_value", distance_value(*v, st.level, st.field, voxel)}};
+            if (auto p = view.pick(px, py)) {
+                pick["voxel"] = {p->voxel.x, p->voxel.y, p->voxel.z};
+                pick["geometry"] = p->geometry;
+                pick["lights"] = p->lights;
+            }
+            s.make_gl_current();
+        }
+    }
+    j["pick"] = pick;
+    j["legend"] = legend_json(view.legend());
+    j["framed"] = view.framed();
+    return j;
+}
+
 // A view of the tab not shown has not been drawn, or not since: rendered once at the image size
 // of the tab shown, so what it would show on open there can be measured too. True when it has an image.
 bool rendered_for_layout(GuiState& s, View& view, bool shown) {
@@ -241,6 +283,9 @@ nlohmann::ordered_json scripted_layout(GuiState& s, const LayoutRun& run) {
     if (views_shown && s.shown_pick && s.shown_pick->has_occlusion && s.shown_pick->occlusion.hit &&
         rendered_for_layout(s, s.lobe_view, lobes_shown))
         layout["lobe_view"] = lobe_view_json(s, lobes_shown);
+    const bool distance_shown = views_shown && s.view_tab == "distance";
+    if (views_shown && s.shown_distance && rendered_for_layout(s, s.distance_view, distance_shown))
+        layout["distance_view"] = distance_view_json(s, distance_shown);
     if (views_shown && s.view_tab == "cascades" && s.shown_volume && !s.cascade_settings.as_volume)
         if (nlohmann::ordered_json pick = scripted_voxel_pick(s); !pick.is_null()) layout["voxel_pick"] = pick;
     if (s.capture) {

@@ -16,6 +16,7 @@
 #include "core/graph/timing.h"
 #include "views/cascade_view.h"
 #include "views/cone_view.h"
+#include "views/distance_field_view.h"
 #include "views/sh_lobe_view.h"
 #include "core/reference/image_error.h"
 #include "workbench/gui/reference_worker.h"
@@ -50,6 +51,11 @@ struct GuiState {
     CascadeView cascade_view;
     ConeView cone_view;
     ShLobeView lobe_view;          // the "lobes" tab: the picked pixel's SH visibility and cone factors
+    DistanceFieldView distance_view;  // the "distance" tab: the cascades' jump-flood distance fields (P24)
+    DistanceFieldSettings distance_settings;
+    std::shared_ptr<const CascadeVolume> shown_distance;  // the last "distance" snapshot
+    bool distance_wanted = false;  // a "distance" snapshot was asked for this tab (not the cascades tab)
+    std::string picked_distance_text;
     bool lobe_object_wanted = false;  // --lobe-mode object: switch the lobes view to its object once one is picked
     CascadeViewSettings cascade_settings;
     std::string cascade_texture = "auto";  // "auto": the opening candidate that shows the most
@@ -130,6 +136,8 @@ void draw_views_panel(GuiState& s);
 // Asks the worker for a snapshot of s.cascade_texture, or of every opening candidate while it is
 // `auto` (the view then opens on the one that shows the most).
 void request_cascade_snapshot(GuiState& s);
+// A snapshot of the texture "distance" for the distance tab.
+void request_distance_snapshot(GuiState& s);
 // The worker's new cascade and cone snapshots into the 3D views (every UI frame, drawn or not).
 void take_view_snapshots(GuiState& s);
 // Asks the reference worker for the frame shown, and while the `reference` or `error` view is

@@ -62,7 +62,7 @@ std::pair<int, int> view_image(GuiState& s, View& view, ImVec2 size, std::pair<i
     }
     const std::string name = view.name();
     ImGui::SetTooltip("left drag: orbit; wheel: zoom%s",
-                      name == "cascades" ? "; click: read a voxel" : name == "cones" ? "; click: show only that cone (again: all)" : "");
+                      name == "cascades" || name == "distance" ? "; click: read a voxel" : name == "cones" ? "; click: show only that cone (again: all)" : "");
     return clicked;
 }
 
@@ -504,9 +504,98 @@ void lobes_tab(GuiState& s) {
     record_item_rect(s, "lobes/factor-table");
 }
 
+// The distance tab: one level's jump-flood distance field (P24), as an isosurface, a slice
+// coloured by distance with its gradient, and a click that reads both fields at a voxel.
+void distance_tab(GuiState& s) {
+    DistanceFieldSettings st = s.distance_view.settings();
+    const CascadeVolume* vol = s.shown_distance.get();
+    bool changed = false;
+    const int levels = vol ? vol->level_count() : 1;
+    const int r = vol ? vol->resolution : 32;
+    ImGui::SetNextItemWidth(80);
+    changed |= ImGui::SliderInt("level", &st.level, 0, std::max(levels - 1, 0));
+    flow(labelled_width(90, "field"));
+    ImGui::SetNextItemWidth(90);
+    int field = st.field == DistanceField::Lights ? 1 : 0;
+    if (ImGui::Combo("field", &field, "geometry\0lights\0")) {
+        st.field = field == 1 ? DistanceField::Lights : DistanceField::Geometry;
+        changed = true;
+    }
+    flow(checkbox_width("iso"));
+    changed |= ImGui::Checkbox("iso", &st.show_iso);
+    flow(labelled_width(110, "distance"));
+    ImGui::SetNextItemWidth(110);
+    changed |= ImGui::SliderFloat("distance", &st.iso, 0.5f, float(r), "%.1f vox");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the isosurface's distance, in voxels of the level");
+    flow(checkbox_width("slice"));
+    changed |= ImGui::Checkbox("slice", &st.show_slice);
+    flow(labelled_width(50, "axis"));
+    ImGui::SetNextItemWidth(50);
+    changed |= ImGui::Combo("axis", &st.slice_axis, "x\0y\0z\0");
+    flow(labelled_width(90, "index"));
+    ImGui::SetNextItemWidth(90);
+    changed |= ImGui::SliderInt("index", &st.slice_index, 0, r - 1);
+    flow(checkbox_width("glyphs"));
+    changed |= ImGui::Checkbox("glyphs", &st.glyphs);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the field's gradient on the slice, every few voxels (away from the nearest seed)");
+    flow(labelled_width(70, "every"));
+    ImGui::SetNextItemWidth(70);
+    changed |= ImGui::SliderInt("every", &st.glyph_stride, 1, 8);
+    flow(checkbox_width("mesh"));
+    changed |= ImGui::Checkbox("mesh", &st.show_mesh);
+    flow(button_width("refresh"));
+    if (ImGui::Button("refresh")) request_distance_snapshot(s);
+    flow(button_width("reset camera"));
+    if (ImGui::Button("reset camera")) {
+        s.distance_view.reset_camera();
+        ++s.camera_events[s.distance_view.name()]["reset"];
+        s.view_dirty = true;
+    }
+    record_item_rect(s, std::string(s.distance_view.name()) + "/reset-camera");
+    if (changed) {
+        s.distance_settings = st;
+        s.distance_view.set_settings(st);
+        s.view_dirty = true;
+    }
+    if (!vol) {
+        ImGui::TextColored(kDim, "waiting for a snapshot of the distance texture...");
+        return;
+    }
+    const ImVec2 avail = ImGui::GetContentRegionAvail();
+    const ViewLegend legend = s.distance_view.legend();
+    const float below = ImGui::GetTextLineHeightWithSpacing() + legend_height(legend, avail.x);
+    auto [px, py] = view_image(s, s.distance_view, ImVec2(avail.x, avail.y - below));
+    draw_legend(legend, avail.x);
+    if (px >= 0) {
+        if (auto p = s.distance_view.pick(px, py)) {
+            char text[200];
+            std::snprintf(text, sizeof(text), "level %d voxel (%d,%d,%d) at (%.2f,%.2f,%.2f): geometry %.2f, lights %.2f voxels",
+                          p->level, p->voxel.x, p->voxel.y, p->voxel.z, p->centre.x, p->centre.y, p->centre.z, p->geometry,
+                          p->lights);
+            s.picked_distance_text = text;
+        } else {
+            s.picked_distance_text = "no voxel there";
+        }
+        if (s.make_gl_current) s.make_gl_current();
+    }
+    ImGui::Text("%s | distance of frame %llu, render %.0f ms",
+                s.picked_distance_text.empty() ? "click the slice or surface to read a voxel" : s.picked_distance_text.c_str(),
+                (unsigned long long)vol->frame, s.view_render_ms);
+}
+
 }  // namespace
 
+void request_distance_snapshot(GuiState& s) {
+    s.distance_wanted = true;
+    s.worker->request_cascade_volume("distance");
+}
+
 void request_cascade_snapshot(GuiState& s) {
+    // One snapshot slot serves both volume tabs: the distance tab asks for its own texture.
+    if (s.view_tab == "distance") {
+        request_distance_snapshot(s);
+        return;
+    }
     if (s.cascade_texture == "auto") s.worker->request_cascade_volumes(cascade_opening_candidates());
     else s.worker->request_cascade_volume(s.cascade_texture);
 }
@@ -523,6 +612,15 @@ void take_view_snapshots(GuiState& s) {
         s.cascade_camera_set = true;
         s.cascade_view.set_camera(cam.eye, cam.target);
         if (s.view_tab == "cascades") s.view_dirty = true;
+    }
+    if (auto volumes = s.worker->cascade_volumes(); !volumes.empty() && volumes.front() != s.last_worker_volume &&
+                                                   s.distance_wanted && volumes.size() == 1 && volumes.front()->texture == "distance") {
+        s.last_worker_volume = volumes.front();
+        s.distance_wanted = false;
+        s.shown_distance = volumes.front();
+        s.distance_view.set_volume(s.shown_distance);
+        s.distance_settings = s.distance_view.settings();
+        s.view_dirty = true;
     }
     if (auto volumes = s.worker->cascade_volumes(); !volumes.empty() && volumes.front() != s.last_worker_volume) {
         s.last_worker_volume = volumes.front();
@@ -562,7 +660,7 @@ void take_view_snapshots(GuiState& s) {
 void draw_views_panel(GuiState& s) {
     if (begin_panel(s, "3D views")) {
         if (ImGui::BeginTabBar("views")) {
-            for (const char* tab : {"cascades", "cones", "lobes"}) {
+            for (const char* tab : {"cascades", "cones", "lobes", "distance"}) {
                 const bool force = s.select_tab && s.view_tab == tab;
                 const bool open = ImGui::BeginTabItem(tab, nullptr, force ? ImGuiTabItemFlags_SetSelected : 0);
                 record_item_rect(s, std::string("tab/") + tab);
@@ -570,11 +668,14 @@ void draw_views_panel(GuiState& s) {
                     if (s.view_tab != tab && !s.select_tab) {
                         s.view_tab = tab;
                         s.view_dirty = true;  // one texture serves both tabs
+                        if (s.view_tab == "distance" && !s.shown_distance) request_distance_snapshot(s);
+                        if (s.view_tab == "cascades" && !s.shown_volume) request_cascade_snapshot(s);
                     }
                     if (s.view_tab == tab) {
                         if (s.view_tab == std::string("cascades")) cascades_tab(s);
                         else if (s.view_tab == std::string("cones")) cones_tab(s);
-                        else lobes_tab(s);
+                        else if (s.view_tab == std::string("lobes")) lobes_tab(s);
+                        else distance_tab(s);
                     }
                     ImGui::EndTabItem();
                 }
