@@ -47,9 +47,10 @@ glm::vec3 centre_of(const CascadeVolume& v, int level, const glm::ivec3& voxel) 
     return v.levels[size_t(level)].min + (glm::vec3(voxel) + 0.5f) * v.levels[size_t(level)].voxel;
 }
 
-// The isosurface at d (trilinear: linear along each voxel edge) lies d voxels from the seed: the
-// chord of a distance function of curvature 1/d across one voxel errs by at most ~1/(8d) voxel;
-// stated tolerance half a voxel, and the worst is printed.
+// The isosurface at d (linear along each voxel edge) lies d voxels from the seed: the chord of a
+// distance function of curvature 1/d across one voxel errs by at most about 1/(8d) voxel (0.0625
+// at d = 2); tolerance 0.1 voxel, which a half-voxel slip of the image's origin (points at
+// corners, not centres) would break. Measured: worst 0.029 voxel.
 TEST(DistanceFieldView, IsosurfaceLiesAtItsDistanceFromTheSeed) {
     const CascadeVolume v = make_distances();
     const glm::vec3 seed = centre_of(v, 1, kGeometrySeed);
@@ -63,7 +64,7 @@ TEST(DistanceFieldView, IsosurfaceLiesAtItsDistanceFromTheSeed) {
             const double r = glm::length(glm::vec3(x[0], x[1], x[2]) - seed) / v.levels[1].voxel;
             worst = std::max(worst, std::abs(r - d));
         }
-        EXPECT_LT(worst, 0.5) << "iso " << d;
+        EXPECT_LT(worst, 0.1) << "iso " << d;
         std::printf("iso %.1f voxels: %lld points, worst %.3f voxel off\n", double(d), (long long)iso->GetNumberOfPoints(), worst);
     }
     // The light field's surface is round its own seed.
@@ -71,7 +72,7 @@ TEST(DistanceFieldView, IsosurfaceLiesAtItsDistanceFromTheSeed) {
     ASSERT_GT(lights->GetNumberOfPoints(), 0);
     double x[3];
     lights->GetPoint(0, x);
-    EXPECT_NEAR(glm::length(glm::vec3(x[0], x[1], x[2]) - centre_of(v, 1, kLightSeed)) / 0.2f, 3.0f, 0.5f);
+    EXPECT_NEAR(glm::length(glm::vec3(x[0], x[1], x[2]) - centre_of(v, 1, kLightSeed)) / 0.2f, 3.0f, 0.1f);
     // A level without a seed (2R everywhere) has no surface below 2R.
     EXPECT_EQ(make_distance_isosurface(v, 0, DistanceField::Geometry, 3.0f)->GetNumberOfPoints(), 0);
 }
