@@ -687,7 +687,7 @@ class DistanceView(unittest.TestCase):
         self.assertEqual(side * side, view["slice_points"])
         self.assertGreater(view["iso_points"], 0, "the box's walls have no 2-voxel isosurface")
         self.assertGreater(view["glyphs"], 0)
-        self.assertIn("voxels to the nearest surface", view["legend"]["ramp_label"])
+        self.assertIn("voxels to the nearest surface", view["legend"]["ramp"])
         # The view's image is not blank.
         rect = layout["rects"]["view-image"]
         _, spread, colours = region_stats(png, int(rect["x"]), int(rect["y"]), int(rect["w"]), int(rect["h"]))
