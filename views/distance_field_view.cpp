@@ -124,11 +124,11 @@ vtkSmartPointer<vtkPolyData> make_distance_slice(const CascadeVolume& v, int lev
     return poly;
 }
 
-vtkSmartPointer<vtkPolyData> make_gradient_glyphs(const CascadeVolume& v, int level, DistanceField field, int axis, int index,
-                                                  int stride, int* drawn) {
-    if (drawn) *drawn = 0;
+std::vector<GradientSample> gradient_samples(const CascadeVolume& v, int level, DistanceField field, int axis, int index,
+                                             int stride) {
+    std::vector<GradientSample> out;
     vtkSmartPointer<vtkImageData> image = make_distance_image(v, level, field);
-    if (image->GetNumberOfPoints() == 0 || axis < 0 || axis > 2) return vtkSmartPointer<vtkPolyData>::New();
+    if (image->GetNumberOfPoints() == 0 || axis < 0 || axis > 2) return out;
     const int r = v.resolution;
     stride = std::max(stride, 1);
     index = std::clamp(index, 0, r - 1);
@@ -144,26 +144,37 @@ vtkSmartPointer<vtkPolyData> make_gradient_glyphs(const CascadeVolume& v, int le
     slab->SetVOI(voi);
     slab->SetSampleRate(stride, stride, stride);
     slab->Update();
-    // Only the points with a direction (a flat field, e.g. a level without a seed, draws nothing),
-    // each with its unit gradient: the glyphs are oriented by it and all one size.
+    // Only the points with a direction (a flat field, e.g. a level without a seed, draws nothing).
     vtkImageData* sampled = slab->GetOutput();
     vtkDataArray* g = sampled->GetPointData()->GetArray("gradient");
+    for (vtkIdType p = 0; g && p < sampled->GetNumberOfPoints(); ++p) {
+        double d[3], x[3];
+        g->GetTuple(p, d);
+        const glm::vec3 dir(d[0], d[1], d[2]);
+        if (glm::length(dir) < 1e-6f) continue;
+        sampled->GetPoint(p, x);
+        out.push_back({glm::vec3(x[0], x[1], x[2]), glm::normalize(dir)});
+    }
+    return out;
+}
+
+vtkSmartPointer<vtkPolyData> make_gradient_glyphs(const CascadeVolume& v, int level, DistanceField field, int axis, int index,
+                                                  int stride, int* drawn) {
+    const std::vector<GradientSample> samples = gradient_samples(v, level, field, axis, index, stride);
+    if (drawn) *drawn = int(samples.size());
+    if (samples.empty()) return vtkSmartPointer<vtkPolyData>::New();
+    // Oriented by the unit gradient and all one size.
     vtkNew<vtkPoints> points;
     vtkNew<vtkFloatArray> directions;
     directions->SetName("gradient");
     directions->SetNumberOfComponents(3);
-    for (vtkIdType p = 0; g && p < sampled->GetNumberOfPoints(); ++p) {
-        double d[3];
-        g->GetTuple(p, d);
-        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        if (len < 1e-6) continue;
-        points->InsertNextPoint(sampled->GetPoint(p));
-        directions->InsertNextTuple(d);
+    for (const GradientSample& s : samples) {
+        points->InsertNextPoint(s.position.x, s.position.y, s.position.z);
+        directions->InsertNextTuple3(s.direction.x, s.direction.y, s.direction.z);
     }
     vtkNew<vtkPolyData> sources;
     sources->SetPoints(points);
     sources->GetPointData()->SetVectors(directions);
-    if (drawn) *drawn = int(points->GetNumberOfPoints());
     const CascadeLevelBounds& b = v.levels[size_t(level)];
     vtkNew<vtkArrowSource> arrow;
     arrow->SetTipResolution(8);
@@ -174,7 +185,7 @@ vtkSmartPointer<vtkPolyData> make_gradient_glyphs(const CascadeVolume& v, int le
     glyphs->SetVectorModeToUseVector();
     glyphs->OrientOn();
     glyphs->SetScaleModeToDataScalingOff();
-    glyphs->SetScaleFactor(0.8 * b.voxel * stride);
+    glyphs->SetScaleFactor(0.8 * b.voxel * std::max(stride, 1));
     glyphs->Update();
     vtkSmartPointer<vtkPolyData> out = glyphs->GetOutput();
     return out;

@@ -55,6 +55,14 @@ vtkSmartPointer<vtkPolyData> make_distance_slice(const CascadeVolume& volume, in
 // (unit direction, fixed size: the length of a distance field's gradient is 1 where it is exact).
 // Point vectors "gradient" on the glyph sources are in voxels per metre. Voxels with a zero gradient
 // draw nothing. `drawn` gets the number of arrows.
+// The arrows' sources: every `stride`-th voxel of the slice (from stride / 2) with a non-zero
+// gradient, its centre (world, m) and the gradient's unit direction.
+struct GradientSample {
+    glm::vec3 position{0.0f};
+    glm::vec3 direction{0.0f};
+};
+std::vector<GradientSample> gradient_samples(const CascadeVolume& volume, int level, DistanceField field, int axis, int index,
+                                             int stride);
 vtkSmartPointer<vtkPolyData> make_gradient_glyphs(const CascadeVolume& volume, int level, DistanceField field, int axis,
                                                   int index, int stride, int* drawn = nullptr);
 

@@ -101,7 +101,7 @@ TEST(DistanceFieldView, SliceHoldsTheTexturesValuesAtVoxelCentres) {
 
 // Every third voxel of the slice from the second: 1, 4, 7, 10, 13 on each axis, 25 arrows, none on
 // the seed (where central differences cancel).
-TEST(DistanceFieldView, GradientGlyphsAreSubsampled) {
+TEST(DistanceFieldView, GradientGlyphsAreSubsampledAndPointAwayFromTheSeed) {
     const CascadeVolume v = make_distances();
     int drawn = 0;
     vtkSmartPointer<vtkPolyData> glyphs = make_gradient_glyphs(v, 1, DistanceField::Geometry, 1, kGeometrySeed.y, 3, &drawn);
@@ -110,6 +110,17 @@ TEST(DistanceFieldView, GradientGlyphsAreSubsampled) {
     // Stride 1 draws every voxel of the slice but the seed's.
     make_gradient_glyphs(v, 1, DistanceField::Geometry, 1, kGeometrySeed.y, 1, &drawn);
     EXPECT_EQ(drawn, kR * kR - 1);
+    // Each points away from the seed: along (p - seed) within 5 degrees at 2 voxels or more from it
+    // (central differences of an exact distance field; nearer, the one-voxel stencil bends it).
+    const glm::vec3 seed = centre_of(v, 1, kGeometrySeed);
+    int checked = 0;
+    for (const GradientSample& s : gradient_samples(v, 1, DistanceField::Geometry, 1, kGeometrySeed.y, 3)) {
+        const glm::vec3 away = s.position - seed;
+        if (glm::length(away) < 2.0f * v.levels[1].voxel) continue;
+        EXPECT_GT(glm::dot(s.direction, glm::normalize(away)), std::cos(glm::radians(5.0f)));
+        ++checked;
+    }
+    EXPECT_GE(checked, 20);
     // A level without a seed is flat: no arrows.
     make_gradient_glyphs(v, 0, DistanceField::Geometry, 1, 7, 3, &drawn);
     EXPECT_EQ(drawn, 0);
