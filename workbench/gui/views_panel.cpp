@@ -596,6 +596,7 @@ void request_cascade_snapshot(GuiState& s) {
         request_distance_snapshot(s);
         return;
     }
+    s.distance_wanted = false;  // this request replaces the distance tab's (one slot)
     if (s.cascade_texture == "auto") s.worker->request_cascade_volumes(cascade_opening_candidates());
     else s.worker->request_cascade_volume(s.cascade_texture);
 }
