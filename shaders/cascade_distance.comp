@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // Pass `cascade-distance` (P24, group specular): each voxel's distance, in voxels of its level,
 // to the nearest seed jump flooding found (shared/jump_flood.glsl): r geometry, g lights;
-// JFA_FAR where the level has none. The specular march samples it with trilinear filtering.
+// 2 R where the level has none. The specular march samples it with trilinear filtering.
 #include "shared/cascade_types.h"
 
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;

@@ -74,8 +74,7 @@ SpecularImages SpecularImages::create(Context& ctx, const ParamRegistry& params,
 
 SpecularPass::SpecularPass(Context& ctx, const ParamRegistry& params, Cascades& cascades, GBuffer& gbuffer,
                            FrameConstantsRing& frame_constants, Image& diffuse_irradiance, SpecularImages& images)
-    : ctx_(ctx), cascades_(cascades), gbuffer_(gbuffer), frame_constants_(frame_constants),
-      diffuse_irradiance_(diffuse_irradiance), images_(images), settings_(SpecularSettings::read(params)) {
+    : images_(images), settings_(SpecularSettings::read(params)) {
     const std::vector<glm::vec2> table = specular_split_sum_table();
     const uint32_t table_size = uint32_t(std::lround(std::sqrt(double(table.size()))));  // SPECULAR_LUT_SIZE
     std::vector<uint16_t> texels;

@@ -61,11 +61,6 @@ public:
     Image& split_sum_table() { return table_; }
 
 private:
-    Context& ctx_;
-    Cascades& cascades_;
-    GBuffer& gbuffer_;
-    FrameConstantsRing& frame_constants_;
-    Image& diffuse_irradiance_;
     SpecularImages& images_;
     SpecularSettings settings_;
     Image table_;

@@ -9,7 +9,7 @@
 // slot 2 * field + parity, so each step reads one parity and writes the other.
 // Steps: R/2, R/4, ..., 1, then 1 again (the "JFA+1" pass, which mends most of the plain
 // algorithm's rare errors: Rong and Tan 2006). Distances are in voxels of the level, from the
-// voxel's centre to the seed voxel's centre; JFA_FAR (2 R) where a level has no seed at all.
+// voxel's centre to the seed voxel's centre; 2 R where a level has no seed at all.
 #ifndef CONESCOPE_SHADERS_SHARED_JUMP_FLOOD_GLSL
 #define CONESCOPE_SHADERS_SHARED_JUMP_FLOOD_GLSL
 
