@@ -24,6 +24,9 @@
 // the highlights); diffuse-factor: rgb what of the diffuse stays, (1 - lobe albedo) (1 - metal);
 // march: r steps taken (all cones), g the first cone's hit distance (m; -1 sky, -2 out of
 // steps), b cones marched, a 1 where geometry has a specular lobe.
+// The probe texel (push.probe.xy, the picked pixel) also writes its first cone's march, step by
+// step, into the probe buffer (GpuMarchProbe): what the distance tab draws as spheres. It is the
+// GPU's own march, not a restatement; the other texels pay one compare a step.
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
@@ -43,6 +46,7 @@ layout(set = 0, binding = 13) uniform sampler2D split_sum_table;
 layout(set = 0, binding = 14, rgba16f) uniform writeonly image2D out_specular;
 layout(set = 0, binding = 15, rgba16f) uniform writeonly image2D out_diffuse_factor;
 layout(set = 0, binding = 16, rgba16f) uniform writeonly image2D out_march;
+layout(set = 0, binding = 17) writeonly buffer Probe { GpuMarchProbe probe; };
 layout(push_constant) uniform Push { SpecularPush push; };
 
 #include "shared/cascade.glsl"
@@ -73,7 +77,26 @@ struct March {
 // part, not all or nothing); the march ends once less than 2 % gets through, and what gets
 // through the whole march sees the sky. After a part-covering step the next is a cone radius
 // on, so a surface is counted about once per radius the cone travels alongside it.
-March march_cone(vec3 origin, vec3 d, float tan_half, float t_min) {
+void probe_step(int index, vec3 p, float distance_m, int l, float t, float radius, uint action) {
+    if (index >= SPECULAR_PROBE_STEPS) return;
+    probe.steps[index].point = vec4(p, distance_m);
+    probe.steps[index].info = vec4(float(l), t, radius, float(action));
+}
+
+void probe_end(March m, uint end, float transmittance, bool record) {
+    if (!record) return;
+    probe.header.x = uint(min(m.steps, SPECULAR_PROBE_STEPS));
+    probe.header.z = end;
+    probe.direction.w = m.hit_distance;
+    probe.radiance = vec4(m.radiance, transmittance);
+}
+
+// `record`: this is the probe texel's recorded cone (each step goes into the probe buffer).
+March march_cone(vec3 origin, vec3 d, float tan_half, float t_min, bool record) {
+    if (record) {
+        probe.origin = vec4(origin, tan_half);
+        probe.direction.xyz = d;
+    }
     March m;
     m.steps = 0;
     m.radiance = vec3(0.0);
@@ -90,6 +113,7 @@ March march_cone(vec3 origin, vec3 d, float tan_half, float t_min) {
         if (l < 0) {
             m.radiance += transmittance * cascade.sky_radiance.rgb;
             if (m.hit_distance == -2.0) m.hit_distance = -1.0;
+            probe_end(m, SPECULAR_END_SKY, transmittance, record);
             return m;
         }
         ++m.steps;
@@ -100,22 +124,30 @@ March march_cone(vec3 origin, vec3 d, float tan_half, float t_min) {
         float safe = (min(fields.r, fields.g) - 1.0) * voxel;
         float radius = 0.5 * diameter;
         float reach = threshold * voxel;
+        float read_m = min(fields.r, fields.g) * voxel;
         if (safe < reach + radius && t >= t_min) {
             vec4 seen = sh_cascade_seen(sh_sample(l, p), d);
             if (seen.a > 0.0) {
+                if (record) probe_step(m.steps - 1, p, read_m, l, t, radius, SPECULAR_STEP_COVER);
                 float cover = clamp(1.0 - (safe - reach) / radius, 0.0, 1.0);
                 m.radiance += transmittance * cover * seen.rgb;
                 transmittance *= 1.0 - cover;
                 if (m.hit_distance < 0.0) m.hit_distance = t;
-                if (transmittance < 0.02) return m;
+                if (transmittance < 0.02) {
+                    probe_end(m, SPECULAR_END_COVERED, transmittance, record);
+                    return m;
+                }
                 t += max(radius, 0.5 * voxel);
                 continue;
             }
+            if (record) probe_step(m.steps - 1, p, read_m, l, t, radius, SPECULAR_STEP_PASS);
             t += 0.5 * voxel;  // a surface seen from behind or edge-on: pass it
             continue;
         }
+        if (record) probe_step(m.steps - 1, p, read_m, l, t, radius, SPECULAR_STEP_ADVANCE);
         t += max(safe - radius, 0.5 * voxel);
     }
+    probe_end(m, SPECULAR_END_STEPS, transmittance, record);
     return m;
 }
 
@@ -177,6 +209,11 @@ void main() {
     vec4 material = texelFetch(gbuffer_material, full, 0);
     vec3 albedo = texelFetch(gbuffer_albedo, full, 0).rgb;
     vec3 f0 = specular_f0(albedo, material.g, material.b);
+    bool probed = all(equal(q, push.probe.xy));
+    if (probed) {
+        probe.header = uvec4(0u, uint(push.probe.z), SPECULAR_END_NO_LOBE, 0u);
+        probe.direction.w = -1.0;
+    }
     if (normal_w.w == 0.0 || !has_specular(f0)) {
         imageStore(out_specular, q, vec4(0.0));
         imageStore(out_diffuse_factor, q, vec4(1.0));
@@ -201,10 +238,11 @@ void main() {
         // Beyond the cutoff: the lobe is nearly the cosine lobe, whose mean radiance is E / pi.
         ivec2 dsize = textureSize(diffuse_irradiance, 0);
         gathered = texelFetch(diffuse_irradiance, min(full * dsize / ivec2(frame.frame_info.xy), dsize - 1), 0).rgb / PI;
+        if (probed) probe.header.z = SPECULAR_END_CUTOFF;
     } else if (roughness < push.march.w) {
         vec3 r = reflect(-v, n);
         float t_min = min(1.5 * v0 / max(dot(n, r), 0.05), 8.0 * v0);
-        March m = march_cone(origin, r, specular_cone_tan(roughness), t_min);
+        March m = march_cone(origin, r, specular_cone_tan(roughness), t_min, probed);
         gathered = m.radiance;
         steps = m.steps;
         first_hit = m.hit_distance;
@@ -222,7 +260,7 @@ void main() {
             float n_dot_l = dot(n, l);
             if (n_dot_l <= 0.0) continue;
             float t_min = min(1.5 * v0 / max(n_dot_l, 0.05), 8.0 * v0);
-            March m = march_cone(origin, l, tan_half, t_min);
+            March m = march_cone(origin, l, tan_half, t_min, probed && cones == 0);
             gathered += n_dot_l * m.radiance;
             weight_sum += n_dot_l;
             steps += m.steps;
@@ -230,6 +268,7 @@ void main() {
             ++cones;
         }
         gathered = weight_sum > 0.0 ? gathered / weight_sum : vec3(0.0);
+        if (probed && cones == 0) probe.header.z = SPECULAR_END_NO_CONE;
     }
     vec3 reflected = lobe_albedo * gathered;
 
@@ -269,4 +308,5 @@ void main() {
     imageStore(out_specular, q, vec4(reflected, 1.0));
     imageStore(out_diffuse_factor, q, vec4((vec3(1.0) - lobe_albedo) * (1.0 - material.g), 1.0));
     imageStore(out_march, q, vec4(float(steps), first_hit, float(cones), 1.0));
+    if (probed) probe.header.w = uint(cones);
 }

@@ -18,7 +18,9 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
+#include <vtkPolyLine.h>
 #include <vtkRenderer.h>
+#include <vtkSphereSource.h>
 
 #include <algorithm>
 #include <array>
@@ -47,6 +49,11 @@ glm::vec3 voxel_centre(const CascadeLevelBounds& b, const glm::ivec3& v) { retur
 
 const std::array<double, 3> kIsoColour{0.95, 0.55, 0.2};
 const std::array<double, 3> kGlyphColour{1.0, 1.0, 1.0};
+// The march: the ray, and its spheres by what each step did.
+const std::array<double, 3> kMarchPathColour{1.0, 0.2, 0.8};
+const std::array<double, 3> kMarchAdvanceColour{0.85, 0.85, 0.95};
+const std::array<double, 3> kMarchCoverColour{1.0, 0.3, 0.25};
+const std::array<double, 3> kMarchPassColour{0.3, 0.6, 1.0};
 
 }  // namespace
 
@@ -229,6 +236,7 @@ void DistanceFieldView::set_settings(const DistanceFieldSettings& settings) {
 }
 
 void DistanceFieldView::reset_camera() {
+    if (march_framed_ && frame_march()) return;
     View::reset_camera();
     if (!volume_ || settings_.level >= volume_->level_count()) return;
     // The whole level's box, obliquely from the front (+z) and above: slice and isosurface inside it.
@@ -244,7 +252,7 @@ void DistanceFieldView::rebuild() {
     vtkRenderer* ren = renderer();
     for (auto& a : actors_) ren->RemoveActor(a);
     actors_.clear();
-    iso_points_ = slice_points_ = glyph_count_ = 0;
+    iso_points_ = slice_points_ = glyph_count_ = march_spheres_ = 0;
     show_scene_mesh(settings_.show_mesh);
     if (!volume_ || !has_level(*volume_, settings_.level)) return;
     const DistanceFieldSettings& s = settings_;
@@ -300,6 +308,26 @@ void DistanceFieldView::rebuild() {
         ren->AddActor(actor);
         actors_.push_back(actor);
     }
+    if (march_ && !march_->steps.empty()) {
+        auto path = make_march_path(*march_);
+        auto line = make_actor(path, nullptr, kMarchPathColour, 1.0);
+        line->GetProperty()->SetLineWidth(2.0f);
+        ren->AddActor(line);
+        actors_.push_back(line);
+        const float min_radius = 0.01f * volume_->levels[0].voxel;
+        for (auto [action, rgb] : {std::pair{MarchStepAction::Advance, kMarchAdvanceColour},
+                                   std::pair{MarchStepAction::Cover, kMarchCoverColour},
+                                   std::pair{MarchStepAction::Pass, kMarchPassColour}}) {
+            int drawn = 0;
+            auto spheres = make_march_spheres(*march_, action, min_radius, &drawn);
+            if (drawn == 0) continue;
+            march_spheres_ += drawn;
+            // Translucent: the ray and the field stay visible through them.
+            auto actor = make_actor(spheres, nullptr, rgb, 0.3);
+            ren->AddActor(actor);
+            actors_.push_back(actor);
+        }
+    }
     ren->ResetCameraClippingRange();
 }
 
@@ -323,8 +351,93 @@ ViewLegend DistanceFieldView::legend() const {
         l.note = "distances in voxels of the level, centre to the nearest seed's centre; " + std::to_string(2 * volume_->resolution) +
                  " where the level has no seed";
     }
+    if (march_ && !march_->steps.empty()) {
+        l.entries.push_back({"the picked pixel's reflected ray", kMarchPathColour});
+        l.entries.push_back({"march step: empty space (sphere = distance read)", kMarchAdvanceColour});
+        l.entries.push_back({"march step: covering a surface", kMarchCoverColour});
+        l.entries.push_back({"march step: passing a surface from behind", kMarchPassColour});
+    }
     if (settings_.show_mesh) l.entries.push_back({"scene (its albedo, faint)", {0.7, 0.7, 0.7}});
     return l;
+}
+
+vtkSmartPointer<vtkPolyData> make_march_spheres(const MarchTrace& trace, MarchStepAction action, float min_radius,
+                                                int* drawn) {
+    vtkNew<vtkPoints> centres;
+    vtkNew<vtkFloatArray> radius;
+    radius->SetName("radius");
+    for (const MarchStep& step : trace.steps) {
+        if (step.action != action) continue;
+        centres->InsertNextPoint(step.point.x, step.point.y, step.point.z);
+        radius->InsertNextValue(std::max(step.distance_m, min_radius));
+    }
+    if (drawn) *drawn = int(centres->GetNumberOfPoints());
+    auto out = vtkSmartPointer<vtkPolyData>::New();
+    if (centres->GetNumberOfPoints() == 0) return out;
+    vtkNew<vtkPolyData> sources;
+    sources->SetPoints(centres);
+    sources->GetPointData()->SetScalars(radius);
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetRadius(1.0);  // scaled by each step's distance
+    sphere->SetThetaResolution(16);
+    sphere->SetPhiResolution(10);
+    vtkNew<vtkGlyph3D> glyphs;
+    glyphs->SetInputData(sources);
+    glyphs->SetSourceConnection(sphere->GetOutputPort());
+    glyphs->SetScaleModeToScaleByScalar();
+    glyphs->SetScaleFactor(1.0);
+    glyphs->OrientOff();
+    glyphs->Update();
+    out->ShallowCopy(glyphs->GetOutput());
+    return out;
+}
+
+vtkSmartPointer<vtkPolyData> make_march_path(const MarchTrace& trace) {
+    vtkNew<vtkPoints> points;
+    points->InsertNextPoint(trace.origin.x, trace.origin.y, trace.origin.z);
+    for (const MarchStep& step : trace.steps) points->InsertNextPoint(step.point.x, step.point.y, step.point.z);
+    vtkNew<vtkPolyLine> line;
+    line->GetPointIds()->SetNumberOfIds(points->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) line->GetPointIds()->SetId(i, i);
+    vtkNew<vtkCellArray> lines;
+    lines->InsertNextCell(line);
+    auto out = vtkSmartPointer<vtkPolyData>::New();
+    out->SetPoints(points);
+    out->SetLines(lines);
+    return out;
+}
+
+void DistanceFieldView::set_march(std::optional<MarchTrace> march) {
+    march_ = std::move(march);
+    rebuild();
+    if (march_framed_ && !frame_march()) frame_level();  // a new pick's march, framed as the last was
+}
+
+bool DistanceFieldView::frame_march() {
+    if (!march_ || march_->steps.empty()) return false;
+    march_framed_ = true;
+    std::vector<glm::vec3> points{march_->origin};
+    for (const MarchStep& st : march_->steps)
+        for (int a = 0; a < 3; ++a)
+            for (float sign : {-1.0f, 1.0f}) {
+                glm::vec3 p = st.point;
+                p[a] += sign * st.distance_m;
+                points.push_back(p);
+            }
+    // From the side of the ray (and a little above), so the steps spread across the image.
+    const glm::vec3 d = march_->direction;
+    glm::vec3 side = glm::cross(d, glm::vec3(0.0f, 1.0f, 0.0f));
+    if (glm::length(side) < 1e-3f) side = glm::vec3(1.0f, 0.0f, 0.0f);
+    const glm::vec3 from = glm::normalize(glm::normalize(side) + glm::vec3(0.0f, 0.4f, 0.0f));
+    View::reset_camera();  // marks the view framed
+    frame_points(points, from, glm::vec3(0.0f, 1.0f, 0.0f), 0.1f);
+    framed_once_ = true;  // a snapshot that comes later keeps this framing
+    return true;
+}
+
+void DistanceFieldView::frame_level() {
+    march_framed_ = false;
+    reset_camera();
 }
 
 std::optional<DistancePick> DistanceFieldView::pick(int x, int y) {

@@ -21,6 +21,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/passes/specular_probe.h"
 #include "views/cascade_view.h"
 #include "views/view.h"
 
@@ -66,6 +67,16 @@ std::vector<GradientSample> gradient_samples(const CascadeVolume& volume, int le
 vtkSmartPointer<vtkPolyData> make_gradient_glyphs(const CascadeVolume& volume, int level, DistanceField field, int axis,
                                                   int index, int stride, int* drawn = nullptr);
 
+// The picked pixel's specular march (the GPU's probe, core/passes/specular_probe.h) as spheres:
+// one per step, centred where the step read the fields, its radius the distance read there (m;
+// at least 1 % of level 0's voxel so a step on a surface still shows), of the steps whose action
+// is `action`. `drawn` gets the number of spheres.
+vtkSmartPointer<vtkPolyData> make_march_spheres(const MarchTrace& trace, MarchStepAction action, float min_radius,
+                                                int* drawn = nullptr);
+// The marched ray: the origin, each step's point in order, and where the cone ended (its last
+// step, or the first hit when it was covered), as one polyline.
+vtkSmartPointer<vtkPolyData> make_march_path(const MarchTrace& trace);
+
 // What a pick reads: the voxel and both fields there.
 struct DistancePick {
     int level = 0;
@@ -102,6 +113,14 @@ public:
     const DistanceFieldSettings& settings() const { return settings_; }
     void reset_camera() override;
     ViewLegend legend() const override;
+    // The picked pixel's march, drawn over the field at every level it read (none: nothing).
+    void set_march(std::optional<MarchTrace> march);
+    const std::optional<MarchTrace>& march() const { return march_; }
+    // Frames the march: its origin and spheres, seen from the side of the ray, until
+    // frame_level(); a resize keeps it. False without a march.
+    bool frame_march();
+    // Back to framing the shown level's box (the "reset camera" button).
+    void frame_level();
     // The voxel under pixel (x, y) of the last render (on the slice or the isosurface).
     std::optional<DistancePick> pick(int x, int y);
 
@@ -109,6 +128,7 @@ public:
     int iso_points() const { return iso_points_; }
     int slice_points() const { return slice_points_; }
     int glyph_count() const { return glyph_count_; }
+    int march_spheres() const { return march_spheres_; }
     double distance_max() const { return distance_max_; }  // the legend's top, voxels
 
 private:
@@ -116,9 +136,11 @@ private:
     std::shared_ptr<const CascadeVolume> volume_;
     DistanceFieldSettings settings_;
     std::vector<vtkSmartPointer<vtkActor>> actors_;
-    int iso_points_ = 0, slice_points_ = 0, glyph_count_ = 0;
+    std::optional<MarchTrace> march_;
+    int iso_points_ = 0, slice_points_ = 0, glyph_count_ = 0, march_spheres_ = 0;
     double distance_max_ = 1.0;
     bool framed_once_ = false;
+    bool march_framed_ = false;  // the camera frames the march (reset_camera redoes that)
 };
 
 }  // namespace cs

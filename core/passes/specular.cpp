@@ -5,6 +5,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include <cmath>
+#include <cstring>
 
 #include "core/cascades/cascades.h"
 #include "core/params.h"
@@ -86,6 +87,11 @@ SpecularPass::SpecularPass(Context& ctx, const ParamRegistry& params, Cascades& 
     table_.upload(texels.data(), texels.size() * sizeof(uint16_t));
     nearest_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     linear_ = create_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+    probe_ = Buffer(ctx, "specular-march-probe", sizeof(gpu::GpuMarchProbe),
+                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                    MemoryKind::DeviceLocal);
+    const std::vector<std::byte> zeros(sizeof(gpu::GpuMarchProbe));  // serial 0: no frame wrote it
+    probe_.upload(zeros.data(), zeros.size());
     CascadeTextures& t = cascades.textures();
     SceneGpu& scene = cascades.scene_gpu();
     bindings_.uniform(0, frame_constants.slots)
@@ -101,7 +107,8 @@ SpecularPass::SpecularPass(Context& ctx, const ParamRegistry& params, Cascades& 
         .sampled_image(13, table_, linear_)
         .storage_image(14, images.radiance, ImageAccess::StorageWrite)
         .storage_image(15, images.diffuse_factor, ImageAccess::StorageWrite)
-        .storage_image(16, images.march, ImageAccess::StorageWrite);
+        .storage_image(16, images.march, ImageAccess::StorageWrite)
+        .storage_buffer(17, probe_, BufferAccess::StorageWrite);
     pipeline_ = create_pass_pipeline(ctx, "specular", "specular.comp", bindings_, sizeof(gpu::SpecularPush));
 }
 
@@ -116,13 +123,32 @@ PassDesc SpecularPass::pass(std::function<bool()> enabled) {
                                uint32_t(s.cones));
         push.march = glm::vec4(float(s.steps), s.hit_threshold, s.roughness_cutoff, s.glossy_below);
         push.bias = glm::vec4(s.bias_voxels, 0.0f, 0.0f, 0.0f);
+        ++serial_;
+        probe_recorded_ = probe_pixel_.has_value();
+        push.probe = probe_pixel_ ? glm::ivec4(glm::ivec2(*probe_pixel_ / images_.scale), int(serial_), 0)
+                                  : glm::ivec4(-1, -1, int(serial_), 0);
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.pipeline);
         pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.layout.layout);
         vkCmdPushConstants(pc.cmd, pipeline_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         vkCmdDispatch(pc.cmd, group_count(push.size.x, 8), group_count(push.size.y, 8), 1);
     };
-    desc.enabled = [this, enabled] { return settings_.enabled && enabled(); };
+    desc.enabled = [this, enabled] {
+        const bool on = settings_.enabled && enabled();
+        if (!on) probe_recorded_ = false;  // this frame writes no probe
+        return on;
+    };
     return desc;
+}
+
+void SpecularPass::set_probe(std::optional<glm::uvec2> pixel) { probe_pixel_ = pixel; }
+
+std::optional<MarchTrace> SpecularPass::read_probe() {
+    if (!probe_pixel_ || !probe_recorded_) return std::nullopt;
+    const std::vector<std::byte> bytes = probe_.read_back();
+    gpu::GpuMarchProbe probe;
+    std::memcpy(&probe, bytes.data(), sizeof probe);
+    if (probe.header.y != serial_) return std::nullopt;  // the texel lies outside the image
+    return march_trace_from(probe, *probe_pixel_ / images_.scale);
 }
 
 }  // namespace cs

@@ -6,11 +6,13 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "core/graph/pass_graph.h"
+#include "core/passes/specular_probe.h"
 #include "core/render/frame_resources.h"
 #include "core/vk/pipeline.h"
 
@@ -60,9 +62,21 @@ public:
     const SpecularSettings& settings() const { return settings_; }
     Image& split_sum_table() { return table_; }
 
+    // The march probe: the frames recorded from now on write the march of the texel holding
+    // full-resolution pixel `pixel` (nothing: no texel) into the probe buffer.
+    void set_probe(std::optional<glm::uvec2> pixel);
+    std::optional<glm::uvec2> probe_pixel() const { return probe_pixel_; }
+    // The probe's march from the last frame recorded, or nothing when no probe was set for that
+    // frame or the pass did not run in it (specular off). Waits for the queue to be idle.
+    std::optional<MarchTrace> read_probe();
+
 private:
     SpecularImages& images_;
     SpecularSettings settings_;
+    Buffer probe_;
+    std::optional<glm::uvec2> probe_pixel_;
+    uint32_t serial_ = 0;           // bumped by every recorded frame: what the probe's header must show
+    bool probe_recorded_ = false;   // the last recorded frame ran the pass with the probe set
     Image table_;
     UniqueHandle<VkSampler> nearest_, linear_;
     BindingTable bindings_;

@@ -90,6 +90,23 @@ struct SpecularPush {
     uvec4 size;    // x, y: size of the images it writes; z: specular.scale (full-resolution pixels per texel); w: specular.cones
     vec4 march;    // x: specular.steps (per cone); y: specular.hit_threshold (voxels); z: specular.roughness_cutoff; w: specular.glossy_below
     vec4 bias;     // x: start offset along the normal (voxels of level 0); yzw: unused
+    ivec4 probe;   // xy: the texel whose march is recorded into the probe buffer (-1: none); z: the serial it writes there; w: unused
+};
+
+// The march probe (the distance tab's spheres): what the specular pass's march did at one texel,
+// step by step, written by that texel's invocation alone. Only the first cone the pixel marched
+// is recorded (its only one below specular.glossy_below).
+#define SPECULAR_PROBE_STEPS 512  // specular.steps' maximum
+struct GpuMarchStep {
+    vec4 point;  // xyz: where the step read the fields (world, m); w: the distance it read, min(geometry, lights), in m
+    vec4 info;   // x: the level read; y: t, the distance along the cone (m); z: the cone's radius there (m); w: what the step did (SPECULAR_STEP_*)
+};
+struct GpuMarchProbe {
+    uvec4 header;    // x: steps recorded; y: the serial of the frame that wrote it (SpecularPush.probe.z); z: how the cone ended (SPECULAR_END_*); w: cones the pixel marched
+    vec4 origin;     // xyz: the march's start (world, m); w: the cone's tan(half angle)
+    vec4 direction;  // xyz: the recorded cone's unit direction; w: its first hit distance (m; -1 sky, -2 out of steps)
+    vec4 radiance;   // rgb: what the recorded cone gathered; a: the transmittance left at its end
+    GpuMarchStep steps[SPECULAR_PROBE_STEPS];
 };
 
 // Push constants of the combine pass.
@@ -110,6 +127,16 @@ CS_GPU_END
 #define OCCLUSION_SSDO_CONES 8u  // ssdo.enabled: the SSDO's cones go into the array (else open; it may gather for P25 alone)
 #define OCCLUSION_THICKNESS 16u  // ssdo.thickness: P23's screen-space thickness is measured (else written as 2 ssdo.radius: thick)
 
+#define SPECULAR_STEP_ADVANCE 0u  // empty space (or the pixel's own surface): stepped on by the safe distance less the radius
+#define SPECULAR_STEP_COVER 1u    // a surface shown towards the cone covered part of it
+#define SPECULAR_STEP_PASS 2u     // a surface seen from behind or edge-on: passed by half a voxel
+#define SPECULAR_END_NO_LOBE 0u   // the pixel has no specular lobe (or no geometry): nothing marched
+#define SPECULAR_END_CUTOFF 1u    // rougher than specular.roughness_cutoff: nothing marched, E / pi stands in
+#define SPECULAR_END_SKY 2u       // left the top level or reached the cones' end: the sky
+#define SPECULAR_END_STEPS 3u     // out of steps (specular.steps): dark beyond
+#define SPECULAR_END_COVERED 4u   // surfaces covered all but 2 % of the cone
+#define SPECULAR_END_NO_CONE 5u   // every GGX cone fell below the horizon
+
 #define TONEMAP_ACES 0u
 #define TONEMAP_REINHARD 1u
 #define TONEMAP_CLAMP 2u
@@ -129,7 +156,9 @@ CS_GPU_ASSERT_SIZE(GpuCapsule, 32);
 CS_GPU_ASSERT_SIZE(GpuDynamicObject, 112);
 CS_GPU_ASSERT_OFFSET(GpuDynamicObject, atlas, 96);
 CS_GPU_ASSERT_SIZE(OcclusionPush, 64);
-CS_GPU_ASSERT_SIZE(SpecularPush, 48);
+CS_GPU_ASSERT_SIZE(SpecularPush, 64);
+CS_GPU_ASSERT_SIZE(GpuMarchStep, 32);
+CS_GPU_ASSERT_SIZE(GpuMarchProbe, 64 + 32 * SPECULAR_PROBE_STEPS);
 CS_GPU_ASSERT_SIZE(CombinePush, 16);
 
 #endif

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <vector>
 
 #include "core/cascades/cascades.h"
+#include "core/cascades/cone_footprint.h"
 #include "core/frame/renderer.h"
 #include "core/passes/specular.h"
 #include "core/snapshot.h"
@@ -311,6 +313,84 @@ TEST_F(SpecularTest, AMirrorShowsAnEmissiveBoxWhereItsReflectionProjects) {
     EXPECT_GE(inside_lit, int(0.9 * inside));
     EXPECT_NEAR(ratio, 1.0, 0.15) << "the reflection's radiance against F0 times the box's";
     EXPECT_GE(outside_dark, int(0.95 * outside));
+}
+
+// The march probe (the distance tab's spheres) records the GPU's own march at the probed texel:
+// its steps and hit agree with the march image of the same frame, every step lies on the
+// recorded ray with t growing, and the distance each step read is the distance texture's,
+// sampled trilinearly on the CPU at the step's point (within 0.05 voxel: fp16 storage and
+// lavapipe's 8-bit filter weights). Probing a floor pixel whose reflection meets the lamp, one
+// that sees the sky, the lamp itself (no lobe), and no probe.
+TEST_F(SpecularTest, TheMarchProbeRecordsTheGpusOwnMarch) {
+    auto r = render(mirror_and_lamp(0.0f), kFloorSets, 2, kW, kH);
+    SpecularPass& specular = *r->specular();
+    EXPECT_FALSE(specular.read_probe().has_value()) << "no probe was set";
+    const ImageSnapshot before = snapshot_image(r->specular_images()->march);
+    // A floor pixel that meets the lamp (nearest the middle of those), one that sees the sky.
+    std::optional<glm::uvec2> hits, sky;
+    for (const FloorPixel& p : floor_pixels(*r)) {
+        const float g = before.at(p.x, p.y, 1);
+        if (g > 0.0f && (!hits || std::abs(int(p.x) - int(kW / 2)) < std::abs(int(hits->x) - int(kW / 2)))) hits = glm::uvec2(p.x, p.y);
+        if (g == -1.0f && !sky) sky = glm::uvec2(p.x, p.y);
+    }
+    ASSERT_TRUE(hits && sky) << "the mirror shows no lamp, or no sky";
+
+    Cascades& cascades = *r->cascades();
+    int frame = 2;
+    auto probe_at = [&](glm::uvec2 pixel) {
+        specular.set_probe(pixel);
+        r->render_frame(frame++ / 30.0);
+        r->finish();
+        return specular.read_probe();
+    };
+    const std::optional<MarchTrace> m = probe_at(*hits);
+    ASSERT_TRUE(m.has_value());
+    const ImageSnapshot march = snapshot_image(r->specular_images()->march);
+    const VolumeSnapshot distance = snapshot_volume(cascades.textures().distance);
+    const CascadePlacement pl = CascadePlacement::from(cascades.constants());
+    std::printf("probe at (%u, %u): %zu steps, end %s, hit %.3f m (image: %g steps, hit %.3f m)\n", hits->x, hits->y,
+                m->steps.size(), march_end_name(m->end), double(m->hit_distance), double(march.at(hits->x, hits->y, 0)),
+                double(march.at(hits->x, hits->y, 1)));
+    EXPECT_EQ(m->texel, *hits);
+    EXPECT_EQ(m->cones, 1);
+    EXPECT_EQ(m->end, MarchEnd::Covered) << march_end_name(m->end);
+    EXPECT_EQ(float(m->steps.size()), march.at(hits->x, hits->y, 0));
+    EXPECT_NEAR(m->hit_distance, march.at(hits->x, hits->y, 1), 2e-3f * std::max(1.0f, m->hit_distance));  // fp16
+    EXPECT_GT(m->direction.y, 0.0f) << "a floor's reflection goes up";
+    ASSERT_GE(m->steps.size(), 2u);
+    float t_before = -1.0f, worst = 0.0f;
+    int covers = 0;
+    for (const MarchStep& st : m->steps) {
+        EXPECT_GT(st.t, t_before);
+        t_before = st.t;
+        EXPECT_LT(glm::length(st.point - (m->origin + m->direction * st.t)), 1e-4f);
+        ASSERT_GE(st.level, 0);
+        ASSERT_LT(st.level, pl.count);
+        const float voxel = pl.voxel[size_t(st.level)];
+        const glm::vec4 field = sample_cascade(distance, pl.resolution, 0, st.level, (st.point - pl.level_min(st.level)) / voxel);
+        worst = std::max(worst, std::abs(st.distance_m / voxel - std::min(field.r, field.g)));
+        covers += st.action == MarchStepAction::Cover ? 1 : 0;
+    }
+    std::printf("probe steps against the distance texture: worst %.4f voxel; %d covering steps\n", double(worst), covers);
+    EXPECT_LT(worst, 0.05f);
+    EXPECT_GE(covers, 1);
+    EXPECT_NEAR(m->steps.back().t, m->hit_distance, 0.5f) << "the march covered the lamp near where it first met it";
+
+    const std::optional<MarchTrace> open = probe_at(*sky);
+    ASSERT_TRUE(open.has_value());
+    EXPECT_EQ(open->end, MarchEnd::Sky) << march_end_name(open->end);
+    EXPECT_EQ(open->hit_distance, -1.0f);
+    // The lamp itself: its material has no lobe, so nothing is marched.
+    const glm::vec4 clip = r->frame_constants(0.0, 0).view_proj * glm::vec4(0.0f, 0.9f, -0.7f, 1.0f);
+    const glm::uvec2 lamp = glm::uvec2((glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(kW, kH));
+    const std::optional<MarchTrace> none = probe_at(lamp);
+    ASSERT_TRUE(none.has_value());
+    EXPECT_EQ(none->end, MarchEnd::NoLobe) << march_end_name(none->end);
+    EXPECT_TRUE(none->steps.empty());
+    specular.set_probe(std::nullopt);
+    r->render_frame(frame / 30.0);
+    r->finish();
+    EXPECT_FALSE(specular.read_probe().has_value());
 }
 
 // Raising roughness blurs the reflection: the contrast of the reflected box (standard deviation

@@ -700,6 +700,42 @@ class DistanceView(unittest.TestCase):
         if pick["voxel"] == pick["aimed_at"]:
             self.assertAlmostEqual(pick["geometry"], pick["aimed_value"], places=3)
         self.assertGreaterEqual(pick["geometry"], 0.0)
+        # The centre pixel's march: the Cornell box's walls are diffuse, so the probe says no lobe.
+        self.assertEqual(view["march"]["end"], "no-lobe", view["march"])
+        self.assertEqual((view["march"]["steps"], view["march"]["spheres"]), (0, 0))
+
+    def test_the_picked_mirror_pixels_march_is_drawn_as_spheres(self):
+        """On `cornell-mirror`, --pick on the mirror block's front face: the specular pass's probe
+        recorded that pixel's march (the GPU's, one cone at roughness 0.02), the view draws one
+        sphere per step with the distance it read as radius, framed from the side, and the steps lie
+        on the recorded ray."""
+        with tempfile.TemporaryDirectory() as tmp:
+            shot = os.path.join(tmp, "shot.png")
+            r = under_xvfb("gui", "--scene", "cornell-mirror", *RENDER, "--frames", "3", "--view", "distance",
+                           "--pick", "%d,%d" % MaterialViews.BLOCK, "--screenshot", shot)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(tmp, "shot.layout.json")) as f:
+                layout = json.load(f)
+            png = read_png(shot)
+        march = layout["distance_view"]["march"]
+        self.assertEqual(march["texel"], list(MaterialViews.BLOCK))
+        self.assertEqual(march["cones"], 1)
+        self.assertGreater(march["steps"], 2, march)
+        self.assertEqual(march["spheres"], march["steps"])
+        self.assertIn(march["end"], ("covered", "sky", "out-of-steps"))
+        o, d = march["origin"], march["direction"]
+        self.assertAlmostEqual(sum(c * c for c in d), 1.0, places=4)
+        last_t = -1.0
+        for step in march["first_steps"]:
+            self.assertGreater(step["t"], last_t)
+            last_t = step["t"]
+            on_ray = [o[i] + d[i] * step["t"] for i in range(3)]
+            self.assertLess(max(abs(a - b) for a, b in zip(on_ray, step["point"])), 1e-4, step)
+            self.assertGreaterEqual(step["distance_m"], 0.0)
+        # The framed march fills the view: many colours, not the empty background.
+        rect = layout["rects"]["view-image"]
+        _, _, colours = region_stats(png, int(rect["x"]), int(rect["y"]), int(rect["w"]), int(rect["h"]))
+        self.assertGreater(colours, 20, "the distance view looks empty")
 
 
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")

@@ -9,6 +9,7 @@
 #include <vtkPolyData.h>
 
 #include <cmath>
+#include <limits>
 
 #include "views/distance_field_view.h"
 
@@ -138,6 +139,49 @@ TEST(DistanceFieldView, PickReadsBothFieldsAtTheVoxel) {
     EXPECT_LT(glm::length(pick->centre - centre_of(v, 1, kGeometrySeed)), 1e-5f);
     EXPECT_FALSE(distance_pick_at(v, 1, glm::vec3(10.0f)).has_value());
     EXPECT_FALSE(distance_pick_at(v, 5, inside).has_value());  // no such level
+}
+
+// The march's spheres: one per step of the action asked for, centred on the step's point with
+// the distance it read as radius (the glyphs' bounds are the spheres', within the tessellation's
+// inset: latitudes every 20 degrees, so the equator's nearest ring is at sin 80 = 0.985 of the
+// radius; tolerance 2 %), at least `min_radius`; the path runs origin, then each step.
+TEST(DistanceFieldView, MarchSpheresSitAtTheStepsSizedByTheDistanceRead) {
+    MarchTrace m;
+    m.origin = glm::vec3(0.0f, 0.1f, 0.0f);
+    m.direction = glm::vec3(0.0f, 1.0f, 0.0f);
+    const float distances[] = {0.3f, 0.5f, 0.2f, 0.0f};
+    float t = 0.0f;
+    for (int i = 0; i < 4; ++i) {
+        MarchStep st;
+        st.t = t;
+        st.point = m.origin + m.direction * t;
+        st.distance_m = distances[i];
+        st.action = i == 3 ? MarchStepAction::Cover : MarchStepAction::Advance;
+        m.steps.push_back(st);
+        t += std::max(distances[i], 0.05f);
+    }
+    int drawn = 0;
+    vtkSmartPointer<vtkPolyData> advance = make_march_spheres(m, MarchStepAction::Advance, 0.01f, &drawn);
+    EXPECT_EQ(drawn, 3);
+    double b[6];
+    advance->GetBounds(b);
+    // The largest sphere (0.5 m, at y 0.4) sets the x extent; y runs from the first's bottom to the third's top.
+    EXPECT_NEAR(b[1], 0.5, 0.5 * 0.02 + 1e-4);
+    EXPECT_NEAR(b[0], -0.5, 0.5 * 0.02 + 1e-4);
+    EXPECT_NEAR(b[2], 0.1 - 0.3, 0.3 * 0.02);
+    EXPECT_NEAR(b[3], 0.1 + 0.3 + 0.5 + 0.2, 0.2 * 0.02);
+    vtkSmartPointer<vtkPolyData> cover = make_march_spheres(m, MarchStepAction::Cover, 0.01f, &drawn);
+    EXPECT_EQ(drawn, 1);
+    cover->GetBounds(b);
+    EXPECT_NEAR(b[5] - b[4], 2 * 0.01, 1e-6) << "a step on a surface draws the least radius (its poles lie on z)";
+    make_march_spheres(m, MarchStepAction::Pass, 0.01f, &drawn);
+    EXPECT_EQ(drawn, 0);
+    vtkSmartPointer<vtkPolyData> path = make_march_path(m);
+    ASSERT_EQ(path->GetNumberOfPoints(), 5);
+    EXPECT_EQ(path->GetNumberOfLines(), 1);
+    double p[3];
+    path->GetPoint(4, p);
+    EXPECT_NEAR(p[1], m.steps.back().point.y, 1e-6);
 }
 
 }  // namespace

@@ -185,6 +185,7 @@ void init_gui_state(GuiState& s, GLFWwindow* window, const Session& session, con
                               : o.cone_colour == "occlusion"  ? ConeColouring::Occlusion
                                                               : ConeColouring::Level);
     s.lobe_object_wanted = o.lobe_mode == "object";
+    s.frame_march_wanted = o.view == "distance" && !o.pick.empty();  // --pick on the distance tab: show its march
     s.cascade_view.set_settings(s.cascade_settings);
     const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
     s.cascade_view.set_scene_mesh(mesh);
@@ -484,7 +485,8 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
                    "at it (object: whose grid holds the pixel's point, else the nearest)")
         ->capture_default_str();
     cmd.add_option("--cone-colour", o.cone_colour, "cone view: colour by level, radiance, visibility (1 - near occlusion) or occlusion (the occlusion array, P19-P21)")->capture_default_str();
-    cmd.add_option("--pick", o.pick, "scripted run: the render pixel X,Y whose cones the cone view shows (default: the centre)");
+    cmd.add_option("--pick", o.pick, "scripted run: the render pixel X,Y whose cones the cone view shows and whose specular march the distance "
+                   "view draws (default: the centre; with --view distance the view frames the march)");
     cmd.add_option("--linger", o.linger_s,
                    "scripted run: keep drawing this many seconds after the views are filled, before the screenshot "
                    "(for input scripts; \"gui: views filled\" is printed then)");

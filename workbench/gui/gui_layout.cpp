@@ -164,6 +164,28 @@ nlohmann::ordered_json distance_view_json(GuiState& s, bool shown) {
         }
     }
     j["pick"] = pick;
+    // The picked pixel's march (the specular pass's probe), as drawn: its steps and spheres, and
+    // the first steps' points and distances (m) so a test can check them against the field.
+    nlohmann::ordered_json march = nullptr;
+    if (const auto& m = view.march()) {
+        nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+        for (size_t i = 0; i < std::min<size_t>(m->steps.size(), 8); ++i) {
+            const MarchStep& st_i = m->steps[i];
+            steps.push_back({{"point", {st_i.point.x, st_i.point.y, st_i.point.z}},
+                             {"distance_m", st_i.distance_m},
+                             {"level", st_i.level},
+                             {"t", st_i.t},
+                             {"action", march_step_action_name(st_i.action)}});
+        }
+        march = {{"texel", {m->texel.x, m->texel.y}}, {"steps", m->steps.size()}, {"spheres", view.march_spheres()},
+                 {"end", march_end_name(m->end)},     {"cones", m->cones},        {"hit_distance", m->hit_distance},
+                 {"origin", {m->origin.x, m->origin.y, m->origin.z}},
+                 {"direction", {m->direction.x, m->direction.y, m->direction.z}},
+                 {"first_steps", steps}};
+    } else if (s.shown_pick) {
+        march = {{"note", s.shown_pick->march_note}};
+    }
+    j["march"] = march;
     j["legend"] = legend_json(view.legend());
     j["framed"] = view.framed();
     return j;

@@ -56,6 +56,7 @@ struct GuiState {
     std::shared_ptr<const CascadeVolume> shown_distance;  // the last "distance" snapshot
     bool distance_wanted = false;  // a "distance" snapshot was asked for this tab (not the cascades tab)
     std::string picked_distance_text;
+    bool frame_march_wanted = false;  // --view distance --pick: frame the march once it comes
     bool lobe_object_wanted = false;  // --lobe-mode object: switch the lobes view to its object once one is picked
     CascadeViewSettings cascade_settings;
     std::string cascade_texture = "auto";  // "auto": the opening candidate that shows the most

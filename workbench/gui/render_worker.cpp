@@ -13,6 +13,7 @@
 #include "core/output/image_writer.h"
 #include "core/passes/screen_diffuse.h"
 #include "core/passes/screen_occlusion.h"
+#include "core/passes/specular.h"
 #include "core/snapshot.h"
 #include "core/vk/shader_compiler.h"
 #include "workbench/capture_session.h"
@@ -196,6 +197,7 @@ private:
     void add_device_state(FrameReport& report);
     void take_volume_snapshots(const std::vector<std::string>& textures);
     void take_pick(uint32_t x, uint32_t y);
+    void take_march(uint32_t x, uint32_t y, ConePick& pick);
     void take_roofline();
     void take_occlusion(ScreenOcclusion& o, const ImageSnapshot& depth, const ImageSnapshot& normal, const glm::mat4& inv_view_proj,
                         uint32_t x, uint32_t y, ConePick& pick);
@@ -518,8 +520,31 @@ void RenderWorkerThread::take_pick(uint32_t x, uint32_t y) {
     settings.near_far = params_.get_bool("trace.near_far");
     pick->cones = pick_pixel_cones(pick->placement, settings, depth, normal, inv_view_proj, x, y, &precombined, &far,
                                    w_.scene_.sky.radiance);
+    take_march(x, y, *pick);
     std::lock_guard lock(w_.mutex_);
     w_.pick_ = std::move(pick);
+}
+
+// The specular march at pixel (x, y): the GPU's own, recorded by the pass's probe in one more
+// frame at the shown frame's time (the cascades update a level further in it; the viewport keeps
+// showing the frame before). Not while recording: a frame outside the capture would make its
+// replay differ.
+void RenderWorkerThread::take_march(uint32_t x, uint32_t y, ConePick& pick) {
+    SpecularPass* specular = renderer_->specular();
+    if (!specular || !specular->settings().enabled) {
+        pick.march_note = "no march: specular is off";
+        return;
+    }
+    if (capture_) {
+        pick.march_note = "no march while recording (it needs a frame of its own)";
+        return;
+    }
+    specular->set_probe(glm::uvec2(x, y));
+    renderer_->render_frame(std::max(time_s_ - kFrameSeconds, 0.0));  // time_s_ is already the next frame's
+    renderer_->finish();
+    pick.march = specular->read_probe();
+    specular->set_probe(std::nullopt);
+    if (!pick.march) pick.march_note = "no march: the pass did not run for this pixel";
 }
 
 // The occlusion array, the SSDO's SH and the capsules and dynamic objects as the last frame

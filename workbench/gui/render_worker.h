@@ -20,6 +20,7 @@
 #include "core/cascades/cone_footprint.h"
 #include "core/graph/timing.h"
 #include "core/passes/occlusion_factors.h"
+#include "core/passes/specular_probe.h"
 #include "core/params.h"
 #include "core/scene/scene.h"
 #include "core/snapshot.h"
@@ -77,6 +78,10 @@ struct ConePick {
     PixelOcclusion occlusion;
     std::optional<DynamicVisibilityGrid> object;  // the nearest dynamic object's bake (none without one)
     glm::vec3 point_in_object{0.0f};              // the pixel's sample point in that object's space
+    // The specular pass's march at the pixel, as the GPU recorded it (the distance tab's spheres),
+    // from a frame rendered for the pick at the shown frame's time; or why there is none.
+    std::optional<MarchTrace> march;
+    std::string march_note;
 };
 
 // The Timings panel's "measure roofline" (issue 13): the device's roofline

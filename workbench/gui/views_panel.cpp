@@ -547,11 +547,21 @@ void distance_tab(GuiState& s) {
     if (ImGui::Button("refresh")) request_distance_snapshot(s);
     flow(button_width("reset camera"));
     if (ImGui::Button("reset camera")) {
-        s.distance_view.reset_camera();
+        s.distance_view.frame_level();
         ++s.camera_events[s.distance_view.name()]["reset"];
         s.view_dirty = true;
     }
     record_item_rect(s, std::string(s.distance_view.name()) + "/reset-camera");
+    if (s.distance_view.march()) {
+        flow(button_width("frame march"));
+        if (ImGui::Button("frame march")) {
+            s.distance_view.frame_march();
+            ++s.camera_events[s.distance_view.name()]["frame-march"];
+            s.view_dirty = true;
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("frame the picked pixel's reflected march (its spheres) from the side");
+        record_item_rect(s, std::string(s.distance_view.name()) + "/frame-march");
+    }
     if (changed) {
         s.distance_settings = st;
         s.distance_view.set_settings(st);
@@ -563,7 +573,8 @@ void distance_tab(GuiState& s) {
     }
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const ViewLegend legend = s.distance_view.legend();
-    const float below = ImGui::GetTextLineHeightWithSpacing() + legend_height(legend, avail.x);
+    const int text_lines = s.shown_pick ? 2 : 1;  // the pick's voxel, and the picked pixel's march
+    const float below = text_lines * ImGui::GetTextLineHeightWithSpacing() + legend_height(legend, avail.x);
     auto [px, py] = view_image(s, s.distance_view, ImVec2(avail.x, avail.y - below));
     draw_legend(legend, avail.x);
     if (px >= 0) {
@@ -577,6 +588,16 @@ void distance_tab(GuiState& s) {
             s.picked_distance_text = "no voxel there";
         }
         if (s.make_gl_current) s.make_gl_current();
+    }
+    if (const ConePick* pick = s.shown_pick.get()) {
+        if (const auto& m = s.distance_view.march()) {
+            char hit[32] = "none";
+            if (m->hit_distance >= 0.0f) std::snprintf(hit, sizeof(hit), "%.2f m", double(m->hit_distance));
+            ImGui::Text("march of pixel (%u, %u): %zu steps, ended: %s, first hit %s", pick->cones.x, pick->cones.y,
+                        m->steps.size(), march_end_name(m->end), hit);
+        } else {
+            ImGui::TextColored(kDim, "%s", pick->march_note.empty() ? "no march at the picked pixel" : pick->march_note.c_str());
+        }
     }
     ImGui::Text("%s | distance of frame %llu, render %.0f ms",
                 s.picked_distance_text.empty() ? "click the slice or surface to read a voxel" : s.picked_distance_text.c_str(),
@@ -650,6 +671,8 @@ void take_view_snapshots(GuiState& s) {
         s.cone_view.set_occlusion(array_visibility);
         s.lobe_view.set_pixel(pick->occlusion);
         s.lobe_view.set_object(pick->object ? &*pick->object : nullptr, pick->point_in_object);
+        s.distance_view.set_march(pick->march);
+        if (s.frame_march_wanted && s.distance_view.frame_march()) s.frame_march_wanted = false;
         if (s.lobe_object_wanted && pick->object) {
             s.lobe_view.set_mode(ShLobeView::Mode::Object);
             s.lobe_object_wanted = false;
