@@ -368,11 +368,14 @@ Result<Scene> CaptureReader::scene() const {
     Scene scene = std::move(made.value());
     const std::string now = fnv1a_hex(encode_scene(scene));
     if (now == header_.scene_hash) return scene;
-    // Recorded before the blob carried the materials' specular terms: the hash is of layout 1.
-    // Where that matches, the scene replays as recorded, its specular terms at their defaults
-    // (Lambertian), exactly as an embedded layout-1 blob decodes.
-    const std::vector<uint8_t> before_specular = encode_scene(scene, 1);
-    if (fnv1a_hex(before_specular) == header_.scene_hash) return decode_scene(before_specular, label_);
+    // Recorded before the blob carried the materials' translucency (layout 2) or their specular
+    // terms too (layout 1): the hash is of that layout. Where one matches, the scene replays as
+    // recorded, the terms that layout lacks at their defaults (opaque; Lambertian), exactly as an
+    // embedded blob of that layout decodes.
+    for (uint32_t older = kSceneBlobVersion - 1; older >= kOldestSceneBlobVersion; --older) {
+        const std::vector<uint8_t> before = encode_scene(scene, older);
+        if (fnv1a_hex(before) == header_.scene_hash) return decode_scene(before, label_);
+    }
     return make_error(label_ + ": the built-in scene '" + scene.name + "' has changed since this capture was recorded (hash " +
                       header_.scene_hash + ", now " + now + "); re-record it (or record with --embed-scene)");
 }

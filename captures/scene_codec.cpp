@@ -89,6 +89,7 @@ std::vector<uint8_t> encode_scene(const Scene& s, uint32_t version) {
     for (const auto& m : s.materials) {
         w.str(m.name), w.vec3(m.albedo), w.vec3(m.emission);
         if (version >= 2) w.f32(m.roughness), w.f32(m.metalness), w.f32(m.specular);
+        if (version >= 3) w.f32(m.translucency);
     }
     w.u32(uint32_t(s.meshes.size()));
     for (const auto& m : s.meshes) {
@@ -122,10 +123,11 @@ Result<Scene> decode_scene(const std::vector<uint8_t>& blob, const std::string& 
                           std::to_string(kSceneBlobVersion));
     Scene s;
     s.name = r.str();
-    s.materials.resize(r.count(version >= 2 ? 40 : 28));
+    s.materials.resize(r.count(version >= 3 ? 44 : version >= 2 ? 40 : 28));
     for (auto& m : s.materials) {
         m.name = r.str(), m.albedo = r.vec3(), m.emission = r.vec3();
         if (version >= 2) m.roughness = r.f32(), m.metalness = r.f32(), m.specular = r.f32();
+        if (version >= 3) m.translucency = r.f32();  // layouts 1 and 2: opaque, as they rendered
     }
     s.meshes.resize(r.count(4 + 4 + 4 + 1 + 4));
     for (auto& m : s.meshes) {

@@ -13,15 +13,17 @@
 namespace cs {
 
 // Layouts of the blob (FORMAT.md): 1 without the materials' specular terms, 2 with them
-// (roughness, metalness, specular after each material's emission).
-inline constexpr uint32_t kSceneBlobVersion = 2;        // what encode_scene writes by default
+// (roughness, metalness, specular after each material's emission), 3 with P23's translucency
+// after them.
+inline constexpr uint32_t kSceneBlobVersion = 3;        // what encode_scene writes by default
 inline constexpr uint32_t kOldestSceneBlobVersion = 1;  // the oldest decode_scene reads
 
-// `version` kOldestSceneBlobVersion..kSceneBlobVersion; layout 1 leaves out the specular terms
-// (what a capture recorded before them hashed: see CaptureReader::scene).
+// `version` kOldestSceneBlobVersion..kSceneBlobVersion; layout 1 leaves out the specular terms,
+// layout 2 the translucency (what a capture recorded before them hashed: see CaptureReader::scene).
 std::vector<uint8_t> encode_scene(const Scene& scene, uint32_t version = kSceneBlobVersion);
-// Decodes either layout and validates (validate_scene); a layout-1 blob's materials get the
-// default specular terms (roughness 1, metalness 0, specular 0: Lambertian, as recorded).
+// Decodes any layout and validates (validate_scene); a layout-1 blob's materials get the
+// default specular terms (roughness 1, metalness 0, specular 0: Lambertian, as recorded), a
+// layout-1 or 2 blob's translucency 0 (opaque, as recorded).
 // `label` names the blob's origin in errors.
 Result<Scene> decode_scene(const std::vector<uint8_t>& blob, const std::string& label);
 

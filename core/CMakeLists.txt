@@ -39,6 +39,7 @@ add_library(cs_core STATIC
   passes/screen_trace.cpp
   passes/specular.cpp
   passes/specular_lut.cpp
+  passes/subsurface.cpp
   passes/upscale.cpp
   passes/fail_args.cpp
   passes/fail_trace.cpp

@@ -31,6 +31,7 @@ set(CONESCOPE_SHADER_SOURCES
   fail_args.comp
   fail_trace.comp
   specular.comp
+  subsurface.comp
   combine.comp
   roofline_sample.comp
   roofline_bandwidth.comp

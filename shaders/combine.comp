@@ -5,6 +5,7 @@
 // is multiplied by what of it the specular lobe leaves (its diffuse factor: (1 - lobe albedo)
 // (1 - metalness)) and the reflected light is added, both from the specular images' nearest
 // texel (1/specular.scale). A material without specular has a factor of exactly 1 and adds 0.
+// Where the subsurface pass ran (P23), the light through translucent surfaces is added.
 #include "shared/gpu_types.h"
 #include "shared/common.glsl"
 
@@ -17,6 +18,7 @@ layout(set = 0, binding = 4) uniform sampler2D irradiance;
 layout(set = 0, binding = 5, rgba16f) uniform writeonly image2D out_radiance;
 layout(set = 0, binding = 6) uniform sampler2D specular_radiance;
 layout(set = 0, binding = 7) uniform sampler2D specular_diffuse_factor;
+layout(set = 0, binding = 8) uniform sampler2D subsurface_radiance;
 layout(push_constant) uniform Push { CombinePush push; };
 
 void main() {
@@ -35,5 +37,8 @@ void main() {
     } else {
         radiance += diffuse;
     }
+    // P23: the light through a translucent surface from its back. The pass writes exactly 0
+    // where translucency is 0, and x + 0 is x, so opaque pixels are bit for bit as before.
+    if (push.flags.z != 0u) radiance += texelFetch(subsurface_radiance, pixel, 0).rgb;
     imageStore(out_radiance, pixel, vec4(radiance, 1.0));
 }

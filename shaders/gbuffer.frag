@@ -13,7 +13,7 @@ layout(location = 2) flat in uint in_material;
 layout(location = 0) out vec4 out_normal;    // xyz: unit world normal facing the camera; w: 1 = geometry
 layout(location = 1) out vec4 out_albedo;    // rgb: diffuse reflectance
 layout(location = 2) out vec4 out_emission;  // rgb: emitted radiance
-layout(location = 3) out vec4 out_material;  // r: roughness, g: metalness, b: dielectric F0; a: 1 = geometry (RGBA8)
+layout(location = 3) out vec4 out_material;  // r: roughness, g: metalness, b: dielectric F0; a: translucency (P23) (RGBA8)
 
 void main() {
     vec3 n = normalize(in_world_normal);
@@ -25,5 +25,7 @@ void main() {
     out_normal = vec4(n, 1.0);
     out_albedo = vec4(m.albedo.rgb, 1.0);
     out_emission = vec4(m.emission.rgb, 1.0);
-    out_material = vec4(m.albedo.a, m.specular.x, m.specular.y, 1.0);
+    // Alpha was a constant 1 "geometry" mark that nothing read (the normal's w says where
+    // geometry is); it carries P23's translucency, 0 for an opaque surface as for the sky.
+    out_material = vec4(m.albedo.a, m.specular.x, m.specular.y, m.specular.z);
 }

@@ -11,6 +11,7 @@ add_executable(gpu_tests
   gpu/shader_compiler_test.cpp
   gpu/cascades_test.cpp
   gpu/specular_test.cpp
+  gpu/subsurface_test.cpp
   gpu/screen_trace_test.cpp
   gpu/cone_footprint_test.cpp
   gpu/screen_occlusion_test.cpp

@@ -14,6 +14,7 @@
 #include "core/cascades/cascade_config.h"
 #include "core/passes/roofline.h"
 #include "core/passes/screen_occlusion.h"
+#include "core/passes/subsurface.h"
 #include "core/snapshot.h"
 #include "workbench/progress_line.h"
 
@@ -173,6 +174,7 @@ struct TraceVariant {
     std::map<std::string, std::vector<double>> occlusion_ms;
     std::vector<double> occlusion_sum_ms;
     std::vector<double> specular_ms;  // per measured frame, the pass `specular` (P24; the cascades are paused)
+    std::vector<double> subsurface_ms;  // per measured frame, the pass `subsurface` (P23; 0 where it did not run)
     ImageSnapshot image;
 };
 
@@ -374,6 +376,7 @@ int bench_trace_command(const BenchOptions& o) {
                 v.screen_trace_pass_ms.push_back(pass_ms(record, r.graph(), "screen-trace"));
                 record_occlusion_passes(record, r.graph(), v);
                 v.specular_ms.push_back(pass_ms(record, r.graph(), "specular"));
+                v.subsurface_ms.push_back(pass_ms(record, r.graph(), "subsurface"));
             }
             if (f + 1 == o.session.frames) v.image = snapshot_image(r.radiance());
         }
@@ -716,6 +719,31 @@ int bench_trace_command(const BenchOptions& o) {
                          {"per_pixel_share", per_pixel},
                          {"talk_per_pixel_share", talk_per_pixel},
                          {"memory", memory}};
+    }
+
+    // P23 (issue 16): the subsurface pass's cost and its share of the GI frame (the specular
+    // section's) and of the upscale-combine group it belongs to. It runs only for a scene with a
+    // translucent material (the demo's lamp heads); elsewhere it reads 0.
+    {
+        const TraceVariant& v = variants[0];  // `optimized`
+        const double ms = median(v.subsurface_ms);
+        const double flood_ctz = mean(jump_flood_ms[0]);
+        const double gi = ctz + median(v.ms) + median(v.specular_ms) + flood_ctz;
+        const double combine = median(v.combine_ms);
+        const SubsurfacePass* pass = renderers[size_t(v.renderer)]->subsurface();
+        const bool ran = pass && pass->runs();
+        std::printf("\nsubsurface (P23), `optimized`, median GPU ms over %d frames:\n", o.session.frames);
+        std::printf("  %-44s %12.3f%s\n", "subsurface (the back-light march)", ms,
+                    ran ? "" : "  (did not run: no translucent material, or subsurface.enabled=false)");
+        std::printf("  %-44s %11.2f%%\n", "subsurface share of the GI frame", gi > 0 ? 100.0 * ms / gi : 0.0);
+        std::printf("  %-44s %11.1f%%\n", "subsurface share of upscale-combine", combine > 0 ? 100.0 * ms / combine : 0.0);
+        j["subsurface"] = {{"variant", v.name},
+                           {"ran", ran},
+                           {"median_ms", ms},
+                           {"gi_frame_ms", gi},
+                           {"share", gi > 0 ? ms / gi : 0.0},
+                           {"upscale_combine_median_ms", combine},
+                           {"upscale_combine_share", combine > 0 ? ms / combine : 0.0}};
     }
 
     // Issue 13: the device's roofline, and each pass's achieved rate against it: samples it

@@ -10,6 +10,7 @@
 #include "core/passes/screen_diffuse.h"
 #include "core/passes/screen_occlusion.h"
 #include "core/passes/specular.h"
+#include "core/passes/subsurface.h"
 #include "core/passes/tonemap_pass.h"
 
 namespace cs {
@@ -36,6 +37,7 @@ void Renderer::declare_params(ParamRegistry& params) {
     ScreenDiffuse::declare_params(params);
     ScreenOcclusion::declare_params(params);
     SpecularPass::declare_params(params);
+    SubsurfacePass::declare_params(params);
     kShading.declare(params);
     TonemapPass::declare_params(params);
 }
@@ -71,12 +73,17 @@ Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint3
         screen_occlusion_ = std::make_unique<ScreenOcclusion>(ctx, params, scene_, *cascades_, gbuffer_, constants_);
         screen_occlusion_->add_passes(*graph_, [this] { return cone_traced(); });
         specular_images_ = std::make_unique<SpecularImages>(SpecularImages::create(ctx, params, width, height));
+        subsurface_ = std::make_unique<SubsurfacePass>(ctx, params, scene_, *cascades_, gbuffer_, constants_,
+                                                       *screen_occlusion_);
         screen_diffuse_ = std::make_unique<ScreenDiffuse>(ctx, params, *cascades_, *screen_occlusion_, gbuffer_,
-                                                          constants_, radiance_, *specular_images_);
+                                                          constants_, radiance_, *specular_images_,
+                                                          subsurface_->radiance());
         specular_ = std::make_unique<SpecularPass>(ctx, params, *cascades_, gbuffer_, constants_,
                                                    screen_diffuse_->irradiance(), *specular_images_);
-        screen_diffuse_->add_passes(*graph_, [this] { return cone_traced(); },
-                                    [this](PassGraph& graph) { graph.add_pass(specular_->pass([this] { return cone_traced(); })); });
+        screen_diffuse_->add_passes(*graph_, [this] { return cone_traced(); }, [this](PassGraph& graph) {
+            graph.add_pass(specular_->pass([this] { return cone_traced(); }));
+            graph.add_pass(subsurface_->pass([this] { return cone_traced(); }));
+        });
     }
     preview_pass_->add_to(*graph_, [this] { return !cone_traced(); });
     tonemap_pass_->add_to(*graph_);
@@ -127,8 +134,16 @@ void Renderer::render_frame(double t_seconds) {
         specular_->set_settings(SpecularSettings::read(params_));
         screen_diffuse_->set_specular_on(specular_->settings().enabled);
     }
-    if (screen_occlusion_)
-        screen_occlusion_->prepare_frame(slot, t_seconds, camera_.eye, ScreenOcclusionSettings::read(params_));
+    if (subsurface_) {
+        subsurface_->set_settings(SubsurfaceSettings::read(params_));
+        screen_diffuse_->set_subsurface_on(subsurface_->runs() && cone_traced());
+    }
+    if (screen_occlusion_) {
+        ScreenOcclusionSettings occlusion = ScreenOcclusionSettings::read(params_);
+        // P23 frosts by the SSDO's thickness: measured whenever the subsurface pass runs.
+        if (subsurface_ && subsurface_->runs()) occlusion.thickness = true;
+        screen_occlusion_->prepare_frame(slot, t_seconds, camera_.eye, occlusion);
+    }
     if (cascades_) {
         const CascadeLiveSettings live = CascadeLiveSettings::read(params_);
         cascades_->set_debug_freeze_light(live.freeze_light);

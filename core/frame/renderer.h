@@ -22,6 +22,7 @@ class PreviewDirectPass;
 class ScreenDiffuse;
 class ScreenOcclusion;
 class SpecularPass;
+class SubsurfacePass;
 struct SpecularImages;
 class TonemapPass;
 
@@ -61,6 +62,8 @@ public:
     // P24's specular march and its images (null without cascades).
     SpecularPass* specular() { return specular_.get(); }
     SpecularImages* specular_images() { return specular_images_.get(); }
+    // P23's subsurface pass and its image (null without cascades).
+    SubsurfacePass* subsurface() { return subsurface_.get(); }
     // Issue 13: the counting variants of screen-trace, cascade-light and cascade-far (exact 3D
     // sample counts, shaders/shared/fetch_count.glsl) for the coming frames; off for timed ones.
     void set_fetch_counting(bool on);
@@ -94,6 +97,7 @@ private:
     std::unique_ptr<ScreenDiffuse> screen_diffuse_;
     std::unique_ptr<SpecularImages> specular_images_;
     std::unique_ptr<SpecularPass> specular_;
+    std::unique_ptr<SubsurfacePass> subsurface_;
     std::vector<uint32_t> fail_counts_;
     bool cone_traced_view_ = true;  // view.shading, read once a frame
     int64_t slot_frame_[kFramesInFlight] = {-1, -1};  // the frame each slot last carried

@@ -1,6 +1,7 @@
-// Pass combine (P17, P24; shaders/combine.comp): radiance = albedo / pi * irradiance + emission,
+// Pass combine (P17, P23, P24; shaders/combine.comp): radiance = albedo / pi * irradiance + emission,
 // and where the specular pass ran, its reflected light, with the diffuse reduced by what the
-// specular lobe reflects; sky where there is no geometry.
+// specular lobe reflects; where the subsurface pass ran, the light through translucent
+// surfaces; sky where there is no geometry.
 #include "core/passes/screen_diffuse.h"
 #include "core/passes/specular.h"
 
@@ -14,7 +15,8 @@ void ScreenDiffuse::make_combine() {
         .sampled_image(4, irradiance(), nearest_)
         .storage_image(5, radiance_, ImageAccess::StorageWrite)
         .sampled_image(6, specular_.radiance, nearest_)
-        .sampled_image(7, specular_.diffuse_factor, nearest_);
+        .sampled_image(7, specular_.diffuse_factor, nearest_)
+        .sampled_image(8, subsurface_, nearest_);
     combine_ = create_pass_pipeline(ctx_, "combine", "combine.comp", combine_bindings_, sizeof(gpu::CombinePush));
 }
 
@@ -23,7 +25,7 @@ PassDesc ScreenDiffuse::combine_pass(std::function<bool()> enabled) {
     desc.record = [this](PassContext& pc) {
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, combine_.pipeline);
         pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, combine_.layout.layout);
-        gpu::CombinePush push{glm::uvec4(specular_on_ ? 1u : 0u, specular_.scale, 0u, 0u)};
+        gpu::CombinePush push{glm::uvec4(specular_on_ ? 1u : 0u, specular_.scale, subsurface_on_ ? 1u : 0u, 0u)};
         vkCmdPushConstants(pc.cmd, combine_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         vkCmdDispatch(pc.cmd, group_count(radiance_.desc().width, 8), group_count(radiance_.desc().height, 8), 1);
     };

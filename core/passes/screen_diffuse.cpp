@@ -57,9 +57,9 @@ ScreenTraceSettings ScreenTraceSettings::read(const ParamRegistry& p) {
 
 ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades& cascades, ScreenOcclusion& occlusion,
                              GBuffer& gbuffer, FrameConstantsRing& frame_constants, Image& radiance,
-                             SpecularImages& specular)
+                             SpecularImages& specular, Image& subsurface)
     : ctx_(ctx), cascades_(cascades), occlusion_(occlusion), gbuffer_(gbuffer), frame_constants_(frame_constants), radiance_(radiance),
-      specular_(specular),
+      specular_(specular), subsurface_(subsurface),
       scale_(uint32_t(kScale.read(params))), settings_(ScreenTraceSettings::read(params)) {
     const uint32_t w = gbuffer.depth.desc().width, h = gbuffer.depth.desc().height;
     low_ = create_image_2d(ctx, "screen-trace-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, (w + scale_ - 1) / scale_,

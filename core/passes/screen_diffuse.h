@@ -45,9 +45,11 @@ public:
 
     // trace.scale is read here (it sizes the images); the other trace parameters are live.
     // `occlusion`'s array (P19-P21) multiplies the cones where it is on.
-    // `specular`: what the specular pass (P24) writes, which combine adds where it ran.
+    // `specular`: what the specular pass (P24) writes, which combine adds where it ran;
+    // `subsurface`: what the subsurface pass (P23) writes, added alike.
     ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades& cascades, ScreenOcclusion& occlusion,
-                  GBuffer& gbuffer, FrameConstantsRing& frame_constants, Image& radiance, SpecularImages& specular);
+                  GBuffer& gbuffer, FrameConstantsRing& frame_constants, Image& radiance, SpecularImages& specular,
+                  Image& subsurface);
     ~ScreenDiffuse();
 
     // `enabled` says, each frame, whether the cone-traced shading is the one shown.
@@ -55,6 +57,8 @@ public:
     void add_passes(PassGraph& graph, std::function<bool()> enabled, const std::function<void(PassGraph&)>& before_combine);
     // This frame: whether the specular pass ran (combine then adds its images).
     void set_specular_on(bool on) { specular_on_ = on; }
+    // This frame: whether the subsurface pass ran (combine then adds its image).
+    void set_subsurface_on(bool on) { subsurface_on_ = on; }
     // This frame's live parameters.
     void set_settings(const ScreenTraceSettings& settings) { settings_ = settings; }
     const ScreenTraceSettings& settings() const { return settings_; }  // the latest frame's
@@ -105,7 +109,9 @@ private:
     FrameConstantsRing& frame_constants_;
     Image& radiance_;
     SpecularImages& specular_;
+    Image& subsurface_;
     bool specular_on_ = false;
+    bool subsurface_on_ = false;
     uint32_t scale_;
     ScreenTraceSettings settings_;
     // low_: the unoccluded irradiance; low_direct_ its direct part and low_cone_weights_ each

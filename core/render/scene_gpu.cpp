@@ -46,7 +46,7 @@ SceneGpu::SceneGpu(Context& ctx, const Scene& scene, bool emitters_as_lights) {
     std::vector<gpu::GpuMaterial> materials;
     for (const auto& m : scene.materials)
         materials.push_back({glm::vec4(m.albedo, m.roughness), glm::vec4(m.emission, 0.0f),
-                             glm::vec4(m.metalness, m.specular, 0.0f, 0.0f)});
+                             glm::vec4(m.metalness, m.specular, m.translucency, 0.0f)});
 
     auto upload_mesh = [&](const Mesh& mesh, const Path* path, glm::mat4 rest) {
         if (mesh.indices.empty()) return;

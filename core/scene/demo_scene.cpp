@@ -17,7 +17,8 @@
 // Materials (for P24's specular): the cobbles of the street and square are polished stone
 // (roughness 0.15, F0 0.04), the floating block and the lamp posts metal (metalness 1, roughness
 // 0.3 and 0.4), slate roofs semi-gloss (0.5); plaster, stone, wood and red roofs rough (0.7 to
-// 0.9, F0 0.04); grass, flat roofs and the lamp heads rough with no specular lobe.
+// 0.9, F0 0.04); grass, flat roofs and the lamp heads rough with no specular lobe; the lamp
+// heads frosted glass for P23 (translucency 0.7).
 #include "core/scene/scene.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -366,7 +367,11 @@ Scene make_demo_scene() {
     bm.roof_flat = mat.add("roof-flat", {0.45f, 0.45f, 0.45f}, kMatte);
     const uint32_t stone = mat.add("stone", {0.60f, 0.58f, 0.55f}, {0.8f, 0.0f, 0.04f});
     const uint32_t lamp_post = mat.add("lamp-post", {0.15f, 0.15f, 0.15f}, {0.4f, 1.0f, 0.04f});
+    // P23: the lamp heads are frosted glass (translucency 0.7), lit from inside by their light.
+    // A material term, not new geometry, so the demo's layout-1 and layout-2 blobs (the hashes
+    // the sample captures and older recordings name it by) are unchanged.
     const uint32_t lamp_glow = mat.add("lamp-glow", {0.90f, 0.85f, 0.70f}, kMatte, {12.0f, 9.0f, 5.4f});
+    scene.materials[lamp_glow].translucency = 0.7f;
     const uint32_t block = mat.add("float-block", {0.30f, 0.60f, 0.90f}, {0.3f, 1.0f, 0.04f});
     const uint32_t wood = mat.add("cart-wood", {0.45f, 0.30f, 0.18f}, {0.8f, 0.0f, 0.04f});
     const uint32_t wheel = mat.add("cart-wheel", {0.12f, 0.12f, 0.12f}, {0.6f, 0.0f, 0.04f});

@@ -14,7 +14,8 @@
 //   pbrMetallicRoughness roughnessFactor -> roughness, metallicFactor -> metalness (glTF's
 //   defaults, 1 and 1, where the file gives none: a glTF material that says nothing is a rough
 //   metal), dielectric F0 (specular) 0.04, glTF's, times KHR_materials_specular's
-//   specularFactor where present (its specularColorFactor is ignored). Factors outside [0, 1] are
+//   specularFactor where present (its specularColorFactor is ignored); translucency (P23) from
+//   KHR_materials_transmission's transmissionFactor (0 where absent). Factors outside [0, 1] are
 //   refused (validate_scene). Textures are not decoded (the base colour, metallic-roughness and
 //   specular textures are ignored; the factors are used alone). Primitives without a material
 //   get the default material (kDefaultMaterialName, albedo 0.8, roughness 1, no specular lobe).
@@ -217,6 +218,20 @@ public:
                                       "': KHR_materials_specular.specularFactor must be a number");
                 }
                 mat.specular *= float(f.GetNumberAsDouble());
+            }
+            // P23: KHR_materials_transmission's transmissionFactor is the share of light that
+            // passes through the surface, what translucency means here (glTF's default 0 where
+            // absent). KHR_materials_volume's thicknessFactor is not read: the subsurface look
+            // takes the thickness it frosts by from the screen (ssdo-thickness), per pixel.
+            auto transmission = m.extensions.find("KHR_materials_transmission");
+            if (transmission != m.extensions.end() && transmission->second.IsObject() &&
+                transmission->second.Has("transmissionFactor")) {
+                const tinygltf::Value& f = transmission->second.Get("transmissionFactor");
+                if (!f.IsNumber()) {
+                    return make_error(path_ + ": material '" + mat.name +
+                                      "': KHR_materials_transmission.transmissionFactor must be a number");
+                }
+                mat.translucency = float(f.GetNumberAsDouble());
             }
             scene_.materials.push_back(mat);
         }

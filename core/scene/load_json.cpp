@@ -6,7 +6,7 @@
 //                                              // without a material); ignored if it has none
 //     "default_roughness": 0.5,                // roughness of the same default material, [0, 1]
 //     "materials": {"NAME": {"albedo": [r,g,b], "emission": [r,g,b], "roughness": 0.2,
-//                            "metalness": 0.0, "specular": 0.04}},
+//                            "metalness": 0.0, "specular": 0.04, "translucency": 0.5}},
 //     "camera": {"eye": [x,y,z], "target": [x,y,z], "fov_y_deg": 50},
 //     "sun": {"direction": [x,y,z],            // towards the sun; normalised on load
 //             "irradiance": [r,g,b], "angular_diameter_deg": 0.53},
@@ -28,7 +28,8 @@
 // whose roughness their file gives (MTL Pr or Ns, glTF roughnessFactor): override those by name
 // in "materials". Each "materials" entry names a material of the mesh file ("(default)" is the
 // default material's name where it has one) and sets any of albedo ([0, 1] per channel),
-// emission (>= 0), roughness, metalness and specular (the dielectric F0), each in [0, 1]; what it
+// emission (>= 0), roughness, metalness, specular (the dielectric F0) and translucency (P23),
+// each in [0, 1]; what it
 // leaves out keeps the file's value. "materials" is applied after the default_* keys, so it wins for
 // "(default)". A name the mesh file does not define is an error that lists the names it does.
 //
@@ -154,7 +155,7 @@ private:
 struct MaterialOverride {
     std::string name;
     std::optional<glm::vec3> albedo, emission;
-    std::optional<float> roughness, metalness, specular;
+    std::optional<float> roughness, metalness, specular, translucency;
 };
 
 // Everything the JSON asks for, read and checked before the mesh is loaded.
@@ -192,7 +193,7 @@ Overrides read_overrides(const Reader& r, const Json& root) {
         for (auto it = materials.begin(); it != materials.end(); ++it) {
             const std::string key = "materials." + it.key();
             const Json& m = r.object(it.value(), key);
-            r.check_keys(m, key + ".", {"albedo", "emission", "roughness", "metalness", "specular"});
+            r.check_keys(m, key + ".", {"albedo", "emission", "roughness", "metalness", "specular", "translucency"});
             MaterialOverride mo;
             mo.name = it.key();
             if (m.contains("albedo")) mo.albedo = r.unit_range(m["albedo"], key + ".albedo");
@@ -200,6 +201,7 @@ Overrides read_overrides(const Reader& r, const Json& root) {
             if (m.contains("roughness")) mo.roughness = r.unit_number(m["roughness"], key + ".roughness");
             if (m.contains("metalness")) mo.metalness = r.unit_number(m["metalness"], key + ".metalness");
             if (m.contains("specular")) mo.specular = r.unit_number(m["specular"], key + ".specular");
+            if (m.contains("translucency")) mo.translucency = r.unit_number(m["translucency"], key + ".translucency");
             o.materials.push_back(std::move(mo));
         }
     }
@@ -396,6 +398,7 @@ Result<Scene> load_json_impl(const std::string& path) {
         if (mo.roughness) found->roughness = *mo.roughness;
         if (mo.metalness) found->metalness = *mo.metalness;
         if (mo.specular) found->specular = *mo.specular;
+        if (mo.translucency) found->translucency = *mo.translucency;
     }
     if (o.eye) scene.camera.eye = *o.eye;
     if (o.target) scene.camera.target = *o.target;

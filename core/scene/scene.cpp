@@ -174,7 +174,8 @@ Status validate_scene(const Scene& scene, const std::string& source) {
             return make_error(where + ": emission " + vec_text(m.emission) + " is negative");
         }
         const std::pair<const char*, float> unit_fields[] = {
-            {"roughness", m.roughness}, {"metalness", m.metalness}, {"specular", m.specular}};
+            {"roughness", m.roughness}, {"metalness", m.metalness}, {"specular", m.specular},
+            {"translucency", m.translucency}};
         for (const auto& [field, value] : unit_fields) {
             if (!(value >= 0.0f && value <= 1.0f)) {  // NaN fails both
                 std::ostringstream os;

@@ -34,6 +34,10 @@ struct Material {
     // default 0 means no specular lobe: a material that says nothing is Lambertian, as every
     // scene was before the specular terms (and as the Embree reference still is).
     float specular = 0.0f;
+    // P23's subsurface look, [0,1]: how much of the light falling on the object's back comes
+    // through it towards the viewer (frosted by its screen-space thickness; subsurface.comp).
+    // 0, the default, is an opaque surface: the image of before P23, bit for bit.
+    float translucency = 0.0f;
 };
 
 struct Vertex {

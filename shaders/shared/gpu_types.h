@@ -26,7 +26,7 @@ struct FrameConstants {
 struct GpuMaterial {
     vec4 albedo;    // rgb: diffuse reflectance; a: perceptual roughness [0,1] (GGX alpha = a^2)
     vec4 emission;  // rgb: emitted radiance; a: unused
-    vec4 specular;  // x: metalness [0,1]; y: dielectric F0 [0,1] (0: no specular lobe); zw: unused
+    vec4 specular;  // x: metalness [0,1]; y: dielectric F0 [0,1] (0: no specular lobe); z: translucency [0,1] (P23); w: unused
 };
 
 struct GpuPointLight {
@@ -94,7 +94,16 @@ struct SpecularPush {
 
 // Push constants of the combine pass.
 struct CombinePush {
-    uvec4 flags;  // x: 1 when the specular pass ran (its images are this frame's); y: specular.scale; zw: unused
+    uvec4 flags;  // x: 1 when the specular pass ran (its images are this frame's); y: specular.scale;
+                  // z: 1 when the subsurface pass ran (P23: its image is added); w: unused
+};
+
+// Push constants of the subsurface pass (P23, shaders/subsurface.comp).
+struct SubsurfacePush {
+    uvec4 size;    // x, y: the frame's width and height (what it writes); z: full-resolution pixels per
+                   // texel of ssdo-thickness (1 or 2); w: subsurface.steps (samples along the view ray)
+    vec4 params;   // x: subsurface.mfp (mean free path, m); y: subsurface.strength; z: subsurface.spread
+                   // (footprint diameter per metre marched); w: unused
 };
 
 CS_GPU_END
@@ -131,5 +140,6 @@ CS_GPU_ASSERT_OFFSET(GpuDynamicObject, atlas, 96);
 CS_GPU_ASSERT_SIZE(OcclusionPush, 64);
 CS_GPU_ASSERT_SIZE(SpecularPush, 48);
 CS_GPU_ASSERT_SIZE(CombinePush, 16);
+CS_GPU_ASSERT_SIZE(SubsurfacePush, 32);
 
 #endif

@@ -329,6 +329,20 @@ class BadInputExits2(unittest.TestCase):
         self.expect_refused(["run", "--scene", os.path.join(scenes, "json", "eye_string.json")],
                             "'camera.eye[2]' must be a number, got a string \"x\"")
 
+    def test_bad_translucency_in_a_scene_file(self):
+        # P23: a material's translucency is a factor in [0, 1] like roughness; outside it (or not
+        # a number) the scene is refused, exit 2, naming the file, the material and the field.
+        mesh = os.path.join(DATA, "scenes", "box.obj")
+        with tempfile.TemporaryDirectory() as tmp:
+            for value, fragment in [("1.5", "'materials.white.translucency' must be in [0, 1], got 1.5"),
+                                    ("-0.1", "'materials.white.translucency' must be in [0, 1], got -0.1"),
+                                    ('"frosted"', "'materials.white.translucency' must be a number, got a string")]:
+                path = os.path.join(tmp, "translucent.json")
+                with open(path, "w") as f:
+                    f.write('{"mesh": %s, "materials": {"white": {"translucency": %s}}}' % (json.dumps(mesh), value))
+                self.expect_refused(["run", "--scene", path], fragment)
+                self.expect_refused(["run", "--scene", path], "translucent.json")
+
     def test_output_directory_is_protected(self):
         with tempfile.TemporaryDirectory() as tmp:
             precious = os.path.join(tmp, "notes.txt")

@@ -82,17 +82,18 @@ TEST_F(GBufferTest, CornellHoldsTheWallsAlbedoNormalAndDepth) {
     EXPECT_NEAR(max_emission, 17.0f, 0.02f);
 }
 
-// The material attachment (RGBA8: roughness, metalness, dielectric F0, 1 where geometry) of two
+// The material attachment (RGBA8: roughness, metalness, dielectric F0, P23's translucency) of two
 // quads of known terms in the plane z = 0, side by side (x in [-2, 0] and [0, 2], y in [-1, 1]),
 // seen from (0, 0, 5) with a 60 degree field: the view spans +-2.89 m at z = 0, so the quads
 // fill the middle rows and the top and bottom rows are empty. Tolerance: the 8-bit
 // quantisation, 1/255 (rounding gives at most half of it).
-TEST_F(GBufferTest, MaterialAttachmentHoldsRoughnessMetalnessAndF0) {
+TEST_F(GBufferTest, MaterialAttachmentHoldsRoughnessMetalnessF0AndTranslucency) {
     Scene s;
     s.name = "test-two-materials";
     s.materials = {{"brushed", glm::vec3(0.9f, 0.6f, 0.3f), glm::vec3(0.0f)}, {"plastic", glm::vec3(0.2f), glm::vec3(0.0f)}};
     s.materials[0].roughness = 0.25f, s.materials[0].metalness = 0.75f, s.materials[0].specular = 0.04f;
     s.materials[1].roughness = 0.8f, s.materials[1].metalness = 0.0f, s.materials[1].specular = 0.5f;
+    s.materials[1].translucency = 0.6f;
     Mesh m;
     m.name = "quads";
     for (uint32_t q = 0; q < 2; ++q) {
@@ -116,11 +117,11 @@ TEST_F(GBufferTest, MaterialAttachmentHoldsRoughnessMetalnessAndF0) {
         EXPECT_NEAR(material.at(20, y, 0), 0.25f, tol) << "brushed roughness";
         EXPECT_NEAR(material.at(20, y, 1), 0.75f, tol) << "brushed metalness";
         EXPECT_NEAR(material.at(20, y, 2), 0.04f, tol) << "brushed F0";
-        EXPECT_EQ(material.at(20, y, 3), 1.0f) << "geometry";
+        EXPECT_EQ(material.at(20, y, 3), 0.0f) << "brushed translucency (opaque)";
         EXPECT_NEAR(material.at(44, y, 0), 0.8f, tol) << "plastic roughness";
         EXPECT_NEAR(material.at(44, y, 1), 0.0f, tol) << "plastic metalness";
         EXPECT_NEAR(material.at(44, y, 2), 0.5f, tol) << "plastic F0";
-        EXPECT_EQ(material.at(44, y, 3), 1.0f) << "geometry";
+        EXPECT_NEAR(material.at(44, y, 3), 0.6f, tol) << "plastic translucency";
     }
     // Rows 0..4 see no geometry: all cleared to 0.
     for (uint32_t x = 0; x < 64; x += 7)

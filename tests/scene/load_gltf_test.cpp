@@ -319,6 +319,20 @@ TEST(LoadGltfTest, MetallicRoughnessFactorsAndDefaults) {
     EXPECT_EQ(red->roughness, 0.25f);
     EXPECT_EQ(red->metalness, 0.0f);
     EXPECT_NEAR(red->specular, 0.02f, 1e-7f);  // 0.04 x specularFactor 0.5
+    EXPECT_EQ(red->translucency, 0.0f);  // no KHR_materials_transmission: opaque
+}
+
+// P23: KHR_materials_transmission's transmissionFactor is the translucency.
+TEST(LoadGltfTest, TransmissionFactorIsTheTranslucency) {
+    TempDir dir;
+    auto set = load_edited(dir, [](json& j) {
+        j["materials"][0]["extensions"]["KHR_materials_transmission"] = {{"transmissionFactor", 0.625}};
+        j["materials"][0]["extensions"]["KHR_materials_volume"] = {{"thicknessFactor", 0.02}};  // not read
+    });
+    ASSERT_TRUE(set.ok()) << set.error().message;
+    const Material* red = find_material(*set, "glowing-red");
+    ASSERT_NE(red, nullptr);
+    EXPECT_EQ(red->translucency, 0.625f);
 }
 
 TEST(LoadGltfTest, FactorsOutsideZeroToOneAreRefusedNamingTheMaterial) {
@@ -333,6 +347,10 @@ TEST(LoadGltfTest, FactorsOutsideZeroToOneAreRefusedNamingTheMaterial) {
          "specular 1.6"},
         {[](json& j) { j["materials"][0]["extensions"]["KHR_materials_specular"] = {{"specularFactor", "high"}}; },
          "specularFactor must be a number"},
+        {[](json& j) { j["materials"][0]["extensions"]["KHR_materials_transmission"] = {{"transmissionFactor", 1.5}}; },
+         "translucency 1.5"},
+        {[](json& j) { j["materials"][0]["extensions"]["KHR_materials_transmission"] = {{"transmissionFactor", "clear"}}; },
+         "transmissionFactor must be a number"},
     };
     for (const Case& c : cases) {
         std::string path;

@@ -60,8 +60,12 @@ TEST(ValidateTest, RefusesSpecularTermsOutsideZeroToOne) {
     expect_error([=](Scene& s) { s.materials[0].metalness = nan; }, {"material 'grey'", "metalness"});
     expect_error([](Scene& s) { s.materials[0].specular = -1.0f; }, {"material 'grey'", "specular -1"});
     expect_error([=](Scene& s) { s.materials[0].specular = nan; }, {"material 'grey'", "specular"});
+    expect_error([](Scene& s) { s.materials[0].translucency = 1.25f; }, {"material 'grey'", "translucency 1.25", "[0, 1]"});
+    expect_error([](Scene& s) { s.materials[0].translucency = -0.5f; }, {"material 'grey'", "translucency -0.5"});
+    expect_error([=](Scene& s) { s.materials[0].translucency = nan; }, {"material 'grey'", "translucency nan"});
     Scene ends = good_scene();
     ends.materials[0].roughness = 0.0f, ends.materials[0].metalness = 1.0f, ends.materials[0].specular = 1.0f;
+    ends.materials[0].translucency = 1.0f;
     EXPECT_TRUE(validate_scene(ends, "src").ok());
     ends.materials[0].roughness = 1.0f, ends.materials[0].metalness = 0.0f, ends.materials[0].specular = 0.0f;
     EXPECT_TRUE(validate_scene(ends, "src").ok());

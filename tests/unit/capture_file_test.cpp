@@ -93,7 +93,7 @@ TEST(SceneCodec, RoundTripsTheSpecularTerms) {
     const std::vector<uint8_t> blob = encode_scene(scene);
     uint32_t version = 0;
     std::memcpy(&version, blob.data(), 4);
-    EXPECT_EQ(version, 2u);
+    EXPECT_EQ(version, 3u);
     auto decoded = decode_scene(blob, "test");
     ASSERT_TRUE(decoded.ok()) << decoded.error().message;
     ASSERT_EQ(decoded->materials.size(), scene.materials.size());
@@ -116,7 +116,7 @@ TEST(SceneCodec, LayoutOneIsThePreviousVersionAndDecodesWithDefaults) {
     EXPECT_EQ(fnv1a_hex(encode_scene(make_demo_scene(), 1)), "4d52852283709416");     // samples/demo-orbit.capture
     const Scene demo = make_demo_scene();
     const std::vector<uint8_t> old = encode_scene(demo, 1);
-    EXPECT_EQ(old.size() + 12 * demo.materials.size(), encode_scene(demo).size());
+    EXPECT_EQ(old.size() + 16 * demo.materials.size(), encode_scene(demo).size());  // layout 3: 4 f32 more
     auto decoded = decode_scene(old, "old");
     ASSERT_TRUE(decoded.ok()) << decoded.error().message;
     ASSERT_EQ(decoded->materials.size(), demo.materials.size());
@@ -160,6 +160,58 @@ TEST(CaptureFile, CapturesOfThePreviousLayoutStillLoad) {
             EXPECT_EQ(m.specular, 0.0f) << sample << " " << m.name;
         }
     }
+}
+
+// Layout 3 carries P23's translucency; a layout-2 blob (what ConeScope wrote before it) decodes
+// with every material opaque (translucency 0) and the rest as written, so a layout-2 capture
+// replays what it rendered.
+TEST(SceneCodec, LayoutTwoDecodesOpaqueAndLayoutThreeKeepsTranslucency) {
+    Scene scene = make_demo_scene();
+    size_t translucent = 0;
+    for (const Material& m : scene.materials) translucent += m.translucency > 0.0f;
+    ASSERT_GE(translucent, 1u) << "the demo has a translucent material (its lamp heads)";
+    scene.materials[0].translucency = 0.375f;
+    const std::vector<uint8_t> now = encode_scene(scene);
+    auto decoded = decode_scene(now, "now");
+    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+    for (size_t i = 0; i < scene.materials.size(); ++i)
+        EXPECT_EQ(decoded->materials[i].translucency, scene.materials[i].translucency) << i;
+
+    const std::vector<uint8_t> two = encode_scene(scene, 2);
+    EXPECT_EQ(two[0], 2);
+    EXPECT_EQ(two.size() + 4 * scene.materials.size(), now.size());
+    auto old = decode_scene(two, "two");
+    ASSERT_TRUE(old.ok()) << old.error().message;
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        const Material& m = old->materials[i];
+        EXPECT_EQ(m.translucency, 0.0f) << m.name;
+        EXPECT_EQ(m.roughness, scene.materials[i].roughness) << m.name;
+        EXPECT_EQ(m.specular, scene.materials[i].specular) << m.name;
+    }
+    EXPECT_EQ(encode_scene(*old, 2), two);
+    for (size_t n = 0; n < two.size(); n += 97)
+        EXPECT_FALSE(decode_scene(std::vector<uint8_t>(two.begin(), two.begin() + long(n)), "cut").ok()) << n;
+}
+
+// A built-in scene recorded by reference at layout 2 (its scene_hash the layout-2 blob's) still
+// replays: the reader falls back to this build's scene encoded as layout 2, opaque.
+TEST(CaptureFile, BuiltInSceneByLayoutTwoHashStillLoads) {
+    TempDir dir;
+    const std::string path = (dir.path / "layout2.capture").string();
+    CaptureHeader h = test_header();
+    h.scene_name = "demo", h.scene_source = "builtin:demo";
+    h.scene_blob.clear();
+    h.scene_hash = fnv1a_hex(encode_scene(make_demo_scene(), 2));
+    {
+        auto writer = CaptureWriter::create(path, h);
+        ASSERT_TRUE(writer.ok()) << writer.error().message;
+    }
+    auto r = CaptureReader::open(path);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    auto scene = (*r)->scene();
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    EXPECT_EQ(scene->triangle_count(), make_demo_scene().triangle_count());
+    for (const Material& m : scene->materials) EXPECT_EQ(m.translucency, 0.0f) << m.name;
 }
 
 TEST(SceneCodec, RefusesEveryTruncationAndTrailingBytes) {

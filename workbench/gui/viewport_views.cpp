@@ -10,6 +10,7 @@
 #include "core/passes/screen_diffuse.h"
 #include "core/passes/screen_occlusion.h"
 #include "core/passes/specular.h"
+#include "core/passes/subsurface.h"
 #include "core/snapshot.h"
 #include "views/view.h"
 #include "shaders/shared/sh_visibility_cpp.h"
@@ -79,22 +80,31 @@ std::vector<uint8_t> start_level_rgba(const ImageSnapshot& depth, const ImageSna
 }
 
 // One channel of the G-buffer's material attachment as grey (0 black, 1 white); black where no
-// geometry (alpha 0), so the sky does not read as roughness 0.
-std::vector<uint8_t> material_channel_rgba(const ImageSnapshot& m, size_t channel) {
+// geometry (the normal's w 0), so the sky does not read as roughness 0. (The material's alpha
+// is the translucency since P23, so it cannot say where geometry is.)
+std::vector<uint8_t> material_channel_rgba(const ImageSnapshot& m, const ImageSnapshot& normal, size_t channel) {
     std::vector<uint8_t> out(size_t(m.width) * m.height * 4, 255);
     for (size_t i = 0; i < size_t(m.width) * m.height; ++i) {
-        const bool geometry = m.pixels[i * 4 + 3] != 0.0f;
+        const bool geometry = normal.pixels[i * 4 + 3] != 0.0f;
         const float value = geometry ? std::clamp(m.pixels[i * 4 + channel], 0.0f, 1.0f) : 0.0f;
         out[i * 4] = out[i * 4 + 1] = out[i * 4 + 2] = uint8_t(value * 255.0f + 0.5f);
     }
     return out;
 }
 
-DisplayImage roughness_display(const ViewSource& v) {
-    return {material_channel_rgba(snapshot_image(v.renderer.gbuffer().material), 0)};
+DisplayImage material_channel_display(const ViewSource& v, size_t channel) {
+    return {material_channel_rgba(snapshot_image(v.renderer.gbuffer().material),
+                                  snapshot_image(v.renderer.gbuffer().normal), channel)};
 }
-DisplayImage metalness_display(const ViewSource& v) {
-    return {material_channel_rgba(snapshot_image(v.renderer.gbuffer().material), 1)};
+DisplayImage roughness_display(const ViewSource& v) { return material_channel_display(v, 0); }
+DisplayImage metalness_display(const ViewSource& v) { return material_channel_display(v, 1); }
+DisplayImage translucency_display(const ViewSource& v) { return material_channel_display(v, 3); }
+
+// P23's subsurface image: the light through translucent surfaces from their back; auto-exposed.
+DisplayImage subsurface_display(const ViewSource& v) {
+    SubsurfacePass* pass = v.renderer.subsurface();
+    if (!pass) return {};
+    return {auto_exposed_rgba(snapshot_image(pass->radiance()))};
 }
 
 // P24's specular images (1/specular.scale), shown at their own size.
@@ -293,6 +303,12 @@ const ViewDefinition kViews[] = {
      nullptr, nullptr, roughness_display},
     {{"metalness", "G-buffer metalness as grey: black 0 (dielectric), white 1 (metal); black without geometry"},
      nullptr, nullptr, metalness_display},
+    {{"translucency", "P23: G-buffer translucency as grey: black 0 (opaque), white 1; black without geometry"},
+     nullptr, nullptr, translucency_display},
+    {{"subsurface", "P23: the light the subsurface pass adds through translucent surfaces (the back's light from "
+                    "the SH cascades, frosted by exp(-thickness / subsurface.mfp)); black where opaque, or for a scene "
+                    "with no translucent material; auto-exposed"},
+     nullptr, nullptr, subsurface_display},
     {{"specular", "P24: the reflected light the specular pass adds (the march through the distance fields and SH "
                   "cascades, times the lobe's albedo, plus the lights' highlights), at 1/specular.scale; auto-exposed"},
      nullptr, nullptr, specular_display},
@@ -341,6 +357,10 @@ const ViewDefinition kViews[] = {
     {{"ssdo-thickness", "P23: the SSDO's screen-space thickness, the width of the object at each pixel that the "
                         "depth buffer shows a way out of, at the occlusion array's resolution: black 0, white "
                         "2 ssdo.radius (thick); dark blue on the sky; sets ssdo.thickness=true"},
+     "ssdo.thickness", "true", thickness_display},
+    {{"thickness", "P23: the thickness the subsurface look frosts by (the SSDO's screen-space thickness, the same "
+                   "image as ssdo-thickness): black 0, white 2 ssdo.radius (thick); dark blue on the sky; sets "
+                   "ssdo.thickness=true"},
      "ssdo.thickness", "true", thickness_display},
     {{"reference", "the Embree path-traced reference of this camera (progressive, lowest priority; restarts when the "
                    "camera or size changes), through the same tone curve", true}},

@@ -1,0 +1,193 @@
+// P23, the subsurface look (issue 16): a thin and a thick square pole of the same translucent
+// material, lit by the sun from behind, seen face on. The thin one lets more of its back light
+// through; the thickness the SSDO measures is the poles' known width; opaque pixels and scenes
+// without translucency render bit for bit as without the pass.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/cascades/cone_footprint.h"
+#include "core/frame/renderer.h"
+#include "core/passes/screen_occlusion.h"
+#include "core/passes/subsurface.h"
+#include "core/snapshot.h"
+#include "gpu/gpu_test.h"
+#include "gpu/test_scenes.h"
+
+namespace cs::test {
+namespace {
+
+class SubsurfaceTest : public RendererTest {};
+
+constexpr uint32_t kW = 160, kH = 90;
+constexpr float kCentres[2] = {-0.35f, 0.35f}, kWidths[2] = {0.1f, 0.3f};
+constexpr float kMfp = 0.15f;  // subsurface.mfp's default
+
+// Two square poles (0.1 m and 0.3 m, as deep as they are wide) of one material on a floor, the
+// sun behind them (towards -z and up), a dim sky; the camera 1.5 m in front of them at +z, so a
+// pixel is 1.55 cm at the poles and the thin pole's face is 6 pixels wide.
+Scene back_lit_poles(float translucency) {
+    Scene s;
+    s.name = "test-back-lit-poles";
+    s.materials = {{"floor", glm::vec3(0.5f), glm::vec3(0.0f)}, {"crystal", glm::vec3(0.8f), glm::vec3(0.0f)}};
+    s.materials[1].translucency = translucency;
+    add_box(s, "floor", {-4.0f, -0.3f, -6.0f}, {4.0f, 0.0f, 4.0f}, 0);
+    for (int k = 0; k < 2; ++k)
+        add_box(s, "pole", {kCentres[k] - kWidths[k] / 2, 0.0f, -kWidths[k] / 2},
+                {kCentres[k] + kWidths[k] / 2, 2.0f, kWidths[k] / 2}, 1);
+    s.sun.direction = glm::normalize(glm::vec3(0.0f, 0.6f, -1.0f));
+    s.sun.irradiance = glm::vec3(3.0f);
+    s.sky.radiance = glm::vec3(0.02f);
+    s.camera.eye = {0.0f, 1.0f, 1.5f};
+    s.camera.target = {0.0f, 1.0f, 0.0f};
+    s.camera.fov_y_deg = 50.0f;
+    return s;
+}
+
+const std::vector<std::string> kSets = {"cascades.schedule=all", "cascades.count=2", "ssdo.half_resolution=false",
+                                        "ssdo.radius=0.5"};
+
+float luminance(const ImageSnapshot& im, uint32_t x, uint32_t y) {
+    return 0.2126f * im.at(x, y, 0) + 0.7152f * im.at(x, y, 1) + 0.0722f * im.at(x, y, 2);
+}
+
+// A pixel of a pole's front face, in the middle half of its width and height: the pole's index,
+// and the exact thickness there, 2 (w/2 - |x|) (the SSDO's width to the nearer side edge;
+// screen_occlusion_test's derivation).
+struct PolePixel {
+    uint32_t x, y;
+    int pole;
+    float exact_thickness;
+};
+
+std::vector<PolePixel> pole_pixels(Renderer& r) {
+    const ImageSnapshot depth = snapshot_image(r.gbuffer().depth);
+    const ImageSnapshot normal = snapshot_image(r.gbuffer().normal);
+    const glm::mat4 inv = r.frame_constants(0.0, 0).inv_view_proj;
+    std::vector<PolePixel> out;
+    for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x) {
+            if (normal.at(x, y, 3) == 0.0f || normal.at(x, y, 2) < 0.9f) continue;
+            const glm::vec3 p = world_position_of_pixel(inv, x, y, kW, kH, depth.at(x, y, 0));
+            if (p.y < 0.6f || p.y > 1.4f) continue;
+            for (int k = 0; k < 2; ++k) {
+                const float off = std::abs(p.x - kCentres[k]);
+                if (off <= kWidths[k] / 4) out.push_back({x, y, k, 2.0f * (kWidths[k] / 2 - off)});
+            }
+        }
+    return out;
+}
+
+// The thin pole lit from behind is brighter than the thick one; what the pass adds is frosted by
+// exp(-thickness / mfp) of the thickness the SSDO measured, and that thickness is the pole's.
+//
+// Expected ratio: the two poles' backs receive the same sun, so what comes through differs by
+// the frost alone. Over the middle half of a face the thickness runs from w/2 to w, and the mean
+// of exp(-t / mfp) over it is mfp / (w/2) (e^(-w/(2 mfp)) - e^(-w/mfp)): 0.609 for 0.1 m, 0.233
+// for 0.3 m, a ratio of 2.62 (the measured thickness reads about a pixel wide, which lowers
+// both). Asserted: the ratio of the mean added luminance within 25 % of the ratio of the mean
+// transmittances actually applied (which holds if both backs gather the same light), and above
+// 1.8. Thickness: the mean signed error within 5 % of the width plus 1.5 pixels (1.55 cm), as
+// screen_occlusion_test's. Transmittance (the image's alpha, RGBA16F): exp(-t / mfp) of the
+// thickness image within 0.2 % (half-float rounding).
+TEST_F(SubsurfaceTest, ThinSlabLitFromBehindIsBrighterThanThickAndThicknessIsTheWidth) {
+    auto r = render(back_lit_poles(1.0f), kSets, 4, kW, kH);
+    ASSERT_NE(r->subsurface(), nullptr);
+    ASSERT_TRUE(r->subsurface()->runs());
+    const std::vector<PolePixel> pixels = pole_pixels(*r);
+    const ImageSnapshot through = snapshot_image(r->subsurface()->radiance());
+    const ImageSnapshot thickness = snapshot_image(r->screen_occlusion()->thickness());
+    ASSERT_EQ(thickness.width, kW);  // ssdo.half_resolution=false
+
+    double added[2] = {}, transmittance[2] = {}, error[2] = {};
+    int count[2] = {}, alpha_off = 0;
+    for (const PolePixel& px : pixels) {
+        const float t = thickness.at(px.x, px.y, 0);
+        const float expected_t = std::exp(-t / kMfp);
+        if (std::abs(through.at(px.x, px.y, 3) - expected_t) > 2e-3f * expected_t + 1e-4f) ++alpha_off;
+        added[px.pole] += luminance(through, px.x, px.y);
+        transmittance[px.pole] += expected_t;
+        error[px.pole] += t - px.exact_thickness;
+        ++count[px.pole];
+    }
+    const double pixel_m = 2.0 * 1.5 * std::tan(glm::radians(25.0)) / kH;
+    for (int k = 0; k < 2; ++k) {
+        ASSERT_GT(count[k], 20) << "too few pixels of pole " << k;
+        const double mean_error = error[k] / count[k];
+        std::printf("pole %.1f m: thickness - exact %+.4f m, mean transmittance %.3f, mean added luminance %.4f, "
+                    "over %d pixels\n",
+                    kWidths[k], mean_error, transmittance[k] / count[k], added[k] / count[k], count[k]);
+        EXPECT_NEAR(mean_error, 0.0, 0.05 * kWidths[k] + 1.5 * pixel_m) << "pole " << kWidths[k] << " m";
+        EXPECT_GT(added[k], 0.0) << "pole " << kWidths[k] << " m: no light came through";
+    }
+    EXPECT_EQ(alpha_off, 0) << "pixels whose transmittance is not exp(-thickness / mfp)";
+    const double ratio = (added[0] / count[0]) / (added[1] / count[1]);
+    const double frost_ratio = (transmittance[0] / count[0]) / (transmittance[1] / count[1]);
+    std::printf("thin / thick: added light %.3f, transmittance %.3f (closed form over the exact widths: 2.62)\n", ratio,
+                frost_ratio);
+    EXPECT_GT(ratio, 1.8);
+    EXPECT_NEAR(ratio / frost_ratio, 1.0, 0.25);
+}
+
+// With the pass on, pixels whose material has translucency 0 (the floor) are bit for bit those of
+// subsurface.enabled=false, and the poles' pixels are the image without the pass plus what the
+// pass wrote (to half-float rounding of the sum: 2^-10 relative, plus 1e-6). A scene with no
+// translucent material (the same poles at translucency 0) does not run the pass and is bit for
+// bit the translucent scene with the pass off: the material term alone changes nothing else.
+TEST_F(SubsurfaceTest, ZeroTranslucencyGivesTheImageWithoutThePassBitForBit) {
+    auto on = render(back_lit_poles(1.0f), kSets, 4, kW, kH);
+    const ImageSnapshot with = snapshot_image(on->radiance());
+    const ImageSnapshot through = snapshot_image(on->subsurface()->radiance());
+    const ImageSnapshot material = snapshot_image(on->gbuffer().material);
+    on.reset();
+    std::vector<std::string> off_sets = kSets;
+    off_sets.push_back("subsurface.enabled=false");
+    auto off = render(back_lit_poles(1.0f), off_sets, 4, kW, kH);
+    EXPECT_FALSE(off->subsurface()->runs());
+    const ImageSnapshot without = snapshot_image(off->radiance());
+    off.reset();
+    auto opaque = render(back_lit_poles(0.0f), kSets, 4, kW, kH);
+    EXPECT_FALSE(opaque->subsurface()->runs());
+    const ImageSnapshot opaque_img = snapshot_image(opaque->radiance());
+
+    int opaque_pixels = 0, opaque_differ = 0, translucent_pixels = 0, sum_off = 0, brighter = 0;
+    for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x) {
+            const bool translucent = material.at(x, y, 3) > 0.0f;
+            for (uint32_t c = 0; c < 3; ++c) {
+                const float a = with.at(x, y, c), b = without.at(x, y, c);
+                if (!translucent) {
+                    if (a != b) ++opaque_differ;
+                } else {
+                    const float expect = b + through.at(x, y, c);
+                    if (std::abs(a - expect) > expect * 9.8e-4f + 1e-6f) ++sum_off;
+                }
+            }
+            if (translucent) {
+                ++translucent_pixels;
+                if (luminance(with, x, y) > luminance(without, x, y)) ++brighter;
+            } else {
+                ++opaque_pixels;
+            }
+        }
+    ASSERT_GT(opaque_pixels, 1000);
+    ASSERT_GT(translucent_pixels, 200);
+    EXPECT_EQ(opaque_differ, 0) << "opaque pixels' channels changed by the subsurface pass";
+    EXPECT_EQ(sum_off, 0) << "translucent pixels' channels that are not the image without the pass plus the pass's";
+    EXPECT_GT(brighter, translucent_pixels / 2) << "the back light should brighten most translucent pixels";
+    EXPECT_EQ(opaque_img.pixels, without.pixels) << "the scene without translucency differs from the pass off";
+}
+
+TEST_F(SubsurfaceTest, ParametersRefuseBadValues) {
+    ParamRegistry p;
+    Renderer::declare_params(p);
+    EXPECT_FALSE(p.set("subsurface.mfp", "0").ok());
+    EXPECT_FALSE(p.set("subsurface.steps", "0").ok());
+    EXPECT_FALSE(p.set("subsurface.strength", "-1").ok());
+    EXPECT_TRUE(p.set("subsurface.mfp", "0.5").ok());
+    EXPECT_TRUE(p.set("subsurface.enabled", "false").ok());
+}
+
+}  // namespace
+}  // namespace cs::test
