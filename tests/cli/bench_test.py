@@ -1,5 +1,6 @@
 """`conescope bench` (schema conescope-bench/4): the roofline, achieved-against-roofline per pass,
-the profiling overhead and the specular group (P24, on cornell-mirror's mirror block), at a size small enough to be quick (160x90, 2 levels of 16^3, one
+the profiling overhead, the specular group (P24, on cornell-mirror's mirror block) and the
+subsurface section (P23; cornell-mirror is opaque, so it reads 0), at a size small enough to be quick (160x90, 2 levels of 16^3, one
 measured frame, small micro-passes). Checks the JSON's new fields for sane values and that a bad
 roofline.* value is refused with its name."""
 import json
@@ -67,6 +68,17 @@ class BenchRoofline(unittest.TestCase):
             texels = 3 * 160 * 90 * 8 + 160 * 90 * 4
             self.assertGreaterEqual(mem["per_pixel_bytes"], texels)
             self.assertLess(mem["per_pixel_bytes"], 1.05 * texels)
+            # P23: the subsurface section. cornell-mirror has no translucent material, so the pass
+            # does not run: 0 ms and a share of 0, said in the text (the demo's lamp heads run it).
+            sub = j["subsurface"]
+            self.assertEqual(sub["variant"], spec["variant"])
+            self.assertFalse(sub["ran"])
+            self.assertEqual(sub["median_ms"], 0)
+            self.assertEqual(sub["share"], 0)
+            self.assertGreater(sub["gi_frame_ms"], 0)
+            self.assertGreater(sub["upscale_combine_median_ms"], 0)
+            self.assertIn("subsurface (P23)", r.stdout)
+            self.assertIn("did not run: no translucent material", r.stdout)
             self.assertIn("specular (P24)", r.stdout)
             self.assertIn("achieved / roofline", r.stdout)
             self.assertIn("profiling overhead", r.stdout)

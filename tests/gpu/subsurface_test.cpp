@@ -86,7 +86,7 @@ std::vector<PolePixel> pole_pixels(Renderer& r) {
 // the frost alone. Over the middle half of a face the thickness runs from w/2 to w, and the mean
 // of exp(-t / mfp) over it is mfp / (w/2) (e^(-w/(2 mfp)) - e^(-w/mfp)): 0.609 for 0.1 m, 0.233
 // for 0.3 m, a ratio of 2.62 (the measured thickness reads about a pixel wide, which lowers
-// both). Asserted: the ratio of the mean added luminance within 25 % of the ratio of the mean
+// both). Asserted: the ratio of the mean added luminance within 15 % of the ratio of the mean
 // transmittances actually applied (which holds if both backs gather the same light), and above
 // 1.8. Thickness: the mean signed error within 5 % of the width plus 1.5 pixels (1.55 cm), as
 // screen_occlusion_test's. Transmittance (the image's alpha, RGBA16F): exp(-t / mfp) of the
@@ -127,7 +127,17 @@ TEST_F(SubsurfaceTest, ThinSlabLitFromBehindIsBrighterThanThickAndThicknessIsThe
     std::printf("thin / thick: added light %.3f, transmittance %.3f (closed form over the exact widths: 2.62)\n", ratio,
                 frost_ratio);
     EXPECT_GT(ratio, 1.8);
-    EXPECT_NEAR(ratio / frost_ratio, 1.0, 0.25);
+    EXPECT_NEAR(ratio / frost_ratio, 1.0, 0.15);
+    // What the backs send out, added / (translucency 1 x transmittance): the sunlit back face's
+    // radiance, albedo / pi x E_sun cos (cos = 1 / sqrt(1.36), the sun 31 degrees above -z): 0.655,
+    // plus a little sky and bounce. Within 20 % (measured: 0.584 and 0.616, the SH's coarse voxels
+    // mixing in the unlit sides).
+    const double sunlit_back = 0.8 / 3.14159265 * 3.0 / std::sqrt(1.36);
+    for (int k = 0; k < 2; ++k) {
+        const double back = added[k] / transmittance[k];
+        std::printf("pole %.1f m: back radiance %.3f, the sunlit back's %.3f\n", kWidths[k], back, sunlit_back);
+        EXPECT_NEAR(back / sunlit_back, 1.0, 0.2) << "pole " << kWidths[k] << " m";
+    }
 }
 
 // With the pass on, pixels whose material has translucency 0 (the floor) are bit for bit those of
@@ -136,18 +146,19 @@ TEST_F(SubsurfaceTest, ThinSlabLitFromBehindIsBrighterThanThickAndThicknessIsThe
 // translucent material (the same poles at translucency 0) does not run the pass and is bit for
 // bit the translucent scene with the pass off: the material term alone changes nothing else.
 TEST_F(SubsurfaceTest, ZeroTranslucencyGivesTheImageWithoutThePassBitForBit) {
-    auto on = render(back_lit_poles(1.0f), kSets, 4, kW, kH);
+    // Two frames: bit-exactness holds at any frame, and the suite stays short.
+    auto on = render(back_lit_poles(1.0f), kSets, 2, kW, kH);
     const ImageSnapshot with = snapshot_image(on->radiance());
     const ImageSnapshot through = snapshot_image(on->subsurface()->radiance());
     const ImageSnapshot material = snapshot_image(on->gbuffer().material);
     on.reset();
     std::vector<std::string> off_sets = kSets;
     off_sets.push_back("subsurface.enabled=false");
-    auto off = render(back_lit_poles(1.0f), off_sets, 4, kW, kH);
+    auto off = render(back_lit_poles(1.0f), off_sets, 2, kW, kH);
     EXPECT_FALSE(off->subsurface()->runs());
     const ImageSnapshot without = snapshot_image(off->radiance());
     off.reset();
-    auto opaque = render(back_lit_poles(0.0f), kSets, 4, kW, kH);
+    auto opaque = render(back_lit_poles(0.0f), kSets, 2, kW, kH);
     EXPECT_FALSE(opaque->subsurface()->runs());
     const ImageSnapshot opaque_img = snapshot_image(opaque->radiance());
 
