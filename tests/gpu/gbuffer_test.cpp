@@ -214,9 +214,11 @@ TEST_F(GBufferTest, DemoFrameIsLitAndTimesEveryPass) {
     for (uint32_t i = 0; i < r->graph().passes().size(); ++i) {
         const std::string& name = r->graph().passes()[i].name;
         // The scroll passes run only on frames where a level moves (the camera stands still),
-        // preview-direct only as a debug view, the occlusion passes only when switched on.
+        // preview-direct only as a debug view, the occlusion passes only when switched on. The
+        // ssdo pass runs although its occlusion is off (the scene's params are not applied here):
+        // the demo's lamp heads are translucent, so P23 needs its thickness.
         if (name == "cascade-scroll" || name == "cascade-scroll-commit" || name == "preview-direct" ||
-            name == "ssdo" || name == "capsule-occlusion" || name == "dynamic-occlusion") {
+            name == "capsule-occlusion" || name == "dynamic-occlusion") {
             EXPECT_EQ(r->graph().gpu_ms(i).size(), 0u) << name;
             continue;
         }
