@@ -17,8 +17,9 @@ CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", *VOXELIZE_CHAIN, "c
                   "cascade-sh", "cascade-jfa-seed", "cascade-jfa-step", "cascade-distance"]
 # P19-P21: off by default, so they take no samples here.
 OCCLUSION_PASSES = ["ssdo", "capsule-occlusion", "dynamic-occlusion"]
+# "subsurface" (P23) runs here because the demo's lamp heads are translucent.
 SCREEN_PASSES = ["screen-trace", "fail-reset", "upscale", "fail-args", "fail-trace", "fail-count-readback", "specular",
-                 "combine"]
+                 "subsurface", "combine"]
 
 
 def conescope(*args, timeout=300):
