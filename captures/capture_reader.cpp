@@ -373,6 +373,10 @@ Result<Scene> CaptureReader::scene() const {
     // (Lambertian), exactly as an embedded layout-1 blob decodes.
     const std::vector<uint8_t> before_specular = encode_scene(scene, 1);
     if (fnv1a_hex(before_specular) == header_.scene_hash) return decode_scene(before_specular, label_);
+    // Recorded before the blob carried the particle emitters (layout 2): replays with none, as
+    // recorded (the demo gained emitters in layout 4, nothing else).
+    const std::vector<uint8_t> before_particles = encode_scene(scene, 2);
+    if (fnv1a_hex(before_particles) == header_.scene_hash) return decode_scene(before_particles, label_);
     return make_error(label_ + ": the built-in scene '" + scene.name + "' has changed since this capture was recorded (hash " +
                       header_.scene_hash + ", now " + now + "); re-record it (or record with --embed-scene)");
 }

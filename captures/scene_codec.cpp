@@ -81,7 +81,8 @@ std::string fnv1a_hex(const void* data, size_t size) {
 }
 
 std::vector<uint8_t> encode_scene(const Scene& s, uint32_t version) {
-    CS_CHECK(version >= kOldestSceneBlobVersion && version <= kSceneBlobVersion, "scene blob layout version out of range");
+    CS_CHECK(version >= kOldestSceneBlobVersion && version <= kSceneBlobVersion && version != kReservedSceneBlobVersion,
+             "scene blob layout version out of range");
     Writer w;
     w.u32(version);
     w.str(s.name);
@@ -110,6 +111,15 @@ std::vector<uint8_t> encode_scene(const Scene& s, uint32_t version) {
     w.vec3(c.eye), w.vec3(c.target), w.vec3(c.up), w.f32(c.fov_y_deg), w.f32(c.near_m), w.f32(c.far_m);
     w.u32(uint32_t(s.params.size()));
     for (const auto& [name, value] : s.params) w.str(name), w.str(value);
+    // Layout 4 (P22): the particle emitters, appended so every earlier field stays where it was.
+    if (version >= 4) {
+        w.u32(uint32_t(s.particles.size()));
+        for (const auto& e : s.particles) {
+            w.str(e.name), w.vec3(e.position), w.f32(e.radius), w.str(e.mesh), w.path(e.path);
+            w.f32(e.rate_per_s), w.f32(e.lifetime_s), w.f32(e.start_s), w.vec3(e.velocity), w.f32(e.spread_mps);
+            w.vec3(e.acceleration), w.f32(e.size_start_m), w.f32(e.size_end_m), w.vec3(e.albedo), w.f32(e.opacity);
+        }
+    }
     return std::move(w.out);
 }
 
@@ -120,6 +130,9 @@ Result<Scene> decode_scene(const std::vector<uint8_t>& blob, const std::string& 
         return make_error(label + ": embedded scene has layout version " + std::to_string(version) +
                           "; this conescope reads versions " + std::to_string(kOldestSceneBlobVersion) + " to " +
                           std::to_string(kSceneBlobVersion));
+    if (!r.failed && version == kReservedSceneBlobVersion)
+        return make_error(label + ": embedded scene has layout version 3 (material translucency), which this conescope "
+                          "does not read; replay it with a build that has P23");
     Scene s;
     s.name = r.str();
     s.materials.resize(r.count(version >= 2 ? 40 : 28));
@@ -147,6 +160,14 @@ Result<Scene> decode_scene(const std::vector<uint8_t>& blob, const std::string& 
     c.eye = r.vec3(), c.target = r.vec3(), c.up = r.vec3(), c.fov_y_deg = r.f32(), c.near_m = r.f32(), c.far_m = r.f32();
     s.params.resize(r.count(8));
     for (auto& [name, value] : s.params) name = r.str(), value = r.str();
+    if (version >= 4) {  // older layouts have no emitters: they replay with no particles, as recorded
+        s.particles.resize(r.count(106));
+        for (auto& e : s.particles) {
+            e.name = r.str(), e.position = r.vec3(), e.radius = r.f32(), e.mesh = r.str(), e.path = r.path();
+            e.rate_per_s = r.f32(), e.lifetime_s = r.f32(), e.start_s = r.f32(), e.velocity = r.vec3(), e.spread_mps = r.f32();
+            e.acceleration = r.vec3(), e.size_start_m = r.f32(), e.size_end_m = r.f32(), e.albedo = r.vec3(), e.opacity = r.f32();
+        }
+    }
     if (r.failed) return make_error(label + ": embedded scene is truncated or damaged (at byte " + std::to_string(r.at) + ")");
     if (r.at != blob.size())
         return make_error(label + ": embedded scene has " + std::to_string(blob.size() - r.at) + " unexpected trailing bytes");

@@ -13,8 +13,11 @@
 namespace cs {
 
 // Layouts of the blob (FORMAT.md): 1 without the materials' specular terms, 2 with them
-// (roughness, metalness, specular after each material's emission).
-inline constexpr uint32_t kSceneBlobVersion = 2;        // what encode_scene writes by default
+// (roughness, metalness, specular after each material's emission), 4 with the particle emitters
+// appended at the end (P22). Layout 3 is P23's (material translucency, branch subsurface): not
+// known to this build, refused rather than misread.
+inline constexpr uint32_t kSceneBlobVersion = 4;        // what encode_scene writes by default
+inline constexpr uint32_t kReservedSceneBlobVersion = 3;
 inline constexpr uint32_t kOldestSceneBlobVersion = 1;  // the oldest decode_scene reads
 
 // `version` kOldestSceneBlobVersion..kSceneBlobVersion; layout 1 leaves out the specular terms

@@ -43,6 +43,7 @@ add_library(cs_core STATIC
   passes/fail_args.cpp
   passes/fail_trace.cpp
   passes/combine.cpp
+  passes/particles.cpp
   passes/screen_occlusion.cpp
   passes/ssdo.cpp
   passes/capsule_occlusion.cpp

@@ -32,6 +32,9 @@ set(CONESCOPE_SHADER_SOURCES
   fail_trace.comp
   specular.comp
   combine.comp
+  particle_volume.comp
+  particle_light.comp
+  particles.comp
   roofline_sample.comp
   roofline_bandwidth.comp
 )

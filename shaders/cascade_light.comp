@@ -50,6 +50,9 @@ layout(push_constant) uniform Push { CascadePush push; };
 const float PI = 3.14159265358979;
 
 #include "shared/cone_trace.glsl"
+// P22: the particles' occlusion volume shadows the voxels' sun cone (16: constants, 17: texture).
+#define PARTICLE_VOLUME_BINDING 16
+#include "shared/particle_volume.glsl"
 #include "shared/direct_light.glsl"
 
 // What the light pass's cones sample per step (cone_trace.glsl's cone_march): the 3 faces seen,

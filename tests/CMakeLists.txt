@@ -15,10 +15,11 @@ add_executable(gpu_tests
   gpu/cone_footprint_test.cpp
   gpu/screen_occlusion_test.cpp
   gpu/roofline_test.cpp
+  gpu/particles_test.cpp
 )
 target_compile_options(gpu_tests PRIVATE ${CS_WARNINGS})
 target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gpu_tests PRIVATE cs_core cs_views GTest::gtest_main)
+target_link_libraries(gpu_tests PRIVATE cs_core cs_views cs_captures GTest::gtest_main)
 vtk_module_autoinit(TARGETS gpu_tests MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(gpu_tests PROPERTIES LABELS gpu TIMEOUT 300)
 

@@ -12,6 +12,7 @@
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
 #include "core/cascades/cascade_config.h"
+#include "core/passes/particles.h"
 #include "core/passes/roofline.h"
 #include "core/passes/screen_occlusion.h"
 #include "core/snapshot.h"
@@ -173,8 +174,13 @@ struct TraceVariant {
     std::map<std::string, std::vector<double>> occlusion_ms;
     std::vector<double> occlusion_sum_ms;
     std::vector<double> specular_ms;  // per measured frame, the pass `specular` (P24; the cascades are paused)
+    std::map<std::string, std::vector<double>> particle_ms;  // per measured frame, P22's passes by name
     ImageSnapshot image;
 };
+
+// P22's passes, in frame order: particle-volume (cascade-update), particle-light and particles
+// (upscale-combine).
+const char* const kParticlePasses[] = {"particle-volume", "particle-light", "particles"};
 
 // The occlusion passes (P19-P21, group upscale-combine), in frame order.
 const char* const kOcclusionPasses[] = {"ssdo", "capsule-occlusion", "dynamic-occlusion"};
@@ -374,6 +380,7 @@ int bench_trace_command(const BenchOptions& o) {
                 v.screen_trace_pass_ms.push_back(pass_ms(record, r.graph(), "screen-trace"));
                 record_occlusion_passes(record, r.graph(), v);
                 v.specular_ms.push_back(pass_ms(record, r.graph(), "specular"));
+                for (const char* name : kParticlePasses) v.particle_ms[name].push_back(pass_ms(record, r.graph(), name));
             }
             if (f + 1 == o.session.frames) v.image = snapshot_image(r.radiance());
         }
@@ -483,7 +490,7 @@ int bench_trace_command(const BenchOptions& o) {
     const double optimized_ms = median(variants[0].ms);
 
     nlohmann::ordered_json j;
-    j["schema"] = "conescope-bench/4";
+    j["schema"] = "conescope-bench/5";
     j["device"] = {{"name", ctx.info().name}, {"type", ctx.info().type}, {"driver", ctx.info().driver}};
     j["scene"] = session.scene.name;
     j["size"] = {{"width", session.size.width}, {"height", session.size.height}};
@@ -716,6 +723,85 @@ int bench_trace_command(const BenchOptions& o) {
                          {"per_pixel_share", per_pixel},
                          {"talk_per_pixel_share", talk_per_pixel},
                          {"memory", memory}};
+    }
+
+    // P22 (issue 16): the particle passes of `optimized`'s measured frames and their share of the
+    // GI frame (which holds them: particle-volume in the cascade update, the other two in
+    // upscale-combine); then their cost against the particle count, each count a renderer of the
+    // scene with its emitters replaced by one that keeps exactly N alive (rate N / 4 s, life 4 s,
+    // a 3 m ball over the camera's target), measured at a time when it is full.
+    {
+        const TraceVariant& v = variants[0];
+        const double gi = ctz + median(v.ms) + median(v.specular_ms) + mean(jump_flood_ms[0]);
+        double sum = 0.0;
+        nlohmann::ordered_json passes = nlohmann::ordered_json::object();
+        std::printf("\nparticles (P22), `optimized`, median GPU ms over %d frames (%u particles of the scene):\n",
+                    o.session.frames, renderers[0]->particles().count());
+        for (const char* name : kParticlePasses) {
+            const double ms = median(v.particle_ms.at(name));
+            sum += ms;
+            passes[name] = ms;
+            std::printf("  %-44s %12.3f  %5.1f%% of the GI frame\n", name, ms, gi > 0 ? 100.0 * ms / gi : 0.0);
+        }
+        std::printf("  %-44s %12.3f  %5.1f%% of the GI frame (%.1f ms)\n", "particles, all passes", sum,
+                    gi > 0 ? 100.0 * sum / gi : 0.0, gi);
+        struct Row {
+            uint32_t count;
+            std::map<std::string, double> ms;
+        };
+        std::vector<Row> rows;
+        const double full_at = 5.0;  // seconds: past one lifetime, so exactly N are alive
+        for (uint32_t n : {100u, 1000u, 10000u}) {
+            Scene scene = session.scene;
+            ParticleEmitter e;
+            e.name = "bench";
+            e.position = scene.camera.target + glm::vec3(0.0f, 2.0f, 0.0f);
+            e.radius = 3.0f;
+            e.rate_per_s = float(n) / 4.0f;
+            e.lifetime_s = 4.0f;
+            e.velocity = glm::vec3(0.0f, 0.3f, 0.0f);
+            e.spread_mps = 0.3f;
+            e.size_start_m = 0.3f;
+            e.size_end_m = 0.8f;
+            e.opacity = 0.3f;
+            scene.particles = {e};
+            ParamRegistry p;
+            Renderer::declare_params(p);
+            for (const auto& name : session.params.names()) (void)p.set(name, session.params.value_text(name));
+            Renderer r(ctx, scene, p, session.size.width, session.size.height);
+            std::map<std::string, std::vector<double>> ms;
+            const int frames = std::max(2, std::min(o.session.frames, 4));
+            for (int f = -2; f < frames; ++f) {  // two unmeasured frames: pipeline compiles, first light
+                r.render_frame(full_at);
+                r.finish();
+                if (f < 0) continue;
+                for (const char* name : kParticlePasses)
+                    ms[name].push_back(pass_ms(r.graph().frame_records().back(), r.graph(), name));
+            }
+            Row row{r.particles().count(), {}};
+            for (const char* name : kParticlePasses) row.ms[name] = median(ms[name]);
+            rows.push_back(row);
+        }
+        std::printf("\nparticles (P22) against the particle count, median GPU ms (a renderer per count):\n");
+        std::printf("  %10s %16s %16s %16s %12s\n", "particles", "particle-volume", "particle-light", "particles", "total");
+        nlohmann::ordered_json table = nlohmann::ordered_json::array();
+        for (const Row& row : rows) {
+            double total = 0.0;
+            for (const auto& [name, ms] : row.ms) total += ms;
+            std::printf("  %10u %16.3f %16.3f %16.3f %12.3f\n", row.count, row.ms.at("particle-volume"),
+                        row.ms.at("particle-light"), row.ms.at("particles"), total);
+            nlohmann::ordered_json entry = {{"particles", row.count}};
+            for (const auto& [name, ms] : row.ms) entry[name] = ms;
+            entry["total_ms"] = total;
+            table.push_back(entry);
+        }
+        j["particles"] = {{"variant", v.name},
+                          {"scene_particles", renderers[0]->particles().count()},
+                          {"passes_median_ms", passes},
+                          {"total_ms", sum},
+                          {"gi_frame_ms", gi},
+                          {"share", gi > 0 ? sum / gi : 0.0},
+                          {"against_count", table}};
     }
 
     // Issue 13: the device's roofline, and each pass's achieved rate against it: samples it

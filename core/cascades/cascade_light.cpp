@@ -25,6 +25,7 @@ void Cascades::make_light() {
         .storage_buffer(13, scene_.emitter_triangles(), BufferAccess::StorageRead)
         .sampled_image(14, t.bounce_bounce, linear_)
         .storage_buffer(15, light_fetches_.buffer(), BufferAccess::StorageReadWrite);
+    particle_volume_.bind(pass.bindings, 16);  // P22: the smoke's shadow on the voxels' sun cones
     make_cascade_pipeline(ctx_, "cascade_light.comp", pass, true);
 }
 

@@ -51,8 +51,9 @@ const std::vector<std::string>& Cascades::pass_names() {
 }
 
 Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, const Scene& scene_desc,
-                   FrameConstantsRing& frame_constants)
-    : ctx_(ctx), config_(config), scene_(scene), scene_desc_(scene_desc), frame_constants_(frame_constants) {
+                   FrameConstantsRing& frame_constants, ParticleVolume& particle_volume)
+    : ctx_(ctx), config_(config), scene_(scene), scene_desc_(scene_desc), frame_constants_(frame_constants),
+      particle_volume_(particle_volume) {
     CS_CHECK(config.count >= 1 && config.count <= CASCADE_MAX_LEVELS, "cascades.count out of range");
     const uint32_t r = uint32_t(config.resolution), c = uint32_t(config.count);
     const VkFormat rgba16 = VK_FORMAT_R16G16B16A16_SFLOAT;

@@ -16,6 +16,7 @@
 
 #include "core/cascades/cascade_config.h"
 #include "core/render/frame_resources.h"
+#include "core/render/particle_volume.h"
 #include "core/render/scene_gpu.h"
 #include "core/graph/fetch_counter.h"
 #include "core/graph/pass_graph.h"
@@ -52,8 +53,10 @@ struct CascadeLevelState {
 
 class Cascades {
 public:
+    // `particle_volume`: P22's occlusion volume, which the light pass's sun cones read (it must
+    // outlive the cascades).
     Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, const Scene& scene_desc,
-             FrameConstantsRing& frame_constants);
+             FrameConstantsRing& frame_constants, ParticleVolume& particle_volume);
     ~Cascades();
 
     // Adds the cascade-update passes to the graph (in pipeline order).
@@ -76,6 +79,7 @@ public:
     const gpu::CascadeConstants& constants() const { return constants_cpu_; }
     using ConstantsRing = Buffer[kFramesInFlight];
     const ConstantsRing& constants_ring() const { return constants_; }
+    ParticleVolume& particle_volume() { return particle_volume_; }
 
     // Pass names in frame order.
     static const std::vector<std::string>& pass_names();
@@ -143,6 +147,7 @@ private:
     SceneGpu& scene_;
     const Scene& scene_desc_;
     FrameConstantsRing& frame_constants_;
+    ParticleVolume& particle_volume_;
     CascadeTextures textures_;
     Buffer constants_[kFramesInFlight];
     gpu::CascadeConstants constants_cpu_{};

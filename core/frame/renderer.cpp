@@ -6,6 +6,7 @@
 
 #include "core/cascades/cascades.h"
 #include "core/passes/gbuffer_pass.h"
+#include "core/passes/particles.h"
 #include "core/passes/preview_direct_pass.h"
 #include "core/passes/screen_diffuse.h"
 #include "core/passes/screen_occlusion.h"
@@ -36,6 +37,7 @@ void Renderer::declare_params(ParamRegistry& params) {
     ScreenDiffuse::declare_params(params);
     ScreenOcclusion::declare_params(params);
     SpecularPass::declare_params(params);
+    Particles::declare_params(params);
     kShading.declare(params);
     TonemapPass::declare_params(params);
 }
@@ -59,8 +61,12 @@ Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint3
 
     cone_traced_view_ = kShading.read(params) == 0;
     graph_ = std::make_unique<PassGraph>(ctx);
+    particles_ = std::make_unique<Particles>(ctx, params, scene_);
     if (kCascadesEnabled.read(params)) {
-        cascades_ = std::make_unique<Cascades>(ctx, cascade_config_from(params), scene_gpu_, scene_, constants_);
+        // The particles' occlusion volume first: the cascades' light pass reads it this frame.
+        graph_->add_pass(particles_->volume_pass());
+        cascades_ = std::make_unique<Cascades>(ctx, cascade_config_from(params), scene_gpu_, scene_, constants_,
+                                               particles_->volume());
         cascades_->add_passes(*graph_);
     }
     gbuffer_pass_ = std::make_unique<GBufferPass>(ctx, scene_gpu_, gbuffer_, constants_);
@@ -77,6 +83,8 @@ Renderer::Renderer(Context& ctx, Scene scene, const ParamRegistry& params, uint3
                                                    screen_diffuse_->irradiance(), *specular_images_);
         screen_diffuse_->add_passes(*graph_, [this] { return cone_traced(); },
                                     [this](PassGraph& graph) { graph.add_pass(specular_->pass([this] { return cone_traced(); })); });
+        // P22: lit from the SH cascades, blended into the combined image before tonemapping.
+        particles_->add_draw_passes(*graph_, *cascades_, gbuffer_, constants_, radiance_, [this] { return cone_traced(); });
     }
     preview_pass_->add_to(*graph_, [this] { return !cone_traced(); });
     tonemap_pass_->add_to(*graph_);
@@ -127,6 +135,7 @@ void Renderer::render_frame(double t_seconds) {
         specular_->set_settings(SpecularSettings::read(params_));
         screen_diffuse_->set_specular_on(specular_->settings().enabled);
     }
+    particles_->prepare_frame(slot, t_seconds, camera_.eye, ParticleSettings::read(params_));
     if (screen_occlusion_)
         screen_occlusion_->prepare_frame(slot, t_seconds, camera_.eye, ScreenOcclusionSettings::read(params_));
     if (cascades_) {

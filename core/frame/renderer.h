@@ -18,6 +18,7 @@ namespace cs {
 
 class Cascades;
 class GBufferPass;
+class Particles;
 class PreviewDirectPass;
 class ScreenDiffuse;
 class ScreenOcclusion;
@@ -61,6 +62,8 @@ public:
     // P24's specular march and its images (null without cascades).
     SpecularPass* specular() { return specular_.get(); }
     SpecularImages* specular_images() { return specular_images_.get(); }
+    // P22's particles: this frame's simulated, sorted particles and their passes (never null).
+    Particles& particles() { return *particles_; }
     // Issue 13: the counting variants of screen-trace, cascade-light and cascade-far (exact 3D
     // sample counts, shaders/shared/fetch_count.glsl) for the coming frames; off for timed ones.
     void set_fetch_counting(bool on);
@@ -89,6 +92,7 @@ private:
     Image radiance_;
     Image ldr_;
     std::unique_ptr<PassGraph> graph_;
+    std::unique_ptr<Particles> particles_;  // before cascades_, which read its occlusion volume
     std::unique_ptr<Cascades> cascades_;
     std::unique_ptr<ScreenOcclusion> screen_occlusion_;
     std::unique_ptr<ScreenDiffuse> screen_diffuse_;

@@ -26,6 +26,7 @@ BindingTable ScreenDiffuse::screen_bindings() {
         .storage_buffer(12, cascades_.scene_gpu().emitter_triangles(), BufferAccess::StorageRead)
         .sampled_image(13, occlusion_.occlusion(), nearest_)
         .sampled_image(16, occlusion_.curvature(), nearest_);
+    cascades_.particle_volume().bind(table, 22);  // P22: the smoke's shadow on the pixels' sun cone
     return table;
 }
 

@@ -8,6 +8,7 @@ add_library(cs_scene STATIC
   load_obj.cpp
   load_gltf.cpp
   load_json.cpp
+  particles.cpp
 )
 # The include root is the repository root ("core/scene/scene.h"), written relative to this file
 # so the library also builds from a standalone project that add_subdirectory()s it.

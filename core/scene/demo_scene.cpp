@@ -12,7 +12,11 @@
 //   - 4 street lamps around the square: a post, an emissive head and a warm point light;
 //   - 3 walking capsule characters on closed paths that follow the terrain;
 //   - 2 dynamic meshes: a floating block that bobs over the square and a cart that rolls
-//     up and down the street.
+//     up and down the street;
+//   - 4 particle emitters (P22): smoke rising from the roof of house-09, drifting with a light
+//     wind, and dust kicked up at each walker's feet (the emitter follows the walker's path).
+//     No chimney mesh: new geometry would change the layout-1 blob hash that the committed
+//     sample capture samples/demo-orbit.capture replays against (tests/unit/capture_file_test).
 // Params: the occlusion of the 16 cones by SSDO, the capsules and the dynamic meshes (P19-P21).
 // Materials (for P24's specular): the cobbles of the street and square are polished stone
 // (roughness 0.15, F0 0.04), the floating block and the lamp posts metal (metalness 1, roughness
@@ -458,6 +462,46 @@ Scene make_demo_scene() {
         b.mesh.path.loop = false;  // ping-pong
         b.mesh.path.face_travel = true;
         scene.meshes.push_back(std::move(b.mesh));
+    }
+
+    // Particles (P22). Smoke: from just above the highest point of house-09 (across the square
+    // from the camera), 12 a second living 8 s, rising at ~1.2 m/s and drifting east.
+    for (const Mesh& m : scene.meshes) {
+        if (m.name != "house-09") continue;
+        Aabb box;
+        for (const Vertex& v : m.vertices) box.extend(v.position);
+        ParticleEmitter smoke;
+        smoke.name = "smoke";
+        smoke.position = glm::vec3(0.5f * (box.min.x + box.max.x), box.max.y + 0.3f, 0.5f * (box.min.z + box.max.z));
+        smoke.radius = 0.3f;
+        smoke.rate_per_s = 12.0f;
+        smoke.lifetime_s = 8.0f;
+        smoke.velocity = glm::vec3(0.0f, 1.2f, 0.0f);
+        smoke.spread_mps = 0.25f;
+        smoke.acceleration = glm::vec3(0.25f, -0.05f, 0.05f);  // wind, and buoyancy dying away
+        smoke.size_start_m = 0.4f;
+        smoke.size_end_m = 2.0f;
+        smoke.albedo = glm::vec3(0.55f, 0.55f, 0.57f);
+        smoke.opacity = 0.45f;
+        scene.particles.push_back(smoke);
+    }
+    // Dust at the walkers' feet: the source is the bottom of the capsule (its path's offset).
+    for (const Capsule& c : scene.capsules) {
+        ParticleEmitter dust;
+        dust.name = "dust-" + c.name;
+        dust.position = glm::vec3(0.0f, 0.1f, 0.0f);
+        dust.radius = 0.2f;
+        dust.path = c.path;
+        dust.rate_per_s = 6.0f;
+        dust.lifetime_s = 1.5f;
+        dust.velocity = glm::vec3(0.0f, 0.3f, 0.0f);
+        dust.spread_mps = 0.3f;
+        dust.acceleration = glm::vec3(0.0f, -0.15f, 0.0f);
+        dust.size_start_m = 0.12f;
+        dust.size_end_m = 0.45f;
+        dust.albedo = glm::vec3(0.55f, 0.50f, 0.42f);
+        dust.opacity = 0.3f;
+        scene.particles.push_back(dust);
     }
 
     scene.sun.direction = glm::normalize(glm::vec3(0.4f, 0.8f, 0.3f));

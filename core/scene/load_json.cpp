@@ -12,6 +12,14 @@
 //             "irradiance": [r,g,b], "angular_diameter_deg": 0.53},
 //     "sky": {"radiance": [r,g,b]},
 //     "point_lights": [{"position": [x,y,z], "intensity": [r,g,b], "radius": 0.05}],
+//     "particles": [{"name": "smoke",            // required, unique
+//                    "position": [x,y,z], "radius": 0.3,   // a point or ball source, or
+//                    "mesh": "NAME",                       // the surface of a mesh of the file
+//                    "rate": 20, "lifetime": 4, "start": 0,           // 1/s, s, s
+//                    "velocity": [0,1,0], "spread": 0.2,              // m/s
+//                    "acceleration": [0,0.1,0],                       // m/s^2
+//                    "size_start": 0.3, "size_end": 1.2,              // billboard half-width, m
+//                    "albedo": [0.6,0.6,0.6], "opacity": 0.4}],       // [0,1]
 //     "params": {"name": 1.5, "other": true, "mode": "fast"}
 //   }
 //
@@ -31,6 +39,10 @@
 // emission (>= 0), roughness, metalness and specular (the dielectric F0), each in [0, 1]; what it
 // leaves out keeps the file's value. "materials" is applied after the default_* keys, so it wins for
 // "(default)". A name the mesh file does not define is an error that lists the names it does.
+//
+// Particles (P22, core/scene/scene.h: ParticleEmitter): each entry needs a "name" and either
+// "position" or "mesh" (not both); the rest default as ParticleEmitter does. Each error names the
+// emitter by name and the field, as materials do: "'particles.dust.rate' must be > 0 ...".
 //
 // Unknown and duplicate keys are errors (typos must not pass silently), as are wrong types and
 // out-of-range values; every error names the file and the key path, and parse errors give
@@ -169,14 +181,56 @@ struct Overrides {
     std::optional<float> sun_diameter;
     std::optional<glm::vec3> sky_radiance;
     std::optional<std::vector<PointLight>> point_lights;
+    std::vector<ParticleEmitter> particles;
     std::vector<std::pair<std::string, ParamText>> params;
 };
+
+// One "particles" entry; `key` is "particles[i]".
+ParticleEmitter read_emitter(const Reader& r, const Json& j, const std::string& index_key) {
+    const Json& obj = r.object(j, index_key);
+    r.check_keys(obj, index_key + ".", {"name", "position", "radius", "mesh", "rate", "lifetime", "start", "velocity",
+                                        "spread", "acceleration", "size_start", "size_end", "albedo", "opacity"});
+    if (!obj.contains("name") || !obj["name"].is_string() || obj["name"].get<std::string>().empty())
+        r.fail("'" + index_key + "' needs a 'name' (a non-empty string)");
+    ParticleEmitter e;
+    e.name = obj["name"].get<std::string>();
+    // Keys name the emitter as materials do ("materials.NAME.albedo"): "particles.smoke.rate".
+    const std::string key = "particles." + e.name;
+    auto number = [&](const char* f, float& out, float lo, bool lo_open, const char* rule) {
+        if (!obj.contains(f)) return;
+        const std::string k = key + "." + f;
+        const float v = r.number(obj[f], k);
+        if (lo_open ? !(v > lo) : !(v >= lo)) r.fail("'" + k + "' must be " + rule + ", got " + obj[f].dump());
+        out = v;
+    };
+    const bool has_position = obj.contains("position"), has_mesh = obj.contains("mesh");
+    if (has_position == has_mesh)
+        r.fail("'" + key + "' needs exactly one source: 'position' (a point or ball) or 'mesh' (a mesh's surface)");
+    if (has_position) e.position = r.vec3(obj["position"], key + ".position");
+    if (has_mesh) {
+        if (!obj["mesh"].is_string() || obj["mesh"].get<std::string>().empty())
+            r.fail("'" + key + ".mesh' must be a mesh name (a non-empty string), got " + describe(obj["mesh"]));
+        e.mesh = obj["mesh"].get<std::string>();
+    }
+    number("radius", e.radius, 0.0f, false, ">= 0 metres");
+    number("rate", e.rate_per_s, 0.0f, true, "> 0 particles per second");
+    number("lifetime", e.lifetime_s, 0.0f, true, "> 0 seconds");
+    number("start", e.start_s, 0.0f, false, ">= 0 seconds");
+    number("spread", e.spread_mps, 0.0f, false, ">= 0 m/s");
+    number("size_start", e.size_start_m, 0.0f, true, "> 0 metres");
+    number("size_end", e.size_end_m, 0.0f, true, "> 0 metres");
+    if (obj.contains("velocity")) e.velocity = r.vec3(obj["velocity"], key + ".velocity");
+    if (obj.contains("acceleration")) e.acceleration = r.vec3(obj["acceleration"], key + ".acceleration");
+    if (obj.contains("albedo")) e.albedo = r.unit_range(obj["albedo"], key + ".albedo");
+    if (obj.contains("opacity")) e.opacity = r.unit_number(obj["opacity"], key + ".opacity");
+    return e;
+}
 
 Overrides read_overrides(const Reader& r, const Json& root) {
     Overrides o;
     if (!root.is_object()) r.fail("the top level must be an object, got " + describe(root));
     r.check_keys(root, "", {"mesh", "default_albedo", "default_roughness", "materials", "camera", "sun", "sky",
-                            "point_lights", "params"});
+                            "point_lights", "particles", "params"});
 
     if (!root.contains("mesh")) r.fail("missing required key 'mesh' (the .obj, .gltf or .glb file to load)");
     if (!root["mesh"].is_string()) r.fail("'mesh' must be a string, got " + describe(root["mesh"]));
@@ -267,6 +321,18 @@ Overrides read_overrides(const Reader& r, const Json& root) {
             list.push_back(light);
         }
         o.point_lights = std::move(list);
+    }
+
+    if (root.contains("particles")) {
+        const Json& list = root["particles"];
+        if (!list.is_array()) r.fail("'particles' must be an array of emitters, got " + describe(list));
+        std::set<std::string> names;
+        for (size_t i = 0; i < list.size(); ++i) {
+            ParticleEmitter e = read_emitter(r, list[i], "particles[" + std::to_string(i) + "]");
+            if (!names.insert(e.name).second)
+                r.fail("'particles[" + std::to_string(i) + "]': the name '" + e.name + "' is already used by another emitter");
+            o.particles.push_back(std::move(e));
+        }
     }
 
     if (root.contains("params")) {
@@ -421,6 +487,7 @@ Result<Scene> load_json_impl(const std::string& path) {
     if (o.sky_radiance) scene.sky.radiance = *o.sky_radiance;
     if (o.point_lights) scene.point_lights = *o.point_lights;
     scene.params = std::move(o.params);
+    scene.particles = std::move(o.particles);
 
     if (auto st = validate_scene(scene, path); !st) return st.error();
     return scene;

@@ -1,5 +1,6 @@
 // Scene model: paths, bounds, validation and the defaults shared by the mesh-file loaders.
 #include "core/scene/scene.h"
+#include "core/scene/particles.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -237,6 +238,12 @@ Status validate_scene(const Scene& scene, const std::string& source) {
             return make_error(where + ": albedo " + vec_text(c.albedo) + " is outside [0, 1]");
         }
         if (auto st = check_path(c.path, where); !st) return st;
+    }
+
+    for (const ParticleEmitter& e : scene.particles) {
+        const std::string where = src + ": particle emitter '" + e.name + "'";
+        if (auto st = validate_emitter(scene, e, where); !st) return st;
+        if (auto st = check_path(e.path, where); !st) return st;
     }
 
     for (size_t i = 0; i < scene.point_lights.size(); ++i) {

@@ -87,6 +87,34 @@ struct Capsule {
     void endpoints_at(double t_seconds, glm::vec3& a, glm::vec3& b) const;
 };
 
+// A particle emitter (P22): smoke, dust. Particles are born at a fixed rate on a fixed timeline
+// (particle k of an emitter is born at t = start_s + k / rate_per_s), so the particles of a frame
+// are a pure function of (scene, t): simulate_particles (core/scene/particles.h) gives the same
+// particles, bit for bit, for the same t. Each particle's randomness (spawn point, velocity
+// spread) comes from a counter-based hash of (emitter index, k), never from a running generator.
+//
+// Source: a point or sphere around `position` (moved by `path`, evaluated at the birth time; dust
+// at a walker's feet follows the walker's path), or the surface of the mesh named `mesh` (its rest
+// pose for a static mesh, its path at the birth time for a dynamic one), picked area-weighted.
+// Motion: x(age) = x0 + v0 age + 0.5 acceleration age^2 (closed form: no state between frames).
+struct ParticleEmitter {
+    std::string name;
+    glm::vec3 position{0.0f};     // world space, metres (offset by path.transform_at(birth))
+    float radius = 0.0f;          // spawn within a sphere of this radius, metres (0: the point)
+    std::string mesh;             // non-empty: spawn on this mesh's surface instead (position unused)
+    Path path;                    // moves the point source; empty is the identity
+    float rate_per_s = 10.0f;     // particles born per second, > 0
+    float lifetime_s = 2.0f;      // each particle lives this long, > 0
+    float start_s = 0.0f;         // the first particle is born at this time; none before
+    glm::vec3 velocity{0.0f, 1.0f, 0.0f};    // initial velocity, m/s
+    float spread_mps = 0.2f;      // a random velocity in a ball of this radius is added, m/s, >= 0
+    glm::vec3 acceleration{0.0f}; // constant (buoyancy, gravity), m/s^2
+    float size_start_m = 0.2f;    // billboard half-width at birth, metres, > 0
+    float size_end_m = 0.6f;      // ... at the end of life (linear in between), > 0
+    glm::vec3 albedo{0.6f};       // single-scattering albedo, [0, 1] per channel
+    float opacity = 0.5f;         // peak opacity, [0, 1]; fades in over the first 10 % of life, out over the last 30 %
+};
+
 struct PointLight {
     glm::vec3 position{0.0f};
     glm::vec3 intensity{0.0f};  // W / sr
@@ -130,6 +158,7 @@ struct Scene {
     std::vector<Mesh> meshes;
     std::vector<Capsule> capsules;
     std::vector<PointLight> point_lights;
+    std::vector<ParticleEmitter> particles;  // P22; empty: no particle pass output at all
     Sun sun;
     Sky sky;
     Camera camera;

@@ -14,7 +14,12 @@
 float sun_visibility(vec3 origin, int level, float start) {
     if (cascade.sun_direction.w <= 0.0) return 0.0;
     ConeRay ray = cone_ray(origin, cascade.sun_direction.xyz, -1, cascade.sun_irradiance.w, level, start, cascade.cone.w);
+#ifdef PARTICLE_VOLUME_BINDING
+    // P22: the smoke between the point and the sun (1.0 exactly where there are no particles).
+    return cone_march(ray, CONE_FETCH_TRANSMITTANCE).transmittance * particle_transmittance(origin, cascade.sun_direction.xyz);
+#else
     return cone_march(ray, CONE_FETCH_TRANSMITTANCE).transmittance;
+#endif
 }
 
 // Point light i as seen from surface point p: the direction towards it, and the irradiance it

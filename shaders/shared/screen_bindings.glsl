@@ -15,4 +15,7 @@ layout(set = 0, binding = 12) readonly buffer EmitterTriangles { GpuEmitterTrian
 layout(set = 0, binding = 13) uniform sampler2DArray occlusion_array;  // P19-P21, 16 layers, 1 = open
 layout(set = 0, binding = 16) uniform sampler2D ssdo_curvature;        // P25: 0 flat .. 1 creased or occluded
 layout(push_constant) uniform Push { TracePush push; };
+// P22: the particles' occlusion volume shadows the pixels' sun cone (22: constants, 23: texture).
+#define PARTICLE_VOLUME_BINDING 22
+#include "particle_volume.glsl"
 #endif

@@ -1,5 +1,6 @@
-"""`conescope bench` (schema conescope-bench/4): the roofline, achieved-against-roofline per pass,
-the profiling overhead and the specular group (P24, on cornell-mirror's mirror block), at a size small enough to be quick (160x90, 2 levels of 16^3, one
+"""`conescope bench` (schema conescope-bench/5): the roofline, achieved-against-roofline per pass,
+the profiling overhead, the specular group (P24, on cornell-mirror's mirror block) and the particles
+(P22: cornell-mirror has none, so only the cost against the count), at a size small enough to be quick (160x90, 2 levels of 16^3, one
 measured frame, small micro-passes). Checks the JSON's new fields for sane values and that a bad
 roofline.* value is refused with its name."""
 import json
@@ -26,7 +27,7 @@ class BenchRoofline(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr[-2000:] + r.stdout[-2000:])
             with open(out) as f:
                 j = json.load(f)
-            self.assertEqual(j["schema"], "conescope-bench/4")
+            self.assertEqual(j["schema"], "conescope-bench/5")
             roof = j["roofline"]
             self.assertEqual(roof["volume"], "RGBA16F 96x32x16")
             self.assertEqual(roof["samples_counted"], roof["samples_dispatched"])
@@ -68,6 +69,14 @@ class BenchRoofline(unittest.TestCase):
             self.assertGreaterEqual(mem["per_pixel_bytes"], texels)
             self.assertLess(mem["per_pixel_bytes"], 1.05 * texels)
             self.assertIn("specular (P24)", r.stdout)
+            part = j["particles"]
+            self.assertEqual(part["scene_particles"], 0)
+            self.assertEqual(part["total_ms"], 0)  # no emitters: none of P22's passes ran
+            self.assertEqual([row["particles"] for row in part["against_count"]], [100, 1000, 10000])
+            for row in part["against_count"]:
+                for name in ("particle-volume", "particle-light", "particles"):
+                    self.assertGreater(row[name], 0, (row["particles"], name))
+            self.assertIn("particles (P22) against the particle count", r.stdout)
             self.assertIn("achieved / roofline", r.stdout)
             self.assertIn("profiling overhead", r.stdout)
 

@@ -19,6 +19,10 @@ CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", *VOXELIZE_CHAIN, "c
 OCCLUSION_PASSES = ["ssdo", "capsule-occlusion", "dynamic-occlusion"]
 SCREEN_PASSES = ["screen-trace", "fail-reset", "upscale", "fail-args", "fail-trace", "fail-count-readback", "specular",
                  "combine"]
+# P22: the occlusion volume first (group cascade-update), the light and the draw after combine;
+# the demo has particles (smoke, dust), so they run every frame.
+PARTICLE_VOLUME = ["particle-volume"]
+PARTICLE_PASSES = ["particle-light", "particles"]
 
 
 def conescope(*args, timeout=300):
@@ -72,7 +76,8 @@ class RunWritesEverything(unittest.TestCase):
         self.assertEqual(t["frames"], 3)
         self.assertEqual(t["validation"], {"enabled": True, "errors": 0})
         names = [p["name"] for p in t["passes"]]
-        self.assertEqual(names, CASCADE_PASSES + ["gbuffer"] + OCCLUSION_PASSES + SCREEN_PASSES + ["preview-direct", "tonemap"])
+        self.assertEqual(names, PARTICLE_VOLUME + CASCADE_PASSES + ["gbuffer"] + OCCLUSION_PASSES + SCREEN_PASSES +
+                         PARTICLE_PASSES + ["preview-direct", "tonemap"])
         for p in t["passes"]:
             # scroll: only on frames where a level moves; preview-direct: a debug view. The
             # occlusion passes run every frame: the demo scene turns them on.
@@ -136,6 +141,7 @@ class RunWritesEverything(unittest.TestCase):
         # three occlusion passes once a frame (the demo scene turns them on). The jump flood's step
         # runs log2(R) + 1 times a frame (R = 32 here: 6).
         single = len(CASCADE_PASSES) - 2 - len(VOXELIZE_CHAIN) - 2 + 1 + len(SCREEN_PASSES) + 1 + len(OCCLUSION_PASSES)
+        single += len(PARTICLE_VOLUME) + len(PARTICLE_PASSES)  # P22: the demo's particles, every frame
         jfa_runs = 6
         expected = sum(single + len(VOXELIZE_CHAIN) + propagate_runs + jfa_runs for propagate_runs in (1, 5, 5))
         self.assertEqual(len(gpu), expected)
@@ -328,6 +334,9 @@ class BadInputExits2(unittest.TestCase):
                             "huge_vertex.obj: vertex 2 (line 3): x coordinate 1e30 is beyond the scene bound")
         self.expect_refused(["run", "--scene", os.path.join(scenes, "json", "eye_string.json")],
                             "'camera.eye[2]' must be a number, got a string \"x\"")
+        # P22: a bad emitter field is refused naming the emitter and the field.
+        self.expect_refused(["run", "--scene", os.path.join(scenes, "json", "bad_particle_rate.json")],
+                            "'particles.dust.rate' must be > 0 particles per second, got -5")
 
     def test_output_directory_is_protected(self):
         with tempfile.TemporaryDirectory() as tmp:

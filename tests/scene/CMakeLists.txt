@@ -9,6 +9,7 @@ add_executable(scene_tests
   load_obj_test.cpp
   load_gltf_test.cpp
   load_json_test.cpp
+  particles_test.cpp
 )
 target_compile_options(scene_tests PRIVATE ${CS_WARNINGS})
 target_compile_definitions(scene_tests PRIVATE CONESCOPE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data")

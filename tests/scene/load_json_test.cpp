@@ -153,7 +153,7 @@ TEST(LoadJsonTest, UnknownKeyIsAnError) {
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().message,
               path + ": unknown key 'camra' (known: mesh, default_albedo, default_roughness, materials, camera, sun, sky, "
-                     "point_lights, params)");
+                     "point_lights, particles, params)");
 }
 
 TEST(LoadJsonTest, WrongTypeNamesTheKeyPath) {

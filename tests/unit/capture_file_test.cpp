@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstring>
@@ -14,6 +15,7 @@
 
 #include "captures/capture_file.h"
 #include "captures/scene_codec.h"
+#include "core/scene/particles.h"
 
 namespace cs::test {
 namespace {
@@ -90,7 +92,7 @@ TEST(SceneCodec, RoundTripsBuiltInScenesExactly) {
 TEST(SceneCodec, RoundTripsTheSpecularTerms) {
     Scene scene = make_cornell_mirror_scene();
     scene.materials[0].roughness = 0.15f, scene.materials[0].metalness = 0.25f, scene.materials[0].specular = 0.04f;
-    const std::vector<uint8_t> blob = encode_scene(scene);
+    const std::vector<uint8_t> blob = encode_scene(scene, 2);
     uint32_t version = 0;
     std::memcpy(&version, blob.data(), 4);
     EXPECT_EQ(version, 2u);
@@ -116,7 +118,7 @@ TEST(SceneCodec, LayoutOneIsThePreviousVersionAndDecodesWithDefaults) {
     EXPECT_EQ(fnv1a_hex(encode_scene(make_demo_scene(), 1)), "4d52852283709416");     // samples/demo-orbit.capture
     const Scene demo = make_demo_scene();
     const std::vector<uint8_t> old = encode_scene(demo, 1);
-    EXPECT_EQ(old.size() + 12 * demo.materials.size(), encode_scene(demo).size());
+    EXPECT_EQ(old.size() + 12 * demo.materials.size(), encode_scene(demo, 2).size());
     auto decoded = decode_scene(old, "old");
     ASSERT_TRUE(decoded.ok()) << decoded.error().message;
     ASSERT_EQ(decoded->materials.size(), demo.materials.size());
@@ -134,6 +136,38 @@ TEST(SceneCodec, LayoutOneIsThePreviousVersionAndDecodesWithDefaults) {
     for (size_t n = 0; n < old.size(); n += 97) {  // a cut layout-1 blob is refused like a cut layout-2 one
         EXPECT_FALSE(decode_scene(std::vector<uint8_t>(old.begin(), old.begin() + long(n)), "cut").ok()) << n;
     }
+}
+
+// Layout 4 (P22) appends the particle emitters: every field survives bit for bit, so a replay
+// simulates the same particles (hash for hash); layout 2 leaves them out and decodes with none;
+// layout 3 (P23's, not in this build) is refused rather than misread.
+TEST(SceneCodec, LayoutFourCarriesTheEmittersAndGivesTheSameParticles) {
+    Scene demo = make_demo_scene();
+    ASSERT_FALSE(demo.particles.empty());
+    demo.particles[0].mesh = "house-09";  // a surface source too
+    const std::vector<uint8_t> blob = encode_scene(demo);
+    EXPECT_EQ(blob[0], 4);
+    auto decoded = decode_scene(blob, "test");
+    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+    ASSERT_EQ(decoded->particles.size(), demo.particles.size());
+    EXPECT_EQ(encode_scene(*decoded), blob);
+    for (double t : {0.0, 2.5, 11.0}) {
+        EXPECT_EQ(particle_hash(simulate_particles(*decoded, t)), particle_hash(simulate_particles(demo, t))) << t;
+    }
+    const std::vector<uint8_t> v2 = encode_scene(demo, 2);
+    std::vector<uint8_t> head(blob.begin() + 4, blob.begin() + long(v2.size()));
+    EXPECT_TRUE(std::equal(head.begin(), head.end(), v2.begin() + 4));  // the tail is appended, nothing moved
+    auto none = decode_scene(v2, "v2");
+    ASSERT_TRUE(none.ok()) << none.error().message;
+    EXPECT_TRUE(none->particles.empty());
+    for (size_t n = v2.size(); n < blob.size(); n += 5) {  // a cut tail is refused
+        EXPECT_FALSE(decode_scene(std::vector<uint8_t>(blob.begin(), blob.begin() + long(n)), "cut").ok()) << n;
+    }
+    std::vector<uint8_t> three = v2;
+    three[0] = 3;
+    auto refused = decode_scene(three, "v3");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().message.find("layout version 3"), std::string::npos) << refused.error().message;
 }
 
 // tests/data/captures/small-valid.capture embeds a layout-1 Cornell box; the sample captures name

@@ -302,6 +302,14 @@ const ViewDefinition kViews[] = {
     {{"specular-hit-distance", "P24: distance to what the first cone met, heat map black 0 .. yellow half level 0's "
                                "extent; blue: the sky, magenta: out of steps, dark grey: no specular lobe"},
      nullptr, nullptr, specular_hit_distance_display},
+    // P22: the particle pass's own outputs, through particles.view (the final image otherwise
+    // unchanged; a frame without particles shows it as is).
+    {{"particles", "P22: the particles alone over black, lit and blended as in the final image "
+                   "(particles.view=alone)"},
+     "particles.view", "alone"},
+    {{"particle-lighting", "P22: the per-vertex SH irradiance of the particles (isotropic, plus the shadowed sun) / pi, "
+                           "interpolated across each billboard, over black (particles.view=lighting)"},
+     "particles.view", "lighting"},
     // The final image of the preview-direct debug shading.
     {{"direct", "unshadowed direct light only: the final image with view.shading=preview-direct"},
      "view.shading", "preview-direct"},

@@ -1,0 +1,90 @@
+// P22, particles (issue 16): the scene's emitters simulated on the CPU each frame
+// (core/scene/particles.h, a pure function of the frame's time), sorted back to front, uploaded,
+// and three passes:
+//   particle-volume  (cascade-update)  the dynamic occlusion volume the sun cones read
+//                                      (shaders/particle_volume.comp, core/render/particle_volume.h)
+//   particle-light   (upscale-combine) the SH cascades' light at every billboard vertex
+//                                      (shaders/particle_light.comp)
+//   particles        (upscale-combine) the billboards blended into the final radiance, back to
+//                                      front, depth-tested against the G-buffer (shaders/particles.comp)
+// A frame with no live particles (or particles.enabled false) runs none of them and its volume
+// says "empty": the image is bit for bit what it was before P22.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/graph/pass_graph.h"
+#include "core/render/frame_resources.h"
+#include "core/render/particle_volume.h"
+#include "core/scene/scene.h"
+#include "core/vk/pipeline.h"
+#include "shaders/shared/particle_types.h"
+
+namespace cs {
+
+class Cascades;
+class ParamRegistry;
+
+// The live parameters, read once a frame.
+struct ParticleSettings {
+    bool enabled = true;
+    float phase_g = 0.3f;          // Henyey-Greenstein asymmetry
+    float shadow_strength = 1.0f;  // scales the extinction the sun cones see
+    int view = 0;                  // 0 final, 1 particles alone, 2 particle-lighting
+    static ParticleSettings read(const ParamRegistry& params);
+};
+
+class Particles {
+public:
+    static void declare_params(ParamRegistry& params);
+
+    // particles.max and the volume's resolution and extent are read here (they size buffers).
+    Particles(Context& ctx, const ParamRegistry& params, const Scene& scene);
+    ~Particles();
+
+    // The occlusion volume, for the cascades and the screen traces to bind (before add_passes).
+    ParticleVolume& volume() { return volume_; }
+
+    // Simulates the scene at t, keeps the nearest particles.max, sorts them farthest first,
+    // writes them and the volume's placement into frame slot `slot`.
+    void prepare_frame(uint32_t slot, double t_seconds, const glm::vec3& eye, const ParticleSettings& settings);
+
+    // The pass that fills the volume; add before the cascade passes.
+    PassDesc volume_pass();
+    // Makes particle-light and particles (they read the SH cascades and the G-buffer) and adds
+    // them; `enabled` says each frame whether the cone-traced image is the one shown.
+    void add_draw_passes(PassGraph& graph, Cascades& cascades, GBuffer& gbuffer, FrameConstantsRing& frame_constants,
+                         Image& radiance, std::function<bool()> enabled);
+
+    // This frame's particles as uploaded (sorted), and their hash (particle_hash): the same
+    // time and camera give the same hash.
+    uint32_t count() const { return count_; }
+    const std::vector<gpu::GpuParticle>& uploaded() const { return uploaded_; }
+    const std::string& hash() const { return hash_; }
+    uint32_t capacity() const { return capacity_; }
+    // Per-vertex light of the last frame (count() * PARTICLE_VERTICES GpuParticleVertexLight).
+    Buffer& vertex_light() { return vertex_light_; }
+
+private:
+    bool active() const { return settings_.enabled && count_ > 0; }
+
+    Context& ctx_;
+    const Scene& scene_;
+    uint32_t capacity_;
+    uint32_t resolution_;
+    float max_extent_;
+    ParticleSettings settings_;
+    ParticleVolume volume_;
+    Buffer particles_;     // host-visible, kFramesInFlight * capacity GpuParticle (slot s from s * capacity)
+    Buffer vertex_light_;  // device, capacity * PARTICLE_VERTICES GpuParticleVertexLight
+    uint32_t count_ = 0, first_ = 0;
+    std::vector<gpu::GpuParticle> uploaded_;
+    std::string hash_;
+    BindingTable volume_bindings_, light_bindings_, draw_bindings_;
+    ComputePipeline volume_pipeline_, light_pipeline_, draw_pipeline_;
+    UniqueHandle<VkSampler> nearest_, linear_;
+};
+
+}  // namespace cs

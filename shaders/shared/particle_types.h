@@ -1,0 +1,54 @@
+// The particles of P22, one definition for GLSL and C++ (see prelude.h). The CPU simulation
+// (core/scene/particles.h) writes these, the particle passes read them.
+// Spaces: world space, metres; colours linear RGB.
+#ifndef CONESCOPE_SHADERS_SHARED_PARTICLE_TYPES_H
+#define CONESCOPE_SHADERS_SHARED_PARTICLE_TYPES_H
+
+#include "prelude.h"
+
+CS_GPU_BEGIN
+
+// One live particle at the frame's time: a camera-facing billboard.
+struct GpuParticle {
+    vec4 position_size;   // xyz: centre, world metres; w: billboard half-width, metres
+    vec4 albedo_opacity;  // rgb: single-scattering albedo [0,1]; a: opacity [0,1] at this age
+};
+
+// The billboards are tessellated into PARTICLE_GRID x PARTICLE_GRID vertices (2 x 2 quads); the
+// light is evaluated at each (particle_light.comp) and interpolated across (particles.comp).
+#define PARTICLE_GRID 3
+#define PARTICLE_VERTICES (PARTICLE_GRID * PARTICLE_GRID)
+
+// What particle-light writes per billboard vertex.
+struct GpuParticleVertexLight {
+    vec4 radiance;    // rgb: radiance scattered towards the eye (albedo * (phase-weighted SH + sun)); a: unused
+    vec4 irradiance;  // rgb: isotropic irradiance, W/m^2: the mean over orientations of a surface's irradiance
+                      // there (pi * SH_Y0 * c0, pi L under a uniform sky L), plus the sun's, shadowed; a: sun visibility
+};
+
+// The dynamic occlusion volume of the particles (pass particle-volume, group cascade-update): a
+// cube of `resolution`^3 voxels holding the particles' extinction coefficient, read by the sun
+// cones of cascade-light and of the screen trace (particle_volume.glsl) and by particle-light.
+struct ParticleVolumeConstants {
+    vec4 origin_voxel;  // xyz: world position of the cube's min corner, m; w: voxel edge, m
+    uvec4 info;         // x: resolution; y: 1 when the volume holds particles this frame (0: readers skip it,
+                        // so a scene without particles renders bit for bit as before P22); z: particle count;
+                        // w: the frame slot's first particle in the particle buffer
+    vec4 density;       // x: extinction (1/m) per stored unit (the fixed point of the R32UI texels);
+                        // y: particles.shadow_strength; z: march steps towards the sun; w: unused
+};
+
+struct ParticlePush {
+    uvec4 size;   // xy: image size (particles, particle-volume clear); z: particle count; w: first particle
+    vec4 phase;   // x: Henyey-Greenstein g; y: view (0 final, 1 particles alone, 2 particle-lighting); zw: unused
+};
+
+CS_GPU_END
+
+CS_GPU_ASSERT_SIZE(GpuParticle, 32);
+CS_GPU_ASSERT_SIZE(GpuParticleVertexLight, 32);
+CS_GPU_ASSERT_SIZE(ParticleVolumeConstants, 48);
+CS_GPU_ASSERT_SIZE(ParticlePush, 32);
+CS_GPU_ASSERT_OFFSET(GpuParticle, albedo_opacity, 16);
+
+#endif

@@ -1,0 +1,193 @@
+// P22, particles (issue 16): the SH probe at a particle vertex against its definition (pi L under
+// a uniform sky), the smoke's shadow on the ground below it (not beside it) and on itself, the
+// same particles (hash) and image for the same frame time in two runs and through the capture
+// codec's replay path, and no particles = the image bit for bit as without P22.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "captures/scene_codec.h"
+#include "core/frame/renderer.h"
+#include "core/passes/particles.h"
+#include "core/passes/screen_diffuse.h"
+#include "core/scene/particles.h"
+#include "core/snapshot.h"
+#include "gpu/gpu_test.h"
+#include "gpu/test_scenes.h"
+
+namespace cs::test {
+namespace {
+
+constexpr float kPi = 3.14159265f;
+
+std::vector<gpu::GpuParticleVertexLight> vertex_light(Renderer& r) {
+    const std::vector<std::byte> bytes = r.particles().vertex_light().read_back();
+    std::vector<gpu::GpuParticleVertexLight> v(size_t(r.particles().count()) * PARTICLE_VERTICES);
+    std::memcpy(v.data(), bytes.data(), v.size() * sizeof(v[0]));
+    return v;
+}
+
+// A 16 m floor slab (top at y = 0) under the sun straight overhead (3 W/m^2) and a sky of 0.2.
+Scene floor_scene() {
+    Scene s;
+    s.name = "test";
+    s.materials = {{"grey", glm::vec3(0.5f), glm::vec3(0.0f)}};
+    add_box(s, "floor", glm::vec3(-8.0f, -0.4f, -8.0f), glm::vec3(8.0f, 0.0f, 8.0f), 0);
+    s.camera.eye = glm::vec3(0.0f, 7.0f, 9.0f);
+    s.camera.target = glm::vec3(1.5f, 0.0f, 0.0f);
+    s.sun.direction = glm::vec3(0.0f, 1.0f, 0.0f);
+    s.sun.irradiance = glm::vec3(3.0f);
+    s.sky.radiance = glm::vec3(0.2f);
+    return s;
+}
+
+// A smoke column over (0, 0, 0), 1 to 5 m up: five balls of 0.4 m, each keeping 1000 particles
+// a second for 2 s at rest, so the column stands within the first frames (the fixture renders
+// at t = f / 30 s: 100 particles a ball by the fourth frame).
+std::vector<ParticleEmitter> column() {
+    std::vector<ParticleEmitter> balls;
+    for (int i = 0; i < 5; ++i) {
+        ParticleEmitter e;
+        e.name = "column-" + std::to_string(i);
+        e.position = glm::vec3(0.0f, 1.0f + float(i), 0.0f);
+        e.radius = 0.4f;
+        e.rate_per_s = 1000.0f;
+        e.lifetime_s = 2.0f;
+        e.velocity = glm::vec3(0.0f);
+        e.spread_mps = 0.0f;
+        e.size_start_m = 0.4f;
+        e.size_end_m = 0.6f;
+        e.albedo = glm::vec3(0.6f);
+        e.opacity = 0.6f;
+        balls.push_back(e);
+    }
+    return balls;
+}
+
+// Coarse cascades (16^3 of 0.5 m, 3 levels: 8, 16, 32 m) and small images keep these tests a few
+// seconds a render on lavapipe.
+const std::vector<std::string> kSets = {"cascades.count=3", "cascades.voxel_size=0.5", "cascades.resolution=16",
+                                        "cascades.schedule=all", "trace.scale=1"};
+constexpr uint32_t kW = 96, kH = 54;
+
+// Mean of channel 0 over the 3 x 3 pixels around where world point p projects.
+float at_world(const ImageSnapshot& image, const glm::mat4& view_proj, glm::vec3 p) {
+    glm::vec4 c = view_proj * glm::vec4(p, 1.0f);
+    const glm::vec2 ndc = glm::vec2(c) / c.w;
+    const int x = int((ndc.x * 0.5f + 0.5f) * float(image.width)), y = int((ndc.y * 0.5f + 0.5f) * float(image.height));
+    float sum = 0.0f;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) sum += image.at(uint32_t(x + dx), uint32_t(y + dy), 0);
+    return sum / 9.0f;
+}
+
+// Under a uniform sky of radiance L (no sun, nothing near), every vertex's isotropic irradiance
+// is pi L: the six gathered directions each see the sky, c0 = 4 pi L Y0 and pi Y0 c0 = pi L.
+// Float arithmetic only (no texture stores the sky): within 0.1 %.
+TEST_F(RendererTest, AnUnoccludedShProbeGivesPiTimesTheSkyRadiance) {
+    Scene s = floor_scene();
+    s.meshes.clear();
+    add_box(s, "pebble", glm::vec3(-0.1f), glm::vec3(0.1f), 0);  // 6 m away: nothing near the probe
+    s.sun.irradiance = glm::vec3(0.0f);
+    s.sky.radiance = glm::vec3(0.7f, 0.5f, 0.3f);
+    ParticleEmitter e = column()[0];
+    e.position = glm::vec3(4.0f, 4.0f, 4.0f);
+    e.radius = 0.0f, e.rate_per_s = 10.0f;
+    s.particles = {e};
+    auto r = render(s, kSets, 2, kW, kH);
+    ASSERT_GT(r->particles().count(), 0u);
+    const auto light = vertex_light(*r);
+    double worst = 0.0;
+    for (const auto& v : light)
+        for (int c = 0; c < 3; ++c) {
+            const double want = kPi * s.sky.radiance[c];
+            worst = std::max(worst, std::abs(v.irradiance[c] - want) / want);
+        }
+    std::printf("%zu vertices: worst relative error of the isotropic irradiance against pi L: %.2e\n", light.size(), worst);
+    EXPECT_LT(worst, 1e-3);
+}
+
+// The column between the sun (overhead) and the floor: the floor's irradiance (the screen
+// trace's, which holds the shadowed sun) under the column falls below 0.5 of what it is 3 m to
+// the side; the side's is within 3 % of the same floor without particles. Self shadowing: the
+// lowest particles see less than half the sun the highest do (particle-light's sun visibility;
+// measured 0.000 and 0.22 on this dense column).
+TEST_F(RendererTest, AParticleColumnShadowsTheGroundBelowItAndNotBesideIt) {
+    Scene with = floor_scene();
+    with.particles = column();
+    auto lit = render(floor_scene(), kSets, 4, kW, kH);
+    const glm::mat4 vp = lit->frame_constants(0.0, 0).view_proj;
+    const ImageSnapshot plain = snapshot_image(lit->screen_diffuse()->irradiance());
+    auto smoky = render(with, kSets, 4, kW, kH);
+    ASSERT_GE(smoky->particles().count(), 500u);
+    const ImageSnapshot shadowed = snapshot_image(smoky->screen_diffuse()->irradiance());
+    const glm::vec3 under(0.0f, 0.0f, 0.0f), beside(3.0f, 0.0f, 0.0f);
+    const float ratio_under = at_world(shadowed, vp, under) / at_world(shadowed, vp, beside);
+    const float ratio_beside = at_world(shadowed, vp, beside) / at_world(plain, vp, beside);
+    const float ratio_under_plain = at_world(plain, vp, under) / at_world(plain, vp, beside);
+    std::printf("under / beside: %.3f with the column, %.3f without; beside with / without: %.4f\n", ratio_under,
+                ratio_under_plain, ratio_beside);
+    EXPECT_LT(ratio_under, 0.5f);
+    EXPECT_NEAR(ratio_under_plain, 1.0f, 0.03f);
+    EXPECT_NEAR(ratio_beside, 1.0f, 0.03f);
+
+    const auto light = vertex_light(*smoky);
+    const auto& particles = smoky->particles().uploaded();
+    std::vector<std::pair<float, float>> height_sun;  // (height, the centre vertex's sun visibility)
+    for (size_t i = 0; i < particles.size(); ++i)
+        height_sun.push_back({particles[i].position_size.y, light[i * PARTICLE_VERTICES + PARTICLE_VERTICES / 2].irradiance.w});
+    std::sort(height_sun.begin(), height_sun.end());
+    const size_t tenth = height_sun.size() / 10;
+    double low = 0.0, high = 0.0;
+    for (size_t i = 0; i < tenth; ++i) low += height_sun[i].second / double(tenth);
+    for (size_t i = height_sun.size() - tenth; i < height_sun.size(); ++i) high += height_sun[i].second / double(tenth);
+    std::printf("sun visibility: lowest tenth %.3f, highest tenth %.3f\n", low, high);
+    EXPECT_LT(low, 0.5 * high);
+    EXPECT_GT(high, 0.1);  // the top ball shades its own lower half: measured 0.22
+}
+
+// The same frame time gives the same particles, hash for hash, and the same final image, bit
+// for bit: in two renderers, and in a renderer of the scene as a capture replays it (encoded
+// into the capture's scene blob, layout 4, and decoded).
+TEST_F(RendererTest, TheSameFrameTimeGivesTheSameParticlesAndImage) {
+    Scene s = floor_scene();
+    s.particles = column();
+    s.particles[0].spread_mps = 0.8f;  // random spread: the counter-based hash must agree
+    s.particles[0].velocity = glm::vec3(0.3f, 1.0f, 0.0f);
+    auto first = render(s, kSets, 3, kW, kH);
+    const std::string hash = first->particles().hash();
+    const ImageSnapshot image = snapshot_image(first->radiance());
+    EXPECT_EQ(first->particles().count(), simulate_particles(s, 2.0 / 30.0).size());  // the last frame's, all kept
+    auto decoded = decode_scene(encode_scene(s), "replay");
+    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+    for (const Scene* scene : {&s, &decoded.value()}) {
+        auto again = render(*scene, kSets, 3, kW, kH);
+        EXPECT_EQ(again->particles().hash(), hash);
+        EXPECT_EQ(again->particles().count(), first->particles().count());
+        EXPECT_TRUE(snapshot_image(again->radiance()).pixels == image.pixels) << "final image differs";
+    }
+    // (A different time gives different particles: scene test Particles.SameTimeSameParticlesInAnyOrder.)
+}
+
+// Without particles the frame runs none of P22's passes and its volume says "empty": the image
+// is bit for bit the scene without emitters, and with particles.enabled=false the same.
+TEST_F(RendererTest, NoParticlesIsTheImageBitForBitAsWithoutThem) {
+    Scene s = floor_scene();
+    auto plain = render(s, kSets, 3, kW, kH);
+    const ImageSnapshot want = snapshot_image(plain->radiance());
+    for (const auto* pass : {"particle-volume", "particle-light", "particles"})
+        ASSERT_NE(plain->graph().find_pass(pass), nullptr) << pass;
+    s.particles = column();
+    std::vector<std::string> off = kSets;
+    off.push_back("particles.enabled=false");
+    auto disabled = render(s, off, 3, kW, kH);
+    EXPECT_EQ(disabled->particles().count(), 0u);
+    EXPECT_TRUE(snapshot_image(disabled->radiance()).pixels == want.pixels) << "particles.enabled=false changed the image";
+    auto on = render(s, kSets, 3, kW, kH);
+    EXPECT_FALSE(snapshot_image(on->radiance()).pixels == want.pixels) << "the particles should show";
+}
+
+}  // namespace
+}  // namespace cs::test
