@@ -476,6 +476,7 @@ Scene make_demo_scene() {
         smoke.radius = 0.3f;
         smoke.rate_per_s = 12.0f;
         smoke.lifetime_s = 8.0f;
+        smoke.start_s = -8.0f;  // pre-warmed: a full column from the first frame
         smoke.velocity = glm::vec3(0.0f, 1.2f, 0.0f);
         smoke.spread_mps = 0.25f;
         smoke.acceleration = glm::vec3(0.25f, -0.05f, 0.05f);  // wind, and buoyancy dying away
@@ -494,6 +495,7 @@ Scene make_demo_scene() {
         dust.path = c.path;
         dust.rate_per_s = 6.0f;
         dust.lifetime_s = 1.5f;
+        dust.start_s = -1.5f;
         dust.velocity = glm::vec3(0.0f, 0.3f, 0.0f);
         dust.spread_mps = 0.3f;
         dust.acceleration = glm::vec3(0.0f, -0.15f, 0.0f);

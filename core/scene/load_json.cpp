@@ -215,7 +215,7 @@ ParticleEmitter read_emitter(const Reader& r, const Json& j, const std::string& 
     number("radius", e.radius, 0.0f, false, ">= 0 metres");
     number("rate", e.rate_per_s, 0.0f, true, "> 0 particles per second");
     number("lifetime", e.lifetime_s, 0.0f, true, "> 0 seconds");
-    number("start", e.start_s, 0.0f, false, ">= 0 seconds");
+    if (obj.contains("start")) e.start_s = r.number(obj["start"], key + ".start");  // negative: pre-warmed
     number("spread", e.spread_mps, 0.0f, false, ">= 0 m/s");
     number("size_start", e.size_start_m, 0.0f, true, "> 0 metres");
     number("size_end", e.size_end_m, 0.0f, true, "> 0 metres");

@@ -149,7 +149,7 @@ Status validate_emitter(const Scene& scene, const ParticleEmitter& e, const std:
            << " live particles; at most 1e6 per emitter (lower the rate or the lifetime)";
         return bad("rate", os.str());
     }
-    if (!(std::isfinite(e.start_s) && e.start_s >= 0.0f)) return bad("start", "must be >= 0 seconds");
+    if (!std::isfinite(e.start_s)) return bad("start", "must be a finite time in seconds");
     if (!finite3(e.velocity)) return bad("velocity", "must be finite (m/s)");
     if (!(std::isfinite(e.spread_mps) && e.spread_mps >= 0.0f)) return bad("spread", "must be >= 0 m/s");
     if (!finite3(e.acceleration)) return bad("acceleration", "must be finite (m/s^2)");

@@ -105,7 +105,8 @@ struct ParticleEmitter {
     Path path;                    // moves the point source; empty is the identity
     float rate_per_s = 10.0f;     // particles born per second, > 0
     float lifetime_s = 2.0f;      // each particle lives this long, > 0
-    float start_s = 0.0f;         // the first particle is born at this time; none before
+    float start_s = 0.0f;         // the first particle is born at this time, s; negative: already running
+                                  // at t = 0 (pre-warmed: at t = 0 the emitter shows -start_s of history)
     glm::vec3 velocity{0.0f, 1.0f, 0.0f};    // initial velocity, m/s
     float spread_mps = 0.2f;      // a random velocity in a ball of this radius is added, m/s, >= 0
     glm::vec3 acceleration{0.0f}; // constant (buoyancy, gravity), m/s^2

@@ -222,6 +222,23 @@ class RecordAndReplay(unittest.TestCase):
         self.assertEqual(d.returncode, 2)
         self.assertIn("not captures of the same inputs: the scenes differ", d.stderr)
 
+    def test_particles_replay_hash_for_hash(self):
+        # P22: a scene file with an emitter is embedded with the emitters (scene blob layout 4),
+        # and its replay simulates the same particles: every output, the final image that holds
+        # them included, hashes as recorded.
+        path = os.path.join(self.tmp.name, "particles.capture")
+        scene = os.path.join(DATA, "scenes", "json", "particles.json")
+        r = conescope("record", "--scene", scene, "--size", "64x36", "--frames", "3", "--set", "cascades.resolution=16",
+                      "--set", "cascades.count=3", "--validate", "-o", path)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        (layout,), = query(path, "SELECT hex(substr(scene_blob, 1, 4)) FROM capture")
+        self.assertEqual(layout, "04000000")
+        passes = [p for (p,) in query(path, "SELECT pass FROM pass_timing WHERE frame = 2")]
+        self.assertIn("particles", passes)
+        r = conescope("replay", path, "--check", "--validate", "--out", os.path.join(self.tmp.name, "particles-replay"))
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn("check passed", r.stdout)
+
     def test_moved_objects_fail_the_check(self):
         # The demo sample has walking capsules and moving meshes; its recorded positions are checked.
         path = os.path.join(self.tmp.name, "moved.capture")

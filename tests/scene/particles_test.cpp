@@ -108,7 +108,7 @@ TEST(Particles, JsonFileSetsEveryField) {
     EXPECT_EQ(e.radius, 0.2f);
     EXPECT_EQ(e.rate_per_s, 20.0f);
     EXPECT_EQ(e.lifetime_s, 3.0f);
-    EXPECT_EQ(e.start_s, 0.5f);
+    EXPECT_EQ(e.start_s, -0.5f);  // pre-warmed: running half a second at t = 0
     EXPECT_EQ(e.velocity, glm::vec3(0, 1, 0));
     EXPECT_EQ(e.spread_mps, 0.1f);
     EXPECT_EQ(e.acceleration, glm::vec3(0.1f, 0, 0));
@@ -116,7 +116,8 @@ TEST(Particles, JsonFileSetsEveryField) {
     EXPECT_EQ(e.size_end_m, 0.5f);
     EXPECT_EQ(e.albedo, glm::vec3(0.5f, 0.5f, 0.6f));
     EXPECT_EQ(e.opacity, 0.4f);
-    EXPECT_TRUE(simulate_particles(*r, 0.4).empty());  // "start": 0.5
+    EXPECT_TRUE(simulate_particles(*r, -0.6).empty());  // before "start"
+    EXPECT_EQ(simulate_particles(*r, 0.0).size(), 11u);  // k = 0 .. 10, born at -0.5 .. 0 s
 }
 
 TEST(Particles, JsonBadEmittersNameTheEmitterAndTheField) {
