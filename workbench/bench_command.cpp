@@ -790,7 +790,8 @@ int bench_trace_command(const BenchOptions& o) {
             for (const auto& [name, ms] : row.ms) total += ms;
             std::printf("  %10u %16.3f %16.3f %16.3f %12.3f\n", row.count, row.ms.at("particle-volume"),
                         row.ms.at("particle-light"), row.ms.at("particles"), total);
-            nlohmann::ordered_json entry = {{"particles", row.count}};
+            // "count", not "particles": that is a pass's name, whose ms the loop below adds.
+            nlohmann::ordered_json entry = {{"count", row.count}};
             for (const auto& [name, ms] : row.ms) entry[name] = ms;
             entry["total_ms"] = total;
             table.push_back(entry);

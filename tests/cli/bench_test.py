@@ -72,10 +72,10 @@ class BenchRoofline(unittest.TestCase):
             part = j["particles"]
             self.assertEqual(part["scene_particles"], 0)
             self.assertEqual(part["total_ms"], 0)  # no emitters: none of P22's passes ran
-            self.assertEqual([row["particles"] for row in part["against_count"]], [100, 1000, 10000])
+            self.assertEqual([row["count"] for row in part["against_count"]], [100, 1000, 10000])
             for row in part["against_count"]:
                 for name in ("particle-volume", "particle-light", "particles"):
-                    self.assertGreater(row[name], 0, (row["particles"], name))
+                    self.assertGreater(row[name], 0, (row["count"], name))
             self.assertIn("particles (P22) against the particle count", r.stdout)
             self.assertIn("achieved / roofline", r.stdout)
             self.assertIn("profiling overhead", r.stdout)

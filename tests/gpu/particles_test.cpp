@@ -172,7 +172,10 @@ TEST_F(RendererTest, TheSameFrameTimeGivesTheSameParticlesAndImage) {
 }
 
 // Without particles the frame runs none of P22's passes and its volume says "empty": the image
-// is bit for bit the scene without emitters, and with particles.enabled=false the same.
+// is bit for bit the scene without emitters, and with particles.enabled=false the same. (That
+// this is also the image of before P22 is what the committed sample capture demo-orbit guards:
+// recorded before P22, replayed without particles, hash for hash; a volume that let 0.999 of
+// the sun through when empty failed it and passed this test.)
 TEST_F(RendererTest, NoParticlesIsTheImageBitForBitAsWithoutThem) {
     Scene s = floor_scene();
     auto plain = render(s, kSets, 3, kW, kH);
