@@ -39,7 +39,8 @@ struct ParticleVolumeConstants {
 };
 
 struct ParticlePush {
-    uvec4 size;   // xy: image size (particles, particle-volume clear); z: particle count; w: first particle
+    uvec4 size;   // particles: xy the image size; particle-volume: x the step (0 clear, 1 splat);
+                  // all: z the particle count, w the frame slot's first particle in the buffer
     vec4 phase;   // x: Henyey-Greenstein g; y: view (0 final, 1 particles alone, 2 particle-lighting); zw: unused
 };
 
