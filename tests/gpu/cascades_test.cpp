@@ -457,7 +457,12 @@ TEST_F(CascadesTest, MovingByWholeVoxelsAndBackMatchesNeverMoving) {
     run(c0 + glm::vec3(0.6f, 0.0f, -0.4f), 3);  // 3 and 2 voxels of level 1, 6 and 4 of level 0
     run(c0, 4);
     moving.finish();
-    EXPECT_EQ(moving.graph().gpu_ms(0).size(), 2u) << "cascade-scroll ran on the two frames the levels moved";
+    // By name: P22's particle-volume now runs before the cascade passes.
+    const auto& passes = moving.graph().passes();
+    const auto scroll = std::find_if(passes.begin(), passes.end(), [](const PassDesc& p) { return p.name == "cascade-scroll"; });
+    ASSERT_NE(scroll, passes.end());
+    EXPECT_EQ(moving.graph().gpu_ms(uint32_t(scroll - passes.begin())).size(), 2u)
+        << "cascade-scroll ran on the two frames the levels moved";
     const VolumeSnapshot moved_bb = snapshot_volume(moving.cascades()->textures().bounce_bounce);
     const VolumeSnapshot moved_albedo = snapshot_volume(moving.cascades()->textures().albedo);
     EXPECT_EQ(moved_albedo.texels, still_albedo.texels) << "voxelization after moving back differs";
