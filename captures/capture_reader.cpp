@@ -368,10 +368,10 @@ Result<Scene> CaptureReader::scene() const {
     Scene scene = std::move(made.value());
     const std::string now = fnv1a_hex(encode_scene(scene));
     if (now == header_.scene_hash) return scene;
-    // Recorded before the blob carried the materials' translucency (layout 2) or their specular
-    // terms too (layout 1): the hash is of that layout. Where one matches, the scene replays as
-    // recorded, the terms that layout lacks at their defaults (opaque; Lambertian), exactly as an
-    // embedded blob of that layout decodes.
+    // Recorded before the blob carried the emitters (layout 3), the materials' translucency too
+    // (layout 2) or their specular terms too (layout 1): the hash is of that layout. Where one
+    // matches, the scene replays as recorded, what that layout lacks at its defaults (no
+    // particles; opaque; Lambertian), exactly as an embedded blob of that layout decodes.
     for (uint32_t older = kSceneBlobVersion - 1; older >= kOldestSceneBlobVersion; --older) {
         const std::vector<uint8_t> before = encode_scene(scene, older);
         if (fnv1a_hex(before) == header_.scene_hash) return decode_scene(before, label_);

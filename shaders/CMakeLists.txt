@@ -33,6 +33,9 @@ set(CONESCOPE_SHADER_SOURCES
   specular.comp
   subsurface.comp
   combine.comp
+  particle_volume.comp
+  particle_light.comp
+  particles.comp
   roofline_sample.comp
   roofline_bandwidth.comp
 )

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstring>
@@ -14,6 +15,7 @@
 
 #include "captures/capture_file.h"
 #include "captures/scene_codec.h"
+#include "core/scene/particles.h"
 
 namespace cs::test {
 namespace {
@@ -90,10 +92,10 @@ TEST(SceneCodec, RoundTripsBuiltInScenesExactly) {
 TEST(SceneCodec, RoundTripsTheSpecularTerms) {
     Scene scene = make_cornell_mirror_scene();
     scene.materials[0].roughness = 0.15f, scene.materials[0].metalness = 0.25f, scene.materials[0].specular = 0.04f;
-    const std::vector<uint8_t> blob = encode_scene(scene);
+    const std::vector<uint8_t> blob = encode_scene(scene, 2);
     uint32_t version = 0;
     std::memcpy(&version, blob.data(), 4);
-    EXPECT_EQ(version, 3u);
+    EXPECT_EQ(version, 2u);
     auto decoded = decode_scene(blob, "test");
     ASSERT_TRUE(decoded.ok()) << decoded.error().message;
     ASSERT_EQ(decoded->materials.size(), scene.materials.size());
@@ -116,7 +118,8 @@ TEST(SceneCodec, LayoutOneIsThePreviousVersionAndDecodesWithDefaults) {
     EXPECT_EQ(fnv1a_hex(encode_scene(make_demo_scene(), 1)), "4d52852283709416");     // samples/demo-orbit.capture
     const Scene demo = make_demo_scene();
     const std::vector<uint8_t> old = encode_scene(demo, 1);
-    EXPECT_EQ(old.size() + 16 * demo.materials.size(), encode_scene(demo).size());  // layout 3: 4 f32 more
+    EXPECT_EQ(old.size() + 12 * demo.materials.size(), encode_scene(demo, 2).size());  // layout 2: 3 f32 more
+    EXPECT_EQ(old.size() + 16 * demo.materials.size(), encode_scene(demo, 3).size());  // layout 3: 4 f32 more
     auto decoded = decode_scene(old, "old");
     ASSERT_TRUE(decoded.ok()) << decoded.error().message;
     ASSERT_EQ(decoded->materials.size(), demo.materials.size());
@@ -134,6 +137,38 @@ TEST(SceneCodec, LayoutOneIsThePreviousVersionAndDecodesWithDefaults) {
     for (size_t n = 0; n < old.size(); n += 97) {  // a cut layout-1 blob is refused like a cut layout-2 one
         EXPECT_FALSE(decode_scene(std::vector<uint8_t>(old.begin(), old.begin() + long(n)), "cut").ok()) << n;
     }
+}
+
+// Layout 4 (P22) appends the particle emitters: every field survives bit for bit, so a replay
+// simulates the same particles (hash for hash); layout 3 (P23's translucency, before the
+// emitters) is layout 4 less its tail and decodes with none.
+TEST(SceneCodec, LayoutFourCarriesTheEmittersAndGivesTheSameParticles) {
+    Scene demo = make_demo_scene();
+    ASSERT_FALSE(demo.particles.empty());
+    demo.particles[0].mesh = "house-09";  // a surface source too
+    const std::vector<uint8_t> blob = encode_scene(demo);
+    EXPECT_EQ(blob[0], 4);
+    auto decoded = decode_scene(blob, "test");
+    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+    ASSERT_EQ(decoded->particles.size(), demo.particles.size());
+    EXPECT_EQ(encode_scene(*decoded), blob);
+    for (double t : {0.0, 2.5, 11.0}) {
+        EXPECT_EQ(particle_hash(simulate_particles(*decoded, t)), particle_hash(simulate_particles(demo, t))) << t;
+    }
+    const std::vector<uint8_t> v3 = encode_scene(demo, 3);
+    std::vector<uint8_t> head(blob.begin() + 4, blob.begin() + long(v3.size()));
+    EXPECT_TRUE(std::equal(head.begin(), head.end(), v3.begin() + 4));  // the tail is appended, nothing moved
+    auto none = decode_scene(v3, "v3");
+    ASSERT_TRUE(none.ok()) << none.error().message;
+    EXPECT_TRUE(none->particles.empty());
+    for (size_t n = v3.size(); n < blob.size(); n += 5) {  // a cut tail is refused
+        EXPECT_FALSE(decode_scene(std::vector<uint8_t>(blob.begin(), blob.begin() + long(n)), "cut").ok()) << n;
+    }
+    std::vector<uint8_t> five = v3;
+    five[0] = 5;
+    auto refused = decode_scene(five, "v5");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().message.find("layout version 5"), std::string::npos) << refused.error().message;
 }
 
 // tests/data/captures/small-valid.capture embeds a layout-1 Cornell box; the sample captures name
@@ -179,7 +214,7 @@ TEST(SceneCodec, LayoutTwoDecodesOpaqueAndLayoutThreeKeepsTranslucency) {
 
     const std::vector<uint8_t> two = encode_scene(scene, 2);
     EXPECT_EQ(two[0], 2);
-    EXPECT_EQ(two.size() + 4 * scene.materials.size(), now.size());
+    EXPECT_EQ(two.size() + 4 * scene.materials.size(), encode_scene(scene, 3).size());
     auto old = decode_scene(two, "two");
     ASSERT_TRUE(old.ok()) << old.error().message;
     for (size_t i = 0; i < scene.materials.size(); ++i) {
