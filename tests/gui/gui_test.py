@@ -10,6 +10,7 @@ import os
 import shutil
 import struct
 import subprocess
+import sys
 import tempfile
 import unittest
 import zlib
@@ -40,9 +41,24 @@ def conescope(*args, env=None, timeout=600):
                           env=env if env is not None else isolated_env())
 
 
+def lsan_tracer_crashed(stderr):
+    """LeakSanitizer's own stop-the-world tracer segfaulting at exit ("Tracer caught signal 11",
+    then "LeakSanitizer has encountered a fatal error"): a known intermittent fault of the
+    sanitizer runtime (google/sanitizers#1353), not a leak report and not ours. Seen once in the
+    sanitizer run of a GUI test whose frame had finished and written its files."""
+    return "Tracer caught signal" in stderr and "LeakSanitizer has encountered a fatal error" in stderr
+
+
 def under_xvfb(*args, config_home=None):
-    return subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, *args], capture_output=True, text=True,
-                          timeout=600, env=isolated_env(config_home=config_home))
+    cmd = [XVFB, "-a", "-s", "-screen 0 1280x1024x24", EXE, *args]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=isolated_env(config_home=config_home))
+    if r.returncode != 0 and lsan_tracer_crashed(r.stderr):
+        # Once more, the same run; --force: the first run's screenshot is already there.
+        print("under_xvfb: LeakSanitizer's tracer crashed at exit (not a leak report); running once more",
+              file=sys.stderr)
+        again = cmd + (["--force"] if "--screenshot" in args and "--force" not in args else [])
+        r = subprocess.run(again, capture_output=True, text=True, timeout=600, env=isolated_env(config_home=config_home))
+    return r
 
 
 def gui_for_input(args, ready, config_home=None):
