@@ -31,6 +31,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/scene/hash.h"
+
 namespace cs {
 
 namespace {
@@ -38,16 +40,6 @@ namespace {
 constexpr float kPi = 3.14159265358979323846f;
 
 // ---- deterministic hash ----
-
-uint32_t hash_u32(uint32_t x) {
-    // "lowbias32" integer finaliser (Chris Wellons).
-    x ^= x >> 16;
-    x *= 0x7feb352du;
-    x ^= x >> 15;
-    x *= 0x846ca68bu;
-    x ^= x >> 16;
-    return x;
-}
 
 // Uniform in [0, 1) from an item number and a salt naming what it is used for.
 float hash01(uint32_t item, uint32_t salt) {

@@ -7,24 +7,15 @@
 #include <optional>
 #include <sstream>
 
+#include "core/scene/hash.h"
+
 namespace cs {
 
 namespace {
 
-// A counter-based hash (the "lowbias32" integer mix, Wellons 2020): the same (emitter, k,
-// draw) gives the same number on every run, in any order of evaluation.
-uint32_t mix32(uint32_t x) {
-    x ^= x >> 16;
-    x *= 0x7feb352du;
-    x ^= x >> 15;
-    x *= 0x846ca68bu;
-    x ^= x >> 16;
-    return x;
-}
-
 // Uniform in [0, 1) from (emitter, particle index, which random number of that particle).
 double rand01(uint32_t emitter, uint64_t k, uint32_t draw) {
-    const uint32_t h = mix32(mix32(mix32(emitter * 0x9e3779b9u + draw) ^ uint32_t(k)) ^ uint32_t(k >> 32));
+    const uint32_t h = hash_u32(hash_u32(hash_u32(emitter * 0x9e3779b9u + draw) ^ uint32_t(k)) ^ uint32_t(k >> 32));
     return double(h >> 8) * (1.0 / 16777216.0);
 }
 
