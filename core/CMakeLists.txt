@@ -40,6 +40,8 @@ add_library(cs_core STATIC
   passes/specular.cpp
   passes/specular_lut.cpp
   passes/specular_probe.cpp
+  passes/subsurface_probe.cpp
+  passes/particle_probe.cpp
   passes/subsurface.cpp
   passes/upscale.cpp
   passes/fail_args.cpp

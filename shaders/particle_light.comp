@@ -28,6 +28,7 @@ layout(set = 0, binding = 2) uniform sampler3D tex_sh;
 layout(set = 0, binding = 3) uniform sampler3D tex_occlusion;
 layout(set = 0, binding = 4) readonly buffer Particles { GpuParticle particles[]; };
 layout(set = 0, binding = 5) writeonly buffer VertexLight { GpuParticleVertexLight vertex_light[]; };
+layout(set = 0, binding = 8) writeonly buffer Probe { GpuParticleProbe probe; };
 layout(push_constant) uniform Push { ParticlePush push; };
 #define PARTICLE_VOLUME_BINDING 6
 #include "shared/particle_volume.glsl"
@@ -115,5 +116,11 @@ void main() {
     GpuParticleVertexLight out_light;
     out_light.radiance = vec4(p.albedo_opacity.rgb * (max(scattered, vec3(0.0)) + e_sun * hg), 0.0);
     out_light.irradiance = vec4(SHV_PI * SH_Y0 * c0 + 0.25 * e_sun, sun_vis);
+    if (int(particle) == push.probe.x) {  // the SH lobe view's particle
+        probe.vertices[corner].sh_r = vec4(c0.r, c1.r, c2.r, c3.r);
+        probe.vertices[corner].sh_g = vec4(c0.g, c1.g, c2.g, c3.g);
+        probe.vertices[corner].sh_b = vec4(c0.b, c1.b, c2.b, c3.b);
+        if (corner == 0u) probe.header = uvec4(particle, uint(push.probe.y), 0u, 0u);
+    }
     vertex_light[id] = out_light;
 }

@@ -24,6 +24,10 @@
 // A look, not energy conserving: the front's diffuse is not reduced by what passes through
 // (docs/pipeline-decisions.md, "Subsurface"). Pixels with translucency 0 write exactly 0, so
 // the combine's sum is bit for bit the image without the pass.
+//
+// The probe pixel (push.probe.xy, the GUI's pick) also writes its march, sample by sample, into
+// the probe buffer (GpuSubsurfaceProbe): the SH lobe view's back-light samples. Every other
+// pixel pays one compare.
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
@@ -37,6 +41,7 @@ layout(set = 0, binding = 4) uniform sampler2D gbuffer_material;  // a: transluc
 layout(set = 0, binding = 5) uniform sampler2D ssdo_thickness;    // r: metres, at the SSDO's resolution
 layout(set = 0, binding = 6) uniform sampler3D tex_sh;
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D out_subsurface;
+layout(set = 0, binding = 8) writeonly buffer Probe { GpuSubsurfaceProbe probe; };
 layout(push_constant) uniform Push { SubsurfacePush push; };
 
 #include "shared/cascade.glsl"
@@ -57,8 +62,10 @@ void main() {
     if (any(greaterThanEqual(uvec2(pixel), push.size.xy))) return;
     vec4 normal = texelFetch(gbuffer_normal, pixel, 0);
     float translucency = texelFetch(gbuffer_material, pixel, 0).a;
+    bool record = all(equal(pixel, push.probe.xy));
     if (normal.w == 0.0 || translucency <= 0.0) {
         imageStore(out_subsurface, pixel, vec4(0.0));
+        if (record) probe.header = uvec4(0u, uint(push.probe.z), 0u, 0u);
         return;
     }
     vec3 p = reconstruct_world_position(pixel, vec2(push.size.xy), texelFetch(gbuffer_depth, pixel, 0).r,
@@ -72,16 +79,36 @@ void main() {
     float v0 = level_voxel(0);
     vec3 gathered = vec3(0.0);
     float covered = 0.0;
-    for (int k = 0; k < steps; ++k) {
+    int recorded = 0;
+    for (int k = 0; k < min(steps, SUBSURFACE_PROBE_SAMPLES); ++k) {
         float t = thickness * float(k + 1) / float(steps);
         vec3 q = p + d * t;
-        int l = level_for_footprint(q, v0 * CONE_FOOTPRINT_IN_VOXELS + push.params.z * t, 0);
+        float footprint = v0 * CONE_FOOTPRINT_IN_VOXELS + push.params.z * t;
+        int l = level_for_footprint(q, footprint, 0);
         if (l < 0) break;  // out of the top cascade
-        vec4 seen = sh_cascade_seen(sh_sample(l, q), -d);  // what leaves towards +d, the far side
+        ShVoxel sh = sh_sample(l, q);
+        vec4 seen = sh_cascade_seen(sh, -d);  // what leaves towards +d, the far side
         gathered += seen.rgb * seen.a;
         covered += seen.a;
+        if (record) {
+            probe.samples[k].point = vec4(q, t);
+            probe.samples[k].seen = seen;
+            probe.samples[k].info = vec4(float(l), footprint, 0.0, 0.0);
+            probe.samples[k].c0 = sh.c0;
+            probe.samples[k].c1 = sh.c1;
+            probe.samples[k].c2 = sh.c2;
+            probe.samples[k].c3 = sh.c3;
+            recorded = k + 1;
+        }
     }
     vec3 back = covered > 0.0 ? gathered / covered : vec3(0.0);
     vec3 through = translucency * push.params.y * transmittance * back;
     imageStore(out_subsurface, pixel, vec4(through, transmittance));
+    if (record) {
+        probe.header = uvec4(uint(recorded), uint(push.probe.z), 1u, 0u);
+        probe.origin = vec4(p, thickness);
+        probe.direction = vec4(d, transmittance);
+        probe.result = vec4(through, translucency);
+        probe.back = vec4(back, covered);
+    }
 }

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "shaders/shared/sh_visibility_cpp.h"
 
@@ -31,6 +32,7 @@ const std::array<double, 3> kCapColour = {1.0, 0.55, 0.1};  // the SSDO's visibi
 const std::array<double, 3> kNormalColour = {1.0, 0.2, 0.9};
 const std::array<double, 3> kPlaneColour = {0.75, 0.75, 0.8};
 const std::array<double, 3> kBelowHorizon = {0.35, 0.35, 0.4};
+const std::array<double, 3> kMarchColour = {0.95, 0.2, 0.95};  // the distance view's march
 
 // A cone wholly below the horizon has weight 0 (the passes skip it, the trace does not run it).
 bool below_horizon(const glm::vec3& axis, const glm::vec3& normal, float cos_cone) {
@@ -39,7 +41,9 @@ bool below_horizon(const glm::vec3& axis, const glm::vec3& normal, float cos_con
 
 }  // namespace
 
-vtkSmartPointer<vtkPolyData> make_sh_lobe(const glm::vec4& sh, const glm::vec3& centre, float scale, int theta, int phi) {
+vtkSmartPointer<vtkPolyData> make_direction_lobe(const std::function<float(const glm::vec3&)>& value_of,
+                                                 const glm::vec3& centre, float scale, int theta, int phi,
+                                                 float colour_max) {
     vtkNew<vtkSphereSource> sphere;
     sphere->SetRadius(1.0);
     sphere->SetThetaResolution(theta);
@@ -60,18 +64,80 @@ vtkSmartPointer<vtkPolyData> make_sh_lobe(const glm::vec4& sh, const glm::vec3& 
         double p[3];
         points->GetPoint(i, p);
         const glm::vec3 d = glm::normalize(glm::vec3(float(p[0]), float(p[1]), float(p[2])));
-        const float v = shv::sh2_eval(sh, d);
+        const float v = value_of(d);
         const glm::vec3 q = centre + d * (scale * std::max(v, 0.0f));
         points->SetPoint(i, q.x, q.y, q.z);
         direction->InsertNextTuple3(d.x, d.y, d.z);
         value->InsertNextValue(v);
-        const std::array<double, 3> rgb = ramp_colour(kViridis, v);
+        const std::array<double, 3> rgb = ramp_colour(kViridis, v / colour_max);
         colour->InsertNextTuple3(rgb[0] * 255.0 + 0.5, rgb[1] * 255.0 + 0.5, rgb[2] * 255.0 + 0.5);
     }
     lobe->GetPointData()->AddArray(direction);
     lobe->GetPointData()->AddArray(value);
     lobe->GetPointData()->SetScalars(colour);
     return lobe;
+}
+
+vtkSmartPointer<vtkPolyData> make_sh_lobe(const glm::vec4& sh, const glm::vec3& centre, float scale, int theta, int phi) {
+    return make_direction_lobe([&](const glm::vec3& d) { return shv::sh2_eval(sh, d); }, centre, scale, theta, phi);
+}
+
+namespace {
+
+vtkSmartPointer<vtkPolyData> append_all(vtkAppendPolyData* all, int count) {
+    if (count == 0) return vtkSmartPointer<vtkPolyData>::New();
+    all->Update();
+    auto out = vtkSmartPointer<vtkPolyData>::New();
+    out->DeepCopy(all->GetOutput());
+    return out;
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkPolyData> make_particle_lobes(const ParticlePick& pick, float* reference) {
+    float e_ref = 0.0f;
+    std::array<glm::vec4, PARTICLE_VERTICES> sh;
+    for (int i = 0; i < PARTICLE_VERTICES; ++i) {
+        sh[size_t(i)] = sh_luminance(pick.vertices[size_t(i)].sh);
+        e_ref = std::max(e_ref, shv::SHV_PI * shv::SH_Y0 * sh[size_t(i)].x);
+    }
+    if (reference) *reference = e_ref;
+    const float gap = 2.0f * pick.half_size / float(PARTICLE_GRID - 1);
+    const float scale = kParticleLobeScale * gap;
+    vtkNew<vtkAppendPolyData> all;
+    for (int i = 0; i < PARTICLE_VERTICES; ++i) {
+        const glm::vec4 c = sh[size_t(i)];
+        all->AddInputData(make_direction_lobe(
+            [&](const glm::vec3& n) { return e_ref > 0.0f ? shv::sh2_irradiance(c, n) / e_ref : 0.0f; },
+            pick.vertices[size_t(i)].position, scale, 20, 14, kRelativeLobeColourMax));
+    }
+    return append_all(all, PARTICLE_VERTICES);
+}
+
+vtkSmartPointer<vtkPolyData> make_subsurface_lobes(const SubsurfaceTrace& trace, int* drawn) {
+    float p_ref = 0.0f;
+    std::vector<glm::vec4> lum;
+    for (const SubsurfaceSample& s : trace.samples) {
+        std::array<glm::vec4, 3> channels;  // per channel, the four coefficients
+        for (int k = 0; k < 4; ++k)
+            for (int ch = 0; ch < 3; ++ch) channels[size_t(ch)][k] = s.sh[k][ch];
+        const glm::vec4 c = sh_luminance(channels);
+        lum.push_back(c);
+        if (s.coverage > 0.0f) p_ref = std::max(p_ref, shv::SH_Y0 * c.x);
+    }
+    const float gap = trace.samples.empty() ? 1.0f : trace.thickness_m / float(trace.samples.size());
+    const float scale = kSubsurfaceLobeScale * gap;
+    vtkNew<vtkAppendPolyData> all;
+    int count = 0;
+    for (size_t i = 0; i < trace.samples.size(); ++i) {
+        if (trace.samples[i].coverage <= 0.0f || p_ref <= 0.0f) continue;
+        const glm::vec4 c = lum[i];
+        all->AddInputData(make_direction_lobe([&](const glm::vec3& w) { return shv::sh2_eval(c, w) / p_ref; },
+                                              trace.samples[i].point, scale, 20, 14, kRelativeLobeColourMax));
+        ++count;
+    }
+    if (drawn) *drawn = count;
+    return append_all(all, count);
 }
 
 vtkSmartPointer<vtkPolyData> make_grid_lobes(const DynamicVisibilityGrid& grid, int stride, int* drawn) {
@@ -88,11 +154,7 @@ vtkSmartPointer<vtkPolyData> make_grid_lobes(const DynamicVisibilityGrid& grid, 
                 ++count;
             }
     if (drawn) *drawn = count;
-    if (count == 0) return vtkSmartPointer<vtkPolyData>::New();
-    all->Update();
-    auto out = vtkSmartPointer<vtkPolyData>::New();
-    out->DeepCopy(all->GetOutput());
-    return out;
+    return append_all(all, count);
 }
 
 ShLobeView::ShLobeView() = default;
@@ -113,8 +175,48 @@ void ShLobeView::set_object(const DynamicVisibilityGrid* grid, const glm::vec3& 
     if (mode_ == Mode::Object) reset_camera();
 }
 
+const char* ShLobeView::mode_name(Mode m) {
+    switch (m) {
+        case Mode::Pixel: return "pixel";
+        case Mode::Object: return "object";
+        case Mode::Particle: return "particle";
+        case Mode::Subsurface: return "subsurface";
+    }
+    return "pixel";
+}
+
+bool ShLobeView::mode_available(Mode m) const {
+    switch (m) {
+        case Mode::Pixel: return true;
+        case Mode::Object: return has_grid_;
+        case Mode::Particle: return has_particle();
+        case Mode::Subsurface: return has_subsurface();
+    }
+    return false;
+}
+
+void ShLobeView::set_particle(const std::optional<ParticlePick>& particle, const std::string& note) {
+    particle_ = particle;
+    particle_note_ = note;
+    if (mode_ == Mode::Particle) {
+        if (!has_particle()) mode_ = Mode::Pixel;
+        rebuild();
+        reset_camera();
+    }
+}
+
+void ShLobeView::set_subsurface(const std::optional<SubsurfaceTrace>& trace, const std::string& note) {
+    subsurface_ = trace;
+    subsurface_note_ = note;
+    if (mode_ == Mode::Subsurface) {
+        if (!has_subsurface()) mode_ = Mode::Pixel;
+        rebuild();
+        reset_camera();
+    }
+}
+
 void ShLobeView::set_mode(Mode mode) {
-    if (mode == Mode::Object && !has_grid_) mode = Mode::Pixel;
+    if (!mode_available(mode)) mode = Mode::Pixel;
     if (mode == mode_) return;
     mode_ = mode;
     rebuild();
@@ -134,6 +236,30 @@ void ShLobeView::reset_camera() {
             corners.push_back({c & 1 ? grid_.box.max.x : grid_.box.min.x, c & 2 ? grid_.box.max.y : grid_.box.min.y,
                                c & 4 ? grid_.box.max.z : grid_.box.min.z});
         frame_points(corners, glm::vec3(0.9f, 0.7f, 1.3f), glm::vec3(0, 1, 0), 0.03f);
+        return;
+    }
+    if (mode_ == Mode::Particle && particle_) {
+        // Facing the billboard, from a little above and to the right, so the lobes' depth shows.
+        const ParticlePick& p = *particle_;
+        const glm::vec3 towards_eye = glm::cross(p.right, p.up);
+        std::vector<glm::vec3> points;
+        const float reach = p.half_size * (1.0f + kParticleLobeScale * 2.0f);
+        for (int c = 0; c < 4; ++c)
+            points.push_back(p.centre + (c & 1 ? reach : -reach) * p.right + (c & 2 ? reach : -reach) * p.up);
+        frame_points(points, towards_eye * 0.9f + p.right * 0.3f + p.up * 0.35f, p.up, 0.04f);
+        return;
+    }
+    if (mode_ == Mode::Subsurface && has_subsurface()) {
+        // From the side of the march, a little towards the eye: the ray runs across the image.
+        const SubsurfaceTrace& t = *subsurface_;
+        glm::vec3 side = glm::cross(t.direction, glm::vec3(0, 1, 0));
+        if (glm::length(side) < 0.1f) side = glm::cross(t.direction, glm::vec3(1, 0, 0));
+        side = glm::normalize(side);
+        const glm::vec3 up = glm::normalize(glm::cross(side, t.direction));
+        const float reach = std::max(t.thickness_m, 1e-3f) * (1.0f + kSubsurfaceLobeScale);
+        std::vector<glm::vec3> points = {t.origin - t.direction * (0.15f * reach), t.origin + t.direction * reach,
+                                         t.origin + up * (0.3f * reach), t.origin - up * (0.3f * reach)};
+        frame_points(points, side - t.direction * 0.35f + up * 0.25f, up, 0.05f);
         return;
     }
     if (!pixel_.hit) return;
@@ -156,6 +282,38 @@ ViewLegend ShLobeView::legend() const {
         l.note = "every " + std::to_string(stride_) + " texels of " + std::to_string(grid_.resolution) + " per axis: " +
                  std::to_string(drawn_glyphs_) + " lobes of mesh '" + grid_.mesh_name +
                  "'; an open sphere's lobe is 0.3 of the gap between lobes; texels inside the mesh (V = 0) draw nothing";
+        return l;
+    }
+    if (mode_ == Mode::Particle && particle_) {
+        const ParticlePick& p = *particle_;
+        const ParticleVertexProbe& v = p.vertices[size_t(p.hit.vertex)];
+        char note[320];
+        std::snprintf(note, sizeof note,
+                      "particle %d, vertex %d of %d (ringed): isotropic irradiance (%.3g, %.3g, %.3g) W/m^2, sun "
+                      "visibility %.2f; each lobe E(n) / %.3g W/m^2 (the billboard's brightest isotropic); opacity %.2f",
+                      p.hit.index, p.hit.vertex, PARTICLE_VERTICES, v.irradiance.r, v.irradiance.g, v.irradiance.b,
+                      v.sun_visibility, particle_reference_, p.opacity);
+        l.ramp_max = kRelativeLobeColourMax;
+        l.ramp_label = "SH irradiance E(n) of a surface facing n at each billboard vertex (sun excepted), relative";
+        l.entries.push_back({"billboard (camera-facing puff)", {0.8, 0.8, 0.8}});
+        l.entries.push_back({"the picked vertex", kNormalColour});
+        l.note = note;
+        return l;
+    }
+    if (mode_ == Mode::Subsurface && has_subsurface()) {
+        const SubsurfaceTrace& t = *subsurface_;
+        char note[320];
+        std::snprintf(note, sizeof note,
+                      "%zu samples through %.3f m (%d show light to the far side): back light (%.3g, %.3g, %.3g), "
+                      "exp(-thickness / mfp) %.2f, translucency %.2f, adds (%.3g, %.3g, %.3g)",
+                      t.samples.size(), t.thickness_m, drawn_glyphs_, t.back.r, t.back.g, t.back.b, t.transmittance,
+                      t.translucency, t.result.r, t.result.g, t.result.b);
+        l.ramp_max = kRelativeLobeColourMax;
+        l.ramp_label = "light the voxels at each sample send out, by direction (luminance, relative)";
+        l.entries.push_back({"the view ray through the object", kMarchColour});
+        l.entries.push_back({"the visible surface", kNormalColour});
+        l.entries.push_back({"sample that shows nothing to the far side", kBelowHorizon});
+        l.note = note;
         return l;
     }
     l.ramp_label = "visibility: cones by the occlusion array, lobe by SH(direction)";
@@ -219,6 +377,14 @@ void ShLobeView::rebuild() {
             add_poly(nullptr, marker->GetOutputPort(), kNormalColour, 1.0, false);
         }
         ren->ResetCameraClippingRange();
+        return;
+    }
+    if (mode_ == Mode::Particle && particle_) {
+        rebuild_particle();
+        return;
+    }
+    if (mode_ == Mode::Subsurface && has_subsurface()) {
+        rebuild_subsurface();
         return;
     }
     if (!pixel_.hit) return;
@@ -295,6 +461,73 @@ void ShLobeView::rebuild() {
             translucent.triangle(at(r, k), at(r + 1, k + 1), at(r, k + 1), kPlaneColour, 0.3);
         }
     actors_.push_back(add_depth_sorted(translucent.poly()));
+    ren->ResetCameraClippingRange();
+}
+
+void ShLobeView::rebuild_particle() {
+    vtkRenderer* ren = renderer();
+    const ParticlePick& p = *particle_;
+    lobe_actor_ = make_actor(make_particle_lobes(p, &particle_reference_), nullptr, {1, 1, 1}, 1.0, true);
+    ren->AddActor(lobe_actor_);
+    actors_.push_back(lobe_actor_);
+    drawn_glyphs_ = PARTICLE_VERTICES;
+    vtkNew<vtkRegularPolygonSource> rim;  // the puff's edge
+    rim->SetNumberOfSides(48);
+    rim->GeneratePolygonOff();
+    rim->SetCenter(p.centre.x, p.centre.y, p.centre.z);
+    const glm::vec3 n = glm::cross(p.right, p.up);
+    rim->SetNormal(n.x, n.y, n.z);
+    rim->SetRadius(p.half_size);
+    vtkSmartPointer<vtkActor> rim_actor = make_actor(nullptr, rim->GetOutputPort(), {0.8, 0.8, 0.8}, 1.0, false);
+    rim_actor->GetProperty()->LightingOff();
+    ren->AddActor(rim_actor);
+    actors_.push_back(rim_actor);
+    vtkNew<vtkRegularPolygonSource> ring;  // around the picked vertex
+    ring->SetNumberOfSides(32);
+    ring->GeneratePolygonOff();
+    const glm::vec3 v = p.vertices[size_t(p.hit.vertex)].position;
+    ring->SetCenter(v.x, v.y, v.z);
+    ring->SetNormal(n.x, n.y, n.z);
+    ring->SetRadius(p.half_size * (kParticleLobeScale + 0.1f) * 2.0f / float(PARTICLE_GRID - 1));
+    vtkSmartPointer<vtkActor> ring_actor = make_actor(nullptr, ring->GetOutputPort(), kNormalColour, 1.0, false);
+    ring_actor->GetProperty()->SetLineWidth(3.0f);
+    ring_actor->GetProperty()->LightingOff();
+    ren->AddActor(ring_actor);
+    actors_.push_back(ring_actor);
+    ren->ResetCameraClippingRange();
+}
+
+void ShLobeView::rebuild_subsurface() {
+    vtkRenderer* ren = renderer();
+    const SubsurfaceTrace& t = *subsurface_;
+    lobe_actor_ = make_actor(make_subsurface_lobes(t, &drawn_glyphs_), nullptr, {1, 1, 1}, 1.0, true);
+    ren->AddActor(lobe_actor_);
+    actors_.push_back(lobe_actor_);
+    const auto add = [&](vtkAlgorithmOutput* port, const std::array<double, 3>& rgb) {
+        vtkSmartPointer<vtkActor> actor = make_actor(nullptr, port, rgb, 1.0, false);
+        ren->AddActor(actor);
+        actors_.push_back(actor);
+        return actor;
+    };
+    vtkNew<vtkLineSource> ray;  // from a little in front of the surface to the back face
+    const glm::vec3 a = t.origin - t.direction * (0.1f * t.thickness_m), b = t.origin + t.direction * t.thickness_m;
+    ray->SetPoint1(a.x, a.y, a.z);
+    ray->SetPoint2(b.x, b.y, b.z);
+    vtkActor* ray_actor = add(ray->GetOutputPort(), kMarchColour);
+    ray_actor->GetProperty()->SetLineWidth(3.0f);
+    ray_actor->GetProperty()->LightingOff();
+    const float gap = t.samples.empty() ? t.thickness_m : t.thickness_m / float(t.samples.size());
+    vtkNew<vtkSphereSource> surface;
+    surface->SetCenter(t.origin.x, t.origin.y, t.origin.z);
+    surface->SetRadius(0.08 * gap);
+    add(surface->GetOutputPort(), kNormalColour);
+    for (const SubsurfaceSample& s : t.samples) {
+        if (s.coverage > 0.0f) continue;
+        vtkNew<vtkSphereSource> dot;
+        dot->SetCenter(s.point.x, s.point.y, s.point.z);
+        dot->SetRadius(0.06 * gap);
+        add(dot->GetOutputPort(), kBelowHorizon);
+    }
     ren->ResetCameraClippingRange();
 }
 

@@ -14,7 +14,17 @@
 // same deformed sphere at the texel's centre, so an occluder shows as shrunken lobes leaning
 // away from it (interior texels, V = 0, draw nothing). vtkGlyph3D copies one source; lobes
 // differ per texel, so they are appended into one polydata instead.
-// Input: core's PixelOcclusion (core/passes/occlusion_factors.h) and DynamicVisibilityGrid.
+// Or, in the particle mode (P22), the picked particle's billboard in world space: at each of its
+// PARTICLE_GRID^2 vertices the irradiance lobe E(n) that particle-light's L1 SH of the incoming
+// radiance gives a surface of normal n there (sh2_irradiance), radius relative to the billboard's
+// brightest isotropic irradiance, so a uniform sky draws equal spheres; the picked vertex ringed.
+// Or, in the subsurface mode (P23), the picked pixel's back-light march in world space: the view
+// ray through the object from the visible surface to the back face the thickness places, and at
+// each sample the lobe of the light the voxels there send out (the SH the pass read, luminance,
+// relative to the samples' largest mean); samples that show nothing to the far side (coverage 0,
+// adding nothing to the pixel) drawn as grey dots.
+// Input: core's PixelOcclusion (core/passes/occlusion_factors.h), DynamicVisibilityGrid,
+// ParticlePick (core/passes/particle_probe.h) and SubsurfaceTrace (core/passes/subsurface_probe.h).
 #pragma once
 
 #include <vtkSmartPointer.h>
@@ -22,9 +32,14 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <string>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "core/passes/occlusion_factors.h"
+#include "core/passes/particle_probe.h"
+#include "core/passes/subsurface_probe.h"
 #include "views/view.h"
 
 class vtkActor;
@@ -38,6 +53,26 @@ namespace cs {
 // components), "value" (SH(d), signed), and RGB scalars "colour" (viridis of the value, 0..1).
 vtkSmartPointer<vtkPolyData> make_sh_lobe(const glm::vec4& sh, const glm::vec3& centre, float scale, int theta = 32,
                                           int phi = 24);
+// The same for any function of direction (make_sh_lobe is value = SH(d)), coloured by value /
+// colour_max.
+vtkSmartPointer<vtkPolyData> make_direction_lobe(const std::function<float(const glm::vec3&)>& value,
+                                                 const glm::vec3& centre, float scale, int theta, int phi,
+                                                 float colour_max = 1.0f);
+// The particle and subsurface modes' colour range, 0 .. kRelativeLobeColourMax of the reference:
+// an even light (1) is mid-ramp, so both a brighter and a darker side show.
+inline constexpr float kRelativeLobeColourMax = 2.0f;
+
+// The particle mode's lobes: one per vertex of the picked billboard, r(n) = scale E(n) / E_ref
+// with E(n) = sh2_irradiance of the vertex's luminance SH, E_ref the largest isotropic irradiance
+// pi Y0 c0 over the vertices, scale kParticleLobeScale of the gap between vertices.
+inline constexpr float kParticleLobeScale = 0.4f;
+vtkSmartPointer<vtkPolyData> make_particle_lobes(const ParticlePick& pick, float* reference = nullptr);
+// The subsurface mode's lobes: one per sample that shows something to the far side (coverage >
+// 0), r(w) = scale lum(P(w)) / P_ref, P the SH read there (rgb premultiplied), P_ref the
+// largest mean luminance Y0 lum(c0) over those samples, scale kSubsurfaceLobeScale of the gap
+// between samples. `drawn`: the lobes drawn.
+inline constexpr float kSubsurfaceLobeScale = 0.4f;
+vtkSmartPointer<vtkPolyData> make_subsurface_lobes(const SubsurfaceTrace& trace, int* drawn = nullptr);
 
 // The baked grid's lobes (see the top), in object space: every `stride`-th texel from stride / 2
 // along each axis, each lobe scaled so an open sphere's (SH = 1 everywhere) is kGridLobeScale of
@@ -59,12 +94,23 @@ public:
     // and the sample point in its object space (drawn as a marker when inside the grid).
     void set_object(const DynamicVisibilityGrid* grid, const glm::vec3& point_in_object);
     bool has_object() const { return has_grid_; }
-    enum class Mode { Pixel, Object };
+    // The pick's particle and back-light march (nullopt: none; `note` says why).
+    void set_particle(const std::optional<ParticlePick>& particle, const std::string& note);
+    void set_subsurface(const std::optional<SubsurfaceTrace>& trace, const std::string& note);
+    bool has_particle() const { return particle_.has_value(); }
+    bool has_subsurface() const { return subsurface_ && subsurface_->marched; }
+    const std::optional<ParticlePick>& particle() const { return particle_; }
+    const std::optional<SubsurfaceTrace>& subsurface() const { return subsurface_; }
+    const std::string& particle_note() const { return particle_note_; }
+    const std::string& subsurface_note() const { return subsurface_note_; }
+    enum class Mode { Pixel, Object, Particle, Subsurface };
+    static const char* mode_name(Mode m);  // "pixel", "object", "particle", "subsurface"
     void set_mode(Mode mode);
     Mode mode() const { return mode_; }
     void set_stride(int stride);  // object mode: every stride-th texel (1..8)
     int stride() const { return stride_; }
-    int drawn_glyphs() const { return drawn_glyphs_; }
+    int drawn_glyphs() const { return drawn_glyphs_; }  // object: texels; particle: vertices; subsurface: samples shown
+    float particle_reference() const { return particle_reference_; }  // particle mode: E_ref, W/m^2
 
     void reset_camera() override;
     ViewLegend legend() const override;
@@ -91,7 +137,13 @@ public:
 
 private:
     void rebuild();
+    bool mode_available(Mode m) const;
+    void rebuild_particle();
+    void rebuild_subsurface();
     PixelOcclusion pixel_;
+    std::optional<ParticlePick> particle_;
+    std::optional<SubsurfaceTrace> subsurface_;
+    std::string particle_note_, subsurface_note_;
     DynamicVisibilityGrid grid_;
     bool has_grid_ = false;
     glm::vec3 point_in_object_{0.0f};
@@ -99,6 +151,7 @@ private:
     int stride_ = 3;
     int drawn_glyphs_ = 0;
     float cap_half_angle_ = 0.0f;
+    float particle_reference_ = 0.0f;  // the particle mode's E_ref (W/m^2)
     std::vector<LobeCone> cones_;
     std::vector<vtkSmartPointer<vtkProp>> actors_;
     vtkSmartPointer<vtkActor> lobe_actor_;

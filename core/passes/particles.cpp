@@ -2,6 +2,8 @@
 #include "core/passes/particles.h"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <numeric>
 
 #include "core/cascades/cascades.h"
@@ -77,6 +79,11 @@ Particles::Particles(Context& ctx, const ParamRegistry& params, const Scene& sce
                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryKind::Upload);
     vertex_light_ = Buffer(ctx, "particle-vertex-light", VkDeviceSize(cap) * PARTICLE_VERTICES * sizeof(gpu::GpuParticleVertexLight),
                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryKind::DeviceLocal);
+    probe_ = Buffer(ctx, "particle-probe", sizeof(gpu::GpuParticleProbe),
+                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                    MemoryKind::DeviceLocal);
+    const std::vector<std::byte> zeros(sizeof(gpu::GpuParticleProbe));  // serial 0: no frame wrote it
+    probe_.upload(zeros.data(), zeros.size());
     if (scene.particles.empty()) capacity_ = 0;
     nearest_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     linear_ = create_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
@@ -89,6 +96,19 @@ Particles::Particles(Context& ctx, const ParamRegistry& params, const Scene& sce
 }
 
 Particles::~Particles() = default;
+
+std::optional<ParticlePick> Particles::read_probe() {
+    if (!probe_ray_ || !probe_recorded_ || !probe_hit_) return std::nullopt;
+    const std::vector<std::byte> probe_bytes = probe_.read_back();
+    gpu::GpuParticleProbe probe;
+    std::memcpy(&probe, probe_bytes.data(), sizeof probe);
+    if (probe.header.y != serial_ || probe.header.x != uint32_t(probe_hit_->index)) return std::nullopt;
+    const std::vector<std::byte> bytes = vertex_light_.read_back();
+    const size_t first = size_t(probe_hit_->index) * PARTICLE_VERTICES;
+    std::array<gpu::GpuParticleVertexLight, PARTICLE_VERTICES> lights;
+    std::memcpy(lights.data(), bytes.data() + first * sizeof(gpu::GpuParticleVertexLight), sizeof lights);
+    return particle_pick_from(*probe_hit_, uploaded_[size_t(probe_hit_->index)], probe_ray_->view, lights.data(), probe);
+}
 
 void Particles::prepare_frame(uint32_t slot, double t, const glm::vec3& eye, const ParticleSettings& settings) {
     settings_ = settings;
@@ -110,6 +130,9 @@ void Particles::prepare_frame(uint32_t slot, double t, const glm::vec3& eye, con
         count_ = uint32_t(uploaded_.size());
     }
     hash_ = particle_hash(uploaded_);
+    probe_hit_.reset();
+    if (probe_ray_)
+        probe_hit_ = pick_particle(uploaded_, probe_ray_->view, probe_ray_->eye, probe_ray_->direction, probe_ray_->scene_t);
     if (count_ > 0) {
         std::memcpy(static_cast<gpu::GpuParticle*>(particles_.mapped()) + first_, uploaded_.data(),
                     uploaded_.size() * sizeof(gpu::GpuParticle));
@@ -159,8 +182,9 @@ void Particles::add_draw_passes(PassGraph& graph, Cascades& cascades, GBuffer& g
         .sampled_image(2, t.sh, linear_)
         .sampled_image(3, t.occlusion, linear_)
         .storage_buffer(4, particles_, BufferAccess::StorageRead)
-        .storage_buffer(5, vertex_light_, BufferAccess::StorageWrite);
-    volume_.bind(light_bindings_, 6);
+        .storage_buffer(5, vertex_light_, BufferAccess::StorageWrite)
+        .storage_buffer(8, probe_, BufferAccess::StorageWrite);
+    volume_.bind(light_bindings_, 6);  // 6 and 7
     light_pipeline_ = create_pass_pipeline(ctx_, "particle-light", "particle_light.comp", light_bindings_,
                                            sizeof(gpu::ParticlePush));
     draw_bindings_.uniform(0, frame_constants.slots)
@@ -174,17 +198,24 @@ void Particles::add_draw_passes(PassGraph& graph, Cascades& cascades, GBuffer& g
         gpu::ParticlePush p{};
         p.size = glm::uvec4(w, h, count_, first_);
         p.phase = glm::vec4(settings_.phase_g, float(settings_.view), 0.0f, 0.0f);
+        p.probe = glm::ivec4(probe_hit_ ? probe_hit_->index : -1, int(serial_), 0, 0);
         return p;
     };
     PassDesc light{"particle-light", BudgetGroup::UpscaleCombine, "P22", PassKind::Compute, light_bindings_};
     light.record = [this, push](PassContext& pc) {
+        ++serial_;
+        probe_recorded_ = probe_hit_.has_value();
         const gpu::ParticlePush p = push(0, 0);
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, light_pipeline_.pipeline);
         pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, light_pipeline_.layout.layout);
         vkCmdPushConstants(pc.cmd, light_pipeline_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
         vkCmdDispatch(pc.cmd, group_count(count_ * PARTICLE_VERTICES, 64), 1, 1);
     };
-    light.enabled = [this, enabled] { return active() && enabled(); };
+    light.enabled = [this, enabled] {
+        const bool on = active() && enabled();
+        if (!on) probe_recorded_ = false;  // this frame writes no probe
+        return on;
+    };
     graph.add_pass(std::move(light));
 
     PassDesc draw{"particles", BudgetGroup::UpscaleCombine, "P22", PassKind::Compute, draw_bindings_};

@@ -15,7 +15,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "core/graph/pass_graph.h"
+#include "core/passes/particle_probe.h"
 #include "core/render/frame_resources.h"
 #include "core/render/particle_volume.h"
 #include "core/scene/scene.h"
@@ -66,6 +69,12 @@ public:
     uint32_t capacity() const { return capacity_; }
     // Per-vertex light of the last frame (count() * PARTICLE_VERTICES GpuParticleVertexLight).
     Buffer& vertex_light() { return vertex_light_; }
+    // The probe (the SH lobe view's particle): from the next frame on, the billboard that frame
+    // draws in front along `ray` (pick_particle) records its vertices' SH (nullopt: none).
+    // read_probe, after that frame has finished, gives the billboard and its lit vertices, or
+    // nullopt when the ray met no particle in it (or no frame since set_probe drew particles).
+    void set_probe(std::optional<ParticleRay> ray) { probe_ray_ = ray; }
+    std::optional<ParticlePick> read_probe();
 
 private:
     bool active() const { return settings_.enabled && count_ > 0; }
@@ -79,6 +88,11 @@ private:
     ParticleVolume volume_;
     Buffer particles_;     // host-visible, kFramesInFlight * capacity GpuParticle (slot s from s * capacity)
     Buffer vertex_light_;  // device, capacity * PARTICLE_VERTICES GpuParticleVertexLight
+    Buffer probe_;         // GpuParticleProbe
+    std::optional<ParticleRay> probe_ray_;
+    std::optional<ParticleHit> probe_hit_;  // this frame's, when the ray meets a particle
+    uint32_t serial_ = 0;
+    bool probe_recorded_ = false;
     uint32_t count_ = 0, first_ = 0;
     std::vector<gpu::GpuParticle> uploaded_;
     std::string hash_;

@@ -3,6 +3,9 @@
 // the SSDO's screen-space thickness.
 #include "core/passes/subsurface.h"
 
+#include <cstring>
+#include <vector>
+
 #include "core/cascades/cascades.h"
 #include "core/params.h"
 #include "core/passes/screen_occlusion.h"
@@ -60,6 +63,11 @@ SubsurfacePass::SubsurfacePass(Context& ctx, const ParamRegistry& params, const 
     : occlusion_(occlusion), translucent_scene_(scene_is_translucent(scene)), settings_(SubsurfaceSettings::read(params)) {
     radiance_ = create_image_2d(ctx, "subsurface-radiance", VK_FORMAT_R16G16B16A16_SFLOAT, gbuffer.depth.desc().width,
                                 gbuffer.depth.desc().height, VK_IMAGE_USAGE_STORAGE_BIT);
+    probe_ = Buffer(ctx, "subsurface-probe", sizeof(gpu::GpuSubsurfaceProbe),
+                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                    MemoryKind::DeviceLocal);
+    const std::vector<std::byte> zeros(sizeof(gpu::GpuSubsurfaceProbe));  // serial 0: no frame wrote it
+    probe_.upload(zeros.data(), zeros.size());
     nearest_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     linear_ = create_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     bindings_.uniform(0, frame_constants.slots)
@@ -69,7 +77,8 @@ SubsurfacePass::SubsurfacePass(Context& ctx, const ParamRegistry& params, const 
         .sampled_image(4, gbuffer.material, nearest_)
         .sampled_image(5, occlusion.thickness(), nearest_)
         .sampled_image(6, cascades.textures().sh, linear_)
-        .storage_image(7, radiance_, ImageAccess::StorageWrite);
+        .storage_image(7, radiance_, ImageAccess::StorageWrite)
+        .storage_buffer(8, probe_, BufferAccess::StorageWrite);
     pipeline_ = create_pass_pipeline(ctx, "subsurface", "subsurface.comp", bindings_, sizeof(gpu::SubsurfacePush));
 }
 
@@ -82,13 +91,31 @@ PassDesc SubsurfacePass::pass(std::function<bool()> enabled) {
         gpu::SubsurfacePush push;
         push.size = glm::uvec4(radiance_.desc().width, radiance_.desc().height, occlusion_.scale(), uint32_t(s.steps));
         push.params = glm::vec4(s.mfp_m, s.strength, s.spread, 0.0f);
+        ++serial_;
+        probe_recorded_ = probe_pixel_.has_value();
+        push.probe = probe_pixel_ ? glm::ivec4(glm::ivec2(*probe_pixel_), int(serial_), 0) : glm::ivec4(-1, -1, int(serial_), 0);
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.pipeline);
         pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.layout.layout);
         vkCmdPushConstants(pc.cmd, pipeline_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         vkCmdDispatch(pc.cmd, group_count(push.size.x, 8), group_count(push.size.y, 8), 1);
     };
-    desc.enabled = [this, enabled] { return runs() && enabled(); };
+    desc.enabled = [this, enabled] {
+        const bool on = runs() && enabled();
+        if (!on) probe_recorded_ = false;  // this frame writes no probe
+        return on;
+    };
     return desc;
+}
+
+void SubsurfacePass::set_probe(std::optional<glm::uvec2> pixel) { probe_pixel_ = pixel; }
+
+std::optional<SubsurfaceTrace> SubsurfacePass::read_probe() {
+    if (!probe_pixel_ || !probe_recorded_) return std::nullopt;
+    const std::vector<std::byte> bytes = probe_.read_back();
+    gpu::GpuSubsurfaceProbe probe;
+    std::memcpy(&probe, bytes.data(), sizeof probe);
+    if (probe.header.y != serial_) return std::nullopt;  // the pixel lies outside the image
+    return subsurface_trace_from(probe, *probe_pixel_);
 }
 
 }  // namespace cs

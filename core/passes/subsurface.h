@@ -5,9 +5,13 @@
 #pragma once
 
 #include <functional>
+#include <optional>
+
+#include <glm/glm.hpp>
 
 #include "core/graph/pass_graph.h"
 #include "core/render/frame_resources.h"
+#include "core/passes/subsurface_probe.h"
 #include "core/vk/pipeline.h"
 
 namespace cs {
@@ -48,11 +52,21 @@ public:
     // thickness's transmittance exp(-thickness / mfp) there (0 elsewhere).
     Image& radiance() { return radiance_; }
 
+    // The probe (the SH lobe view's back-light samples): from the next frame on, pixel (x, y)
+    // of the full-resolution image records its march (nullopt: none). read_probe, after that
+    // frame has finished, gives it, or nullopt when no frame since set_probe ran the pass.
+    void set_probe(std::optional<glm::uvec2> pixel);
+    std::optional<SubsurfaceTrace> read_probe();
+
 private:
     ScreenOcclusion& occlusion_;
     bool translucent_scene_;
     SubsurfaceSettings settings_;
     Image radiance_;
+    Buffer probe_;  // GpuSubsurfaceProbe
+    std::optional<glm::uvec2> probe_pixel_;
+    uint32_t serial_ = 0;
+    bool probe_recorded_ = false;
     UniqueHandle<VkSampler> nearest_, linear_;
     BindingTable bindings_;
     ComputePipeline pipeline_;

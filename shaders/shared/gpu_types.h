@@ -121,6 +121,28 @@ struct SubsurfacePush {
                    // texel of ssdo-thickness (1 or 2); w: subsurface.steps (samples along the view ray)
     vec4 params;   // x: subsurface.mfp (mean free path, m); y: subsurface.strength; z: subsurface.spread
                    // (footprint diameter per metre marched); w: unused
+    ivec4 probe;   // xy: the pixel whose march is recorded into the probe buffer (-1: none); z: the
+                   // frame's serial, written into the probe's header; w: unused
+};
+
+// The subsurface pass's probe (the SH lobe view's back-light samples): what the march read at
+// the probe pixel, sample by sample. SUBSURFACE_PROBE_SAMPLES is subsurface.steps' maximum.
+#define SUBSURFACE_PROBE_SAMPLES 32
+struct GpuSubsurfaceSample {
+    vec4 point;  // xyz: where the sample read the SH cascades (world, m); w: t along the view ray (m)
+    vec4 seen;   // what the voxels there send towards the far side (+d): rgb radiance of the shown
+                 // surfaces, a their coverage (0: they show nothing that way and add nothing)
+    vec4 info;   // x: the level read; y: the footprint diameter it was chosen for (m); zw: unused
+    vec4 c0, c1, c2, c3;  // the SH read there (ShVoxel, sh_cascade.glsl): per coefficient, premultiplied rgb and coverage
+};
+struct GpuSubsurfaceProbe {
+    uvec4 header;   // x: samples recorded; y: the serial of the frame that wrote it (SubsurfacePush.probe.z);
+                    // z: 1 when the pixel is translucent and marched (0: opaque or no geometry, nothing marched); w: unused
+    vec4 origin;    // xyz: the visible surface point the march starts from (world, m); w: the thickness (m)
+    vec4 direction; // xyz: the unit view direction marched (away from the eye); w: exp(-thickness / mfp)
+    vec4 result;    // rgb: what the pixel adds (the pass's output); a: its translucency
+    vec4 back;      // rgb: the coverage-weighted mean of the samples' radiance (L_back); a: the coverage summed
+    GpuSubsurfaceSample samples[SUBSURFACE_PROBE_SAMPLES];
 };
 
 CS_GPU_END
@@ -169,6 +191,8 @@ CS_GPU_ASSERT_SIZE(SpecularPush, 64);
 CS_GPU_ASSERT_SIZE(GpuMarchStep, 32);
 CS_GPU_ASSERT_SIZE(GpuMarchProbe, 64 + 32 * SPECULAR_PROBE_STEPS);
 CS_GPU_ASSERT_SIZE(CombinePush, 16);
-CS_GPU_ASSERT_SIZE(SubsurfacePush, 32);
+CS_GPU_ASSERT_SIZE(SubsurfacePush, 48);
+CS_GPU_ASSERT_SIZE(GpuSubsurfaceSample, 112);
+CS_GPU_ASSERT_SIZE(GpuSubsurfaceProbe, 80 + 112 * SUBSURFACE_PROBE_SAMPLES);
 
 #endif

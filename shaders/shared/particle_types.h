@@ -26,6 +26,17 @@ struct GpuParticleVertexLight {
                       // there (pi * SH_Y0 * c0, pi L under a uniform sky L), plus the sun's, shadowed; a: sun visibility
 };
 
+// particle-light's probe (the SH lobe view's particle): for the one particle push.probe.x names,
+// each vertex's incoming radiance (the sun's excepted) as L1 SH per colour channel, basis order
+// (Y00, y, z, x) of sh_visibility.glsl. One particle's worth, so the per-vertex buffer stays 32 B.
+struct GpuParticleProbeVertex {
+    vec4 sh_r, sh_g, sh_b;
+};
+struct GpuParticleProbe {
+    uvec4 header;  // x: the particle (index in the frame's sorted list); y: the serial of the frame that wrote it; zw: unused
+    GpuParticleProbeVertex vertices[PARTICLE_VERTICES];
+};
+
 // The dynamic occlusion volume of the particles (pass particle-volume, group cascade-update): a
 // cube of `resolution`^3 voxels holding the particles' extinction coefficient, read by the sun
 // cones of cascade-light and of the screen trace (particle_volume.glsl) and by particle-light.
@@ -42,14 +53,17 @@ struct ParticlePush {
     uvec4 size;   // particles: xy the image size; particle-volume: x the step (0 clear, 1 splat);
                   // all: z the particle count, w the frame slot's first particle in the buffer
     vec4 phase;   // x: Henyey-Greenstein g; y: view (0 final, 1 particles alone, 2 particle-lighting); zw: unused
+    ivec4 probe;  // particle-light: x the particle whose vertices' SH go into the probe buffer (-1: none);
+                  // y the frame's serial, written into the probe's header; zw: unused
 };
 
 CS_GPU_END
 
 CS_GPU_ASSERT_SIZE(GpuParticle, 32);
 CS_GPU_ASSERT_SIZE(GpuParticleVertexLight, 32);
+CS_GPU_ASSERT_SIZE(GpuParticleProbe, 16 + 48 * PARTICLE_VERTICES);
 CS_GPU_ASSERT_SIZE(ParticleVolumeConstants, 48);
-CS_GPU_ASSERT_SIZE(ParticlePush, 32);
+CS_GPU_ASSERT_SIZE(ParticlePush, 48);
 CS_GPU_ASSERT_OFFSET(GpuParticle, albedo_opacity, 16);
 
 #endif

@@ -22,6 +22,13 @@ vec4 sh2_basis(vec3 d) { return vec4(SH_Y0, SH_Y1 * d.y, SH_Y1 * d.z, SH_Y1 * d.
 
 float sh2_eval(vec4 sh, vec3 d) { return dot(sh, sh2_basis(d)); }
 
+// The irradiance a surface of unit normal n receives from a radiance of L1 coefficients `sh`:
+// the clamped cosine's zonal factors pi and 2 pi / 3 (Ramamoorthi and Hanrahan); pi L under a
+// uniform radiance L. (The SH lobe view's particle vertices, P22.)
+float sh2_irradiance(vec4 sh, vec3 n) {
+    return dot(sh, sh2_basis(n) * vec4(SHV_PI, 2.0f * SHV_PI / 3.0f, 2.0f * SHV_PI / 3.0f, 2.0f * SHV_PI / 3.0f));
+}
+
 // The indicator function of a cap projected onto the basis: its zonal coefficients
 // 2 pi Y0 (1 - c) and pi Y1 (1 - c^2), the linear one turned onto the cap's axis.
 vec4 sh2_cap(vec3 axis, float cos_half) {

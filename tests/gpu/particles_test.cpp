@@ -15,6 +15,7 @@
 #include "core/scene/particles.h"
 #include "core/snapshot.h"
 #include "gpu/gpu_test.h"
+#include "shaders/shared/sh_visibility_cpp.h"
 #include "gpu/test_scenes.h"
 
 namespace cs::test {
@@ -107,6 +108,69 @@ TEST_F(RendererTest, AnUnoccludedShProbeGivesPiTimesTheSkyRadiance) {
         }
     std::printf("%zu vertices: worst relative error of the isotropic irradiance against pi L: %.2e\n", light.size(), worst);
     EXPECT_LT(worst, 1e-3);
+}
+
+// The probe behind the SH lobe view's particle mode: a view ray through a particle's centre
+// picks it (the one drawn in front), and the probe records its vertices' SH from the same
+// computation as their irradiance: pi Y0 c0 equals the vertex's isotropic irradiance (no sun) to
+// float rounding (1e-5 relative). A particle 1 m over a sunlit floor (radiance 0.5 x 3 / pi =
+// 0.48 from below, a sky of 0.2 above) must lean towards the floor: E(-y) > 1.3 E(+y) at every
+// vertex (measured about 1.9). A ray beside every particle and a probe cleared give nothing.
+TEST_F(RendererTest, TheProbeRecordsTheShOfTheParticleInFront) {
+    Scene s = floor_scene();
+    ParticleEmitter e = column()[0];
+    e.position = glm::vec3(1.5f, 1.0f, 0.0f);
+    e.radius = 0.0f, e.rate_per_s = 10.0f;
+    s.particles = {e};
+    s.sun.irradiance = glm::vec3(3.0f);
+    auto r = render(s, kSets, 2, kW, kH);
+    Particles& particles = r->particles();
+    ASSERT_GT(particles.count(), 0u);
+    const gpu::FrameConstants f = r->frame_constants(1 / 30.0, 0);
+    ParticleRay ray;
+    ray.view = f.view;
+    ray.eye = glm::vec3(f.camera_position);
+    ray.direction = glm::normalize(e.position - ray.eye);
+    ray.scene_t = 1e30f;
+    particles.set_probe(ray);
+    r->render_frame(1 / 30.0);  // the same time: the same particles
+    r->finish();
+    const std::optional<ParticlePick> pick = particles.read_probe();
+    ASSERT_TRUE(pick.has_value());
+    const std::optional<ParticleHit> want = pick_particle(particles.uploaded(), f.view, ray.eye, ray.direction, 1e30f);
+    ASSERT_TRUE(want.has_value());
+    EXPECT_EQ(pick->hit.index, want->index);
+    EXPECT_EQ(pick->hit.vertex, PARTICLE_VERTICES / 2) << "the ray through the centre is nearest the middle vertex";
+    EXPECT_LT(glm::length(pick->centre - e.position), 0.05f);
+    const auto light = vertex_light(*r);
+    double worst_iso = 0.0, least_lean = 1e9;
+    for (int v = 0; v < PARTICLE_VERTICES; ++v) {
+        const ParticleVertexProbe& pv = pick->vertices[size_t(v)];
+        const gpu::GpuParticleVertexLight& l = light[size_t(pick->hit.index) * PARTICLE_VERTICES + size_t(v)];
+        const float sun_quarter = 0.25f * 3.0f * l.irradiance.a;  // the isotropic irradiance holds E_sun vis / 4
+        for (int c = 0; c < 3; ++c) {
+            const double iso = kPi * shv::SH_Y0 * pv.sh[size_t(c)].x + sun_quarter;
+            worst_iso = std::max(worst_iso, std::abs(iso - l.irradiance[c]) / l.irradiance[c]);
+        }
+        EXPECT_LT(glm::length(pv.position - glm::vec3(pick->centre)), 1.5f * pick->half_size);
+        const glm::vec4 lum = sh_luminance(pv.sh);
+        const double below = shv::sh2_irradiance(lum, glm::vec3(0, -1, 0)), above = shv::sh2_irradiance(lum, glm::vec3(0, 1, 0));
+        least_lean = std::min(least_lean, below / above);
+    }
+    std::printf("particle %d: worst relative gap between pi Y0 c0 (+ sun / 4) and the vertex's irradiance %.2e; "
+                "least E(-y) / E(+y) %.2f\n", pick->hit.index, worst_iso, least_lean);
+    EXPECT_LT(worst_iso, 1e-5);
+    EXPECT_GT(least_lean, 1.3);
+
+    ray.direction = glm::normalize(glm::vec3(-4.0f, 0.0f, 0.0f) - ray.eye);  // 5.5 m beside the particle
+    particles.set_probe(ray);
+    r->render_frame(1 / 30.0);
+    r->finish();
+    EXPECT_FALSE(particles.read_probe().has_value());
+    particles.set_probe(std::nullopt);
+    r->render_frame(1 / 30.0);
+    r->finish();
+    EXPECT_FALSE(particles.read_probe().has_value());
 }
 
 // The column between the sun (overhead) and the floor: the floor's irradiance (the screen

@@ -4,6 +4,7 @@
 // without translucency render bit for bit as without the pass.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -14,9 +15,20 @@
 #include "core/snapshot.h"
 #include "gpu/gpu_test.h"
 #include "gpu/test_scenes.h"
+#include "shaders/shared/prelude.h"
+
+// The SH cascades' lookup, compiled as C++ (the probe test recomputes what each sample saw).
+namespace cs::test::subsurface_sh_shared {
+using namespace cs::glsl;
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include "shaders/shared/sh_cascade.glsl"
+#pragma GCC diagnostic pop
+}  // namespace cs::test::subsurface_sh_shared
 
 namespace cs::test {
 namespace {
+namespace shared = subsurface_sh_shared;
 
 class SubsurfaceTest : public RendererTest {};
 
@@ -188,6 +200,67 @@ TEST_F(SubsurfaceTest, ZeroTranslucencyGivesTheImageWithoutThePassBitForBit) {
     EXPECT_EQ(sum_off, 0) << "translucent pixels' channels that are not the image without the pass plus the pass's";
     EXPECT_GT(brighter, translucent_pixels / 2) << "the back light should brighten most translucent pixels";
     EXPECT_EQ(opaque_img.pixels, without.pixels) << "the scene without translucency differs from the pass off";
+}
+
+// The probe behind the SH lobe view's back-light samples records the pass's own march: at a pole
+// pixel, subsurface.steps samples on the view ray (within 1e-4 m) at t = thickness (k + 1) / steps
+// (the thickness the image holds there), each sample's "seen" what sh_cascade_seen gives of the
+// SH it recorded (to 1e-5: the same function, compiled as C++), their coverage-weighted mean the
+// recorded back light and what the pixel adds the pass's image (half-float rounding, 2e-3). A
+// floor pixel (translucency 0) records that nothing was marched; a cleared probe reads nothing.
+TEST_F(SubsurfaceTest, TheProbeRecordsThePassesOwnMarch) {
+    auto r = render(back_lit_poles(1.0f), kSets, 2, kW, kH);
+    SubsurfacePass& pass = *r->subsurface();
+    const std::vector<PolePixel> pixels = pole_pixels(*r);
+    ASSERT_FALSE(pixels.empty());
+    const PolePixel px = pixels[pixels.size() / 2];
+    int frame = 2;
+    auto probe_at = [&](glm::uvec2 pixel) {
+        pass.set_probe(pixel);
+        r->render_frame(frame++ / 30.0);
+        r->finish();
+        return pass.read_probe();
+    };
+    const std::optional<SubsurfaceTrace> m = probe_at({px.x, px.y});
+    ASSERT_TRUE(m.has_value());
+    ASSERT_TRUE(m->marched);
+    const ImageSnapshot through = snapshot_image(pass.radiance());
+    const ImageSnapshot thickness = snapshot_image(r->screen_occlusion()->thickness());
+    const int steps = pass.settings().steps;
+    ASSERT_EQ(int(m->samples.size()), steps);
+    EXPECT_NEAR(m->thickness_m, thickness.at(px.x, px.y, 0), 1e-6f);
+    EXPECT_NEAR(m->translucency, 1.0f, 1e-6f);
+    glm::vec3 gathered(0.0f);
+    float covered = 0.0f, worst_seen = 0.0f;
+    for (int k = 0; k < steps; ++k) {
+        const SubsurfaceSample& sm = m->samples[size_t(k)];
+        EXPECT_NEAR(sm.t, m->thickness_m * float(k + 1) / float(steps), 1e-5f);
+        EXPECT_LT(glm::length(sm.point - (m->origin + m->direction * sm.t)), 1e-4f);
+        const shared::ShVoxel v{sm.sh[0], sm.sh[1], sm.sh[2], sm.sh[3]};
+        const glm::vec4 seen = shared::sh_cascade_seen(v, -m->direction);
+        worst_seen = std::max({worst_seen, glm::length(glm::vec3(seen) - sm.seen), std::abs(seen.a - sm.coverage)});
+        gathered += sm.seen * sm.coverage;
+        covered += sm.coverage;
+    }
+    std::printf("probe at (%u, %u), pole %d: %d samples through %.3f m, coverage summed %.3f, back (%.3f, %.3f, %.3f); "
+                "worst gap of seen against the recorded SH %.1e\n",
+                px.x, px.y, px.pole, steps, double(m->thickness_m), double(covered), double(m->back.r), double(m->back.g),
+                double(m->back.b), double(worst_seen));
+    EXPECT_LT(worst_seen, 1e-5f);
+    ASSERT_GT(covered, 0.0f);
+    EXPECT_LT(glm::length(gathered / covered - m->back), 1e-5f);
+    EXPECT_NEAR(m->covered, covered, 1e-5f);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(m->result[c], through.at(px.x, px.y, uint32_t(c)), 2e-3f * m->result[c] + 1e-6f);
+    EXPECT_GT(glm::length(m->result), 0.0f);
+
+    const std::optional<SubsurfaceTrace> floor = probe_at({kW / 2, kH - 3});  // the floor, in front of the poles
+    ASSERT_TRUE(floor.has_value());
+    EXPECT_FALSE(floor->marched);
+    EXPECT_TRUE(floor->samples.empty());
+    pass.set_probe(std::nullopt);
+    r->render_frame(frame / 30.0);
+    r->finish();
+    EXPECT_FALSE(pass.read_probe().has_value());
 }
 
 TEST_F(SubsurfaceTest, ParametersRefuseBadValues) {

@@ -82,8 +82,8 @@ int check_gui_options(const GuiOptions& o, const CLI::App* cmd) {
         return bad_input("--cascade-mode " + o.cascade_mode + ": expected cubes or volume");
     if (o.cone_colour != "level" && o.cone_colour != "radiance" && o.cone_colour != "visibility" && o.cone_colour != "occlusion")
         return bad_input("--cone-colour " + o.cone_colour + ": expected level, radiance, visibility or occlusion");
-    if (o.lobe_mode != "pixel" && o.lobe_mode != "object")
-        return bad_input("--lobe-mode " + o.lobe_mode + ": expected pixel or object");
+    if (o.lobe_mode != "pixel" && o.lobe_mode != "object" && o.lobe_mode != "particle" && o.lobe_mode != "subsurface")
+        return bad_input("--lobe-mode " + o.lobe_mode + ": expected pixel, object, particle or subsurface");
     if (int code = check_screenshot_option(o)) return code;
     if (!o.record.empty()) {
         const fs::path dir = fs::path(o.record).parent_path();
@@ -184,7 +184,8 @@ void init_gui_state(GuiState& s, GLFWwindow* window, const Session& session, con
                               : o.cone_colour == "visibility" ? ConeColouring::Visibility
                               : o.cone_colour == "occlusion"  ? ConeColouring::Occlusion
                                                               : ConeColouring::Level);
-    s.lobe_object_wanted = o.lobe_mode == "object";
+    for (ShLobeView::Mode m : {ShLobeView::Mode::Object, ShLobeView::Mode::Particle, ShLobeView::Mode::Subsurface})
+        if (o.lobe_mode == ShLobeView::mode_name(m)) s.lobe_mode_wanted = m;
     s.frame_march_wanted = o.view == "distance" && !o.pick.empty();  // --pick on the distance tab: show its march
     s.cascade_view.set_settings(s.cascade_settings);
     const SceneTriangles mesh = scene_triangles(session.scene, 0.0);
@@ -481,8 +482,10 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
     cmd.add_option("--cascade-mode", o.cascade_mode, "cascades view: cubes or volume")->capture_default_str();
     cmd.add_flag("--all-levels", o.all_levels, "cascades view: every level nested, each at its own voxel size (cubes)");
     cmd.add_option("--lobe-mode", o.lobe_mode,
-                   "lobes view: the picked pixel's SH lobe and cones (pixel), or the baked SH grid of the dynamic object "
-                   "at it (object: whose grid holds the pixel's point, else the nearest)")
+                   "lobes view: the picked pixel's SH lobe and cones (pixel), the baked SH grid of the dynamic object "
+                   "at it (object: whose grid holds the pixel's point, else the nearest), the SH irradiance at the "
+                   "vertices of the particle in front of it (particle, P22), or the subsurface march's samples through "
+                   "it (subsurface, P23)")
         ->capture_default_str();
     cmd.add_option("--cone-colour", o.cone_colour, "cone view: colour by level, radiance, visibility (1 - near occlusion) or occlusion (the occlusion array, P19-P21)")->capture_default_str();
     cmd.add_option("--pick", o.pick, "scripted run: the render pixel X,Y whose cones the cone view shows and whose specular march the distance "

@@ -23,7 +23,7 @@ struct GuiOptions {
     std::string cascade_mode = "cubes";  // cubes | volume
     bool all_levels = false;  // the cascades view shows every level nested (cubes)
     std::string cone_colour = "level";  // level | radiance | visibility | occlusion: what the cone view colours by
-    std::string lobe_mode = "pixel";    // pixel | object: what the lobes view shows once a pixel is picked
+    std::string lobe_mode = "pixel";    // pixel | object | particle | subsurface: what the lobes view shows once a pixel is picked
     double linger_s = 0.0;  // scripted run: seconds to keep drawing after the views are filled
     std::string pick;  // "X,Y": the render pixel a scripted run picks for the cone view ("": the centre)
     std::string record;   // record the session to this capture from the first frame ("" none)

@@ -96,7 +96,7 @@ nlohmann::ordered_json lobe_view_json(GuiState& s, bool shown) {
     const PixelOcclusion& po = view.pixel();
     nlohmann::ordered_json j = {{"shown", shown},
                                 {"image", {view.width(), view.height()}},
-                                {"mode", view.mode() == ShLobeView::Mode::Object ? "object" : "pixel"},
+                                {"mode", ShLobeView::mode_name(view.mode())},
                                 {"pixel", {po.x, po.y}},
                                 {"texel", {po.texel_x, po.texel_y}},
                                 {"array_applied", po.array_applied},
@@ -123,6 +123,46 @@ nlohmann::ordered_json lobe_view_json(GuiState& s, bool shown) {
     }
     j["factors"] = factors;
     j["object"] = {{"available", view.has_object()}, {"stride", view.stride()}, {"drawn_lobes", view.drawn_glyphs()}};
+    // P22: the particle in front at the pixel, its vertices' SH and irradiance.
+    nlohmann::ordered_json particle = {{"available", view.has_particle()}, {"note", view.particle_note()}};
+    if (const auto& p = view.particle()) {
+        nlohmann::ordered_json vertices = nlohmann::ordered_json::array();
+        for (const ParticleVertexProbe& v : p->vertices)
+            vertices.push_back({{"position", {v.position.x, v.position.y, v.position.z}},
+                                {"sh_luminance", {sh_luminance(v.sh).x, sh_luminance(v.sh).y, sh_luminance(v.sh).z,
+                                                  sh_luminance(v.sh).w}},
+                                {"irradiance", {v.irradiance.r, v.irradiance.g, v.irradiance.b}},
+                                {"sun_visibility", v.sun_visibility}});
+        particle["index"] = p->hit.index;
+        particle["vertex"] = p->hit.vertex;
+        particle["uv"] = {p->hit.u, p->hit.v};
+        particle["centre"] = {p->centre.x, p->centre.y, p->centre.z};
+        particle["half_size"] = p->half_size;
+        particle["reference_irradiance"] = view.particle_reference();
+        particle["vertices"] = vertices;
+    }
+    j["particle"] = particle;
+    // P23: the back-light march at the pixel, sample by sample.
+    nlohmann::ordered_json subsurface = {{"available", view.has_subsurface()}, {"note", view.subsurface_note()}};
+    if (const auto& t = view.subsurface(); t && t->marched) {
+        nlohmann::ordered_json samples = nlohmann::ordered_json::array();
+        for (const SubsurfaceSample& m : t->samples)
+            samples.push_back({{"point", {m.point.x, m.point.y, m.point.z}},
+                               {"t", m.t},
+                               {"level", m.level},
+                               {"seen", {m.seen.r, m.seen.g, m.seen.b}},
+                               {"coverage", m.coverage}});
+        subsurface["origin"] = {t->origin.x, t->origin.y, t->origin.z};
+        subsurface["direction"] = {t->direction.x, t->direction.y, t->direction.z};
+        subsurface["thickness_m"] = t->thickness_m;
+        subsurface["transmittance"] = t->transmittance;
+        subsurface["translucency"] = t->translucency;
+        subsurface["back"] = {t->back.r, t->back.g, t->back.b};
+        subsurface["result"] = {t->result.r, t->result.g, t->result.b};
+        subsurface["samples"] = samples;
+        if (view.mode() == ShLobeView::Mode::Subsurface) subsurface["drawn_lobes"] = view.drawn_glyphs();
+    }
+    j["subsurface"] = subsurface;
     j["legend"] = legend_json(view.legend());
     j["framed"] = view.framed();
     return j;

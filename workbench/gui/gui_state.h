@@ -57,7 +57,8 @@ struct GuiState {
     bool distance_wanted = false;  // a "distance" snapshot was asked for this tab (not the cascades tab)
     std::string picked_distance_text;
     bool frame_march_wanted = false;  // --view distance --pick: frame the march once it comes
-    bool lobe_object_wanted = false;  // --lobe-mode object: switch the lobes view to its object once one is picked
+    // --lobe-mode other than pixel: switch the lobes view to it once a pick has what it shows.
+    std::optional<ShLobeView::Mode> lobe_mode_wanted;
     CascadeViewSettings cascade_settings;
     std::string cascade_texture = "auto";  // "auto": the opening candidate that shows the most
     bool cascade_live = false;     // re-snapshot the cascades every second

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "core/passes/roofline.h"
 #include "core/cascades/cascade_config.h"
@@ -13,7 +14,9 @@
 #include "core/output/image_writer.h"
 #include "core/passes/screen_diffuse.h"
 #include "core/passes/screen_occlusion.h"
+#include "core/passes/particles.h"
 #include "core/passes/specular.h"
+#include "core/passes/subsurface.h"
 #include "core/snapshot.h"
 #include "core/vk/shader_compiler.h"
 #include "workbench/capture_session.h"
@@ -197,7 +200,7 @@ private:
     void add_device_state(FrameReport& report);
     void take_volume_snapshots(const std::vector<std::string>& textures);
     void take_pick(uint32_t x, uint32_t y);
-    void take_march(uint32_t x, uint32_t y, ConePick& pick);
+    void take_probes(uint32_t x, uint32_t y, const ImageSnapshot& depth, ConePick& pick);
     void take_roofline();
     void take_occlusion(ScreenOcclusion& o, const ImageSnapshot& depth, const ImageSnapshot& normal, const glm::mat4& inv_view_proj,
                         uint32_t x, uint32_t y, ConePick& pick);
@@ -520,31 +523,71 @@ void RenderWorkerThread::take_pick(uint32_t x, uint32_t y) {
     settings.near_far = params_.get_bool("trace.near_far");
     pick->cones = pick_pixel_cones(pick->placement, settings, depth, normal, inv_view_proj, x, y, &precombined, &far,
                                    w_.scene_.sky.radiance);
-    take_march(x, y, *pick);
+    take_probes(x, y, depth, *pick);
     std::lock_guard lock(w_.mutex_);
     w_.pick_ = std::move(pick);
 }
 
-// The specular march at pixel (x, y): the GPU's own, recorded by the pass's probe in one more
-// frame at the shown frame's time (the cascades update a level further in it; the viewport keeps
-// showing the frame before). Not while recording: a frame outside the capture would make its
-// replay differ.
-void RenderWorkerThread::take_march(uint32_t x, uint32_t y, ConePick& pick) {
+// What the passes' probes record at pixel (x, y), in one more frame at the shown frame's time
+// (the cascades update a level further in it; the viewport keeps showing the frame before): the
+// specular pass's march (the distance tab's spheres), the subsurface pass's march and
+// particle-light's SH at the particle in front (the SH lobe view's back light and particle). Not
+// while recording: a frame outside the capture would make its replay differ.
+void RenderWorkerThread::take_probes(uint32_t x, uint32_t y, const ImageSnapshot& depth, ConePick& pick) {
     SpecularPass* specular = renderer_->specular();
-    if (!specular || !specular->settings().enabled) {
-        pick.march_note = "no march: specular is off";
-        return;
-    }
+    const bool marches = specular && specular->settings().enabled;
+    SubsurfacePass* subsurface = renderer_->subsurface();
+    const bool translucent = subsurface && subsurface->runs();
+    Particles& particles = renderer_->particles();
+    const bool particles_live = particles.count() > 0;
+    if (!marches) pick.march_note = "no march: specular is off";
+    if (!translucent)
+        pick.subsurface_note = !subsurface || !SubsurfacePass::scene_is_translucent(w_.scene_)
+                                   ? "no back-light march: the scene has no translucent material"
+                                   : "no back-light march: subsurface is off";
+    if (!particles_live) pick.particle_note = "no particle: none drawn this frame (or particles.enabled false)";
+    if (!marches && !translucent && !particles_live) return;
     if (capture_) {
-        pick.march_note = "no march while recording (it needs a frame of its own)";
+        const char* why = " while recording (it needs a frame of its own)";
+        if (marches) pick.march_note = std::string("no march") + why;
+        if (translucent) pick.subsurface_note = std::string("no back-light march") + why;
+        if (particles_live) pick.particle_note = std::string("no particle probe") + why;
         return;
     }
-    specular->set_probe(glm::uvec2(x, y));
-    renderer_->render_frame(std::max(time_s_ - kFrameSeconds, 0.0));  // time_s_ is already the next frame's
+    const double t = std::max(time_s_ - kFrameSeconds, 0.0);  // time_s_ is already the next frame's
+    if (marches) specular->set_probe(glm::uvec2(x, y));
+    if (translucent) subsurface->set_probe(glm::uvec2(x, y));
+    if (particles_live) {
+        const gpu::FrameConstants f = renderer_->frame_constants(t, 0);
+        const auto world_at = [&](float z) {
+            return world_position_of_pixel(f.inv_view_proj, x, y, depth.width, depth.height, z);
+        };
+        ParticleRay ray;
+        ray.view = f.view;
+        ray.eye = glm::vec3(f.camera_position);
+        ray.direction = glm::normalize(world_at(1.0f) - ray.eye);
+        const float z = depth.at(x, y, 0);
+        ray.scene_t = z < 1.0f ? glm::length(world_at(z) - ray.eye) : std::numeric_limits<float>::infinity();
+        particles.set_probe(ray);
+    }
+    renderer_->render_frame(t);
     renderer_->finish();
-    pick.march = specular->read_probe();
-    specular->set_probe(std::nullopt);
-    if (!pick.march) pick.march_note = "no march: the pass did not run for this pixel";
+    if (marches) {
+        pick.march = specular->read_probe();
+        specular->set_probe(std::nullopt);
+        if (!pick.march) pick.march_note = "no march: the pass did not run for this pixel";
+    }
+    if (translucent) {
+        pick.subsurface = subsurface->read_probe();
+        subsurface->set_probe(std::nullopt);
+        if (!pick.subsurface) pick.subsurface_note = "no back-light march: the pass did not run for this pixel";
+        else if (!pick.subsurface->marched) pick.subsurface_note = "no back-light march: the pixel is opaque";
+    }
+    if (particles_live) {
+        pick.particle = particles.read_probe();
+        particles.set_probe(std::nullopt);
+        if (!pick.particle) pick.particle_note = "no particle in front of this pixel";
+    }
 }
 
 // The occlusion array, the SSDO's SH and the capsules and dynamic objects as the last frame

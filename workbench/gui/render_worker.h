@@ -20,7 +20,9 @@
 #include "core/cascades/cone_footprint.h"
 #include "core/graph/timing.h"
 #include "core/passes/occlusion_factors.h"
+#include "core/passes/particle_probe.h"
 #include "core/passes/specular_probe.h"
+#include "core/passes/subsurface_probe.h"
 #include "core/params.h"
 #include "core/scene/scene.h"
 #include "core/snapshot.h"
@@ -82,6 +84,14 @@ struct ConePick {
     // from a frame rendered for the pick at the shown frame's time; or why there is none.
     std::optional<MarchTrace> march;
     std::string march_note;
+    // The subsurface pass's march through a translucent object at the pixel, as the GPU recorded
+    // it in the same frame (the SH lobe view's back-light samples); or why there is none.
+    std::optional<SubsurfaceTrace> subsurface;
+    std::string subsurface_note;
+    // The particle the pixel shows in front (P22) and its billboard's lit vertices, from the
+    // last frame (the SH lobe view's particle vertex); or why there is none.
+    std::optional<ParticlePick> particle;
+    std::string particle_note;
 };
 
 // The Timings panel's "measure roofline" (issue 13): the device's roofline

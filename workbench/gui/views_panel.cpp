@@ -439,17 +439,26 @@ void factor_table(const PixelOcclusion& po, ImVec2 size) {
 void lobes_tab(GuiState& s) {
     ShLobeView& view = s.lobe_view;
     const ConePick* pick = s.shown_pick.get();
-    int mode = view.mode() == ShLobeView::Mode::Object ? 1 : 0;
-    bool changed = ImGui::RadioButton("pixel", &mode, 0);
-    flow(checkbox_width("dynamic object"));
-    if (!view.has_object()) ImGui::BeginDisabled();
-    changed |= ImGui::RadioButton("dynamic object", &mode, 1);
-    if (!view.has_object()) ImGui::EndDisabled();
-    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-        ImGui::SetTooltip(view.has_object() ? "the baked SH visibility grid (P21) of the dynamic object at the picked pixel (whose grid holds it)"
-                                            : "the scene has no dynamic object");
+    int mode = int(view.mode());
+    bool changed = ImGui::RadioButton("pixel", &mode, int(ShLobeView::Mode::Pixel));
+    const auto choice = [&](const char* label, ShLobeView::Mode m, bool available, const char* tooltip, const std::string& why) {
+        flow(checkbox_width(label));
+        if (!available) ImGui::BeginDisabled();
+        changed |= ImGui::RadioButton(label, &mode, int(m));
+        if (!available) ImGui::EndDisabled();
+        if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", available ? tooltip : why.c_str());
+    };
+    choice("dynamic object", ShLobeView::Mode::Object, view.has_object(),
+           "the baked SH visibility grid (P21) of the dynamic object at the picked pixel (whose grid holds it)",
+           "the scene has no dynamic object");
+    choice("particle", ShLobeView::Mode::Particle, view.has_particle(),
+           "P22: the SH irradiance at the vertices of the particle the picked pixel shows in front",
+           view.particle_note().empty() ? "no particle at the picked pixel" : view.particle_note());
+    choice("back light", ShLobeView::Mode::Subsurface, view.has_subsurface(),
+           "P23: the subsurface march through the picked translucent pixel, and the SH it read at each sample",
+           view.subsurface_note().empty() ? "no back-light march at the picked pixel" : view.subsurface_note());
     if (changed) {
-        view.set_mode(mode == 1 ? ShLobeView::Mode::Object : ShLobeView::Mode::Pixel);
+        view.set_mode(ShLobeView::Mode(mode));
         s.view_dirty = true;
     }
     if (view.mode() == ShLobeView::Mode::Object) {
@@ -470,6 +479,13 @@ void lobes_tab(GuiState& s) {
     record_item_rect(s, std::string(view.name()) + "/reset-camera");
     if (!pick) {
         ImGui::TextColored(kDim, "click a pixel in the viewport");
+        return;
+    }
+    if (view.mode() == ShLobeView::Mode::Particle || view.mode() == ShLobeView::Mode::Subsurface) {
+        const ImVec2 avail = ImGui::GetContentRegionAvail();
+        const ViewLegend legend = view.legend();
+        view_image(s, view, ImVec2(avail.x, avail.y - legend_height(legend, avail.x)));
+        draw_legend(legend, avail.x);
         return;
     }
     if (!pick->has_occlusion) {
@@ -673,9 +689,11 @@ void take_view_snapshots(GuiState& s) {
         s.lobe_view.set_object(pick->object ? &*pick->object : nullptr, pick->point_in_object);
         s.distance_view.set_march(pick->march);
         if (s.frame_march_wanted && s.distance_view.frame_march()) s.frame_march_wanted = false;
-        if (s.lobe_object_wanted && pick->object) {
-            s.lobe_view.set_mode(ShLobeView::Mode::Object);
-            s.lobe_object_wanted = false;
+        s.lobe_view.set_particle(pick->particle, pick->particle_note);
+        s.lobe_view.set_subsurface(pick->subsurface, pick->subsurface_note);
+        if (s.lobe_mode_wanted) {  // --lobe-mode: once the pick has what it names
+            s.lobe_view.set_mode(*s.lobe_mode_wanted);
+            if (s.lobe_view.mode() == *s.lobe_mode_wanted) s.lobe_mode_wanted.reset();
         }
         s.view_dirty = true;
     }
