@@ -38,6 +38,7 @@ add_executable(unit_tests
   unit/sh_visibility_test.cpp
   unit/sh_cascade_test.cpp
   unit/dynamic_bake_test.cpp
+  unit/particle_probe_test.cpp
 )
 target_compile_options(unit_tests PRIVATE ${CS_WARNINGS})
 target_link_libraries(unit_tests PRIVATE cs_workbench GTest::gtest_main)

@@ -6,6 +6,7 @@ their images (the sidecar's cone_view and cascade_view). Every run gets a config
 (XDG_CONFIG_HOME), so the user's remembered layout never changes a test and a test never changes it."""
 import atexit
 import json
+import math
 import os
 import shutil
 import struct
@@ -752,6 +753,74 @@ class DistanceView(unittest.TestCase):
         rect = layout["rects"]["view-image"]
         _, _, colours = region_stats(png, int(rect["x"]), int(rect["y"]), int(rect["w"]), int(rect["h"]))
         self.assertGreater(colours, 20, "the distance view looks empty")
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class LobesOfParticlesAndBackLight(unittest.TestCase):
+    """The lobes tab's particle mode (P22) and back-light mode (P23), one scripted run each."""
+
+    SLAB = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "scenes", "json", "slab.json")
+
+    def scripted(self, *args):
+        with tempfile.TemporaryDirectory() as tmp:
+            shot = os.path.join(tmp, "shot.png")
+            r = under_xvfb("gui", *args, *RENDER, "--frames", "2", "--view", "lobes", "--screenshot", shot)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join(tmp, "shot.layout.json")) as f:
+                layout = json.load(f)
+            png = read_png(shot)
+        rect = layout["rects"]["view-image"]
+        _, _, colours = region_stats(png, int(rect["x"]), int(rect["y"]), int(rect["w"]), int(rect["h"]))
+        return layout["lobe_view"], colours
+
+    def test_a_pick_in_the_chimney_smoke_draws_its_billboards_vertex_lobes(self):
+        """On the demo, the pixel (83, 30) of the 160x90 frame shows the chimney's smoke over the
+        sky: particle-light's probe recorded the SH of the particle in front there, the view draws
+        its 9 vertex lobes (filling part of the image), each vertex's isotropic irradiance at least
+        pi Y0 c0 of its luminance SH less 2 % (the sun's shadowed share only adds), and the
+        reference the brightest vertex's pi Y0 c0."""
+        view, colours = self.scripted("--scene", "demo", "--lobe-mode", "particle", "--pick", "83,30")
+        self.assertEqual(view["mode"], "particle", view["particle"])
+        p = view["particle"]
+        self.assertTrue(p["available"], p)
+        self.assertEqual(len(p["vertices"]), 9)
+        self.assertTrue(0 <= p["vertex"] < 9)
+        self.assertLess(p["uv"][0] ** 2 + p["uv"][1] ** 2, 1.0)
+        pi_y0 = math.pi * 0.282094792
+        isotropic = []
+        for v in p["vertices"]:
+            lum = 0.2126 * v["irradiance"][0] + 0.7152 * v["irradiance"][1] + 0.0722 * v["irradiance"][2]
+            self.assertGreaterEqual(lum, pi_y0 * v["sh_luminance"][0] * 0.98, v)
+            isotropic.append(pi_y0 * v["sh_luminance"][0])
+        self.assertAlmostEqual(p["reference_irradiance"], max(isotropic), places=4)
+        self.assertGreater(view["lobe_coverage"], 0.03, "the vertex lobes fill too little of the view")
+        self.assertGreater(colours, 20, "the lobes view looks empty")
+        self.assertIn("opaque", view["subsurface"]["note"])
+
+    def test_a_pick_on_the_translucent_slab_draws_the_back_light_samples(self):
+        """On tests/data/scenes/json/slab.json (a 0.1 m slab of translucency 0.8, the sun behind
+        it), the centre pixel lies on the slab: the subsurface pass's probe recorded its march,
+        subsurface.steps (4) samples on the view ray at t = thickness (k + 1) / 4, and the view
+        draws a lobe for each sample that shows light to the far side. There are no particles."""
+        view, colours = self.scripted("--scene", self.SLAB, "--lobe-mode", "subsurface", "--pick", "80,45")
+        self.assertEqual(view["mode"], "subsurface", view["subsurface"])
+        t = view["subsurface"]
+        self.assertTrue(t["available"], t)
+        self.assertAlmostEqual(t["translucency"], 0.8, places=5)
+        self.assertEqual(len(t["samples"]), 4)
+        o, d = t["origin"], t["direction"]
+        self.assertLess(abs(o[2] - 0.05), 0.01, "the march starts on the slab's front face (z = 0.05 m)")
+        for k, sample in enumerate(t["samples"]):
+            self.assertAlmostEqual(sample["t"], t["thickness_m"] * (k + 1) / 4, places=5)
+            on_ray = [o[i] + d[i] * sample["t"] for i in range(3)]
+            self.assertLess(max(abs(a - b) for a, b in zip(on_ray, sample["point"])), 1e-4, sample)
+        shown = sum(1 for sample in t["samples"] if sample["coverage"] > 0)
+        self.assertGreater(shown, 0, t)
+        self.assertEqual(t["drawn_lobes"], shown)
+        self.assertGreater(view["lobe_coverage"], 0.01, "the sample lobes fill too little of the view")
+        self.assertGreater(colours, 20, "the lobes view looks empty")
+        self.assertFalse(view["particle"]["available"])
+        self.assertIn("no particle", view["particle"]["note"])
 
 
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")

@@ -8,7 +8,11 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -168,6 +172,111 @@ TEST(ShLobeView, GridLobesSubsampleTheBake) {
 // factors below 1 for the cones towards the capsule and 1 away from it; with SSDO on, the SSDO
 // factor is the shipped cap-cone overlap of the SH read back; the array value is read from the
 // texel the pixel falls in (pixel / scale).
+// Every point of an appended lobe polydata (`lobes` lobes of equal size, in order) lies at
+// centre_k + d scale max(0, value) from its own lobe's centre, and its value is want(k, d); the
+// worst error of each, relative to the scale and absolute.
+void check_lobes(vtkPolyData* poly, int lobes, const std::function<glm::vec3(int)>& centre, float scale,
+                 const std::function<float(int, const glm::vec3&)>& want, float& worst_radius, float& worst_value) {
+    worst_radius = worst_value = 0.0f;
+    ASSERT_GT(lobes, 0);
+    vtkDataArray* dirs = poly->GetPointData()->GetArray("direction");
+    vtkDataArray* values = poly->GetPointData()->GetArray("value");
+    ASSERT_NE(dirs, nullptr);
+    ASSERT_NE(values, nullptr);
+    const vtkIdType per = poly->GetNumberOfPoints() / lobes;
+    ASSERT_EQ(per * lobes, poly->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
+        const int k = int(i / per);
+        double d[3], p[3];
+        dirs->GetTuple(i, d);
+        poly->GetPoint(i, p);
+        const glm::vec3 dv{float(d[0]), float(d[1]), float(d[2])};
+        const float v = float(values->GetTuple1(i));
+        const float r = glm::length(glm::vec3{float(p[0]), float(p[1]), float(p[2])} - centre(k));
+        worst_radius = std::max(worst_radius, std::abs(r - scale * std::max(v, 0.0f)) / scale);
+        worst_value = std::max(worst_value, std::abs(v - want(k, dv)));
+    }
+}
+
+// The particle mode: at each of the 9 vertices the lobe E(n) / E_ref, E the irradiance of the
+// vertex's radiance L(d) = L + a d.y (luminance), written out: pi L + 2 pi / 3 a n.y (not through
+// sh2_irradiance), E_ref = pi L the brightest isotropic irradiance; an even vertex's lobe is a
+// sphere of kParticleLobeScale of the gap between vertices. Radii and values within 1e-4.
+TEST(ShLobeView, ParticleLobesAreEachVertexsIrradianceRelativeToTheBrightest) {
+    const float y0 = 0.5f / std::sqrt(kPi), y1 = std::sqrt(3.0f / (4.0f * kPi));
+    const float L = 0.5f;
+    gpu::GpuParticle particle{};
+    particle.position_size = glm::vec4(1.0f, 2.0f, 3.0f, 0.5f);
+    particle.albedo_opacity = glm::vec4(0.6f, 0.6f, 0.6f, 0.4f);
+    std::array<gpu::GpuParticleVertexLight, PARTICLE_VERTICES> lights{};
+    gpu::GpuParticleProbe probe{};
+    std::array<float, PARTICLE_VERTICES> a{};
+    for (int i = 0; i < PARTICLE_VERTICES; ++i) {
+        a[size_t(i)] = i == 4 ? 0.3f : (i == 0 ? -0.2f : 0.0f);  // the centre brighter above, a corner below
+        const glm::vec4 sh(L / y0, a[size_t(i)] / y1, 0.0f, 0.0f);  // grey: every channel the same
+        probe.vertices[i].sh_r = probe.vertices[i].sh_g = probe.vertices[i].sh_b = sh;
+    }
+    ParticleHit hit;
+    hit.index = 0;
+    hit.vertex = 4;
+    const glm::mat4 view = glm::lookAt(glm::vec3(1, 2, 8), glm::vec3(1, 2, 3), glm::vec3(0, 1, 0));
+    const ParticlePick pick = particle_pick_from(hit, particle, view, lights.data(), probe);
+    float reference = 0.0f;
+    vtkSmartPointer<vtkPolyData> lobes = make_particle_lobes(pick, &reference);
+    EXPECT_NEAR(reference, kPi * L, 1e-5f);
+    const float scale = kParticleLobeScale * 2.0f * 0.5f / float(PARTICLE_GRID - 1);
+    float worst_radius, worst_value;
+    check_lobes(
+        lobes, PARTICLE_VERTICES, [&](int k) { return pick.vertices[size_t(k)].position; }, scale,
+        [&](int k, const glm::vec3& n) { return (kPi * L + 2.0f * kPi / 3.0f * a[size_t(k)] * n.y) / (kPi * L); },
+        worst_radius, worst_value);
+    std::printf("particle lobes: worst radius error %.2e of the scale, worst value error %.2e\n", worst_radius, worst_value);
+    EXPECT_LT(worst_radius, 1e-4f);
+    EXPECT_LT(worst_value, 1e-4f);
+}
+
+// The subsurface mode: a lobe per sample that shows light to the far side (coverage > 0; the
+// second sample shows none and draws none), each lum(P(w)) / P_ref with P the recorded SH
+// (premultiplied rgb) and P_ref the largest Y0 lum(c0) over the shown samples; kSubsurfaceLobeScale
+// of the gap between samples (thickness / samples). Radii and values within 1e-4.
+TEST(ShLobeView, SubsurfaceLobesDrawTheShownSamplesRelativeToTheBrightest) {
+    const float y0 = 0.5f / std::sqrt(kPi), y1 = std::sqrt(3.0f / (4.0f * kPi));
+    SubsurfaceTrace t;
+    t.marched = true;
+    t.origin = glm::vec3(0.0f, 1.0f, 0.0f);
+    t.direction = glm::vec3(0.0f, 0.0f, -1.0f);
+    t.thickness_m = 0.4f;
+    const float coverage[4] = {0.5f, 0.0f, 0.25f, 0.1f};
+    const float radiance[4] = {0.2f, 0.0f, 0.6f, 0.3f};  // of the shown surfaces, grey
+    for (int k = 0; k < 4; ++k) {
+        SubsurfaceSample sm;
+        sm.t = t.thickness_m * float(k + 1) / 4.0f;
+        sm.point = t.origin + t.direction * sm.t;
+        sm.coverage = coverage[k];
+        const float pre = radiance[k] * coverage[k];  // premultiplied, sent mostly towards +z
+        sm.sh[0] = glm::vec4(glm::vec3(pre / y0), coverage[k] / y0);
+        sm.sh[2] = glm::vec4(glm::vec3(0.5f * pre / y1), 0.5f * coverage[k] / y1);
+        t.samples.push_back(sm);
+    }
+    int drawn = 0;
+    vtkSmartPointer<vtkPolyData> lobes = make_subsurface_lobes(t, &drawn);
+    EXPECT_EQ(drawn, 3);
+    const float p_ref = 0.6f * 0.25f;  // the third sample's mean luminance, the largest
+    const int shown[3] = {0, 2, 3};
+    const float scale = kSubsurfaceLobeScale * t.thickness_m / 4.0f;
+    float worst_radius, worst_value;
+    check_lobes(
+        lobes, 3, [&](int k) { return t.samples[size_t(shown[k])].point; }, scale,
+        [&](int k, const glm::vec3& w) {
+            const int s = shown[k];
+            return radiance[s] * coverage[s] * (1.0f + 0.5f * w.z) / p_ref;
+        },
+        worst_radius, worst_value);
+    std::printf("subsurface lobes: worst radius error %.2e of the scale, worst value error %.2e\n", worst_radius, worst_value);
+    EXPECT_LT(worst_radius, 1e-4f);
+    EXPECT_LT(worst_value, 1e-4f);
+}
+
 TEST(OcclusionFactors, ReEvaluatesEachFactorAtTheArrayTexel) {
     const uint32_t w = 8, h = 8;
     ImageSnapshot depth, normal, sh, layers;

@@ -581,7 +581,7 @@ void RenderWorkerThread::take_probes(uint32_t x, uint32_t y, const ImageSnapshot
         pick.subsurface = subsurface->read_probe();
         subsurface->set_probe(std::nullopt);
         if (!pick.subsurface) pick.subsurface_note = "no back-light march: the pass did not run for this pixel";
-        else if (!pick.subsurface->marched) pick.subsurface_note = "no back-light march: the pixel is opaque";
+        else if (!pick.subsurface->marched) pick.subsurface_note = "no back-light march: the pixel is opaque (or the sky)";
     }
     if (particles_live) {
         pick.particle = particles.read_probe();
