@@ -61,8 +61,11 @@ bool SubsurfacePass::scene_is_translucent(const Scene& scene) {
 SubsurfacePass::SubsurfacePass(Context& ctx, const ParamRegistry& params, const Scene& scene, Cascades& cascades,
                                GBuffer& gbuffer, FrameConstantsRing& frame_constants, ScreenOcclusion& occlusion)
     : occlusion_(occlusion), translucent_scene_(scene_is_translucent(scene)), settings_(SubsurfaceSettings::read(params)) {
-    radiance_ = create_image_2d(ctx, "subsurface-radiance", VK_FORMAT_R16G16B16A16_SFLOAT, gbuffer.depth.desc().width,
-                                gbuffer.depth.desc().height, VK_IMAGE_USAGE_STORAGE_BIT);
+    // A scene with no translucent material never runs the pass: 1 x 1 (the combine still binds
+    // it), not 8 bytes a pixel.
+    radiance_ = create_image_2d(ctx, "subsurface-radiance", VK_FORMAT_R16G16B16A16_SFLOAT,
+                                translucent_scene_ ? gbuffer.depth.desc().width : 1u,
+                                translucent_scene_ ? gbuffer.depth.desc().height : 1u, VK_IMAGE_USAGE_STORAGE_BIT);
     probe_ = Buffer(ctx, "subsurface-probe", sizeof(gpu::GpuSubsurfaceProbe),
                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                     MemoryKind::DeviceLocal);

@@ -49,7 +49,8 @@ public:
     // must measure the thickness and the combine add the image.
     bool runs() const { return settings_.enabled && translucent_scene_; }
     // RGBA16F at full resolution: rgb the light through translucent pixels (0 elsewhere); a the
-    // thickness's transmittance exp(-thickness / mfp) there (0 elsewhere).
+    // thickness's transmittance exp(-thickness / mfp) there (0 elsewhere). 1 x 1 and never
+    // written for a scene without a translucent material.
     Image& radiance() { return radiance_; }
 
     // The probe (the SH lobe view's back-light samples): from the next frame on, pixel (x, y)
