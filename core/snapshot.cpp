@@ -106,6 +106,13 @@ VolumeSnapshot snapshot_volume(Image& image) {
             for (size_t i = 0; i < n; ++i) s.texels[i] = float(v[i]);
             break;
         }
+        case VK_FORMAT_R32_UINT: {
+            s.channels = 1;
+            s.texels.resize(n);
+            const auto* v = reinterpret_cast<const uint32_t*>(raw.data());
+            for (size_t i = 0; i < n; ++i) s.texels[i] = float(v[i]);
+            break;
+        }
         default: fail_check("snapshot_volume", "format not supported", __FILE__, __LINE__);
     }
     return s;

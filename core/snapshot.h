@@ -2,6 +2,8 @@
 // them touches a Vulkan handle.
 #pragma once
 
+#include <glm/glm.hpp>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,7 +41,27 @@ struct VolumeSnapshot {
     }
 };
 
-// Reads a 3D image back (waits for the device).
+// Reads a 3D image back (waits for the device). R32_SINT and R32_UINT give one channel, the
+// integers as floats.
 VolumeSnapshot snapshot_volume(Image& image);
+
+// The particles' dynamic occlusion volume (P22, pass particle-volume) of one frame, as the
+// cascades view draws it: `extinction` is resolution^3 voxels of one channel, x fastest, each the
+// mean extinction coefficient over the voxel in 1/m (the R32UI texels times the pass's stored
+// unit). Voxel (i, j, k) spans origin + (i, j, k) * voxel .. origin + (i + 1, j + 1, k + 1) * voxel,
+// world metres. `empty`: the frame had no live particles (or particles.enabled=false): the pass
+// did not run, readers skip the volume, and `extinction` holds no texels.
+struct ParticleVolumeSnapshot {
+    bool empty = true;
+    uint32_t particles = 0;        // live particles splatted
+    int resolution = 0;            // voxels per axis
+    glm::vec3 origin{0.0f};        // world min corner, m
+    float voxel = 0.0f;            // voxel edge, m
+    float extinction_unit = 0.0f;  // 1/m per stored unit (the fixed point of the R32UI texels)
+    uint64_t frame = 0;            // the renderer's frame it was taken after
+    VolumeSnapshot extinction;
+
+    glm::vec3 max() const { return origin + voxel * float(resolution); }
+};
 
 }  // namespace cs

@@ -8,7 +8,9 @@
 #include <vtkColorTransferFunction.h>
 #include <vtkConeSource.h>
 #include <vtkDataArray.h>
+#include <vtkDataSet.h>
 #include <vtkDataSetMapper.h>
+#include <vtkMapper.h>
 #include <vtkExtractVOI.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
@@ -33,6 +35,8 @@
 namespace cs {
 
 namespace {
+
+const std::array<double, 3> kParticleBoxColour = {1.0, 0.55, 0.1};  // the particle volume's box: orange
 
 float component_of(const glm::vec4& v, VoxelComponent c) {
     switch (c) {
@@ -59,6 +63,18 @@ vtkSmartPointer<vtkColorTransferFunction> colour_map(const std::string& name, do
 }
 
 }  // namespace
+
+CascadeVolume particle_volume_as_cascade(const ParticleVolumeSnapshot& p) {
+    CascadeVolume v;
+    v.texture = kParticleVolumeTexture;
+    v.resolution = p.resolution;
+    v.slots = 1;
+    v.frame = p.frame;
+    if (p.empty) return v;  // no levels: nothing drawn
+    v.volume = p.extinction;
+    v.levels = {{p.origin, p.voxel, true}};
+    return v;
+}
 
 const std::vector<std::string>& cascade_texture_names() {
     static const std::vector<std::string> names = {"albedo", "normal", "occlusion", "emission", "input",
@@ -299,6 +315,12 @@ int drawn_bounds(vtkImageData* image, float threshold, double bounds[6]) {
 }  // namespace
 
 void CascadeView::set_volume(std::shared_ptr<const CascadeVolume> volume) {
+    const bool from_particles = particles_ != nullptr;
+    if (from_particles) {  // back to the cascade texture's level and face
+        particles_.reset();
+        settings_.level = cascade_level_;
+        settings_.slot = cascade_slot_;
+    }
     volume_ = std::move(volume);
     if (volume_ && !level_chosen_) {
         level_chosen_ = true;
@@ -311,6 +333,31 @@ void CascadeView::set_volume(std::shared_ptr<const CascadeVolume> volume) {
         settings_.slot = std::clamp(settings_.slot, kEverySlot, volume_->slots - 1);
     }
     rebuild();
+    if (from_particles) reset_camera();
+}
+
+void CascadeView::set_particle_volume(std::shared_ptr<const ParticleVolumeSnapshot> particles) {
+    const bool switching = particles_ == nullptr;
+    if (switching) {
+        cascade_level_ = settings_.level;
+        cascade_slot_ = settings_.slot;
+    }
+    particles_ = std::move(particles);
+    volume_ = particles_ ? std::make_shared<const CascadeVolume>(particle_volume_as_cascade(*particles_)) : nullptr;
+    settings_.level = 0;
+    settings_.slot = 0;
+    const bool reframe = switching || framed();
+    rebuild();
+    if (reframe) reset_camera();
+}
+
+float CascadeView::shown_threshold() const { return particles_ ? settings_.particle_threshold : settings_.threshold; }
+
+vtkDataSet* CascadeView::drawn_cells() {
+    if (cubes_.empty()) return nullptr;
+    vtkMapper* mapper = cubes_.front()->GetMapper();
+    mapper->Update();
+    return mapper->GetInput();
 }
 
 int CascadeView::open_on_most_shown(const std::vector<std::shared_ptr<const CascadeVolume>>& candidates) {
@@ -366,7 +413,28 @@ void CascadeView::rebuild_camera() {
 
 ViewLegend CascadeView::legend() const {
     ViewLegend l;
-    if (volume_) {
+    if (particles_) {
+        if (!particles_->empty) {
+            l.ramp_label = "particle extinction, 1/m";
+            auto f = colour_map(settings_.colour_map, 1.0);
+            for (int i = 0; i < 5; ++i) {
+                double rgb[3];
+                f->GetColor(i / 4.0, rgb);
+                l.ramp.push_back({rgb[0], rgb[1], rgb[2]});
+            }
+            l.ramp_min = 0.0;
+            l.ramp_max = value_max_;
+            if (settings_.show_bounds) l.entries.push_back({"particle volume box", kParticleBoxColour});
+        }
+        char note[200];
+        if (particles_->empty)
+            std::snprintf(note, sizeof note, "particle volume: no particles this frame");
+        else
+            std::snprintf(note, sizeof note, "particle volume of %u particles: %d of %d^3 voxels above %.3g 1/m, %.3g to %.3g 1/m",
+                          particles_->particles, drawn_voxels_, particles_->resolution, double(settings_.particle_threshold),
+                          drawn_min_, drawn_max_);
+        l.note = note;
+    } else if (volume_) {
         l.ramp_label = volume_->texture + " " + voxel_component_name(settings_.component) + (settings_.all_levels ? ", every level" : "");
         auto f = colour_map(settings_.colour_map, 1.0);
         for (int i = 0; i < 5; ++i) {
@@ -386,7 +454,7 @@ ViewLegend CascadeView::legend() const {
             }
         if (settings_.show_bounds) l.entries.push_back({"updated this frame", {1, 1, 1}});
     }
-    if (has_camera_ && settings_.show_camera) l.entries.push_back({"camera", {1.0, 0.2, 0.9}});
+    if (!camera_actors_.empty()) l.entries.push_back({"camera", {1.0, 0.2, 0.9}});  // drawn (not with no voxels to size it)
     if (settings_.show_mesh) l.entries.push_back({"scene (its albedo, faint)", {0.7, 0.7, 0.7}});
     // Why it shows this texture, while it shows the one it opened on.
     if (volume_ && opening_.chosen >= 0 && opening_.measures[size_t(opening_.chosen)].texture == volume_->texture)
@@ -414,7 +482,7 @@ void CascadeView::reset_camera() {
     vtkSmartPointer<vtkImageData> image = make_level_image(*volume_, settings_.level, settings_.slot, settings_.component);
     double drawn[6];
     std::vector<glm::vec3> points;
-    if (drawn_bounds(image, settings_.threshold, drawn) > 0) {
+    if (drawn_bounds(image, shown_threshold(), drawn) > 0) {
         std::copy(drawn, drawn + 6, bounds);
         // The camera too when it is near the voxels (within half their extent): a camera far
         // outside them (the Cornell box's, in front of the room) would shrink them to a corner.
@@ -432,7 +500,7 @@ void CascadeView::reset_camera() {
         for (int k = 0; k < r; ++k)
             for (int j = 0; j < r; ++j)
                 for (int i = 0; i < r; ++i) {
-                    if (voxel_value(*volume_, settings_.level, settings_.slot, i, j, k, settings_.component) <= settings_.threshold)
+                    if (voxel_value(*volume_, settings_.level, settings_.slot, i, j, k, settings_.component) <= shown_threshold())
                         continue;
                     for (int corner = 0; corner < 8; ++corner)
                         points.push_back(b.min + glm::vec3(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1)) * b.voxel);
@@ -461,9 +529,15 @@ void CascadeView::rebuild() {
     cubes_.clear();
     volume_prop_ = nullptr;
     drawn_voxels_ = 0;
+    drawn_min_ = drawn_max_ = 0.0;
     show_scene_mesh(settings_.show_mesh);
-    if (!volume_ || volume_->level_count() == 0) return;
+    if (!volume_ || volume_->level_count() == 0) {  // nothing (or an empty particle volume): no voxels, no boxes
+        rebuild_camera();
+        rebuild_bounds();
+        return;
+    }
     const CascadeViewSettings& s = settings_;
+    const float cut = shown_threshold();  // voxels at or below are not drawn
     const bool every_level = s.all_levels && !s.as_volume;
 
     // The levels drawn: the chosen one, or all filled ones, each without the part a finer
@@ -495,12 +569,21 @@ void CascadeView::rebuild() {
         image->GetCellData()->GetScalars()->GetRange(range);
         value_max_ = std::max(value_max_, range[1]);
         double unused[6];
-        drawn_voxels_ += drawn_bounds(image, s.threshold, unused);
+        drawn_voxels_ += drawn_bounds(image, cut, unused);
+        vtkDataArray* values = image->GetCellData()->GetScalars();
+        for (vtkIdType c = 0; c < values->GetNumberOfTuples(); ++c) {
+            const double x = values->GetTuple1(c);
+            if (x <= cut) continue;
+            const bool first = drawn_min_ == 0.0 && drawn_max_ == 0.0;
+            drawn_min_ = first ? x : std::min(drawn_min_, x);
+            drawn_max_ = first ? x : std::max(drawn_max_, x);
+        }
         images.push_back({l, image});
     }
     auto colours = colour_map(s.colour_map, value_max_);
     legend_->SetLookupTable(colours);
-    legend_->SetTitle((volume_->texture + "\n" + voxel_component_name(s.component)).c_str());
+    legend_->SetTitle(particles_ ? "particle\nextinction\n1/m"
+                                 : (volume_->texture + "\n" + voxel_component_name(s.component)).c_str());
 
     for (auto& [level, image] : images) {
         vtkNew<vtkExtractVOI> slab;
@@ -520,7 +603,7 @@ void CascadeView::rebuild() {
             mapper->SetInputConnection(to_points->GetOutputPort());
             vtkNew<vtkPiecewiseFunction> opacity;
             opacity->AddPoint(0.0, 0.0);
-            opacity->AddPoint(std::min<double>(s.threshold, value_max_ * 0.999), 0.0);
+            opacity->AddPoint(std::min<double>(cut, value_max_ * 0.999), 0.0);
             opacity->AddPoint(value_max_, 0.8);
             vtkNew<vtkVolumeProperty> property;
             property->SetColor(colours);
@@ -536,7 +619,7 @@ void CascadeView::rebuild() {
             else threshold->SetInputData(image);
             threshold->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "value");
             threshold->SetThresholdFunction(vtkThreshold::THRESHOLD_BETWEEN);
-            threshold->SetLowerThreshold(std::nextafter(double(s.threshold), 1e30));
+            threshold->SetLowerThreshold(std::nextafter(double(cut), 1e30));
             threshold->SetUpperThreshold(1e30);
             vtkNew<vtkDataSetMapper> mapper;
             mapper->SetInputConnection(threshold->GetOutputPort());
@@ -572,6 +655,18 @@ void CascadeView::rebuild_bounds() {
     for (auto& a : bounds_) ren->RemoveActor(a);
     bounds_.clear();
     if (!settings_.show_bounds) return;
+    if (particles_) {  // the particle volume's own box (the cascades' levels are another grid)
+        if (!volume_ || volume_->level_count() == 0) return;
+        const CascadeLevelBounds& b = volume_->levels.front();
+        const double e = b.voxel * volume_->resolution;
+        vtkNew<vtkOutlineSource> outline;
+        outline->SetBounds(b.min.x, b.min.x + e, b.min.y, b.min.y + e, b.min.z, b.min.z + e);
+        auto actor = make_actor(nullptr, outline->GetOutputPort(), kParticleBoxColour, 1.0);
+        actor->GetProperty()->SetLineWidth(2.5f);
+        ren->AddActor(actor);
+        bounds_.push_back(actor);
+        return;
+    }
     // The latest frame's placement when the GUI hands one in, else the snapshot's.
     const bool live = !live_levels_.empty();
     const std::vector<CascadeLevelBounds>* levels = live ? &live_levels_ : volume_ ? &volume_->levels : nullptr;

@@ -5,7 +5,9 @@
 // the flash of the updated level); the scene mesh for context; pick a voxel to read it.
 //
 // Input is a CascadeVolume: a CPU snapshot of one texture plus the placement of its levels,
-// which a live renderer or (later) a capture's stored snapshot can provide alike.
+// which a live renderer or (later) a capture's stored snapshot can provide alike. Or, in the
+// same world space, the particles' dynamic occlusion volume (P22; a ParticleVolumeSnapshot):
+// its voxels above an extinction threshold coloured by extinction in 1/m, its box outlined.
 #pragma once
 
 #include <vtkSmartPointer.h>
@@ -21,6 +23,7 @@
 #include "views/view.h"
 
 class vtkImageData;
+class vtkDataSet;
 class vtkActor;
 class vtkVolume;
 class vtkScalarBarActor;
@@ -45,6 +48,12 @@ struct CascadeVolume {
 
     int level_count() const { return int(levels.size()); }
 };
+
+// The particles' occlusion volume as a CascadeVolume of one level, one slot and one channel
+// (texture kParticleVolumeTexture, the extinction in 1/m): level 0 is the volume's placement, and
+// an empty snapshot (no particles this frame) gives no levels, so nothing is drawn.
+inline constexpr const char* kParticleVolumeTexture = "particle-volume";
+CascadeVolume particle_volume_as_cascade(const ParticleVolumeSnapshot& particles);
 
 // The names of CascadeTextures::inspectable(), in its order (the GUI lists them without a
 // device; tests/gpu/cone_footprint_test checks they agree).
@@ -126,6 +135,9 @@ struct CascadeViewSettings {
     bool show_mesh = true;
     bool show_camera = true;      // the render camera's eye and view direction
     bool all_levels = false;      // cubes of every level nested, each at its own voxel size
+    // The particle volume's voxels at or below this extinction (1/m) are not drawn: a thousandth
+    // of 1/m dims the sun by 0.1 % over a metre, below what the image shows.
+    float particle_threshold = 1e-3f;
 };
 
 struct PickedVoxel {
@@ -150,10 +162,22 @@ public:
     // occupancy and light), at its level and face; returns its index (-1: none given). The
     // choice and its reason stay in opening() and in the legend's note while that texture shows.
     int open_on_most_shown(const std::vector<std::shared_ptr<const CascadeVolume>>& candidates);
+    // Shows the particles' occlusion volume instead of a cascade texture (set_volume() goes
+    // back, to the level and face shown before): volume() is then particle_volume_as_cascade()
+    // of it, drawn at level 0 against settings().particle_threshold, and the legend says
+    // "no particles this frame" for an empty one. Frames the volume's voxels on the switch (and on
+    // a new snapshot while the camera is the view's framing).
+    void set_particle_volume(std::shared_ptr<const ParticleVolumeSnapshot> particles);
+    // The particle volume shown, or null while a cascade texture is.
+    const ParticleVolumeSnapshot* particle_volume() const { return particles_.get(); }
     const OpeningChoice& opening() const { return opening_; }
     // The render camera, drawn as a small pyramid from the eye along the view direction.
     void set_camera(const glm::vec3& eye, const glm::vec3& target);
     const CascadeVolume* volume() const { return volume_.get(); }
+    std::shared_ptr<const CascadeVolume> shared_volume() const { return volume_; }
+    // The threshold the shown volume is drawn against: settings().threshold for a cascade
+    // texture, settings().particle_threshold (1/m) for the particle volume.
+    float shown_threshold() const;
     // Every frame's placement of the levels and the levels it updated: the boxes follow the
     // camera and flash on the frame a level updates, between (costly) voxel snapshots. The
     // resolution is the snapshot's: nothing is drawn before the first set_volume().
@@ -173,6 +197,12 @@ public:
     std::optional<PickedVoxel> pick(int x, int y);
     // Range of the shown values (for the legend), after the last rebuild.
     double value_max() const { return value_max_; }
+    // The smallest and largest value of the voxels drawn in the last rebuild (0, 0: none drawn).
+    double drawn_min() const { return drawn_min_; }
+    double drawn_max() const { return drawn_max_; }
+    // The cells the cubes of the shown level draw (its threshold's output, updated): one
+    // hexahedron per drawn voxel, in world space; null in the volume mode or with nothing shown.
+    vtkDataSet* drawn_cells();
 
 private:
     void rebuild();
@@ -191,6 +221,9 @@ private:
     vtkSmartPointer<vtkScalarBarActor> legend_;
     std::vector<vtkSmartPointer<vtkActor>> bounds_;
     double value_max_ = 1.0;
+    double drawn_min_ = 0.0, drawn_max_ = 0.0;
+    std::shared_ptr<const ParticleVolumeSnapshot> particles_;  // shown instead of a cascade texture
+    int cascade_level_ = 0, cascade_slot_ = kEverySlot;       // the cascade texture's, while particles show
     bool camera_set_ = false;
     bool level_chosen_ = false;  // the first volume picks the level to show
     OpeningChoice opening_;      // open_on_most_shown()'s, or empty

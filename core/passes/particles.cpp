@@ -126,6 +126,22 @@ void Particles::prepare_frame(uint32_t slot, double t, const glm::vec3& eye, con
         vc.density = glm::vec4(kExtinctionUnit, settings.shadow_strength, float(2 * resolution_), 0.0f);
     }
     volume_.write(slot, vc);
+    last_volume_ = vc;
+}
+
+ParticleVolumeSnapshot Particles::volume_snapshot(uint64_t frame) {
+    ParticleVolumeSnapshot s;
+    s.frame = frame;
+    s.resolution = int(resolution_);
+    s.extinction_unit = kExtinctionUnit;
+    if (last_volume_.info.y == 0u) return s;  // empty: the pass did not run, the texture is stale
+    s.empty = false;
+    s.particles = last_volume_.info.z;
+    s.origin = glm::vec3(last_volume_.origin_voxel);
+    s.voxel = last_volume_.origin_voxel.w;
+    s.extinction = snapshot_volume(volume_.extinction);
+    for (float& t : s.extinction.texels) t *= last_volume_.density.x;
+    return s;
 }
 
 PassDesc Particles::volume_pass() {

@@ -19,6 +19,7 @@
 #include "core/render/frame_resources.h"
 #include "core/render/particle_volume.h"
 #include "core/scene/scene.h"
+#include "core/snapshot.h"
 #include "core/vk/pipeline.h"
 #include "shaders/shared/particle_types.h"
 
@@ -66,6 +67,10 @@ public:
     uint32_t capacity() const { return capacity_; }
     // Per-vertex light of the last frame (count() * PARTICLE_VERTICES GpuParticleVertexLight).
     Buffer& vertex_light() { return vertex_light_; }
+    // The occlusion volume as the last prepared frame's particle-volume pass left it, with that
+    // frame's placement, extinction in 1/m (waits for the device; call after the frame was
+    // submitted). Empty, without reading the texture, when that frame had no particles.
+    ParticleVolumeSnapshot volume_snapshot(uint64_t frame);
 
 private:
     bool active() const { return settings_.enabled && count_ > 0; }
@@ -77,6 +82,7 @@ private:
     float max_extent_;
     ParticleSettings settings_;
     ParticleVolume volume_;
+    gpu::ParticleVolumeConstants last_volume_{};  // the last prepare_frame()'s placement
     Buffer particles_;     // host-visible, kFramesInFlight * capacity GpuParticle (slot s from s * capacity)
     Buffer vertex_light_;  // device, capacity * PARTICLE_VERTICES GpuParticleVertexLight
     uint32_t count_ = 0, first_ = 0;

@@ -171,6 +171,99 @@ TEST_F(RendererTest, TheSameFrameTimeGivesTheSameParticlesAndImage) {
     // (A different time gives different particles: scene test Particles.SameTimeSameParticlesInAnyOrder.)
 }
 
+// The occlusion volume read back (Particles::volume_snapshot, what the cascades view draws) is
+// the CPU particles splatted as particle_volume.comp does, restated here: each particle of
+// half-width s and opacity a deposits tau (2/3) pi s^2 of extinction times volume (m^2, tau =
+// -ln(1 - min(a, 0.99))), shared trilinearly by the 8 voxels around its centre, each share
+// rounded to the R32UI's unit (1/4096 1/m). Asserted: the placement is the particles' bounds'
+// cube (origin and voxel within 1e-5 m); every voxel within 1e-4 relative + 1 unit per
+// particle touching it of the restated splat (float order and log differ in the last bits);
+// the volume's integral within 0.1 % of the sum of the deposits (the column stands more than
+// half a voxel inside the cube, so no share falls outside; rounding is < 1e-5 of it); the voxel
+// holding each particle's centre non-zero, and every voxel whose centre is 2 voxels or more
+// from every particle exactly 0. A scene without particles gives an empty snapshot.
+TEST_F(RendererTest, TheOcclusionVolumeSnapshotIsTheParticlesSplatted) {
+    Scene s = floor_scene();
+    s.particles = column();
+    auto r = render(s, kSets, 3, kW, kH);
+    const auto& particles = r->particles().uploaded();
+    ASSERT_GE(particles.size(), 300u);
+    const ParticleVolumeSnapshot v = r->particles().volume_snapshot(3);
+    ASSERT_FALSE(v.empty);
+    EXPECT_EQ(v.particles, particles.size());
+    const int res = v.resolution;
+    ASSERT_EQ(res, 32);
+    ASSERT_EQ(v.extinction.texels.size(), size_t(res) * res * res);
+
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const auto& p : particles) {
+        lo = glm::min(lo, glm::vec3(p.position_size) - p.position_size.w);
+        hi = glm::max(hi, glm::vec3(p.position_size) + p.position_size.w);
+    }
+    const float edge = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    EXPECT_NEAR(v.voxel, edge / float(res), 1e-5f);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(v.origin[a], 0.5f * (lo[a] + hi[a]) - 0.5f * edge, 1e-5f) << "axis " << a;
+
+    // The splat, restated (in stored units, as the shader adds them).
+    const float unit = v.extinction_unit, voxel = v.voxel;
+    std::vector<double> want(v.extinction.texels.size(), 0.0);
+    std::vector<int> touches(want.size(), 0);
+    double deposited = 0.0;  // m^2
+    for (const auto& p : particles) {
+        const float size = p.position_size.w;
+        const float tau = -std::log(1.0f - std::min(p.albedo_opacity.a, 0.99f));
+        deposited += double(tau) * (2.0 / 3.0) * kPi * size * size;
+        const float per_voxel = tau * (2.0f / 3.0f) * kPi * size * size / (voxel * voxel * voxel) / unit;
+        const glm::vec3 c = (glm::vec3(p.position_size) - v.origin) / voxel - 0.5f;
+        const glm::ivec3 base = glm::ivec3(glm::floor(c));
+        const glm::vec3 f = c - glm::vec3(base);
+        for (int k = 0; k < 8; ++k) {
+            const glm::ivec3 o(k & 1, (k >> 1) & 1, k >> 2);
+            const glm::ivec3 at = base + o;
+            ASSERT_TRUE(glm::all(glm::greaterThanEqual(at, glm::ivec3(0))) && glm::all(glm::lessThan(at, glm::ivec3(res))))
+                << "a share falls outside the cube";
+            const glm::vec3 w3 = glm::mix(1.0f - f, f, glm::vec3(o));
+            const size_t i = (size_t(at.z) * res + size_t(at.y)) * res + size_t(at.x);
+            want[i] += std::floor(double(per_voxel * w3.x * w3.y * w3.z) + 0.5);
+            ++touches[i];
+        }
+    }
+    double total = 0.0, worst = 0.0;
+    for (size_t i = 0; i < want.size(); ++i) {
+        const double got = double(v.extinction.texels[i]) / unit;  // back to stored units
+        total += double(v.extinction.texels[i]) * voxel * voxel * voxel;
+        const double off = std::abs(got - want[i]);
+        worst = std::max(worst, off / std::max(want[i], 1.0));
+        EXPECT_LE(off, 1e-4 * want[i] + touches[i]) << "voxel " << i << ": " << got << " units, the splat " << want[i];
+    }
+    std::printf("%zu particles in %d^3 voxels of %.3f m: integral %.4f m^2 against %.4f deposited (%.2e off), worst voxel "
+                "%.2e relative\n",
+                particles.size(), res, double(voxel), total, deposited, std::abs(total / deposited - 1.0), worst);
+    EXPECT_NEAR(total / deposited, 1.0, 1e-3);
+
+    int far_voxels = 0;
+    for (int z = 0; z < res; ++z)
+        for (int y = 0; y < res; ++y)
+            for (int x = 0; x < res; ++x) {
+                const glm::vec3 centre = v.origin + (glm::vec3(x, y, z) + 0.5f) * voxel;
+                float nearest = 1e30f;
+                for (const auto& p : particles) nearest = std::min(nearest, glm::length(glm::vec3(p.position_size) - centre));
+                if (nearest < 2.0f * voxel) continue;
+                ++far_voxels;
+                EXPECT_EQ(v.extinction.at(uint32_t(x), uint32_t(y), uint32_t(z), 0), 0.0f) << x << "," << y << "," << z;
+            }
+    EXPECT_GT(far_voxels, res * res * res / 2);  // the column is thin in its cube: most of it is far
+    for (const auto& p : particles) {
+        const glm::ivec3 at = glm::ivec3(glm::floor((glm::vec3(p.position_size) - v.origin) / voxel));
+        EXPECT_GT(v.extinction.at(uint32_t(at.x), uint32_t(at.y), uint32_t(at.z), 0), 0.0f);
+    }
+
+    auto plain = render(floor_scene(), kSets, 2, kW, kH);
+    const ParticleVolumeSnapshot none = plain->particles().volume_snapshot(2);
+    EXPECT_TRUE(none.empty);
+    EXPECT_TRUE(none.extinction.texels.empty());
+}
+
 // Without particles the frame runs none of P22's passes and its volume says "empty": the image
 // is bit for bit the scene without emitters, and with particles.enabled=false the same. (That
 // this is also the image of before P22 is what the committed sample capture demo-orbit guards:

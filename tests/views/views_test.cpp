@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <vtkCellData.h>
+#include <vtkCell.h>
 #include <vtkDataArray.h>
+#include <vtkDataSet.h>
 #include <vtkImageData.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -11,6 +13,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
+#include <memory>
 
 #include "core/cascades/cascade_config.h"
 #include "core/cascades/cone_footprint.h"
@@ -199,6 +202,75 @@ CascadePlacement test_placement(const glm::vec3& camera) {
     pl.max_distance_m = 2.0f * config.level_extent(config.count - 1);
     pl.inv_log2_ratio = 1.0f / std::log2(config.ratio);
     return pl;
+}
+
+// A particle occlusion volume of 8^3 voxels of 0.25 m from (10, -2, 3), every voxel 0 but four:
+// two well above the threshold, one just above it (0.0011 1/m against 0.001) and one just below
+// (0.0009). The view draws the three above and nothing else, each as the cube of its own world
+// bounds (origin + ijk * voxel, one voxel wide), coloured over the range it drew (1/m).
+TEST(CascadeView, ParticleVolumeDrawsVoxelsWhereTheExtinctionExceedsTheThreshold) {
+    auto p = std::make_shared<ParticleVolumeSnapshot>();
+    p->empty = false;
+    p->particles = 12;
+    p->resolution = kR;
+    p->origin = glm::vec3(10.0f, -2.0f, 3.0f);
+    p->voxel = 0.25f;
+    p->extinction.width = p->extinction.height = p->extinction.depth = kR;
+    p->extinction.channels = 1;
+    p->extinction.texels.assign(size_t(kR) * kR * kR, 0.0f);
+    auto set = [&](glm::ivec3 v, float x) { p->extinction.texels[(size_t(v.z) * kR + size_t(v.y)) * kR + size_t(v.x)] = x; };
+    const std::vector<std::pair<glm::ivec3, float>> above = {{{1, 2, 3}, 0.5f}, {{7, 0, 0}, 0.0011f}, {{0, 7, 6}, 2.0f}};
+    for (const auto& [v, x] : above) set(v, x);
+    set({4, 4, 4}, 0.0009f);
+
+    CascadeView view;
+    view.set_particle_volume(p);
+    ASSERT_NE(view.particle_volume(), nullptr);
+    ASSERT_NE(view.volume(), nullptr);
+    EXPECT_EQ(view.volume()->texture, kParticleVolumeTexture);
+    EXPECT_FLOAT_EQ(view.shown_threshold(), 1e-3f);
+    EXPECT_EQ(view.drawn_voxels(), 3);
+    EXPECT_FLOAT_EQ(float(view.drawn_min()), 0.0011f);
+    EXPECT_FLOAT_EQ(float(view.drawn_max()), 2.0f);
+    vtkDataSet* cells = view.drawn_cells();
+    ASSERT_NE(cells, nullptr);
+    ASSERT_EQ(cells->GetNumberOfCells(), 3);
+    std::vector<bool> found(above.size(), false);
+    for (vtkIdType c = 0; c < cells->GetNumberOfCells(); ++c) {
+        double b[6];
+        cells->GetCell(c)->GetBounds(b);
+        const glm::vec3 lo{float(b[0]), float(b[2]), float(b[4])}, hi{float(b[1]), float(b[3]), float(b[5])};
+        EXPECT_LT(glm::length(hi - lo - glm::vec3(p->voxel)), 1e-5f) << "a drawn cell is not one voxel";
+        bool matched = false;
+        for (size_t i = 0; i < above.size(); ++i)
+            if (glm::length(lo - (p->origin + glm::vec3(above[i].first) * p->voxel)) < 1e-5f) {
+                EXPECT_FALSE(found[i]);
+                found[i] = matched = true;
+                EXPECT_FLOAT_EQ(float(cells->GetCellData()->GetScalars()->GetTuple1(c)), above[i].second);
+            }
+        EXPECT_TRUE(matched) << "a cube at (" << lo.x << ", " << lo.y << ", " << lo.z << ") where no voxel is above the threshold";
+    }
+    const ViewLegend legend = view.legend();
+    EXPECT_EQ(legend.ramp_label, "particle extinction, 1/m");
+    EXPECT_NE(legend.note.find("3 of 8^3 voxels"), std::string::npos) << legend.note;
+
+    // A lower threshold takes in the fourth voxel.
+    CascadeViewSettings settings = view.settings();
+    settings.particle_threshold = 5e-4f;
+    view.set_settings(settings);
+    EXPECT_EQ(view.drawn_voxels(), 4);
+
+    // No particles this frame: nothing drawn, and the legend says why.
+    view.set_particle_volume(std::make_shared<ParticleVolumeSnapshot>());
+    EXPECT_EQ(view.drawn_voxels(), 0);
+    EXPECT_EQ(view.drawn_cells(), nullptr);
+    EXPECT_EQ(view.volume()->level_count(), 0);
+    EXPECT_NE(view.legend().note.find("no particles this frame"), std::string::npos) << view.legend().note;
+
+    // A cascade texture again: the particle volume is no longer shown.
+    view.set_volume(std::make_shared<CascadeVolume>(test_volume()));
+    EXPECT_EQ(view.particle_volume(), nullptr);
+    EXPECT_EQ(view.volume()->texture, "albedo");
 }
 
 TEST(ConeView, GeometryMatchesThe16DirectionsAndApertures) {
