@@ -101,10 +101,20 @@ DisplayImage metalness_display(const ViewSource& v) { return material_channel_di
 DisplayImage translucency_display(const ViewSource& v) { return material_channel_display(v, 3); }
 
 // P23's subsurface image: the light through translucent surfaces from their back; auto-exposed.
+// Shown opaque: the pass's alpha is the transmittance, not coverage, and as alpha it let the
+// panel's grey through where the pass adds nothing. Without the pass (a scene with no translucent
+// material) it adds nothing anywhere: black, not the final image.
 DisplayImage subsurface_display(const ViewSource& v) {
     SubsurfacePass* pass = v.renderer.subsurface();
-    if (!pass) return {};
-    return {auto_exposed_rgba(snapshot_image(pass->radiance()))};
+    std::vector<uint8_t> rgba;
+    if (pass) {
+        rgba = auto_exposed_rgba(snapshot_image(pass->radiance()));
+    } else {
+        const ImageDesc& d = v.renderer.radiance().desc();
+        rgba.assign(size_t(d.width) * d.height * 4, 0);
+    }
+    for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = 255;
+    return {rgba};
 }
 
 // P24's specular images (1/specular.scale), shown at their own size.
