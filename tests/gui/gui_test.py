@@ -679,6 +679,149 @@ class SpecularViews(unittest.TestCase):
             self.assertNotEqual(tuple(block), (40, 40, 40), view)
 
 
+def scripted_view(test, scene, view, frames="2", extra=()):
+    """One scripted run at RENDER's size with viewport view `view`: (png, layout, stdout)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        shot = os.path.join(tmp, "shot.png")
+        r = under_xvfb("gui", "--scene", scene, *RENDER, "--frames", frames, "--view", view, *extra, "--screenshot", shot)
+        test.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with open(os.path.join(tmp, "shot.layout.json")) as f:
+            layout = json.load(f)
+        png = read_png(shot)
+    test.assertEqual(layout["viewport_view"], view)
+    test.assertEqual(layout["validation_errors"], 0)
+    return png, layout, r.stdout
+
+
+def render_pixels(png, layout):
+    """The viewport image as the 160x90 render's pixels: a function (x, y) -> RGB, and every
+    render pixel that is not black."""
+    rect = layout["rects"]["viewport-image"]
+    at = lambda x, y: pixel(png, int(rect["x"] + (x + 0.5) / 160 * rect["w"]), int(rect["y"] + (y + 0.5) / 90 * rect["h"]))
+    lit = [(x, y) for y in range(90) for x in range(160) if any(at(x, y))]
+    return at, lit
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class ParticleViews(unittest.TestCase):
+    """P22's viewport views and the cascades view of the particles' occlusion volume on `demo`
+    (2 GI frames, t = 1/30 s: the pre-warmed smoke column over house-09 stands, ~120 particles).
+    Render pixels, found on these runs' images: the smoke column near (83, 28), a hillside with
+    no particle in front at (20, 70), the sky at (150, 10)."""
+
+    SMOKE, GROUND, SKY = (83, 28), (20, 70), (150, 10)
+
+    def smoke_max(self, at):
+        """The brightest channel over the 3 x 3 render pixels around SMOKE."""
+        return max(max(at(self.SMOKE[0] + dx, self.SMOKE[1] + dy)) for dx in (-1, 0, 1) for dy in (-1, 0, 1))
+
+    def test_particles_view_and_the_cascades_view_of_the_occlusion_volume(self):
+        # One run for both: the viewport shows `particles`, the cascades tab the particle volume.
+        png, layout, stdout = scripted_view(self, "demo", "particles", extra=("--texture", "particle-volume"))
+        at, lit = render_pixels(png, layout)
+        # The particles alone over black: the sunlit smoke shows (measured 141..178 there), the
+        # ground and the sky, with no particle in front, are black; and particles cover little.
+        self.assertGreater(self.smoke_max(at), 80)
+        self.assertEqual(at(*self.GROUND), (0, 0, 0))
+        self.assertEqual(at(*self.SKY), (0, 0, 0))
+        self.assertLess(len(lit), 160 * 90 // 20, "more than 5 % of the image under particles")
+
+        self.assertEqual(layout["view_tab"], "cascades")
+        view = layout["cascade_view"]
+        self.assertTrue(view["shown"])
+        self.assertEqual(view["texture"], "particle-volume")
+        volume = view["particle_volume"]
+        self.assertIsNotNone(volume, view)
+        self.assertFalse(volume["empty"])
+        self.assertGreater(volume["particles"], 50)
+        self.assertEqual(volume["drawn_voxels"], view["drawn_voxels"])
+        self.assertGreater(volume["drawn_voxels"], 0)
+        # The range is of the drawn voxels: above the threshold (1/m), and a smoke's extinction
+        # well below 100 1/m (demo's densest voxel measured 2.7).
+        self.assertGreater(volume["extinction_min"], volume["threshold"])
+        self.assertGreaterEqual(volume["extinction_max"], volume["extinction_min"])
+        self.assertLess(volume["extinction_max"], 100.0)
+        self.assertGreater(volume["extinction_integral_m2"], 0.0)
+        # A cube: 32 voxels of `voxel` metres on every axis.
+        for lo, hi in zip(volume["box_min"], volume["box_max"]):
+            self.assertAlmostEqual(hi - lo, volume["resolution"] * volume["voxel"], places=3)
+        self.assertGreater(view["voxel_coverage"], 0.0)
+        legend = view["legend"]
+        self.assertEqual(legend["ramp"], "particle extinction, 1/m")
+        self.assertIn("particle volume box", legend["entries"])
+        self.assertIn(f"{volume['drawn_voxels']} of 32^3 voxels above", legend["note"])
+        self.assertIn("gui: cascades view shows the " + legend["note"], stdout)
+        # The scripted click at a drawn voxel reads a voxel above the threshold.
+        pick = layout["voxel_pick"]
+        self.assertIn("voxel", pick, pick)
+        self.assertGreater(pick["value"][0], volume["threshold"])
+
+    def test_particle_lighting_view(self):
+        png, layout, _ = scripted_view(self, "demo", "particle-lighting")
+        at, lit = render_pixels(png, layout)
+        # The per-vertex irradiance / pi, unblended: brighter than the blended smoke of the
+        # particles view (opacity 0.45 over black), measured 185..210 at the column.
+        self.assertGreater(self.smoke_max(at), 150)
+        self.assertEqual(at(*self.GROUND), (0, 0, 0))
+        self.assertEqual(at(*self.SKY), (0, 0, 0))
+        self.assertLess(len(lit), 160 * 90 // 20)
+
+
+@unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
+class SubsurfaceViews(unittest.TestCase):
+    """P23's views. On `demo` (2 GI frames) the one lamp head in view, render pixel (91, 43), is
+    the only translucent surface (frosted glass, translucency 0.7); on `cornell` nothing is
+    translucent. The cornell run also shows the cascades tab's particle volume empty."""
+
+    LAMP = (91, 43)
+
+    def test_translucency_view(self):
+        png, layout, _ = scripted_view(self, "demo", "translucency")
+        at, lit = render_pixels(png, layout)
+        # 0.7 as grey: 0.7 * 255 = 178.5 (the G-buffer's stored 0.7 rounds to either side).
+        grey = at(*self.LAMP)
+        self.assertEqual(len(set(grey)), 1, grey)
+        self.assertAlmostEqual(grey[0], 178.5, delta=1)
+        # Every opaque surface (and the sky) black: only lamp heads lit.
+        self.assertEqual(at(*ParticleViews.GROUND), (0, 0, 0))
+        self.assertLessEqual(len(lit), 4, lit)
+
+    def test_subsurface_view(self):
+        png, layout, _ = scripted_view(self, "demo", "subsurface")
+        at, lit = render_pixels(png, layout)
+        # Auto-exposed on the pixels the pass lit: the lamp head is the 95th percentile, shown at
+        # 0.8 (about 231 in sRGB; measured 224..233), and nothing else is lit.
+        self.assertGreater(min(at(*self.LAMP)), 180)
+        self.assertEqual(at(*ParticleViews.GROUND), (0, 0, 0))
+        self.assertLessEqual(len(lit), 4, lit)
+
+    def test_subsurface_view_is_black_without_translucency(self):
+        png, layout, _ = scripted_view(self, "cornell", "subsurface")
+        _, lit = render_pixels(png, layout)
+        self.assertEqual(lit, [], "the pass adds nothing to an opaque scene")
+
+    def test_thickness_view_and_an_empty_particle_volume(self):
+        png, layout, _ = scripted_view(self, "cornell", "thickness", extra=("--texture", "particle-volume"))
+        at, _ = render_pixels(png, layout)
+        # Twice the distance to the nearest way out of the object the depth buffer shows, black 0
+        # to white 2 ssdo.radius: the middle of the back wall is far from its edges (thick,
+        # measured 235), the tall block's narrow front face near its own (thin, measured 40); no
+        # geometry is dark blue.
+        wall, block = at(*MaterialViews.WALL), at(*MaterialViews.BLOCK)
+        self.assertEqual(len(set(wall)), 1, wall)
+        self.assertEqual(len(set(block)), 1, block)
+        self.assertGreater(wall[0], 200)
+        self.assertLess(block[0], 100)
+        self.assertEqual(at(*MaterialViews.OUTSIDE), (20, 30, 70))
+        # The cascades tab on the particle volume of a scene without particles: its empty state.
+        view = layout["cascade_view"]
+        self.assertEqual(view["texture"], "particle-volume")
+        self.assertTrue(view["particle_volume"]["empty"])
+        self.assertEqual((view["drawn_voxels"], view["particle_volume"]["particles"]), (0, 0))
+        self.assertEqual(view["legend"]["note"], "particle volume: no particles this frame")
+        self.assertNotIn("particle volume box", view["legend"]["entries"])
+
+
 @unittest.skipIf(XVFB is None, "xvfb-run is missing (install package xvfb: .ci/install-deps)")
 class DistanceView(unittest.TestCase):
     """The `distance` tab (P24's jump-flood distance fields) in one scripted run on `cornell`: it

@@ -73,9 +73,11 @@ int check_gui_options(const GuiOptions& o, const CLI::App* cmd) {
     if (!is_3d_view(o.view) && !is_viewport_view(o.view))
         return bad_input("--view " + o.view + ": unknown view (known: " + known_views() + ")");
     const auto& textures = cascade_texture_names();
-    if (o.texture != "auto" && std::find(textures.begin(), textures.end(), o.texture) == textures.end()) {
+    if (o.texture != "auto" && o.texture != kParticleVolumeTexture &&
+        std::find(textures.begin(), textures.end(), o.texture) == textures.end()) {
         std::string known = "auto";
         for (const auto& t : textures) known += ", " + t;
+        known += std::string(", ") + kParticleVolumeTexture;
         return bad_input("--texture " + o.texture + ": unknown cascade texture (known: " + known + ")");
     }
     if (o.cascade_mode != "cubes" && o.cascade_mode != "volume")
@@ -476,7 +478,7 @@ void add_gui_flags(CLI::App& cmd, GuiOptions& o) {
         ->capture_default_str();
     cmd.add_option("--texture", o.texture,
                    "cascade texture the cascades view shows (auto: of occupancy and the light textures, the one that shows "
-                   "the most at the camera's level)")
+                   "the most at the camera's level; particle-volume: the particles' occlusion volume, P22)")
         ->capture_default_str();
     cmd.add_option("--cascade-mode", o.cascade_mode, "cascades view: cubes or volume")->capture_default_str();
     cmd.add_flag("--all-levels", o.all_levels, "cascades view: every level nested, each at its own voxel size (cubes)");

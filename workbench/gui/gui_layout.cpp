@@ -31,7 +31,9 @@ nlohmann::ordered_json scripted_voxel_pick(GuiState& s) {
         const auto values = voxel_values(v, l, voxel);
         if (values.empty()) break;
         const glm::vec4 t = shown_value(values, s.cascade_settings.slot, s.cascade_settings.component);
-        if (0.2126f * t.r + 0.7152f * t.g + 0.0722f * t.b <= s.cascade_settings.threshold) continue;
+        // The particle volume's one channel is its extinction; a cascade texture's, luminance.
+        const bool particles = s.cascade_view.particle_volume() != nullptr;
+        if ((particles ? t.r : 0.2126f * t.r + 0.7152f * t.g + 0.0722f * t.b) <= s.cascade_view.shown_threshold()) continue;
         const CascadeLevelBounds& b = v.levels[size_t(l)];
         const glm::vec3 c = b.min + (glm::vec3(voxel) + 0.5f) * b.voxel;
         const double world[3] = {c.x, c.y, c.z};
@@ -52,7 +54,7 @@ nlohmann::ordered_json scripted_voxel_pick(GuiState& s) {
             s.cascade_view.screen_position(pn, nx, ny);
             pick["picked_centre_pixel"] = {cx, cy};
             pick["voxel_pixels"] = std::hypot(nx - cx, ny - cy);
-            pick["threshold"] = s.cascade_settings.threshold;
+            pick["threshold"] = s.cascade_view.shown_threshold();
         }
         s.make_gl_current();  // the pick rendered the view in VTK's own context
         return pick;
@@ -217,6 +219,26 @@ nlohmann::ordered_json cascade_view_json(GuiState& s, bool shown) {
                                 {"drawn_voxels", view.drawn_voxels()}};
     j["voxel_coverage"] = view.voxel_coverage();
     s.make_gl_current();
+    // The particles' occlusion volume, when it is what the view shows (null otherwise).
+    nlohmann::ordered_json particles = nullptr;
+    if (const ParticleVolumeSnapshot* p = view.particle_volume()) {
+        const glm::vec3 hi = p->max();
+        particles = {{"empty", p->empty},
+                     {"particles", p->particles},
+                     {"frame", p->frame},
+                     {"resolution", p->resolution},
+                     {"voxel", p->voxel},
+                     {"box_min", {p->origin.x, p->origin.y, p->origin.z}},
+                     {"box_max", {hi.x, hi.y, hi.z}},
+                     {"threshold", st.particle_threshold},
+                     {"drawn_voxels", view.drawn_voxels()},
+                     {"extinction_min", view.drawn_min()},
+                     {"extinction_max", view.drawn_max()}};
+        double total = 0.0;  // the volume's extinction integrated over it, m^2 (every voxel's times its volume)
+        for (float t : p->extinction.texels) total += double(t);
+        particles["extinction_integral_m2"] = total * double(p->voxel) * p->voxel * p->voxel;
+    }
+    j["particle_volume"] = particles;
     const OpeningChoice& opening = view.opening();
     if (opening.chosen >= 0) {
         nlohmann::ordered_json candidates = nlohmann::ordered_json::array();

@@ -59,7 +59,7 @@ struct GuiState {
     bool frame_march_wanted = false;  // --view distance --pick: frame the march once it comes
     bool lobe_object_wanted = false;  // --lobe-mode object: switch the lobes view to its object once one is picked
     CascadeViewSettings cascade_settings;
-    std::string cascade_texture = "auto";  // "auto": the opening candidate that shows the most
+    std::string cascade_texture = "auto";  // "auto": the opening candidate that shows the most; or kParticleVolumeTexture
     bool cascade_live = false;     // re-snapshot the cascades every second
     double cascade_requested_at = -1e9;
     std::shared_ptr<const CascadeVolume> shown_volume;
@@ -102,6 +102,7 @@ struct GuiState {
     uint32_t capture_image_w = 0, capture_image_h = 0;
     std::string capture_volume;        // the stored cascade texture shown in the cascades view ("" none)
     std::shared_ptr<const CascadeVolume> last_worker_volume;  // so a capture's volume is not replaced by an old live one
+    std::shared_ptr<const ParticleVolumeSnapshot> last_particle_volume;  // the worker's last one taken in
 
     // The `reference` and `error` views (workbench/gui/reference_view.cpp).
     ReferenceWorker* reference = nullptr;

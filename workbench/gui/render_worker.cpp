@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/passes/particles.h"
 #include "core/passes/roofline.h"
 #include "core/cascades/cascade_config.h"
 #include "core/cascades/cascades.h"
@@ -96,6 +97,11 @@ std::vector<std::shared_ptr<const CascadeVolume>> RenderWorker::cascade_volumes(
 std::shared_ptr<const CascadeVolume> RenderWorker::cascade_volume() const {
     std::lock_guard lock(mutex_);
     return volumes_.empty() ? nullptr : volumes_.front();
+}
+
+std::shared_ptr<const ParticleVolumeSnapshot> RenderWorker::particle_volume() const {
+    std::lock_guard lock(mutex_);
+    return particle_volume_;
 }
 
 void RenderWorker::request_pick(uint32_t x, uint32_t y) {
@@ -471,8 +477,15 @@ void RenderWorkerThread::add_device_state(FrameReport& report) {
 }
 
 // Snapshots of cascade textures of this frame, each with the placement of every level, for the
-// cascades view.
+// cascades view; or the particles' occlusion volume, which the cascades view can show instead.
 void RenderWorkerThread::take_volume_snapshots(const std::vector<std::string>& textures) {
+    if (textures.size() == 1 && textures.front() == kParticleVolumeTexture) {
+        auto particles = std::make_shared<const ParticleVolumeSnapshot>(
+            renderer_->particles().volume_snapshot(renderer_->graph().frames_submitted()));
+        std::lock_guard lock(w_.mutex_);
+        w_.particle_volume_ = std::move(particles);
+        return;
+    }
     Cascades* cascades = renderer_->cascades();
     if (!cascades) {
         set_error("cascades view: the cascades are off (cascades.enabled=false)");

@@ -127,6 +127,9 @@ public:
     void request_cascade_volumes(std::vector<std::string> textures);
     std::vector<std::shared_ptr<const CascadeVolume>> cascade_volumes() const;
     std::shared_ptr<const CascadeVolume> cascade_volume() const;
+    // The texture name kParticleVolumeTexture asks instead for the particles' occlusion volume
+    // of the frame (with or without the cascades); particle_volume() gives it once taken.
+    std::shared_ptr<const ParticleVolumeSnapshot> particle_volume() const;
     // Asks for the cones of pixel (x, y) of the render (full resolution).
     void request_pick(uint32_t x, uint32_t y);
     std::shared_ptr<const ConePick> pick() const;
@@ -168,6 +171,7 @@ private:
     std::shared_ptr<const FrameReport> latest_;
     std::optional<std::vector<std::string>> volume_request_;
     std::vector<std::shared_ptr<const CascadeVolume>> volumes_;
+    std::shared_ptr<const ParticleVolumeSnapshot> particle_volume_;
     std::optional<std::pair<uint32_t, uint32_t>> pick_request_;
     std::shared_ptr<const ConePick> pick_;
     bool roofline_request_ = false;

@@ -160,26 +160,37 @@ void cascades_tab(GuiState& s) {
                 s.cascade_texture = t;
                 request_cascade_snapshot(s);
             }
+        // Not a cascade texture: the particles' occlusion volume (P22), in the same world space.
+        ImGui::Separator();
+        if (ImGui::Selectable(kParticleVolumeTexture, s.cascade_texture == kParticleVolumeTexture)) {
+            s.cascade_texture = kParticleVolumeTexture;
+            request_cascade_snapshot(s);
+        }
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("the particles' dynamic occlusion volume (pass particle-volume): extinction in 1/m");
         ImGui::EndCombo();
     }
-    ImGui::SameLine();
+    const bool particles = s.cascade_view.particle_volume() != nullptr;
     const int levels = vol ? vol->level_count() : 1;
-    ImGui::SetNextItemWidth(80);
-    changed |= ImGui::SliderInt("level", &st.level, 0, std::max(levels - 1, 0));
-    ImGui::SameLine();
     const int slots = vol ? vol->slots : 6;
     const std::string slot_name = st.slot == kEverySlot ? "largest" : cascade_slot_name(slots, st.slot);
-    ImGui::SetNextItemWidth(90);
-    const char* slot_label = slots == 6 ? "face" : slots == 16 ? "direction" : slots == 4 ? "SH coefficient" : "slot";
-    changed |= ImGui::SliderInt(slot_label, &st.slot, kEverySlot, slots - 1, slot_name.c_str());
-    if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("one face (direction), or at the far left the largest of them all: every voxel any face shows");
-    ImGui::SameLine();
-    int component = int(st.component);
-    ImGui::SetNextItemWidth(90);
-    if (ImGui::Combo("value", &component, "luminance\0r\0g\0b\0a\0")) {
-        st.component = VoxelComponent(component);
-        changed = true;
+    if (!particles) {  // one level, one value: nothing to choose
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(80);
+        changed |= ImGui::SliderInt("level", &st.level, 0, std::max(levels - 1, 0));
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(90);
+        const char* slot_label = slots == 6 ? "face" : slots == 16 ? "direction" : slots == 4 ? "SH coefficient" : "slot";
+        changed |= ImGui::SliderInt(slot_label, &st.slot, kEverySlot, slots - 1, slot_name.c_str());
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("one face (direction), or at the far left the largest of them all: every voxel any face shows");
+        ImGui::SameLine();
+        int component = int(st.component);
+        ImGui::SetNextItemWidth(90);
+        if (ImGui::Combo("value", &component, "luminance\0r\0g\0b\0a\0")) {
+            st.component = VoxelComponent(component);
+            changed = true;
+        }
     }
 
     int mode = st.as_volume ? 1 : 0;
@@ -189,8 +200,14 @@ void cascades_tab(GuiState& s) {
     st.as_volume = mode == 1;
     flow(labelled_width(110, "threshold"));
     ImGui::SetNextItemWidth(110);
-    changed |= ImGui::SliderFloat("threshold", &st.threshold, 0.0f, float(std::max(s.cascade_view.value_max(), 1e-3)), "%.3f",
-                                  ImGuiSliderFlags_Logarithmic);
+    if (particles) {
+        changed |= ImGui::SliderFloat("threshold", &st.particle_threshold, 0.0f,
+                                      float(std::max(s.cascade_view.value_max(), 1e-2)), "%.4f 1/m", ImGuiSliderFlags_Logarithmic);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("particle volume voxels at or below this extinction are not drawn");
+    } else {
+        changed |= ImGui::SliderFloat("threshold", &st.threshold, 0.0f, float(std::max(s.cascade_view.value_max(), 1e-3)),
+                                      "%.3f", ImGuiSliderFlags_Logarithmic);
+    }
     flow(labelled_width(80, "colours"));
     ImGui::SetNextItemWidth(80);
     int map = st.colour_map == "inferno" ? 1 : st.colour_map == "grey" ? 2 : 0;
@@ -242,7 +259,12 @@ void cascades_tab(GuiState& s) {
     auto [px, py] = view_image(s, s.cascade_view, ImVec2(avail.x, avail.y - below));
     draw_legend(legend, avail.x);
     if (px >= 0) {
-        if (auto v = s.cascade_view.pick(px, py)) {
+        if (auto v = s.cascade_view.pick(px, py); v && particles) {
+            char text[256];
+            std::snprintf(text, sizeof(text), "particle voxel (%d,%d,%d) at (%.2f,%.2f,%.2f): extinction %.4g 1/m", v->voxel.x,
+                          v->voxel.y, v->voxel.z, v->centre.x, v->centre.y, v->centre.z, v->values.empty() ? 0.0 : v->values[0].r);
+            s.picked_voxel_text = text;
+        } else if (v) {
             char text[256];
             int n = std::snprintf(text, sizeof(text), "level %d voxel (%d,%d,%d) at (%.2f,%.2f,%.2f):", v->level, v->voxel.x,
                                   v->voxel.y, v->voxel.z, v->centre.x, v->centre.y, v->centre.z);
@@ -255,6 +277,12 @@ void cascades_tab(GuiState& s) {
             s.picked_voxel_text = "no voxel there";
         }
         if (s.make_gl_current) s.make_gl_current();
+    }
+    if (particles) {
+        ImGui::Text("%s | %s of frame %llu, render %.0f ms",
+                    s.picked_voxel_text.empty() ? "click a voxel to read it" : s.picked_voxel_text.c_str(),
+                    vol->texture.c_str(), (unsigned long long)vol->frame, s.view_render_ms);
+        return;
     }
     ImGui::Text("%s | %s of frame %llu, render %.0f ms | frame %llu updated (white):",
                 s.picked_voxel_text.empty() ? "click a voxel to read it" : s.picked_voxel_text.c_str(),
@@ -662,6 +690,17 @@ void take_view_snapshots(GuiState& s) {
         }
         s.cascade_settings = s.cascade_view.settings();
         s.view_dirty = true;
+    }
+    if (auto particles = s.worker->particle_volume(); particles && particles != s.last_particle_volume) {
+        s.last_particle_volume = particles;
+        s.capture_volume.clear();  // a live snapshot replaces a capture's
+        s.cascade_view.set_particle_volume(particles);
+        s.shown_volume = s.cascade_view.shared_volume();
+        s.cascade_texture = kParticleVolumeTexture;
+        s.cascade_settings = s.cascade_view.settings();
+        s.view_dirty = true;
+        std::printf("gui: cascades view shows the %s\n", s.cascade_view.legend().note.c_str());
+        std::fflush(stdout);
     }
     if (auto pick = s.worker->pick(); pick && pick != s.shown_pick) {
         s.shown_pick = pick;
