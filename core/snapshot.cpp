@@ -99,18 +99,16 @@ VolumeSnapshot snapshot_volume(Image& image) {
             for (size_t i = 0; i < n * 4; ++i) s.texels[i] = half_to_float(h[i]);
             break;
         }
-        case VK_FORMAT_R32_SINT: {
-            s.channels = 1;
-            s.texels.resize(n);
-            const auto* v = reinterpret_cast<const int32_t*>(raw.data());
-            for (size_t i = 0; i < n; ++i) s.texels[i] = float(v[i]);
-            break;
-        }
+        case VK_FORMAT_R32_SINT:
         case VK_FORMAT_R32_UINT: {
             s.channels = 1;
             s.texels.resize(n);
-            const auto* v = reinterpret_cast<const uint32_t*>(raw.data());
-            for (size_t i = 0; i < n; ++i) s.texels[i] = float(v[i]);
+            const bool is_signed = d.format == VK_FORMAT_R32_SINT;
+            for (size_t i = 0; i < n; ++i) {
+                uint32_t bits;
+                std::memcpy(&bits, raw.data() + i * 4, 4);
+                s.texels[i] = is_signed ? float(int32_t(bits)) : float(bits);
+            }
             break;
         }
         default: fail_check("snapshot_volume", "format not supported", __FILE__, __LINE__);

@@ -413,17 +413,21 @@ void CascadeView::rebuild_camera() {
 
 ViewLegend CascadeView::legend() const {
     ViewLegend l;
+    // The colour map's ramp from 0 to the largest value shown.
+    auto set_ramp = [&](std::string label) {
+        l.ramp_label = std::move(label);
+        auto f = colour_map(settings_.colour_map, 1.0);
+        for (int i = 0; i < 5; ++i) {
+            double rgb[3];
+            f->GetColor(i / 4.0, rgb);
+            l.ramp.push_back({rgb[0], rgb[1], rgb[2]});
+        }
+        l.ramp_min = 0.0;
+        l.ramp_max = value_max_;
+    };
     if (particles_) {
         if (!particles_->empty) {
-            l.ramp_label = "particle extinction, 1/m";
-            auto f = colour_map(settings_.colour_map, 1.0);
-            for (int i = 0; i < 5; ++i) {
-                double rgb[3];
-                f->GetColor(i / 4.0, rgb);
-                l.ramp.push_back({rgb[0], rgb[1], rgb[2]});
-            }
-            l.ramp_min = 0.0;
-            l.ramp_max = value_max_;
+            set_ramp("particle extinction, 1/m");
             if (settings_.show_bounds) l.entries.push_back({"particle volume box", kParticleBoxColour});
         }
         char note[200];
@@ -435,15 +439,7 @@ ViewLegend CascadeView::legend() const {
                           drawn_min_, drawn_max_);
         l.note = note;
     } else if (volume_) {
-        l.ramp_label = volume_->texture + " " + voxel_component_name(settings_.component) + (settings_.all_levels ? ", every level" : "");
-        auto f = colour_map(settings_.colour_map, 1.0);
-        for (int i = 0; i < 5; ++i) {
-            double rgb[3];
-            f->GetColor(i / 4.0, rgb);
-            l.ramp.push_back({rgb[0], rgb[1], rgb[2]});
-        }
-        l.ramp_min = 0.0;
-        l.ramp_max = value_max_;
+        set_ramp(volume_->texture + " " + voxel_component_name(settings_.component) + (settings_.all_levels ? ", every level" : ""));
         if (settings_.show_bounds)
             for (int level = 0; level < volume_->level_count(); ++level) {
                 if (!volume_->levels[size_t(level)].filled) continue;
