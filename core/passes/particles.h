@@ -22,6 +22,7 @@
 #include "core/render/frame_resources.h"
 #include "core/render/particle_volume.h"
 #include "core/scene/scene.h"
+#include "core/snapshot.h"
 #include "core/vk/pipeline.h"
 #include "shaders/shared/particle_types.h"
 
@@ -75,6 +76,10 @@ public:
     // nullopt when the ray met no particle in it (or no frame since set_probe drew particles).
     void set_probe(std::optional<ParticleRay> ray) { probe_ray_ = ray; }
     std::optional<ParticlePick> read_probe();
+    // The occlusion volume as the last prepared frame's particle-volume pass left it, with that
+    // frame's placement, extinction in 1/m (waits for the device; call after the frame was
+    // submitted). Empty, without reading the texture, when that frame had no particles.
+    ParticleVolumeSnapshot volume_snapshot(uint64_t frame);
 
 private:
     bool active() const { return settings_.enabled && count_ > 0; }
@@ -86,6 +91,7 @@ private:
     float max_extent_;
     ParticleSettings settings_;
     ParticleVolume volume_;
+    gpu::ParticleVolumeConstants last_volume_{};  // the last prepare_frame()'s placement
     Buffer particles_;     // host-visible, kFramesInFlight * capacity GpuParticle (slot s from s * capacity)
     Buffer vertex_light_;  // device, capacity * PARTICLE_VERTICES GpuParticleVertexLight
     Buffer probe_;         // GpuParticleProbe

@@ -101,16 +101,20 @@ DisplayImage metalness_display(const ViewSource& v) { return material_channel_di
 DisplayImage translucency_display(const ViewSource& v) { return material_channel_display(v, 3); }
 
 // P23's subsurface image: the light through translucent surfaces from their back; auto-exposed.
+// Shown opaque: the pass's alpha is the transmittance, not coverage, and as alpha it let the
+// panel's grey through where the pass adds nothing. Without the pass (a scene with no translucent
+// material) it adds nothing anywhere: black, not the final image.
 DisplayImage subsurface_display(const ViewSource& v) {
     SubsurfacePass* pass = v.renderer.subsurface();
-    if (!pass) return {};
-    if (!SubsurfacePass::scene_is_translucent(v.renderer.scene())) {  // the pass never runs: black
-        const uint32_t w = v.renderer.gbuffer().depth.desc().width, h = v.renderer.gbuffer().depth.desc().height;
-        std::vector<uint8_t> black(size_t(w) * h * 4, 0);
-        for (size_t i = 3; i < black.size(); i += 4) black[i] = 255;
-        return {black, w, h};
+    std::vector<uint8_t> rgba;
+    if (pass && SubsurfacePass::scene_is_translucent(v.renderer.scene())) {
+        rgba = auto_exposed_rgba(snapshot_image(pass->radiance()));
+    } else {  // no pass, or one that never runs (its image is 1 x 1)
+        const ImageDesc& d = v.renderer.radiance().desc();
+        rgba.assign(size_t(d.width) * d.height * 4, 0);
     }
-    return {auto_exposed_rgba(snapshot_image(pass->radiance()))};
+    for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = 255;
+    return {rgba};
 }
 
 // P24's specular images (1/specular.scale), shown at their own size.
