@@ -217,7 +217,7 @@ void main() {
     if (normal_w.w == 0.0 || !has_specular(f0)) {
         imageStore(out_specular, q, vec4(0.0));
         imageStore(out_diffuse_factor, q, vec4(1.0));
-        imageStore(out_march, q, vec4(0.0, -1.0, 0.0, 0.0));
+        if (push.bias.y != 0.0) imageStore(out_march, q, vec4(0.0, -1.0, 0.0, 0.0));
         return;
     }
     vec3 n = normalize(normal_w.xyz);
@@ -307,6 +307,6 @@ void main() {
 
     imageStore(out_specular, q, vec4(reflected, 1.0));
     imageStore(out_diffuse_factor, q, vec4((vec3(1.0) - lobe_albedo) * (1.0 - material.g), 1.0));
-    imageStore(out_march, q, vec4(float(steps), first_hit, float(cones), 1.0));
+    if (push.bias.y != 0.0) imageStore(out_march, q, vec4(float(steps), first_hit, float(cones), 1.0));
     if (probed) probe.header.w = uint(cones);
 }

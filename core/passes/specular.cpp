@@ -36,6 +36,10 @@ const FloatParam kCutoff{"specular.roughness_cutoff", 0.8, 0.0, 1.0,
                          Liveness::Live};
 const FloatParam kBias{"specular.bias", 1.0, 0.0, 4.0, "the march starts this many level-0 voxels off the surface",
                        Liveness::Live};
+const BoolParam kMarchImage{"specular.march_image", false,
+                            "keep the march image (steps, first hit, cones per pixel: 8 bytes a pixel) for the "
+                            "specular-steps and specular-hit-distance views, which set it, and --dump-passes; false: "
+                            "1 x 1, not written (the final image is the same either way)"};
 
 }  // namespace
 
@@ -48,6 +52,7 @@ void SpecularPass::declare_params(ParamRegistry& p) {
     kGlossyBelow.declare(p);
     kCutoff.declare(p);
     kBias.declare(p);
+    kMarchImage.declare(p);
 }
 
 SpecularSettings SpecularSettings::read(const ParamRegistry& p) {
@@ -69,7 +74,9 @@ SpecularImages SpecularImages::create(Context& ctx, const ParamRegistry& params,
     const VkFormat rgba16 = VK_FORMAT_R16G16B16A16_SFLOAT;
     images.radiance = create_image_2d(ctx, "specular-radiance", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     images.diffuse_factor = create_image_2d(ctx, "specular-diffuse-factor", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
-    images.march = create_image_2d(ctx, "specular-march", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
+    images.march_kept = kMarchImage.read(params);
+    images.march = create_image_2d(ctx, "specular-march", rgba16, images.march_kept ? w : 1u, images.march_kept ? h : 1u,
+                                   VK_IMAGE_USAGE_STORAGE_BIT);
     return images;
 }
 
@@ -122,7 +129,7 @@ PassDesc SpecularPass::pass(std::function<bool()> enabled) {
         push.size = glm::uvec4(images_.radiance.desc().width, images_.radiance.desc().height, images_.scale,
                                uint32_t(s.cones));
         push.march = glm::vec4(float(s.steps), s.hit_threshold, s.roughness_cutoff, s.glossy_below);
-        push.bias = glm::vec4(s.bias_voxels, 0.0f, 0.0f, 0.0f);
+        push.bias = glm::vec4(s.bias_voxels, images_.march_kept ? 1.0f : 0.0f, 0.0f, 0.0f);
         ++serial_;
         probe_recorded_ = probe_pixel_.has_value();
         push.probe = probe_pixel_ ? glm::ivec4(glm::ivec2(*probe_pixel_ / images_.scale), int(serial_), 0)

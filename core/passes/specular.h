@@ -37,7 +37,9 @@ struct SpecularSettings {
 struct SpecularImages {
     Image radiance;        // rgb reflected radiance
     Image diffuse_factor;  // rgb what of the diffuse stays
-    Image march;           // r steps, g first hit distance (m; -1 sky, -2 out of steps), b cones, a 1 = specular
+    Image march;           // r steps, g first hit distance (m; -1 sky, -2 out of steps), b cones, a 1 = specular;
+                           // 1 x 1 and not written unless specular.march_image (march_kept)
+    bool march_kept = false;
     uint32_t scale = 1;
     static SpecularImages create(Context& ctx, const ParamRegistry& params, uint32_t width, uint32_t height);
 };

@@ -89,7 +89,8 @@ struct OcclusionPush {
 struct SpecularPush {
     uvec4 size;    // x, y: size of the images it writes; z: specular.scale (full-resolution pixels per texel); w: specular.cones
     vec4 march;    // x: specular.steps (per cone); y: specular.hit_threshold (voxels); z: specular.roughness_cutoff; w: specular.glossy_below
-    vec4 bias;     // x: start offset along the normal (voxels of level 0); yzw: unused
+    vec4 bias;     // x: start offset along the normal (voxels of level 0); y: 1 to write the march image
+                   // (specular.march_image; else it is 1 x 1 and not written); zw: unused
     ivec4 probe;   // xy: the texel whose march is recorded into the probe buffer (-1: none); z: the serial it writes there; w: unused
 };
 

@@ -175,7 +175,8 @@ Scene mirror_floor(const Material& floor) {
     return s;
 }
 
-const std::vector<std::string> kFloorSets = {"cascades.count=3", "cascades.voxel_size=0.1", "cascades.schedule=all"};
+const std::vector<std::string> kFloorSets = {"cascades.count=3", "cascades.voxel_size=0.1", "cascades.schedule=all",
+                                             "specular.march_image=true"};
 constexpr uint32_t kW = 64, kH = 48;
 
 // The floor's pixels: radiance (channel 0) and n.v, from each pixel's view ray against y = 0.
@@ -262,7 +263,9 @@ TEST_F(SpecularTest, TheMarchEndsForRaysThatMissEverything) {
     EXPECT_EQ(sky, int(floor_pixels(*r).size()));
     EXPECT_LE(most, 40);
     auto capped = render(mirror_floor(mirror_material(glm::vec3(0.9f), 0.0f, 1.0f, 0.0f)),
-                         {"cascades.count=3", "cascades.voxel_size=0.1", "cascades.schedule=all", "specular.steps=4"}, 2, kW, kH);
+                         {"cascades.count=3", "cascades.voxel_size=0.1", "cascades.schedule=all", "specular.steps=4",
+                          "specular.march_image=true"},
+                         2, kW, kH);
     const ImageSnapshot few = snapshot_image(capped->specular_images()->march);
     for (uint32_t y = 0; y < kH; ++y)
         for (uint32_t x = 0; x < kW; ++x) ASSERT_LE(few.at(x, y, 0), 4.0f) << x << "," << y;
@@ -391,6 +394,24 @@ TEST_F(SpecularTest, TheMarchProbeRecordsTheGpusOwnMarch) {
     r->render_frame(frame / 30.0);
     r->finish();
     EXPECT_FALSE(specular.read_probe().has_value());
+}
+
+// specular.march_image (off by default, set by the two march views) keeps the per-pixel march
+// image; without it the image is 1 x 1 and never written, and the final image is bit for bit
+// the same (the march image feeds nothing but views).
+TEST_F(SpecularTest, WithoutTheMarchImageTheFinalImageIsTheSame) {
+    auto kept = render(mirror_and_lamp(0.0f), kFloorSets, 2, kW, kH);
+    ASSERT_TRUE(kept->specular_images()->march_kept);
+    EXPECT_EQ(kept->specular_images()->march.desc().width, kW);
+    const ImageSnapshot with = snapshot_image(kept->radiance());
+    kept.reset();
+    std::vector<std::string> sets = kFloorSets;
+    sets.pop_back();  // specular.march_image at its default
+    auto lean = render(mirror_and_lamp(0.0f), sets, 2, kW, kH);
+    EXPECT_FALSE(lean->specular_images()->march_kept);
+    EXPECT_EQ(lean->specular_images()->march.desc().width, 1u);
+    EXPECT_EQ(lean->specular_images()->march.desc().height, 1u);
+    EXPECT_EQ(snapshot_image(lean->radiance()).pixels, with.pixels);
 }
 
 // Raising roughness blurs the reflection: the contrast of the reflected box (standard deviation

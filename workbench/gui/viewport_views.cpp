@@ -334,11 +334,12 @@ const ViewDefinition kViews[] = {
                   "cascades, times the lobe's albedo, plus the lights' highlights), at 1/specular.scale; auto-exposed"},
      nullptr, nullptr, specular_display},
     {{"specular-steps", "P24: sphere-tracing steps per pixel, all cones, heat map black 0 .. yellow specular.steps; "
-                        "dark grey: no specular lobe"},
-     nullptr, nullptr, specular_steps_display},
+                        "dark grey: no specular lobe; sets specular.march_image=true"},
+     "specular.march_image", "true", specular_steps_display},
     {{"specular-hit-distance", "P24: distance to what the first cone met, heat map black 0 .. yellow half level 0's "
-                               "extent; blue: the sky, magenta: out of steps, dark grey: no specular lobe"},
-     nullptr, nullptr, specular_hit_distance_display},
+                               "extent; blue: the sky, magenta: out of steps, dark grey: no specular lobe; sets "
+                               "specular.march_image=true"},
+     "specular.march_image", "true", specular_hit_distance_display},
     // P22: the particle pass's own outputs, through particles.view (the final image otherwise
     // unchanged; a frame without particles shows it as is).
     {{"particles", "P22: the particles alone over black, lit and blended as in the final image "
