@@ -75,8 +75,16 @@ SpecularImages SpecularImages::create(Context& ctx, const ParamRegistry& params,
     images.radiance = create_image_2d(ctx, "specular-radiance", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     images.diffuse_factor = create_image_2d(ctx, "specular-diffuse-factor", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     images.march_kept = kMarchImage.read(params);
-    images.march = create_image_2d(ctx, "specular-march", rgba16, images.march_kept ? w : 1u, images.march_kept ? h : 1u,
-                                   VK_IMAGE_USAGE_STORAGE_BIT);
+    if (images.march_kept) {
+        images.march = create_image_2d(ctx, "specular-march", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
+    } else {
+        // Never written, but still the pass's output: zeroed once, so a capture's hash of it is
+        // the same in every run.
+        images.march = create_image_2d(ctx, "specular-march", rgba16, 1, 1,
+                                       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+        const uint16_t zeros[4] = {0, 0, 0, 0};
+        images.march.upload(zeros, sizeof zeros);
+    }
     return images;
 }
 

@@ -57,7 +57,7 @@ class RunWritesEverything(unittest.TestCase):
                      "passes/gbuffer/gbuffer-albedo.exr", "passes/gbuffer/gbuffer-normal.exr",
                      "passes/gbuffer/gbuffer-depth.exr", "passes/gbuffer/gbuffer-emission.exr",
                      "passes/combine/final-radiance.exr", "passes/tonemap/final-ldr.png",
-                     "passes/screen-trace/screen-trace-irradiance.exr", "passes/upscale/fail-mask.exr"):
+                     "passes/screen-trace/screen-trace-irradiance.exr", "passes/upscale/fail-mask.png"):
             path = os.path.join(self.out, name)
             self.assertTrue(os.path.isfile(path), name)
             self.assertGreater(os.path.getsize(path), 100, name)
