@@ -35,6 +35,7 @@ set(CONESCOPE_SHADER_SOURCES
   combine.comp
   particle_volume.comp
   particle_light.comp
+  particle_bin.comp
   particles.comp
   roofline_sample.comp
   roofline_bandwidth.comp

@@ -6,8 +6,11 @@
 // it (soft particles, over one half-width), its light interpolated bilinearly between the
 // PARTICLE_GRID^2 vertices particle-light lit (the 2 x 2 quads of the tessellated billboard),
 // its opacity a round puff (1 - r^2)^2 times the particle's. A compute pass over the pixels,
-// not a raster draw: each pixel walks the whole sorted list (cost: pixels x particles; a tile
-// binning would bound it by the particles over each tile; docs/pipeline-decisions.md).
+// not a raster draw. Binned (push.bin.w = 1, particles.binning): each pixel walks its tile's
+// list from particle-bin (particle_bin.comp), the particles that can touch the tile in the
+// sorted order, or the whole list where the tile's overflowed its capacity; the same particles
+// in the same order through the same code, so the image is bit for bit the brute-force walk's
+// (push.bin.w = 0: every pixel walks the whole list, cost pixels x particles).
 // push.phase.y: 0 the final image; 1 `particles` view, the particles alone over black; 2
 // `particle-lighting` view, the interpolated isotropic irradiance / pi over black.
 #include "shared/gpu_types.h"
@@ -20,6 +23,8 @@ layout(set = 0, binding = 1) uniform sampler2D gbuffer_depth;
 layout(set = 0, binding = 2) readonly buffer Particles { GpuParticle particles[]; };
 layout(set = 0, binding = 3) readonly buffer VertexLight { GpuParticleVertexLight vertex_light[]; };
 layout(set = 0, binding = 4, rgba16f) uniform image2D final_radiance;
+layout(set = 0, binding = 5) readonly buffer TileCounts { uint tile_count[]; };
+layout(set = 0, binding = 6) readonly buffer TileLists { uint tile_list[]; };
 layout(push_constant) uniform Push { ParticlePush push; };
 
 vec3 vertex_value(uint particle, int i, int j, bool irradiance) {
@@ -42,7 +47,12 @@ void main() {
     vec3 up = vec3(frame.view[0][1], frame.view[1][1], frame.view[2][1]);
     vec3 forward = -vec3(frame.view[0][2], frame.view[1][2], frame.view[2][2]);
     float dir_forward = dot(dir, forward);
-    for (uint k = 0u; k < push.size.z; ++k) {
+    uint tile = uint(pixel.y / PARTICLE_TILE) * push.bin.y + uint(pixel.x / PARTICLE_TILE);
+    uint listed = push.bin.w != 0u ? tile_count[tile] : 0xffffffffu;
+    bool from_list = listed <= push.bin.x;  // else brute force, or the tile's list overflowed
+    uint walk = from_list ? listed : push.size.z;
+    for (uint n = 0u; n < walk; ++n) {
+        uint k = from_list ? tile_list[tile * push.bin.x + n] : n;
         uint i = push.size.w + k;
         vec4 ps = particles[i].position_size;
         float plane = dot(ps.xyz - eye, forward);  // the billboard's distance along the view axis

@@ -1,4 +1,4 @@
-// P22's passes (core/passes/particles.h): particle-volume, particle-light, particles.
+// P22's passes (core/passes/particles.h): particle-volume, particle-light, particle-bin, particles.
 #include "core/passes/particles.h"
 
 #include <algorithm>
@@ -35,6 +35,14 @@ const ChoiceParam kView{"particles.view", "final", {"final", "alone", "lighting"
                         "final: particles blended into the image; alone: the particles over black; lighting: their "
                         "per-vertex SH irradiance / pi over black (views particles, particle-lighting)",
                         Liveness::Live};
+const BoolParam kBinning{"particles.binning", true,
+                         "the particle draw walks, per 16 x 16 tile, only the particles that can touch it (pass "
+                         "particle-bin); false: every pixel walks the whole sorted list (the brute-force reference, "
+                         "the same image bit for bit)",
+                         Liveness::Live};
+const IntParam kBinCapacity{"particles.bin_capacity", 128, 1, 65536,
+                            "particles a 16 x 16 tile's list holds (4 bytes each: 4 MiB at 1920x1080 for 128); a "
+                            "tile touched by more walks the whole list"};
 
 // One stored unit of the R32UI volume, in 1/m: fine enough for thin haze, and 2^32 units are
 // 1e6 / m, beyond any smoke.
@@ -50,6 +58,8 @@ void Particles::declare_params(ParamRegistry& p) {
     kVolumeResolution.declare(p);
     kVolumeExtent.declare(p);
     kView.declare(p);
+    kBinning.declare(p);
+    kBinCapacity.declare(p);
 }
 
 ParticleSettings ParticleSettings::read(const ParamRegistry& p) {
@@ -58,13 +68,14 @@ ParticleSettings ParticleSettings::read(const ParamRegistry& p) {
     s.phase_g = kPhase.read(p);
     s.shadow_strength = kShadow.read(p);
     s.view = int(kView.read(p));
+    s.binning = kBinning.read(p);
     return s;
 }
 
 Particles::Particles(Context& ctx, const ParamRegistry& params, const Scene& scene)
     : ctx_(ctx), scene_(scene), capacity_(uint32_t(kMax.read(params))),
       resolution_(uint32_t(kVolumeResolution.read(params))), max_extent_(kVolumeExtent.read(params)),
-      settings_(ParticleSettings::read(params)) {
+      settings_(ParticleSettings::read(params)), bin_capacity_(uint32_t(kBinCapacity.read(params))) {
     for (uint32_t i = 0; i < kFramesInFlight; ++i) {
         volume_.constants[i] = Buffer(ctx, "particle-volume-constants", sizeof(gpu::ParticleVolumeConstants),
                                       VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryKind::Upload);
@@ -96,6 +107,23 @@ Particles::Particles(Context& ctx, const ParamRegistry& params, const Scene& sce
 }
 
 Particles::~Particles() = default;
+
+ParticleBinStats Particles::read_bin_stats() {
+    ParticleBinStats stats;
+    stats.tiles = tiles_x_ * tiles_y_;
+    stats.capacity = bin_capacity_;
+    if (stats.tiles == 0) return stats;
+    const std::vector<std::byte> bytes = bin_counts_.read_back();
+    std::vector<uint32_t> counts(stats.tiles);
+    std::memcpy(counts.data(), bytes.data(), counts.size() * sizeof(uint32_t));
+    for (uint32_t c : counts) {
+        stats.max_touching = std::max(stats.max_touching, c);
+        if (c == 0) ++stats.empty;
+        if (c > bin_capacity_) ++stats.overflowed;
+        else stats.listed += c;
+    }
+    return stats;
+}
 
 std::optional<ParticlePick> Particles::read_probe() {
     if (!probe_ray_ || !probe_recorded_ || !probe_hit_) return std::nullopt;
@@ -187,11 +215,28 @@ void Particles::add_draw_passes(PassGraph& graph, Cascades& cascades, GBuffer& g
     volume_.bind(light_bindings_, 6);  // 6 and 7
     light_pipeline_ = create_pass_pipeline(ctx_, "particle-light", "particle_light.comp", light_bindings_,
                                            sizeof(gpu::ParticlePush));
+    // The tile lists, sized by the image: a scene without emitters keeps one tile's worth.
+    const uint32_t w = radiance.desc().width, h = radiance.desc().height;
+    tiles_x_ = group_count(w, PARTICLE_TILE);
+    tiles_y_ = group_count(h, PARTICLE_TILE);
+    const VkDeviceSize tiles = capacity_ == 0 ? 1 : VkDeviceSize(tiles_x_) * tiles_y_;
+    bin_counts_ = Buffer(ctx_, "particle-bin-counts", tiles * sizeof(uint32_t),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryKind::DeviceLocal);
+    bin_lists_ = Buffer(ctx_, "particle-bin-lists", tiles * bin_capacity_ * sizeof(uint32_t),
+                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryKind::DeviceLocal);
+    if (capacity_ == 0) tiles_x_ = tiles_y_ = 0;
+    bin_bindings_.uniform(0, frame_constants.slots)
+        .storage_buffer(1, particles_, BufferAccess::StorageRead)
+        .storage_buffer(2, bin_counts_, BufferAccess::StorageWrite)
+        .storage_buffer(3, bin_lists_, BufferAccess::StorageWrite);
+    bin_pipeline_ = create_pass_pipeline(ctx_, "particle-bin", "particle_bin.comp", bin_bindings_, sizeof(gpu::ParticlePush));
     draw_bindings_.uniform(0, frame_constants.slots)
         .sampled_image(1, gbuffer.depth, nearest_)
         .storage_buffer(2, particles_, BufferAccess::StorageRead)
         .storage_buffer(3, vertex_light_, BufferAccess::StorageRead)
-        .storage_image(4, radiance, ImageAccess::StorageReadWrite);
+        .storage_image(4, radiance, ImageAccess::StorageReadWrite)
+        .storage_buffer(5, bin_counts_, BufferAccess::StorageRead)
+        .storage_buffer(6, bin_lists_, BufferAccess::StorageRead);
     draw_pipeline_ = create_pass_pipeline(ctx_, "particles", "particles.comp", draw_bindings_, sizeof(gpu::ParticlePush));
 
     auto push = [this](uint32_t w, uint32_t h) {
@@ -199,6 +244,7 @@ void Particles::add_draw_passes(PassGraph& graph, Cascades& cascades, GBuffer& g
         p.size = glm::uvec4(w, h, count_, first_);
         p.phase = glm::vec4(settings_.phase_g, float(settings_.view), 0.0f, 0.0f);
         p.probe = glm::ivec4(probe_hit_ ? probe_hit_->index : -1, int(serial_), 0, 0);
+        p.bin = glm::uvec4(bin_capacity_, tiles_x_, tiles_y_, settings_.binning ? 1u : 0u);
         return p;
     };
     PassDesc light{"particle-light", BudgetGroup::UpscaleCombine, "P22", PassKind::Compute, light_bindings_};
@@ -218,8 +264,18 @@ void Particles::add_draw_passes(PassGraph& graph, Cascades& cascades, GBuffer& g
     };
     graph.add_pass(std::move(light));
 
+    PassDesc bin{"particle-bin", BudgetGroup::UpscaleCombine, "P22", PassKind::Compute, bin_bindings_};
+    bin.record = [this, push, w, h](PassContext& pc) {
+        const gpu::ParticlePush p = push(w, h);
+        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, bin_pipeline_.pipeline);
+        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, bin_pipeline_.layout.layout);
+        vkCmdPushConstants(pc.cmd, bin_pipeline_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
+        vkCmdDispatch(pc.cmd, group_count(tiles_x_, PARTICLE_BIN_GROUP), group_count(tiles_y_, PARTICLE_BIN_GROUP), 1);
+    };
+    bin.enabled = [this, enabled] { return active() && settings_.binning && enabled(); };
+    graph.add_pass(std::move(bin));
+
     PassDesc draw{"particles", BudgetGroup::UpscaleCombine, "P22", PassKind::Compute, draw_bindings_};
-    const uint32_t w = radiance.desc().width, h = radiance.desc().height;
     draw.record = [this, push, w, h](PassContext& pc) {
         const gpu::ParticlePush p = push(w, h);
         vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, draw_pipeline_.pipeline);

@@ -1,12 +1,17 @@
 // P22, particles (issue 16): the scene's emitters simulated on the CPU each frame
 // (core/scene/particles.h, a pure function of the frame's time), sorted back to front, uploaded,
-// and three passes:
+// and four passes:
 //   particle-volume  (cascade-update)  the dynamic occlusion volume the sun cones read
 //                                      (shaders/particle_volume.comp, core/render/particle_volume.h)
 //   particle-light   (upscale-combine) the SH cascades' light at every billboard vertex
 //                                      (shaders/particle_light.comp)
+//   particle-bin     (upscale-combine) per 16 x 16 pixel tile, the particles that can touch it, in
+//                                      the sorted order (shaders/particle_bin.comp); runs only
+//                                      while particles.binning is on
 //   particles        (upscale-combine) the billboards blended into the final radiance, back to
-//                                      front, depth-tested against the G-buffer (shaders/particles.comp)
+//                                      front, depth-tested against the G-buffer (shaders/particles.comp),
+//                                      each pixel walking its tile's list (or, binning off or the
+//                                      tile's list overflowed, the whole list: the same image bit for bit)
 // A frame with no live particles (or particles.enabled false) runs none of them and its volume
 // says "empty": the image is bit for bit what it was before P22.
 #pragma once
@@ -36,7 +41,18 @@ struct ParticleSettings {
     float phase_g = 0.3f;          // Henyey-Greenstein asymmetry
     float shadow_strength = 1.0f;  // scales the extinction the sun cones see
     int view = 0;                  // 0 final, 1 particles alone, 2 particle-lighting
+    bool binning = true;           // false: the draw's brute-force walk of the whole list (the reference)
     static ParticleSettings read(const ParamRegistry& params);
+};
+
+// What the last frame's particle-bin wrote (Particles::read_bin_stats), over the tiles.
+struct ParticleBinStats {
+    uint32_t tiles = 0;       // tiles across x down
+    uint32_t capacity = 0;    // entries a tile (particles.bin_capacity)
+    uint32_t overflowed = 0;  // tiles with more particles than the capacity: their pixels walk the whole list
+    uint32_t empty = 0;       // tiles no particle touches
+    uint32_t max_touching = 0;  // the most particles touching one tile
+    uint64_t listed = 0;      // particles walked from lists, summed over the tiles that did not overflow
 };
 
 class Particles {
@@ -56,7 +72,7 @@ public:
 
     // The pass that fills the volume; add before the cascade passes.
     PassDesc volume_pass();
-    // Makes particle-light and particles (they read the SH cascades and the G-buffer) and adds
+    // Makes particle-light, particle-bin and particles (they read the SH cascades and the G-buffer) and adds
     // them; `enabled` says each frame whether the cone-traced image is the one shown.
     void add_draw_passes(PassGraph& graph, Cascades& cascades, GBuffer& gbuffer, FrameConstantsRing& frame_constants,
                          Image& radiance, std::function<bool()> enabled);
@@ -69,6 +85,12 @@ public:
     uint32_t capacity() const { return capacity_; }
     // Per-vertex light of the last frame (count() * PARTICLE_VERTICES GpuParticleVertexLight).
     Buffer& vertex_light() { return vertex_light_; }
+    // The tile lists of the last frame particle-bin ran in (waits for the queue; tiles 0 before
+    // the draw passes are added). Their buffers: bin_counts() tiles uint, bin_lists() tiles x
+    // capacity uint.
+    ParticleBinStats read_bin_stats();
+    Buffer& bin_counts() { return bin_counts_; }
+    Buffer& bin_lists() { return bin_lists_; }
     // The probe (the SH lobe view's particle): from the next frame on, the billboard that frame
     // draws in front along `ray` (pick_particle) records its vertices' SH (nullopt: none).
     // read_probe, after that frame has finished, gives the billboard and its lit vertices, or
@@ -89,6 +111,10 @@ private:
     Buffer particles_;     // host-visible, kFramesInFlight * capacity GpuParticle (slot s from s * capacity)
     Buffer vertex_light_;  // device, capacity * PARTICLE_VERTICES GpuParticleVertexLight
     Buffer probe_;         // GpuParticleProbe
+    uint32_t bin_capacity_;             // particles.bin_capacity
+    uint32_t tiles_x_ = 0, tiles_y_ = 0;  // PARTICLE_TILE tiles over the radiance image
+    Buffer bin_counts_;    // device, a uint a tile: the particles touching it (may exceed bin_capacity_)
+    Buffer bin_lists_;     // device, bin_capacity_ uint a tile: their indices in the sorted list
     std::optional<ParticleRay> probe_ray_;
     std::optional<ParticleHit> probe_hit_;  // this frame's, when the ray meets a particle
     uint32_t serial_ = 0;
@@ -96,8 +122,8 @@ private:
     uint32_t count_ = 0, first_ = 0;
     std::vector<gpu::GpuParticle> uploaded_;
     std::string hash_;
-    BindingTable volume_bindings_, light_bindings_, draw_bindings_;
-    ComputePipeline volume_pipeline_, light_pipeline_, draw_pipeline_;
+    BindingTable volume_bindings_, light_bindings_, bin_bindings_, draw_bindings_;
+    ComputePipeline volume_pipeline_, light_pipeline_, bin_pipeline_, draw_pipeline_;
     UniqueHandle<VkSampler> nearest_, linear_;
 };
 

@@ -19,6 +19,15 @@ struct GpuParticle {
 #define PARTICLE_GRID 3
 #define PARTICLE_VERTICES (PARTICLE_GRID * PARTICLE_GRID)
 
+// The tile-binned draw (pass particle-bin, shaders/particle_bin.comp): the image is cut into
+// PARTICLE_TILE x PARTICLE_TILE pixel tiles; for each, the particles whose billboard can touch
+// it, in the sorted (back to front) order, at most `capacity` a tile (particles.bin_capacity).
+// A tile's count is the number that touch it, which may exceed the capacity: then its list is
+// incomplete and the draw walks the whole sorted list there instead. particle_bin.comp runs
+// PARTICLE_BIN_GROUP x PARTICLE_BIN_GROUP tiles a workgroup, one invocation a tile.
+#define PARTICLE_TILE 16
+#define PARTICLE_BIN_GROUP 8
+
 // What particle-light writes per billboard vertex.
 struct GpuParticleVertexLight {
     vec4 radiance;    // rgb: radiance scattered towards the eye (albedo * (phase-weighted SH + sun)); a: unused
@@ -55,6 +64,9 @@ struct ParticlePush {
     vec4 phase;   // x: Henyey-Greenstein g; y: view (0 final, 1 particles alone, 2 particle-lighting); zw: unused
     ivec4 probe;  // particle-light: x the particle whose vertices' SH go into the probe buffer (-1: none);
                   // y the frame's serial, written into the probe's header; zw: unused
+    uvec4 bin;    // particle-bin and particles: x the tile lists' capacity (entries a tile); yz the tiles
+                  // across and down; w (particles) 1: draw each tile's list, 0: walk the whole list
+                  // (particles.binning false, the brute-force reference)
 };
 
 CS_GPU_END
@@ -63,7 +75,7 @@ CS_GPU_ASSERT_SIZE(GpuParticle, 32);
 CS_GPU_ASSERT_SIZE(GpuParticleVertexLight, 32);
 CS_GPU_ASSERT_SIZE(GpuParticleProbe, 16 + 48 * PARTICLE_VERTICES);
 CS_GPU_ASSERT_SIZE(ParticleVolumeConstants, 48);
-CS_GPU_ASSERT_SIZE(ParticlePush, 48);
+CS_GPU_ASSERT_SIZE(ParticlePush, 64);
 CS_GPU_ASSERT_OFFSET(GpuParticle, albedo_opacity, 16);
 
 #endif

@@ -23,7 +23,7 @@ SCREEN_PASSES = ["screen-trace", "fail-reset", "upscale", "fail-args", "fail-tra
 # P22: the occlusion volume first (group cascade-update), the light and the draw after combine;
 # the demo has particles (smoke, dust), so they run every frame.
 PARTICLE_VOLUME = ["particle-volume"]
-PARTICLE_PASSES = ["particle-light", "particles"]
+PARTICLE_PASSES = ["particle-light", "particle-bin", "particles"]
 
 
 def conescope(*args, timeout=300):
