@@ -1,12 +1,15 @@
 // P22, particles (issue 16): the SH probe at a particle vertex against its definition (pi L under
 // a uniform sky), the smoke's shadow on the ground below it (not beside it) and on itself, the
 // same particles (hash) and image for the same frame time in two runs and through the capture
-// codec's replay path, and no particles = the image bit for bit as without P22.
+// codec's replay path, no particles = the image bit for bit as without P22, and the tile-binned
+// draw = the brute-force walk bit for bit (overflowing tiles, screen edges, near the camera).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "captures/scene_codec.h"
 #include "core/frame/renderer.h"
@@ -244,7 +247,7 @@ TEST_F(RendererTest, NoParticlesIsTheImageBitForBitAsWithoutThem) {
     Scene s = floor_scene();
     auto plain = render(s, kSets, 3, kW, kH);
     const ImageSnapshot want = snapshot_image(plain->radiance());
-    for (const auto* pass : {"particle-volume", "particle-light", "particles"})
+    for (const auto* pass : {"particle-volume", "particle-light", "particle-bin", "particles"})
         ASSERT_NE(plain->graph().find_pass(pass), nullptr) << pass;
     s.particles = column();
     std::vector<std::string> off = kSets;
@@ -254,6 +257,132 @@ TEST_F(RendererTest, NoParticlesIsTheImageBitForBitAsWithoutThem) {
     EXPECT_TRUE(snapshot_image(disabled->radiance()).pixels == want.pixels) << "particles.enabled=false changed the image";
     auto on = render(s, kSets, 3, kW, kH);
     EXPECT_FALSE(snapshot_image(on->radiance()).pixels == want.pixels) << "the particles should show";
+}
+
+// Channel 0..2 non-zero anywhere in the pixel.
+bool lit(const ImageSnapshot& image, uint32_t x, uint32_t y) {
+    return image.at(x, y, 0) != 0.0f || image.at(x, y, 1) != 0.0f || image.at(x, y, 2) != 0.0f;
+}
+
+// The tile-binned draw (particle-bin) blends the same particles in the same order through the
+// same code as the brute-force walk (particles.binning=false), so the images must be equal bit
+// for bit, with the tiles' lists as sized by default and with a capacity between the least and
+// the most particles a non-empty tile has, so that some tiles overflow (and walk the whole
+// list) and others draw from a full list. The bins must also cull: some tile empty, none holds
+// every particle (else a bin that lists everything everywhere would pass). The camera is close,
+// so the column covers many tiles, some with a few of its particles, some with hundreds.
+TEST_F(RendererTest, TheBinnedDrawIsTheBruteForceDrawBitForBit) {
+    Scene s = floor_scene();
+    s.particles = column();
+    s.camera.eye = glm::vec3(0.5f, 3.0f, 3.5f);  // the column fills the image's height, a third of its width
+    s.camera.target = glm::vec3(0.0f, 3.0f, 0.0f);
+    auto binned = render(s, kSets, 4, kW, kH);
+    const uint32_t count = binned->particles().count();
+    ASSERT_GE(count, 500u);
+    const ImageSnapshot want_binned = snapshot_image(binned->radiance());
+    const ParticleBinStats stats = binned->particles().read_bin_stats();
+    const std::vector<std::byte> bytes = binned->particles().bin_counts().read_back();
+    std::vector<uint32_t> touching(stats.tiles);
+    std::memcpy(touching.data(), bytes.data(), touching.size() * sizeof(uint32_t));
+    uint32_t least = count;
+    for (uint32_t c : touching)
+        if (c > 0) least = std::min(least, c);
+    std::printf("%u particles, %u tiles of %d px: %u empty, %u overflowed (capacity %u), the most a tile %u, the "
+                "least of a non-empty tile %u\n", count, stats.tiles, PARTICLE_TILE, stats.empty, stats.overflowed,
+                stats.capacity, stats.max_touching, least);
+    EXPECT_EQ(stats.tiles, ((kW + 15) / 16) * ((kH + 15) / 16));
+    EXPECT_GT(stats.empty, 0u);
+    EXPECT_LT(stats.max_touching, count);
+    ASSERT_LT(least + 1, stats.max_touching) << "no capacity between the least and the most";
+
+    std::vector<std::string> brute = kSets;
+    brute.push_back("particles.binning=false");
+    auto reference = render(s, brute, 4, kW, kH);
+    EXPECT_EQ(reference->particles().hash(), binned->particles().hash());
+    const ImageSnapshot want = snapshot_image(reference->radiance());
+    EXPECT_TRUE(want_binned.pixels == want.pixels) << "the binned draw differs from the brute-force walk";
+
+    // The most a tile holds: no tile overflows; between the least and the most: some do.
+    for (const uint32_t capacity : {stats.max_touching, (least + stats.max_touching) / 2}) {
+        std::vector<std::string> sized = kSets;
+        sized.push_back("particles.bin_capacity=" + std::to_string(capacity));
+        auto r = render(s, sized, 4, kW, kH);
+        const ParticleBinStats bins = r->particles().read_bin_stats();
+        const uint32_t from_lists = bins.tiles - bins.empty - bins.overflowed;
+        std::printf("capacity %u: %u tiles overflowed, %u drawn from their list (%llu particles listed)\n", capacity,
+                    bins.overflowed, from_lists, static_cast<unsigned long long>(bins.listed));
+        if (capacity == stats.max_touching) {
+            EXPECT_EQ(bins.overflowed, 0u);
+        } else {
+            EXPECT_GT(bins.overflowed, 0u);
+            EXPECT_GT(from_lists, 0u) << "no tile drew from its list";
+        }
+        EXPECT_TRUE(snapshot_image(r->radiance()).pixels == want.pixels)
+            << "capacity " << capacity << ": the binned draw differs from the brute-force walk";
+    }
+}
+
+// Billboards whose puff only reaches into the image from beyond its edges, one whose centre is
+// nearer than the near plane (0.05 m, half-width 2 cm), one near and off screen to the left, and
+// two centred behind the camera (which the draw skips): the binned image (the particles alone
+// over black) equals the brute-force one bit for bit, and the particles do show where placed
+// (every border row and column lit in the first scene; part of the image in the second).
+TEST_F(RendererTest, TheBinnedDrawKeepsParticlesAtTheEdgesAndNearTheCamera) {
+    const Scene base = floor_scene();
+    const float tan_half = std::tan(glm::radians(base.camera.fov_y_deg) * 0.5f), aspect = float(kW) / float(kH);
+    const glm::mat4 to_world = glm::inverse(glm::lookAt(base.camera.eye, base.camera.target, base.camera.up));
+    // An emitter of a few particles at rest at NDC (x, y) (y down, as Vulkan's), `d` m along the view axis.
+    auto puff = [&](const std::string& name, float x, float y, float d, float half_width) {
+        ParticleEmitter e = column()[0];
+        e.name = name;
+        e.position = glm::vec3(to_world * glm::vec4(x * d * tan_half * aspect, -y * d * tan_half, -d, 1.0f));
+        e.radius = 0.0f, e.rate_per_s = 10.0f;
+        e.size_start_m = e.size_end_m = half_width;
+        return e;
+    };
+    std::vector<std::string> alone = kSets;
+    alone.push_back("particles.view=alone");
+    std::vector<std::string> brute = alone;
+    brute.push_back("particles.binning=false");
+    auto compare = [&](const Scene& s, const char* what) {
+        auto binned = render(s, alone, 2, kW, kH);
+        EXPECT_GE(binned->particles().count(), uint32_t(s.particles.size()));
+        const ImageSnapshot image = snapshot_image(binned->radiance());
+        const ParticleBinStats stats = binned->particles().read_bin_stats();
+        const ImageSnapshot want = snapshot_image(render(s, brute, 2, kW, kH)->radiance());
+        EXPECT_TRUE(image.pixels == want.pixels) << what << ": the binned draw differs from the brute-force walk";
+        std::printf("%s: %u particles, %u of %u tiles empty, the most a tile %u\n", what,
+                    binned->particles().count(), stats.empty, stats.tiles, stats.max_touching);
+        return image;
+    };
+
+    Scene edges = base;
+    for (float x : {-1.05f, 1.05f})
+        for (float y : {-1.1f, 0.0f, 1.1f}) edges.particles.push_back(puff("edge", x, y, 4.0f, 0.4f));
+    for (float x : {-0.5f, 0.5f})
+        for (float y : {-1.1f, 1.1f}) edges.particles.push_back(puff("edge", x, y, 4.0f, 0.4f));
+    for (size_t i = 0; i < edges.particles.size(); ++i) edges.particles[i].name += std::to_string(i);
+    const ImageSnapshot at_edges = compare(edges, "edges");
+    bool left = false, right = false, top = false, bottom = false, centre = false;
+    for (uint32_t y = 0; y < kH; ++y) left |= lit(at_edges, 0, y), right |= lit(at_edges, kW - 1, y);
+    for (uint32_t x = 0; x < kW; ++x) top |= lit(at_edges, x, 0), bottom |= lit(at_edges, x, kH - 1);
+    centre = lit(at_edges, kW / 2, kH / 2);
+    EXPECT_TRUE(left && right && top && bottom) << left << right << top << bottom;
+    EXPECT_FALSE(centre) << "the edge puffs should not reach the middle";
+
+    Scene near = base;
+    near.particles = {puff("inside-near-plane", 0.5f, 0.5f, 0.05f, 0.02f), puff("near-left", -1.2f, -0.3f, 0.4f, 0.3f),
+                      puff("behind", 0.0f, 0.0f, -0.05f, 0.5f), puff("far-behind", 0.2f, 0.1f, -1.0f, 3.0f)};
+    const ImageSnapshot at_near = compare(near, "near and behind the camera");
+    uint32_t covered = 0;
+    for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x) covered += lit(at_near, x, y) ? 1u : 0u;
+    const float fraction = float(covered) / float(kW * kH);
+    std::printf("near and behind: %.3f of the pixels lit\n", fraction);
+    EXPECT_GT(fraction, 0.05f);
+    EXPECT_LT(fraction, 0.95f);
+    EXPECT_TRUE(lit(at_near, kW * 3 / 4, kH * 3 / 4)) << "the puff inside the near plane should show";
+    EXPECT_TRUE(lit(at_near, 0, kH / 2)) << "the near puff off screen to the left should reach in";
 }
 
 }  // namespace
