@@ -247,15 +247,19 @@ void Particles::add_draw_passes(PassGraph& graph, Cascades& cascades, GBuffer& g
         p.bin = glm::uvec4(bin_capacity_, tiles_x_, tiles_y_, settings_.binning ? 1u : 0u);
         return p;
     };
+    // Every P22 draw-side pass records one dispatch of its pipeline with this frame's push.
+    auto dispatch = [](PassContext& pc, const ComputePipeline& pipeline, const gpu::ParticlePush& p, uint32_t x,
+                       uint32_t y) {
+        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout.layout);
+        vkCmdPushConstants(pc.cmd, pipeline.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
+        vkCmdDispatch(pc.cmd, x, y, 1);
+    };
     PassDesc light{"particle-light", BudgetGroup::UpscaleCombine, "P22", PassKind::Compute, light_bindings_};
-    light.record = [this, push](PassContext& pc) {
+    light.record = [this, push, dispatch](PassContext& pc) {
         ++serial_;
         probe_recorded_ = probe_hit_.has_value();
-        const gpu::ParticlePush p = push(0, 0);
-        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, light_pipeline_.pipeline);
-        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, light_pipeline_.layout.layout);
-        vkCmdPushConstants(pc.cmd, light_pipeline_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
-        vkCmdDispatch(pc.cmd, group_count(count_ * PARTICLE_VERTICES, 64), 1, 1);
+        dispatch(pc, light_pipeline_, push(0, 0), group_count(count_ * PARTICLE_VERTICES, 64), 1);
     };
     light.enabled = [this, enabled] {
         const bool on = active() && enabled();
@@ -265,23 +269,16 @@ void Particles::add_draw_passes(PassGraph& graph, Cascades& cascades, GBuffer& g
     graph.add_pass(std::move(light));
 
     PassDesc bin{"particle-bin", BudgetGroup::UpscaleCombine, "P22", PassKind::Compute, bin_bindings_};
-    bin.record = [this, push, w, h](PassContext& pc) {
-        const gpu::ParticlePush p = push(w, h);
-        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, bin_pipeline_.pipeline);
-        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, bin_pipeline_.layout.layout);
-        vkCmdPushConstants(pc.cmd, bin_pipeline_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
-        vkCmdDispatch(pc.cmd, group_count(tiles_x_, PARTICLE_BIN_GROUP), group_count(tiles_y_, PARTICLE_BIN_GROUP), 1);
+    bin.record = [this, push, dispatch, w, h](PassContext& pc) {
+        dispatch(pc, bin_pipeline_, push(w, h), group_count(tiles_x_, PARTICLE_BIN_GROUP),
+                 group_count(tiles_y_, PARTICLE_BIN_GROUP));
     };
     bin.enabled = [this, enabled] { return active() && settings_.binning && enabled(); };
     graph.add_pass(std::move(bin));
 
     PassDesc draw{"particles", BudgetGroup::UpscaleCombine, "P22", PassKind::Compute, draw_bindings_};
-    draw.record = [this, push, w, h](PassContext& pc) {
-        const gpu::ParticlePush p = push(w, h);
-        vkCmdBindPipeline(pc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, draw_pipeline_.pipeline);
-        pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, draw_pipeline_.layout.layout);
-        vkCmdPushConstants(pc.cmd, draw_pipeline_.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof p, &p);
-        vkCmdDispatch(pc.cmd, group_count(w, 8), group_count(h, 8), 1);
+    draw.record = [this, push, dispatch, w, h](PassContext& pc) {
+        dispatch(pc, draw_pipeline_, push(w, h), group_count(w, 8), group_count(h, 8));
     };
     draw.enabled = [this, enabled] { return active() && enabled(); };
     graph.add_pass(std::move(draw));
