@@ -180,9 +180,9 @@ struct TraceVariant {
     ImageSnapshot image;
 };
 
-// P22's passes, in frame order: particle-volume (cascade-update), particle-light and particles
-// (upscale-combine).
-const char* const kParticlePasses[] = {"particle-volume", "particle-light", "particles"};
+// P22's passes, in frame order: particle-volume (cascade-update), particle-light, particle-bin
+// and particles (upscale-combine).
+const char* const kParticlePasses[] = {"particle-volume", "particle-light", "particle-bin", "particles"};
 
 // The occlusion passes (P19-P21, group upscale-combine), in frame order.
 const char* const kOcclusionPasses[] = {"ssdo", "capsule-occlusion", "dynamic-occlusion"};
@@ -757,7 +757,10 @@ int bench_trace_command(const BenchOptions& o) {
     // GI frame (which holds them: particle-volume in the cascade update, the other two in
     // upscale-combine); then their cost against the particle count, each count a renderer of the
     // scene with its emitters replaced by one that keeps exactly N alive (rate N / 4 s, life 4 s,
-    // a 3 m ball over the camera's target), measured at a time when it is full.
+    // a 3 m ball over the camera's target), measured at a time when it is full: the binned draw
+    // (particle-bin + particles) and, in the same renderer, frame for frame alternating, the
+    // brute-force draw (particles.binning=false: particles alone; the two images are the same bit
+    // for bit, which the gpu tests assert, not this: consecutive frames' GI may differ).
     {
         const TraceVariant& v = variants[0];
         const double gi = ctz + median(v.ms) + median(v.specular_ms) + mean(jump_flood_ms[0]);
@@ -775,7 +778,9 @@ int bench_trace_command(const BenchOptions& o) {
                     gi > 0 ? 100.0 * sum / gi : 0.0, gi);
         struct Row {
             uint32_t count;
-            std::map<std::string, double> ms;
+            std::map<std::string, double> ms;  // the binned frames' passes
+            double brute_draw_ms = 0.0;        // `particles` with particles.binning=false
+            ParticleBinStats bins;
         };
         std::vector<Row> rows;
         const double full_at = 5.0;  // seconds: past one lifetime, so exactly N are alive
@@ -798,30 +803,56 @@ int bench_trace_command(const BenchOptions& o) {
             for (const auto& name : session.params.names()) (void)p.set(name, session.params.value_text(name));
             Renderer r(ctx, scene, p, session.size.width, session.size.height);
             std::map<std::string, std::vector<double>> ms;
+            std::vector<double> brute_ms;
+            Row row{0, {}};
             const int frames = std::max(2, std::min(o.session.frames, 4));
             for (int f = -2; f < frames; ++f) {  // two unmeasured frames: pipeline compiles, first light
-                r.render_frame(full_at);
-                r.finish();
-                if (f < 0) continue;
-                for (const char* name : kParticlePasses)
-                    ms[name].push_back(pass_ms(r.graph().frame_records().back(), r.graph(), name));
+                for (const bool binning : {true, false}) {
+                    (void)p.set("particles.binning", binning ? "true" : "false");
+                    r.render_frame(full_at);
+                    r.finish();
+                    if (binning && f + 1 == frames) row.bins = r.particles().read_bin_stats();
+                    if (f < 0) continue;
+                    const FrameRecord& record = r.graph().frame_records().back();
+                    if (binning)
+                        for (const char* name : kParticlePasses) ms[name].push_back(pass_ms(record, r.graph(), name));
+                    else
+                        brute_ms.push_back(pass_ms(record, r.graph(), "particles"));
+                }
             }
-            Row row{r.particles().count(), {}};
+            row.count = r.particles().count();
             for (const char* name : kParticlePasses) row.ms[name] = median(ms[name]);
+            row.brute_draw_ms = median(brute_ms);
             rows.push_back(row);
         }
-        std::printf("\nparticles (P22) against the particle count, median GPU ms (a renderer per count):\n");
-        std::printf("  %10s %16s %16s %16s %12s\n", "particles", "particle-volume", "particle-light", "particles", "total");
+        std::printf("\nparticles (P22) against the particle count, median GPU ms (a renderer per count; binned "
+                    "draw = particle-bin + particles, brute = particles.binning=false):\n");
+        std::printf("  %10s %16s %16s %13s %10s %11s %11s %7s %10s %9s\n", "particles", "particle-volume",
+                    "particle-light", "particle-bin", "particles", "binned draw", "brute draw", "ratio", "total",
+                    "overflow");
         nlohmann::ordered_json table = nlohmann::ordered_json::array();
         for (const Row& row : rows) {
             double total = 0.0;
             for (const auto& [name, ms] : row.ms) total += ms;
-            std::printf("  %10u %16.3f %16.3f %16.3f %12.3f\n", row.count, row.ms.at("particle-volume"),
-                        row.ms.at("particle-light"), row.ms.at("particles"), total);
+            const double binned = row.ms.at("particle-bin") + row.ms.at("particles");
+            const double ratio = binned > 0.0 ? row.brute_draw_ms / binned : 0.0;
+            std::printf("  %10u %16.3f %16.3f %13.3f %10.3f %11.3f %11.3f %6.2fx %10.3f %4u/%-4u\n", row.count,
+                        row.ms.at("particle-volume"), row.ms.at("particle-light"), row.ms.at("particle-bin"),
+                        row.ms.at("particles"), binned, row.brute_draw_ms, ratio, total, row.bins.overflowed,
+                        row.bins.tiles);
             // "count", not "particles": that is a pass's name, whose ms the loop below adds.
             nlohmann::ordered_json entry = {{"count", row.count}};
             for (const auto& [name, ms] : row.ms) entry[name] = ms;
             entry["total_ms"] = total;
+            entry["binned_draw_ms"] = binned;
+            entry["brute_draw_ms"] = row.brute_draw_ms;
+            entry["brute_over_binned"] = ratio;
+            entry["bins"] = {{"tiles", row.bins.tiles},
+                             {"capacity", row.bins.capacity},
+                             {"overflowed", row.bins.overflowed},
+                             {"empty", row.bins.empty},
+                             {"max_touching", row.bins.max_touching},
+                             {"listed", row.bins.listed}};
             table.push_back(entry);
         }
         j["particles"] = {{"variant", v.name},

@@ -86,8 +86,12 @@ class BenchRoofline(unittest.TestCase):
             self.assertEqual(part["total_ms"], 0)  # no emitters: none of P22's passes ran
             self.assertEqual([row["count"] for row in part["against_count"]], [100, 1000, 10000])
             for row in part["against_count"]:
-                for name in ("particle-volume", "particle-light", "particles"):
+                for name in ("particle-volume", "particle-light", "particle-bin", "particles", "brute_draw_ms"):
                     self.assertGreater(row[name], 0, (row["count"], name))
+                self.assertAlmostEqual(row["binned_draw_ms"], row["particle-bin"] + row["particles"])
+                self.assertAlmostEqual(row["brute_over_binned"], row["brute_draw_ms"] / row["binned_draw_ms"])
+                self.assertGreater(row["bins"]["tiles"], 0)
+                self.assertLessEqual(row["bins"]["overflowed"], row["bins"]["tiles"])
             self.assertIn("particles (P22) against the particle count", r.stdout)
             self.assertIn("achieved / roofline", r.stdout)
             self.assertIn("profiling overhead", r.stdout)
