@@ -471,29 +471,24 @@ void ShLobeView::rebuild_particle() {
     ren->AddActor(lobe_actor_);
     actors_.push_back(lobe_actor_);
     drawn_glyphs_ = PARTICLE_VERTICES;
-    vtkNew<vtkRegularPolygonSource> rim;  // the puff's edge
-    rim->SetNumberOfSides(48);
-    rim->GeneratePolygonOff();
-    rim->SetCenter(p.centre.x, p.centre.y, p.centre.z);
     const glm::vec3 n = glm::cross(p.right, p.up);
-    rim->SetNormal(n.x, n.y, n.z);
-    rim->SetRadius(p.half_size);
-    vtkSmartPointer<vtkActor> rim_actor = make_actor(nullptr, rim->GetOutputPort(), {0.8, 0.8, 0.8}, 1.0, false);
-    rim_actor->GetProperty()->LightingOff();
-    ren->AddActor(rim_actor);
-    actors_.push_back(rim_actor);
-    vtkNew<vtkRegularPolygonSource> ring;  // around the picked vertex
-    ring->SetNumberOfSides(32);
-    ring->GeneratePolygonOff();
-    const glm::vec3 v = p.vertices[size_t(p.hit.vertex)].position;
-    ring->SetCenter(v.x, v.y, v.z);
-    ring->SetNormal(n.x, n.y, n.z);
-    ring->SetRadius(p.half_size * (kParticleLobeScale + 0.1f) * 2.0f / float(PARTICLE_GRID - 1));
-    vtkSmartPointer<vtkActor> ring_actor = make_actor(nullptr, ring->GetOutputPort(), kNormalColour, 1.0, false);
-    ring_actor->GetProperty()->SetLineWidth(3.0f);
-    ring_actor->GetProperty()->LightingOff();
-    ren->AddActor(ring_actor);
-    actors_.push_back(ring_actor);
+    const auto circle = [&](const glm::vec3& centre, float radius, int sides, const std::array<double, 3>& rgb,
+                            float width) {
+        vtkNew<vtkRegularPolygonSource> c;
+        c->SetNumberOfSides(sides);
+        c->GeneratePolygonOff();
+        c->SetCenter(centre.x, centre.y, centre.z);
+        c->SetNormal(n.x, n.y, n.z);
+        c->SetRadius(radius);
+        vtkSmartPointer<vtkActor> actor = make_actor(nullptr, c->GetOutputPort(), rgb, 1.0, false);
+        actor->GetProperty()->SetLineWidth(width);
+        actor->GetProperty()->LightingOff();
+        ren->AddActor(actor);
+        actors_.push_back(actor);
+    };
+    circle(p.centre, p.half_size, 48, {0.8, 0.8, 0.8}, 1.0f);  // the puff's edge
+    circle(p.vertices[size_t(p.hit.vertex)].position,            // around the picked vertex
+           p.half_size * (kParticleLobeScale + 0.1f) * 2.0f / float(PARTICLE_GRID - 1), 32, kNormalColour, 3.0f);
     ren->ResetCameraClippingRange();
 }
 
