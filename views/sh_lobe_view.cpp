@@ -464,12 +464,16 @@ void ShLobeView::rebuild() {
     ren->ResetCameraClippingRange();
 }
 
+vtkActor* ShLobeView::keep(vtkSmartPointer<vtkActor> actor) {
+    renderer()->AddActor(actor);
+    actors_.push_back(actor);
+    return actor;
+}
+
 void ShLobeView::rebuild_particle() {
     vtkRenderer* ren = renderer();
     const ParticlePick& p = *particle_;
-    lobe_actor_ = make_actor(make_particle_lobes(p, &particle_reference_), nullptr, {1, 1, 1}, 1.0, true);
-    ren->AddActor(lobe_actor_);
-    actors_.push_back(lobe_actor_);
+    lobe_actor_ = keep(make_actor(make_particle_lobes(p, &particle_reference_), nullptr, {1, 1, 1}, 1.0, true));
     drawn_glyphs_ = PARTICLE_VERTICES;
     const glm::vec3 n = glm::cross(p.right, p.up);
     const auto circle = [&](const glm::vec3& centre, float radius, int sides, const std::array<double, 3>& rgb,
@@ -480,11 +484,9 @@ void ShLobeView::rebuild_particle() {
         c->SetCenter(centre.x, centre.y, centre.z);
         c->SetNormal(n.x, n.y, n.z);
         c->SetRadius(radius);
-        vtkSmartPointer<vtkActor> actor = make_actor(nullptr, c->GetOutputPort(), rgb, 1.0, false);
+        vtkActor* actor = keep(make_actor(nullptr, c->GetOutputPort(), rgb, 1.0, false));
         actor->GetProperty()->SetLineWidth(width);
         actor->GetProperty()->LightingOff();
-        ren->AddActor(actor);
-        actors_.push_back(actor);
     };
     circle(p.centre, p.half_size, 48, {0.8, 0.8, 0.8}, 1.0f);  // the puff's edge
     circle(p.vertices[size_t(p.hit.vertex)].position,            // around the picked vertex
@@ -495,14 +497,9 @@ void ShLobeView::rebuild_particle() {
 void ShLobeView::rebuild_subsurface() {
     vtkRenderer* ren = renderer();
     const SubsurfaceTrace& t = *subsurface_;
-    lobe_actor_ = make_actor(make_subsurface_lobes(t, &drawn_glyphs_), nullptr, {1, 1, 1}, 1.0, true);
-    ren->AddActor(lobe_actor_);
-    actors_.push_back(lobe_actor_);
+    lobe_actor_ = keep(make_actor(make_subsurface_lobes(t, &drawn_glyphs_), nullptr, {1, 1, 1}, 1.0, true));
     const auto add = [&](vtkAlgorithmOutput* port, const std::array<double, 3>& rgb) {
-        vtkSmartPointer<vtkActor> actor = make_actor(nullptr, port, rgb, 1.0, false);
-        ren->AddActor(actor);
-        actors_.push_back(actor);
-        return actor;
+        return keep(make_actor(nullptr, port, rgb, 1.0, false));
     };
     vtkNew<vtkLineSource> ray;  // from a little in front of the surface to the back face
     const glm::vec3 a = t.origin - t.direction * (0.1f * t.thickness_m), b = t.origin + t.direction * t.thickness_m;

@@ -138,6 +138,7 @@ public:
 private:
     void rebuild();
     bool mode_available(Mode m) const;
+    vtkActor* keep(vtkSmartPointer<vtkActor> actor);  // added to the renderer, removed at the next rebuild
     void rebuild_particle();
     void rebuild_subsurface();
     PixelOcclusion pixel_;
