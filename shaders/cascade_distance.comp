@@ -22,7 +22,7 @@ void main() {
     if (any(greaterThanEqual(v, ivec3(r)))) return;
     vec2 d = vec2(2.0 * float(r));
     for (int field = 0; field < 2; ++field) {
-        uint s = imageLoad(seeds, cascade_texel(2 * field + push.level.y, l, v)).r;
+        uint s = imageLoad(seeds, cascade_texel(2 * field + push.level.y, push.level.z, v)).r;
         if (s != JFA_NONE) d[field] = length(vec3(jfa_unpack(s) - v));
     }
     imageStore(out_distance, cascade_texel(0, l, v), vec4(d, 0.0, 0.0));

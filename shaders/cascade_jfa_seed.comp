@@ -32,6 +32,6 @@ void main() {
     }
     for (uint i = 0u; i < frame.frame_info.z && !emits; ++i)
         emits = all(equal(ivec3(floor(level_coord(l, lights[i].position_radius.xyz))), v));
-    imageStore(out_seeds, cascade_texel(2 * JFA_FIELD_GEOMETRY, l, v), uvec4(occupied ? jfa_pack(v) : JFA_NONE));
-    imageStore(out_seeds, cascade_texel(2 * JFA_FIELD_LIGHTS, l, v), uvec4(emits ? jfa_pack(v) : JFA_NONE));
+    imageStore(out_seeds, cascade_texel(2 * JFA_FIELD_GEOMETRY, push.level.z, v), uvec4(occupied ? jfa_pack(v) : JFA_NONE));
+    imageStore(out_seeds, cascade_texel(2 * JFA_FIELD_LIGHTS, push.level.z, v), uvec4(emits ? jfa_pack(v) : JFA_NONE));
 }

@@ -30,7 +30,7 @@ void main() {
                 for (int dx = -1; dx <= 1; ++dx) {
                     ivec3 n = v + step * ivec3(dx, dy, dz);
                     if (any(lessThan(n, ivec3(0))) || any(greaterThanEqual(n, ivec3(r)))) continue;
-                    uint s = imageLoad(seeds, cascade_texel(2 * field + read, l, n)).r;
+                    uint s = imageLoad(seeds, cascade_texel(2 * field + read, push.level.z, n)).r;
                     if (s == JFA_NONE) continue;
                     ivec3 d = jfa_unpack(s) - v;
                     int d2 = d.x * d.x + d.y * d.y + d.z * d.z;
@@ -39,6 +39,6 @@ void main() {
                         best = s;
                     }
                 }
-        imageStore(seeds, cascade_texel(2 * field + write, l, v), uvec4(best));
+        imageStore(seeds, cascade_texel(2 * field + write, push.level.z, v), uvec4(best));
     }
 }

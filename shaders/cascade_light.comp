@@ -109,7 +109,7 @@ void light_voxel() {
     // (cascade-light-fill, after this pass), the rest stays dark.
     if (surface < 1.0) {
         for (int f = 0; f < 6; ++f) {
-            ivec3 t = cascade_texel(f, l, v);
+            ivec3 t = cascade_texel(f, push.level.z, v);  // the level's tile of the *_next scratch
             imageStore(out_direct, t, vec4(0.0));
             imageStore(out_bounce, t, vec4(0.0));
             imageStore(out_bounce_bounce, t, vec4(0.0));
@@ -190,7 +190,7 @@ void light_voxel() {
 
     for (int f = 0; f < 6; ++f) {
         vec3 n = lit_normal[f];
-        ivec3 t = cascade_texel(f, l, v);
+        ivec3 t = cascade_texel(f, push.level.z, v);  // the level's tile of the *_next scratch
         vec3 uvw = cascade_uvw(f, 6, l, c);
         vec3 albedo = COUNTED(textureLod(tex_albedo, uvw, 0.0)).rgb;
         // The light textures hold radiance premultiplied by the face's shown coverage (the

@@ -30,10 +30,11 @@ void main() {
         ivec3 nb = v + ivec3(face_dir(f));
         if (any(lessThan(nb, ivec3(0))) || any(greaterThanEqual(nb, ivec3(r)))) continue;
         if (imageLoad(in_normal, cascade_texel(0, l, nb)).w != 1.0) continue;
-        ivec3 from = cascade_texel(f, l, nb);
-        float coverage = imageLoad(in_occlusion, from).g;  // what of it is a surface face f shows
+        float coverage = imageLoad(in_occlusion, cascade_texel(f, l, nb)).g;  // what of it is a surface face f shows
         if (coverage <= 0.0) continue;
-        ivec3 to = cascade_texel(f, l, v);
+        // The light is in the level's tile of the *_next scratch (CascadePush.level.z).
+        ivec3 from = cascade_texel(f, push.level.z, nb);
+        ivec3 to = cascade_texel(f, push.level.z, v);
         imageStore(light_direct, to, vec4(imageLoad(light_direct, from).rgb / coverage, 1.0));
         imageStore(light_bounce, to, vec4(imageLoad(light_bounce, from).rgb / coverage, 1.0));
         imageStore(light_bounce_bounce, to, vec4(imageLoad(light_bounce_bounce, from).rgb / coverage, 1.0));

@@ -51,7 +51,7 @@ void main() {
             b = textureLod(cur_bounce, uvw, 0.0);
             bb = textureLod(cur_bounce_bounce, uvw, 0.0);
         }
-        ivec3 t = cascade_texel(f, l, v);
+        ivec3 t = cascade_texel(f, push.level.z, v);  // the level's tile of the *_next scratch
         imageStore(next_direct, t, d);
         imageStore(next_bounce, t, b);
         imageStore(next_bounce_bounce, t, bb);

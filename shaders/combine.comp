@@ -3,8 +3,9 @@
 // Pass `combine` (upscale-combine): outgoing radiance = albedo / pi * irradiance + emission;
 // the sky where there is no geometry. Where the specular pass ran this frame (P24), the diffuse
 // is multiplied by what of it the specular lobe leaves (its diffuse factor: (1 - lobe albedo)
-// (1 - metalness)) and the reflected light is added, both from the specular images' nearest
-// texel (1/specular.scale). A material without specular has a factor of exactly 1 and adds 0.
+// (1 - metalness), computed here by specular_surface.glsl for the pixel the specular texel
+// stands for, as the march did) and the reflected light of the nearest specular texel
+// (1/specular.scale) is added. A material without specular has a factor of exactly 1 and adds 0.
 // Where the subsurface pass ran (P23), the light through translucent surfaces is added.
 #include "shared/gpu_types.h"
 #include "shared/common.glsl"
@@ -17,9 +18,14 @@ layout(set = 0, binding = 3) uniform sampler2D gbuffer_emission;
 layout(set = 0, binding = 4) uniform sampler2D irradiance;
 layout(set = 0, binding = 5, rgba16f) uniform writeonly image2D out_radiance;
 layout(set = 0, binding = 6) uniform sampler2D specular_radiance;
-layout(set = 0, binding = 7) uniform sampler2D specular_diffuse_factor;
+layout(set = 0, binding = 7) uniform sampler2D split_sum_table;
 layout(set = 0, binding = 8) uniform sampler2D subsurface_radiance;
+layout(set = 0, binding = 9) uniform sampler2D gbuffer_depth;
+layout(set = 0, binding = 10) uniform sampler2D gbuffer_material;
 layout(push_constant) uniform Push { CombinePush push; };
+
+#include "shared/specular_brdf.glsl"
+#include "shared/specular_surface.glsl"
 
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
@@ -32,8 +38,10 @@ void main() {
     vec3 diffuse = texelFetch(gbuffer_albedo, pixel, 0).rgb / PI * e;
     vec3 radiance = texelFetch(gbuffer_emission, pixel, 0).rgb;
     if (push.flags.x != 0u) {
-        ivec2 s = min(pixel / int(push.flags.y), textureSize(specular_radiance, 0) - 1);
-        radiance += texelFetch(specular_diffuse_factor, s, 0).rgb * diffuse + texelFetch(specular_radiance, s, 0).rgb;
+        int scale = int(push.flags.y);
+        ivec2 s = min(pixel / scale, textureSize(specular_radiance, 0) - 1);
+        vec3 factor = specular_diffuse_factor(specular_surface(specular_texel_pixel(s, scale)));
+        radiance += factor * diffuse + texelFetch(specular_radiance, s, 0).rgb;
     } else {
         radiance += diffuse;
     }

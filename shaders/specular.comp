@@ -21,7 +21,7 @@
 //     distance field by a cone as wide as the light (field_visibility); the emitters come in
 //     through the SH cascades.
 // Writes: specular: rgb the reflected radiance (lobe albedo times what the march gathered, plus
-// the highlights); diffuse-factor: rgb what of the diffuse stays, (1 - lobe albedo) (1 - metal);
+// the highlights; combine takes from the diffuse what the lobe reflects, specular_surface.glsl);
 // march: r steps taken (all cones), g the first cone's hit distance (m; -1 sky, -2 out of
 // steps), b cones marched, a 1 where geometry has a specular lobe.
 // The probe texel (push.probe.xy, the picked pixel) also writes its first cone's march, step by
@@ -44,7 +44,6 @@ layout(set = 0, binding = 9) uniform sampler2D diffuse_irradiance;
 layout(set = 0, binding = 10) readonly buffer Lights { GpuPointLight lights[]; };
 layout(set = 0, binding = 13) uniform sampler2D split_sum_table;
 layout(set = 0, binding = 14, rgba16f) uniform writeonly image2D out_specular;
-layout(set = 0, binding = 15, rgba16f) uniform writeonly image2D out_diffuse_factor;
 layout(set = 0, binding = 16, rgba16f) uniform writeonly image2D out_march;
 layout(set = 0, binding = 17) writeonly buffer Probe { GpuMarchProbe probe; };
 layout(push_constant) uniform Push { SpecularPush push; };
@@ -52,6 +51,7 @@ layout(push_constant) uniform Push { SpecularPush push; };
 #include "shared/cascade.glsl"
 #include "shared/sh_cascade.glsl"
 #include "shared/specular_brdf.glsl"
+#include "shared/specular_surface.glsl"
 
 
 ShVoxel sh_sample(int l, vec3 p) {
@@ -203,31 +203,23 @@ float radical_inverse(uint i) { return float(bitfieldReverse(i)) * 2.32830643653
 void main() {
     ivec2 q = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(q), push.size.xy))) return;
-    int scale = int(push.size.z);
-    ivec2 full = min(q * scale + scale / 2, ivec2(frame.frame_info.xy) - 1);
-    vec4 normal_w = texelFetch(gbuffer_normal, full, 0);
-    vec4 material = texelFetch(gbuffer_material, full, 0);
-    vec3 albedo = texelFetch(gbuffer_albedo, full, 0).rgb;
-    vec3 f0 = specular_f0(albedo, material.g, material.b);
+    ivec2 full = specular_texel_pixel(q, int(push.size.z));
+    SpecularSurface surface = specular_surface(full);
     bool probed = all(equal(q, push.probe.xy));
     if (probed) {
         probe.header = uvec4(0u, uint(push.probe.z), SPECULAR_END_NO_LOBE, 0u);
         probe.direction.w = -1.0;
     }
-    if (normal_w.w == 0.0 || !has_specular(f0)) {
+    if (!surface.lobe) {
         imageStore(out_specular, q, vec4(0.0));
-        imageStore(out_diffuse_factor, q, vec4(1.0));
         if (push.bias.y != 0.0) imageStore(out_march, q, vec4(0.0, -1.0, 0.0, 0.0));
         return;
     }
-    vec3 n = normalize(normal_w.xyz);
-    vec3 p = reconstruct_world_position(full, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, full, 0).r,
-                                        frame.inv_view_proj);
-    vec3 v = normalize(frame.camera_position.xyz - p);
-    float n_dot_v = max(dot(n, v), 1e-3);
-    float roughness = material.r;
+    vec3 n = surface.n, p = surface.p, v = surface.v, f0 = surface.f0;
+    float n_dot_v = surface.n_dot_v;
+    float roughness = surface.material.r;
     float alpha = specular_alpha(roughness);
-    vec3 lobe_albedo = specular_albedo(f0, textureLod(split_sum_table, specular_lut_uv(n_dot_v, roughness), 0.0).rg);
+    vec3 lobe_albedo = surface.lobe_albedo;
 
     float v0 = level_voxel(0);
     vec3 origin = p + n * push.bias.x * v0;
@@ -306,7 +298,6 @@ void main() {
     }
 
     imageStore(out_specular, q, vec4(reflected, 1.0));
-    imageStore(out_diffuse_factor, q, vec4((vec3(1.0) - lobe_albedo) * (1.0 - material.g), 1.0));
     if (push.bias.y != 0.0) imageStore(out_march, q, vec4(float(steps), first_hit, float(cones), 1.0));
     if (probed) probe.header.w = uint(cones);
 }

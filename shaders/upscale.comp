@@ -16,7 +16,7 @@ layout(set = 0, binding = 1) uniform sampler2D gbuffer_depth;
 layout(set = 0, binding = 2) uniform sampler2D gbuffer_normal;
 layout(set = 0, binding = 3) uniform sampler2D low_irradiance;
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D out_irradiance;
-layout(set = 0, binding = 5, rgba8) uniform writeonly image2D out_fail_mask;
+layout(set = 0, binding = 5, r8) uniform writeonly image2D out_fail_mask;  // 1: a fail case (one byte a pixel)
 layout(set = 0, binding = 6) buffer Fails { uint fail_count; uint pad0, pad1, pad2; uint fail_pixels[]; };
 layout(set = 0, binding = 7) uniform sampler2D low_direct;
 layout(set = 0, binding = 8) uniform usampler2D low_cone_weights;
@@ -36,7 +36,7 @@ void main() {
     ivec2 size = ivec2(frame.frame_info.xy);
     if (any(greaterThanEqual(pixel, size))) return;
     vec4 normal = texelFetch(gbuffer_normal, pixel, 0);
-    imageStore(out_fail_mask, pixel, vec4(0.0, 0.0, 0.0, 1.0));
+    imageStore(out_fail_mask, pixel, vec4(0.0));
     if (normal.w == 0.0) {
         imageStore(out_irradiance, pixel, vec4(0.0));
         return;
@@ -76,5 +76,5 @@ void main() {
     }
     uint slot = atomicAdd(fail_count, 1u);
     fail_pixels[slot] = pack_fail_pixel(pixel);
-    imageStore(out_fail_mask, pixel, vec4(1.0, 0.0, 1.0, 1.0));
+    imageStore(out_fail_mask, pixel, vec4(1.0));
 }

@@ -12,9 +12,11 @@
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
 #include "core/cascades/cascade_config.h"
+#include "core/cascades/cascades.h"
 #include "core/passes/particles.h"
 #include "core/passes/roofline.h"
 #include "core/passes/screen_occlusion.h"
+#include "core/passes/specular.h"
 #include "core/passes/subsurface.h"
 #include "core/snapshot.h"
 #include "workbench/progress_line.h"
@@ -683,25 +685,25 @@ int bench_trace_command(const BenchOptions& o) {
         std::printf("  %-44s %11.1f%%  talk: %.0f %%\n", "specular share of the GI frame", share * 100, talk * 100);
         std::printf("  %-44s %11.1f%%  talk: %.0f %% (3.5 of 9 ms)\n", "march share of the per-pixel work", per_pixel * 100,
                     talk_per_pixel * 100);
-        const std::map<std::string, uint64_t> ledger = ctx.memory().snapshot();
-        const char* const kCascadeSide[] = {"cascade-sh", "cascade-distance", "cascade-jfa-seeds", "specular-split-sum"};
-        const char* const kPerPixel[] = {"specular-radiance", "specular-diffuse-factor", "specular-march", "gbuffer-material"};
-        // The ledger holds every renderer of this bench, and these images are the same size in
-        // each (only trace.scale differs between them): one renderer's is the total over their count.
-        const double renderers_alive = double(renderers.size());
+        // One renderer's (the optimized one's) images, by their own sizes: the `all` schedule's
+        // renderer holds a jump-flood scratch tile per level, the others one (max_levels_per_frame).
+        Renderer& r0 = *renderers[0];
+        CascadeTextures& ct = r0.cascades()->textures();
+        SpecularImages& si = *r0.specular_images();
+        const std::pair<const char*, const Image*> cascade_side_images[] = {
+            {"cascade-sh", &ct.sh}, {"cascade-distance", &ct.distance}, {"cascade-jfa-seeds", &ct.jfa_seeds},
+            {"specular-split-sum", &si.split_sum_table}};
+        const std::pair<const char*, const Image*> per_pixel_images[] = {
+            {"specular-radiance", &si.radiance}, {"specular-march", &si.march}, {"gbuffer-material", &r0.gbuffer().material}};
         nlohmann::ordered_json memory = nlohmann::ordered_json::object();
         double cascade_side = 0.0, per_pixel_bytes = 0.0;
-        for (const char* name : kCascadeSide) {
-            const auto it = ledger.find(name);
-            const double bytes = it == ledger.end() ? 0.0 : double(it->second) / renderers_alive;
-            memory[name] = bytes;
-            cascade_side += bytes;
+        for (const auto& [name, image] : cascade_side_images) {
+            memory[name] = double(image->byte_size());
+            cascade_side += double(image->byte_size());
         }
-        for (const char* name : kPerPixel) {
-            const auto it = ledger.find(name);
-            const double bytes = it == ledger.end() ? 0.0 : double(it->second) / renderers_alive;
-            memory[name] = bytes;
-            per_pixel_bytes += bytes;
+        for (const auto& [name, image] : per_pixel_images) {
+            memory[name] = double(image->byte_size());
+            per_pixel_bytes += double(image->byte_size());
         }
         const double pixels = double(session.size.width) * session.size.height;
         const double at_1080p = cascade_side + per_pixel_bytes * (1920.0 * 1080.0) / pixels;

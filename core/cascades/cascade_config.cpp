@@ -82,6 +82,10 @@ std::vector<int> levels_for_frame(const std::string& schedule, uint64_t frame, i
     return {std::countr_zero(uint32_t(frame) | mask)};
 }
 
+int max_levels_per_frame(const std::string& schedule, int count) {
+    return schedule == "all" ? std::max(count, 1) : 1;
+}
+
 glm::vec3 cascade_centre(const CascadeConfig& config, const glm::vec3& eye, const glm::vec3& view_direction) {
     if (config.centre_ahead == 0.0f) return eye;
     const float length = glm::length(view_direction);

@@ -45,6 +45,10 @@ struct CascadeLiveSettings {
 // level = ctz(frame | ~((1 << (count - 1)) - 1)), so levels 0 .. count-1 update on 1/2, 1/4, ...
 // of frames and the last two levels equally often; `round-robin`: frame % count; `all`: every level.
 std::vector<int> levels_for_frame(const std::string& schedule, uint64_t frame, int count);
+// The most levels `levels_for_frame` returns for one frame: the tiles the per-update scratch
+// volumes hold (the `*_next` light, the jump-flood seeds; issue 13: one level's 1.5 MiB a light
+// texture at R 32 instead of all six).
+int max_levels_per_frame(const std::string& schedule, int count);
 
 // P1, P6(1): the min corner, in whole voxels of `level`, of a level centred on `camera`.
 glm::ivec3 level_min_index(const CascadeConfig& config, int level, const glm::vec3& camera);

@@ -66,14 +66,16 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     t.direct = make_volume(ctx, "cascade-direct-light", 6 * r, c * r, r, rgba16);
     t.bounce = make_volume(ctx, "cascade-bounce-light", 6 * r, c * r, r, rgba16);
     t.bounce_bounce = make_volume(ctx, "cascade-bounce-bounce-light", 6 * r, c * r, r, rgba16);
-    t.direct_next = make_volume(ctx, "cascade-direct-light-next", 6 * r, c * r, r, rgba16);
-    t.bounce_next = make_volume(ctx, "cascade-bounce-light-next", 6 * r, c * r, r, rgba16);
-    t.bounce_bounce_next = make_volume(ctx, "cascade-bounce-bounce-light-next", 6 * r, c * r, r, rgba16);
+    scratch_tiles_ = max_levels_per_frame(config.schedule, config.count);
+    const uint32_t n = uint32_t(scratch_tiles_);
+    t.direct_next = make_volume(ctx, "cascade-direct-light-next", 6 * r, n * r, r, rgba16);
+    t.bounce_next = make_volume(ctx, "cascade-bounce-light-next", 6 * r, n * r, r, rgba16);
+    t.bounce_bounce_next = make_volume(ctx, "cascade-bounce-bounce-light-next", 6 * r, n * r, r, rgba16);
     t.precombined = make_volume(ctx, "cascade-precombined", 16 * r, c * r, r, rgba16);
     t.far = make_volume(ctx, "cascade-far", 16 * r, c * r, r, rgba16);
     t.sh = make_volume(ctx, "cascade-sh", 4 * r, c * r, r, rgba16);
     t.distance = make_volume(ctx, "cascade-distance", r, c * r, r, rgba16);
-    t.jfa_seeds = make_volume(ctx, "cascade-jfa-seeds", 4 * r, c * r, r, VK_FORMAT_R32_UINT);
+    t.jfa_seeds = make_volume(ctx, "cascade-jfa-seeds", 4 * r, n * r, r, VK_FORMAT_R32_UINT);
     t.voxel_accum = make_volume(ctx, "cascade-voxel-accumulators", 8 * r, 9 * r, r, VK_FORMAT_R32_SINT);
     t.voxel_winding = make_volume(ctx, "cascade-voxel-winding", 4 * r, 4 * r, 3 * r, VK_FORMAT_R32_SINT);
 
@@ -172,7 +174,7 @@ void Cascades::record_per_level(PassContext& pc, const ComputePipeline& pipeline
     pc.push_bindings(VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout.layout);
     // The levels' regions of the volumes are disjoint: one dispatch after another, no barrier.
     for (int l : levels) {
-        gpu::CascadePush constants{glm::ivec4(l, push_y, 0, 0)};
+        gpu::CascadePush constants{glm::ivec4(l, push_y, scratch_tile(l), 0)};
         vkCmdPushConstants(pc.cmd, pipeline.layout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
         vkCmdDispatch(pc.cmd, r / 4, r / 4, groups_z_per_level);
     }
@@ -183,7 +185,8 @@ void Cascades::record_commit(PassContext& pc, const std::vector<int>& levels, Im
     for (int l : levels) {
         VkImageCopy region{};
         region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        region.srcOffset = region.dstOffset = {0, int32_t(uint32_t(l) * r), 0};
+        region.srcOffset = {0, int32_t(uint32_t(scratch_tile(l)) * r), 0};
+        region.dstOffset = {0, int32_t(uint32_t(l) * r), 0};
         region.extent = {6 * r, r, r};
         for (int i = 0; i < 3; ++i)
             vkCmdCopyImage(pc.cmd, from[i]->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, to[i]->handle(),

@@ -32,13 +32,15 @@ struct CascadeComputePass;
 struct CascadeTextures {
     Image albedo, normal, occlusion, emission;        // P4 attributes (occlusion in .r)
     Image input, direct, bounce, bounce_bounce;       // P9 light, as of the last step
-    Image direct_next, bounce_next, bounce_bounce_next;  // this step's results (P10: no feedback)
+    // This step's results (P10: no feedback): (6R) x (N R) x R with N the levels a frame updates
+    // (max_levels_per_frame), level l in tile scratch_tile(l).
+    Image direct_next, bounce_next, bounce_bounce_next;
     Image precombined;                                // P13: rgb Bounce-Bounce, a occlusion, per direction
     Image far;                                        // P14: rgb far-cone radiance, a far-cone opacity
     // P24 (issue 15). sh: (4R) x (CR) x R, the L1 SH of each voxel's outgoing light
     // (shaders/shared/sh_cascade.glsl). distance: R x (CR) x R, r the geometry and g the light
-    // distance field in voxels of the level; jfa_seeds: (4R) x (CR) x R r32ui, jump-flood
-    // scratch (shaders/shared/jump_flood.glsl).
+    // distance field in voxels of the level; jfa_seeds: (4R) x (N R) x R r32ui, jump-flood
+    // scratch of the updated levels (shaders/shared/jump_flood.glsl), tiled as the *_next light.
     Image sh, distance, jfa_seeds;
     Image voxel_accum, voxel_winding;                 // voxelization scratch (r32i)
 
@@ -140,6 +142,9 @@ private:
     // `push_y`: the push constants' level.y (a pass's second parameter), the same for every level.
     void record_per_level(PassContext& pc, const ComputePipeline& pipeline, const std::vector<int>& levels,
                           uint32_t groups_z_per_level, int push_y = 0);
+    // The tile (y block) of level `level` in the per-update scratch volumes, the `*_next` light
+    // and the jump-flood seeds (CascadePush.level.z).
+    int scratch_tile(int level) const { return scratch_tiles_ == 1 ? 0 : level; }
     void record_level_dispatch(PassContext& pc, const ComputePipeline& pipeline, int level, glm::uvec3 groups);
 
     Context& ctx_;
@@ -158,6 +163,7 @@ private:
     // Levels whose light changes this frame: the updated ones and those propagation rewrites.
     std::vector<int> relit_;
     int propagate_from_ = 0;  // the finest level cascade-propagate reads this frame
+    int scratch_tiles_ = 1;  // levels the per-update scratch volumes hold (max_levels_per_frame)
     bool paused_ = false;
     bool count_fetches_ = false;
     FetchCounter light_fetches_, far_fetches_;

@@ -15,8 +15,10 @@ void ScreenDiffuse::make_combine() {
         .sampled_image(4, irradiance(), nearest_)
         .storage_image(5, radiance_, ImageAccess::StorageWrite)
         .sampled_image(6, specular_.radiance, nearest_)
-        .sampled_image(7, specular_.diffuse_factor, nearest_)
-        .sampled_image(8, subsurface_, nearest_);
+        .sampled_image(7, specular_.split_sum_table, linear_)
+        .sampled_image(8, subsurface_, nearest_)
+        .sampled_image(9, gbuffer_.depth, nearest_)
+        .sampled_image(10, gbuffer_.material, nearest_);
     combine_ = create_pass_pipeline(ctx_, "combine", "combine.comp", combine_bindings_, sizeof(gpu::CombinePush));
 }
 

@@ -70,7 +70,7 @@ ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades
     low_cone_weights_ = create_image_2d(ctx, "screen-trace-cone-weights", VK_FORMAT_R32G32B32A32_UINT, low_w, low_h,
                                         VK_IMAGE_USAGE_STORAGE_BIT);
     full_ = create_image_2d(ctx, "upscaled-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, scale_ == 1 ? 1 : w, scale_ == 1 ? 1 : h, VK_IMAGE_USAGE_STORAGE_BIT);
-    fail_mask_ = create_image_2d(ctx, "fail-mask", VK_FORMAT_R8G8B8A8_UNORM, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
+    fail_mask_ = create_image_2d(ctx, "fail-mask", VK_FORMAT_R8_UNORM, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     // A count (16 bytes with padding), then a packed 32-bit pixel per fail case (shaders/shared/fail_list.glsl).
     fails_ = Buffer(ctx, "fail-pixels", 16 + 4 * VkDeviceSize(w) * h, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                     MemoryKind::DeviceLocal);

@@ -73,7 +73,15 @@ SpecularImages SpecularImages::create(Context& ctx, const ParamRegistry& params,
     const uint32_t w = (width + images.scale - 1) / images.scale, h = (height + images.scale - 1) / images.scale;
     const VkFormat rgba16 = VK_FORMAT_R16G16B16A16_SFLOAT;
     images.radiance = create_image_2d(ctx, "specular-radiance", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
-    images.diffuse_factor = create_image_2d(ctx, "specular-diffuse-factor", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
+    const std::vector<glm::vec2> table = specular_split_sum_table();
+    const uint32_t table_size = uint32_t(std::lround(std::sqrt(double(table.size()))));  // SPECULAR_LUT_SIZE
+    std::vector<uint16_t> texels;
+    texels.reserve(table.size() * 4);
+    for (const glm::vec2& ab : table)
+        for (float c : {ab.x, ab.y, 0.0f, 1.0f}) texels.push_back(glm::packHalf1x16(c));
+    images.split_sum_table = create_image_2d(ctx, "specular-split-sum", rgba16, table_size, table_size,
+                                             VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+    images.split_sum_table.upload(texels.data(), texels.size() * sizeof(uint16_t));
     images.march_kept = kMarchImage.read(params);
     if (images.march_kept) {
         images.march = create_image_2d(ctx, "specular-march", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
@@ -91,15 +99,6 @@ SpecularImages SpecularImages::create(Context& ctx, const ParamRegistry& params,
 SpecularPass::SpecularPass(Context& ctx, const ParamRegistry& params, Cascades& cascades, GBuffer& gbuffer,
                            FrameConstantsRing& frame_constants, Image& diffuse_irradiance, SpecularImages& images)
     : images_(images), settings_(SpecularSettings::read(params)) {
-    const std::vector<glm::vec2> table = specular_split_sum_table();
-    const uint32_t table_size = uint32_t(std::lround(std::sqrt(double(table.size()))));  // SPECULAR_LUT_SIZE
-    std::vector<uint16_t> texels;
-    texels.reserve(table.size() * 4);
-    for (const glm::vec2& ab : table)
-        for (float c : {ab.x, ab.y, 0.0f, 1.0f}) texels.push_back(glm::packHalf1x16(c));
-    table_ = create_image_2d(ctx, "specular-split-sum", VK_FORMAT_R16G16B16A16_SFLOAT, table_size,
-                             table_size, VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-    table_.upload(texels.data(), texels.size() * sizeof(uint16_t));
     nearest_ = create_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     linear_ = create_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     probe_ = Buffer(ctx, "specular-march-probe", sizeof(gpu::GpuMarchProbe),
@@ -119,9 +118,8 @@ SpecularPass::SpecularPass(Context& ctx, const ParamRegistry& params, Cascades& 
         .sampled_image(7, t.distance, linear_)
         .sampled_image(9, diffuse_irradiance, nearest_)
         .storage_buffer(10, scene.lights(), BufferAccess::StorageRead)
-        .sampled_image(13, table_, linear_)
+        .sampled_image(13, images.split_sum_table, linear_)
         .storage_image(14, images.radiance, ImageAccess::StorageWrite)
-        .storage_image(15, images.diffuse_factor, ImageAccess::StorageWrite)
         .storage_image(16, images.march, ImageAccess::StorageWrite)
         .storage_buffer(17, probe_, BufferAccess::StorageWrite);
     pipeline_ = create_pass_pipeline(ctx, "specular", "specular.comp", bindings_, sizeof(gpu::SpecularPush));

@@ -33,10 +33,11 @@ struct SpecularSettings {
     static SpecularSettings read(const ParamRegistry& params);
 };
 
-// What the pass writes, at 1/specular.scale of the frame's width and height (shaders/specular.comp).
+// What the pass writes, at 1/specular.scale of the frame's width and height (shaders/specular.comp),
+// and its split-sum table, which combine reads too (the diffuse factor, specular_surface.glsl).
 struct SpecularImages {
     Image radiance;        // rgb reflected radiance
-    Image diffuse_factor;  // rgb what of the diffuse stays
+    Image split_sum_table; // SPECULAR_LUT_SIZE^2 (A, B), specular_split_sum_table()
     Image march;           // r steps, g first hit distance (m; -1 sky, -2 out of steps), b cones, a 1 = specular;
                            // 1 x 1 and not written unless specular.march_image (march_kept)
     bool march_kept = false;
@@ -62,7 +63,7 @@ public:
     PassDesc pass(std::function<bool()> enabled);
     void set_settings(const SpecularSettings& settings) { settings_ = settings; }
     const SpecularSettings& settings() const { return settings_; }
-    Image& split_sum_table() { return table_; }
+    Image& split_sum_table() { return images_.split_sum_table; }
 
     // The march probe: the frames recorded from now on write the march of the texel holding
     // full-resolution pixel `pixel` (nothing: no texel) into the probe buffer.
@@ -79,7 +80,6 @@ private:
     std::optional<glm::uvec2> probe_pixel_;
     uint32_t serial_ = 0;           // bumped by every recorded frame: what the probe's header must show
     bool probe_recorded_ = false;   // the last recorded frame ran the pass with the probe set
-    Image table_;
     UniqueHandle<VkSampler> nearest_, linear_;
     BindingTable bindings_;
     ComputePipeline pipeline_;

@@ -44,7 +44,11 @@ struct CascadeConstants {
 
 // Per-dispatch push constants of the cascade compute passes.
 struct CascadePush {
-    ivec4 level;  // x: level being updated; y: axis (solid fill) or unused; zw: unused
+    // x: level being updated; y: axis (solid fill), parity (jump flood) or unused; z: the level's
+    // tile (y block) in the per-update scratch volumes (the `*_next` light, the jump-flood seeds),
+    // which hold only as many levels as a frame updates (max_levels_per_frame: 0 for one level a
+    // frame, x for all); w: unused
+    ivec4 level;
 };
 
 // Push constants of the voxelization draws (P7): one per mesh, level and axis.

@@ -57,7 +57,7 @@ class RunWritesEverything(unittest.TestCase):
                      "passes/gbuffer/gbuffer-albedo.exr", "passes/gbuffer/gbuffer-normal.exr",
                      "passes/gbuffer/gbuffer-depth.exr", "passes/gbuffer/gbuffer-emission.exr",
                      "passes/combine/final-radiance.exr", "passes/tonemap/final-ldr.png",
-                     "passes/screen-trace/screen-trace-irradiance.exr", "passes/upscale/fail-mask.png"):
+                     "passes/screen-trace/screen-trace-irradiance.exr", "passes/upscale/fail-mask.exr"):
             path = os.path.join(self.out, name)
             self.assertTrue(os.path.isfile(path), name)
             self.assertGreater(os.path.getsize(path), 100, name)
@@ -110,6 +110,8 @@ class RunWritesEverything(unittest.TestCase):
         self.assertGreaterEqual(resources["gbuffer-albedo"], 160 * 90 * 8)
         self.assertGreaterEqual(resources["cascade-albedo"], 192 * 192 * 32 * 8)
         self.assertGreaterEqual(resources["cascade-precombined"], 512 * 192 * 32 * 8)
+        # The light pass's `*_next` scratch holds the one level a ctz frame updates (issue 13).
+        self.assertEqual(resources["cascade-direct-light-next"], 192 * 32 * 32 * 8)
         # P19-P21's images are in the ledger (made at set-up, with the occlusion on or off): the
         # 16-deep array and the SSDO's SH, curvature and thickness, at half of 160x90
         # (ssdo.half_resolution).

@@ -77,6 +77,18 @@ TEST(CascadeSchedule, RoundRobinAndAll) {
     EXPECT_EQ(levels_for_frame("all", 3, 4), (std::vector<int>{0, 1, 2, 3}));
 }
 
+TEST(CascadeSchedule, MaxLevelsPerFrameBoundsEverySchedule) {
+    // The `*_next` light scratch holds max_levels_per_frame tiles: it must cover every frame.
+    for (const char* schedule : {"ctz", "round-robin", "all"})
+        for (int count : {1, 2, 6})
+            for (uint64_t f = 0; f < 70; ++f)
+                EXPECT_LE(int(levels_for_frame(schedule, f, count).size()), max_levels_per_frame(schedule, count))
+                    << schedule << " count " << count << " frame " << f;
+    EXPECT_EQ(max_levels_per_frame("ctz", 6), 1);
+    EXPECT_EQ(max_levels_per_frame("round-robin", 6), 1);
+    EXPECT_EQ(max_levels_per_frame("all", 6), 6);
+}
+
 TEST(CascadeLevels, SizesAndSnapping) {
     CascadeConfig c;
     EXPECT_FLOAT_EQ(c.level_voxel_size(0), 0.4f);

@@ -177,9 +177,20 @@ DisplayImage low_irradiance_display(const ViewSource& v) {
     return {auto_exposed_rgba(low), low.width, low.height};
 }
 
+// The upscale's fail cases (R8: 1 a fail) magenta on black.
 DisplayImage fail_mask_display(const ViewSource& v) {
     ScreenDiffuse* sd = v.renderer.screen_diffuse();
-    return sd ? DisplayImage{display_rgba8(snapshot_image(sd->fail_mask()))} : DisplayImage{};
+    if (!sd) return {};
+    const ImageSnapshot mask = snapshot_image(sd->fail_mask());
+    std::vector<uint8_t> out(size_t(mask.width) * mask.height * 4, 255);
+    for (uint32_t y = 0; y < mask.height; ++y)
+        for (uint32_t x = 0; x < mask.width; ++x) {
+            uint8_t* o = &out[(size_t(y) * mask.width + x) * 4];
+            const bool fail = mask.at(x, y, 0) > 0.5f;
+            o[0] = o[2] = fail ? 255 : 0;
+            o[1] = 0;
+        }
+    return {out, mask.width, mask.height};
 }
 
 DisplayImage start_level_display(const ViewSource& v) {
