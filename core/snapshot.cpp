@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include <glm/gtc/packing.hpp>
+
 #include "core/check.h"
 #include "core/vk/resources.h"
 
@@ -25,6 +27,21 @@ ImageSnapshot snapshot_image(Image& image) {
             s.pixels.resize(n * 4);
             const auto* h = reinterpret_cast<const uint16_t*>(raw.data());
             for (size_t i = 0; i < n * 4; ++i) s.pixels[i] = half_to_float(h[i]);
+            break;
+        }
+        case VK_FORMAT_B10G11R11_UFLOAT_PACK32: {
+            // Non-negative rgb radiance in 11/11/10-bit floats (the specular and subsurface
+            // images): 4 channels with alpha 1, like the RGBA16F images they were.
+            s.channels = 4;
+            s.pixels.resize(n * 4);
+            const auto* w = reinterpret_cast<const uint32_t*>(raw.data());
+            for (size_t i = 0; i < n; ++i) {
+                const glm::vec3 rgb = glm::unpackF2x11_1x10(w[i]);
+                s.pixels[i * 4 + 0] = rgb.r;
+                s.pixels[i * 4 + 1] = rgb.g;
+                s.pixels[i * 4 + 2] = rgb.b;
+                s.pixels[i * 4 + 3] = 1.0f;
+            }
             break;
         }
         case VK_FORMAT_R8G8B8A8_UNORM: {

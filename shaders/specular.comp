@@ -43,7 +43,7 @@ layout(set = 0, binding = 7) uniform sampler3D tex_distance;
 layout(set = 0, binding = 9) uniform sampler2D diffuse_irradiance;
 layout(set = 0, binding = 10) readonly buffer Lights { GpuPointLight lights[]; };
 layout(set = 0, binding = 13) uniform sampler2D split_sum_table;
-layout(set = 0, binding = 14, rgba16f) uniform writeonly image2D out_specular;
+layout(set = 0, binding = 14, r11f_g11f_b10f) uniform writeonly image2D out_specular;  // kAddedRadianceFormat
 layout(set = 0, binding = 16, rgba16f) uniform writeonly image2D out_march;
 layout(set = 0, binding = 17) writeonly buffer Probe { GpuMarchProbe probe; };
 layout(push_constant) uniform Push { SpecularPush push; };

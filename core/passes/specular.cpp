@@ -72,7 +72,7 @@ SpecularImages SpecularImages::create(Context& ctx, const ParamRegistry& params,
     images.scale = uint32_t(kScale.read(params));
     const uint32_t w = (width + images.scale - 1) / images.scale, h = (height + images.scale - 1) / images.scale;
     const VkFormat rgba16 = VK_FORMAT_R16G16B16A16_SFLOAT;
-    images.radiance = create_image_2d(ctx, "specular-radiance", rgba16, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
+    images.radiance = create_image_2d(ctx, "specular-radiance", kAddedRadianceFormat, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
     const std::vector<glm::vec2> table = specular_split_sum_table();
     const uint32_t table_size = uint32_t(std::lround(std::sqrt(double(table.size()))));  // SPECULAR_LUT_SIZE
     std::vector<uint16_t> texels;

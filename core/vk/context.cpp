@@ -120,6 +120,12 @@ int find_queue_family(VkPhysicalDevice device) {
     return -1;
 }
 
+bool supports_storage_image(VkPhysicalDevice device, VkFormat format) {
+    VkFormatProperties p{};
+    vkGetPhysicalDeviceFormatProperties(device, format, &p);
+    return (p.optimalTilingFeatures & VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT) != 0;
+}
+
 DeviceInfo describe(uint32_t index, VkPhysicalDevice device) {
     VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
     VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &driver};
@@ -143,6 +149,8 @@ DeviceInfo describe(uint32_t index, VkPhysicalDevice device) {
         info.unusable_reason = "lacks timestampComputeAndGraphics (no per-pass GPU timings)";
     else if (!features.features.fragmentStoresAndAtomics || !features.features.depthClamp)
         info.unusable_reason = "lacks fragmentStoresAndAtomics or depthClamp (voxelization)";
+    else if (!supports_storage_image(device, VK_FORMAT_B10G11R11_UFLOAT_PACK32))
+        info.unusable_reason = "lacks storage images of B10G11R11_UFLOAT (the specular radiance)";
     else if (!has_extension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME))
         info.unusable_reason = "lacks VK_KHR_push_descriptor";
     else if (find_queue_family(device) < 0)

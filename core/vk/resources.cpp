@@ -108,7 +108,8 @@ uint32_t format_texel_bytes(VkFormat format) {
         case VK_FORMAT_R32_SFLOAT:
         case VK_FORMAT_R32_UINT:
         case VK_FORMAT_D32_SFLOAT:
-        case VK_FORMAT_R16G16_SFLOAT: return 4;
+        case VK_FORMAT_R16G16_SFLOAT:
+        case VK_FORMAT_B10G11R11_UFLOAT_PACK32: return 4;
         case VK_FORMAT_R16_SFLOAT: return 2;
         case VK_FORMAT_R8_UNORM: return 1;
         case VK_FORMAT_R16G16B16A16_SFLOAT:

@@ -64,9 +64,10 @@ class BenchRoofline(unittest.TestCase):
             # R = 16, 2 levels: SH (4R x 2R x R RGBA16F), distance (R x 2R x R RGBA16F), seeds
             # (4R x R x R r32ui: the one level a ctz frame updates), the 32 x 32 RGBA16F split-sum table.
             self.assertEqual(mem["cascade_side_bytes"], 4 * 16 * 32 * 16 * 8 + 16 * 32 * 16 * 8 + 4 * 16 * 16 * 16 * 4 + 32 * 32 * 8)
-            # One RGBA16F image at 160x90 (the march image is 1 x 1 unless specular.march_image;
-            # combine computes the diffuse factor), the G-buffer's RGBA8 material attachment.
-            self.assertEqual(mem["per_pixel_bytes"], 160 * 90 * 8 + 8 + 160 * 90 * 4)
+            # The B10G11R11 reflected radiance at 160x90 (the march image is 1 x 1 unless
+            # specular.march_image; combine computes the diffuse factor), the G-buffer's RGBA8
+            # material attachment.
+            self.assertEqual(mem["per_pixel_bytes"], 160 * 90 * 4 + 8 + 160 * 90 * 4)
             # P23: the subsurface section. cornell-mirror has no translucent material, so the pass
             # does not run: 0 ms and a share of 0, said in the text (the demo's lamp heads run it).
             sub = j["subsurface"]
