@@ -10,7 +10,7 @@
 layout(local_size_x = 64) in;
 #include "shared/screen_bindings.glsl"
 layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D out_irradiance;
-layout(set = 0, binding = 9) readonly buffer Fails { uint fail_count; uint pad0, pad1, pad2; uint fail_pixels[]; };
+layout(set = 0, binding = 9) readonly buffer Fails { uint fail_count; uint fail_capacity; uint pad1, pad2; uint fail_pixels[]; };
 #include "shared/fail_list.glsl"
 
 #include "shared/cascade.glsl"
@@ -18,7 +18,8 @@ layout(set = 0, binding = 9) readonly buffer Fails { uint fail_count; uint pad0,
 
 void main() {
     uint index = gl_GlobalInvocationID.x;
-    if (index >= fail_count) return;
+    // More cases than the list holds: none is traced (they keep the upscale's blend; upscale.comp).
+    if (index >= fail_count || fail_count > fail_capacity) return;
     ivec2 pixel = unpack_fail_pixel(fail_pixels[index]);
     vec4 normal = texelFetch(gbuffer_normal, pixel, 0);
     vec3 p = reconstruct_world_position(pixel, vec2(frame.frame_info.xy), texelFetch(gbuffer_depth, pixel, 0).r,

@@ -13,6 +13,7 @@
 #include "core/frame/renderer.h"
 #include "core/output/image_writer.h"
 #include "core/output/timings_report.h"
+#include "core/passes/screen_diffuse.h"
 #include "core/passes/screen_occlusion.h"
 
 namespace cs {
@@ -50,6 +51,7 @@ RunInfo run_info(const Session& session, const Renderer& renderer, int frames, b
     for (const auto& name : session.params.names()) info.params[name] = session.params.value_text(name);
     info.cascade_levels_per_frame = renderer.cascade_levels_per_frame();
     info.fail_pixels_per_frame = renderer.fail_counts_per_frame();
+    if (const ScreenDiffuse* sd = renderer.screen_diffuse(); sd && sd->scale() > 1) info.fail_list_capacity = sd->fail_capacity();
     info.dynamic_bake.resolution = uint32_t(session.params.get_int("dynamic.bake_resolution"));
     info.dynamic_bake.rays = uint32_t(session.params.get_int("dynamic.bake_rays"));
     if (const ScreenOcclusion* occlusion = renderer.screen_occlusion()) {

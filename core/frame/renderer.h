@@ -57,6 +57,7 @@ public:
     Cascades* cascades() { return cascades_.get(); }
     // Phase B (null without cascades).
     ScreenDiffuse* screen_diffuse() { return screen_diffuse_.get(); }
+    const ScreenDiffuse* screen_diffuse() const { return screen_diffuse_.get(); }
     // The occlusion of the 16 cones, P19-P21 (null without cascades).
     ScreenOcclusion* screen_occlusion() { return screen_occlusion_.get(); }
     const ScreenOcclusion* screen_occlusion() const { return screen_occlusion_.get(); }

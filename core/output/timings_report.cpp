@@ -120,8 +120,10 @@ json timings_json(const RunInfo& run, const PassGraph& graph, const MemoryLedger
         if (r.frame < run.cascade_levels_per_frame.size())
             for (int l : run.cascade_levels_per_frame[r.frame]) levels.push_back(l);
         const uint32_t fails = r.frame < run.fail_pixels_per_frame.size() ? run.fail_pixels_per_frame[r.frame] : 0;
+        // A frame with more fail cases than the fail list holds traces none of them (upscale.comp).
+        const uint32_t untraced = fails > run.fail_list_capacity ? fails : 0;
         per_frame.push_back({{"frame", r.frame}, {"cascade_levels", levels}, {"cascade_update_gpu_ms", cascade_ms},
-                             {"fail_pixels", fails}, {"gpu_ms", total_ms}});
+                             {"fail_pixels", fails}, {"fail_pixels_untraced", untraced}, {"gpu_ms", total_ms}});
     }
     j["per_frame"] = per_frame;
 

@@ -38,6 +38,7 @@ struct RunInfo {
     std::map<std::string, std::string> params;  // every parameter's value in this run
     std::vector<std::vector<int>> cascade_levels_per_frame;  // levels each frame updated (P5)
     std::vector<uint32_t> fail_pixels_per_frame;             // upscale fail cases (P17)
+    uint32_t fail_list_capacity = 0;                         // more than this: none traced (0: no upscale)
     DynamicBakeReport dynamic_bake;                          // timings.json `setup`
 };
 

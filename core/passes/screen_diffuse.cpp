@@ -1,5 +1,7 @@
 #include "core/passes/screen_diffuse.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "core/cascades/cascades.h"
@@ -29,6 +31,13 @@ const ChoiceParam kDebugLight{
 const FloatParam kDepthTolerance{"trace.upscale_depth_tolerance", 0.05, 0.0, 1.0,
                                  "upscale: a low-resolution sample counts if its view depth is within this fraction",
                                  Liveness::Live};
+const FloatParam kFailListFraction{
+    "trace.fail_list_fraction", 0.125, 1.0 / 4096.0, 1.0,
+    "upscale: the fail list holds this fraction of the pixels (or trace.fail_list_min_entries, at most one entry a "
+    "pixel); a frame with more fail cases traces none of them again, they keep the blend of their low-resolution "
+    "samples without the tolerances (timings.json per_frame fail_pixels_untraced)"};
+const IntParam kFailListMinEntries{"trace.fail_list_min_entries", 16384, 1, 1 << 24,
+                                   "upscale: the fail list holds at least this many entries (trace.fail_list_fraction)"};
 const FloatParam kNormalTolerance{"trace.upscale_normal_tolerance", 0.9, -1.0, 1.0,
                                   "upscale: ... and the cosine between the normals is at least this", Liveness::Live};
 
@@ -42,6 +51,8 @@ void ScreenDiffuse::declare_params(ParamRegistry& p) {
     kDebugLight.declare(p);
     kDepthTolerance.declare(p);
     kNormalTolerance.declare(p);
+    kFailListFraction.declare(p);
+    kFailListMinEntries.declare(p);
 }
 
 ScreenTraceSettings ScreenTraceSettings::read(const ParamRegistry& p) {
@@ -71,9 +82,13 @@ ScreenDiffuse::ScreenDiffuse(Context& ctx, const ParamRegistry& params, Cascades
                                         VK_IMAGE_USAGE_STORAGE_BIT);
     full_ = create_image_2d(ctx, "upscaled-irradiance", VK_FORMAT_R16G16B16A16_SFLOAT, scale_ == 1 ? 1 : w, scale_ == 1 ? 1 : h, VK_IMAGE_USAGE_STORAGE_BIT);
     fail_mask_ = create_image_2d(ctx, "fail-mask", VK_FORMAT_R8_UNORM, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
-    // A count (16 bytes with padding), then a packed 32-bit pixel per fail case (shaders/shared/fail_list.glsl).
-    fails_ = Buffer(ctx, "fail-pixels", 16 + 4 * VkDeviceSize(w) * h, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                    MemoryKind::DeviceLocal);
+    // A count and the capacity (16 bytes with padding), then a packed 32-bit pixel per listed
+    // fail case (shaders/shared/fail_list.glsl).
+    const double pixels = double(w) * double(h);
+    fail_capacity_ = uint32_t(std::min(pixels, std::max(std::ceil(kFailListFraction.read(params) * pixels),
+                                                        double(kFailListMinEntries.read(params)))));
+    fails_ = Buffer(ctx, "fail-pixels", 16 + 4 * VkDeviceSize(fail_capacity_),
+                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryKind::DeviceLocal);
     args_ = Buffer(ctx, "fail-dispatch-args", 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                    MemoryKind::DeviceLocal);
     for (auto& b : fail_count_readback_) {

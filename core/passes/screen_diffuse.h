@@ -65,6 +65,8 @@ public:
 
     // Fail-case pixels of the frame that last used `slot` (valid once its fence has signalled).
     uint32_t fail_count(uint32_t slot) const;
+    // The fail list's capacity (fail_list.glsl): a frame with more fail cases traces none of them.
+    uint32_t fail_capacity() const { return fail_capacity_; }
 
     uint32_t scale() const { return scale_; }
     Image& low_irradiance() { return low_; }
@@ -113,6 +115,7 @@ private:
     bool specular_on_ = false;
     bool subsurface_on_ = false;
     uint32_t scale_;
+    uint32_t fail_capacity_ = 1;  // fail-pixels entries (fail_list.glsl)
     ScreenTraceSettings settings_;
     // low_: the unoccluded irradiance; low_direct_ its direct part and low_cone_weights_ each
     // cone's luminance, for the upscale to apply the occlusion array (1x1 at trace.scale=1).

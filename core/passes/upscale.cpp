@@ -24,7 +24,10 @@ void ScreenDiffuse::make_upscale() {
 PassDesc ScreenDiffuse::fail_reset_pass(std::function<bool()> enabled) {
     PassDesc desc{"fail-reset", BudgetGroup::UpscaleCombine, "P17", PassKind::Transfer};
     desc.buffers = {{&fails_, BufferAccess::TransferDst}};
-    desc.record = [this](PassContext& pc) { vkCmdFillBuffer(pc.cmd, fails_.handle(), 0, 16, 0); };
+    desc.record = [this](PassContext& pc) {
+        const uint32_t header[4] = {0u, fail_capacity_, 0u, 0u};  // count, capacity (fail_list.glsl)
+        vkCmdUpdateBuffer(pc.cmd, fails_.handle(), 0, sizeof header, header);
+    };
     desc.enabled = std::move(enabled);
     return desc;
 }

@@ -94,6 +94,54 @@ TEST_F(ScreenTraceTest, FailCasesSitOnDepthEdges) {
     EXPECT_EQ(on_edge, fails) << "every fail case lies near a depth edge";
 }
 
+// The fail list holds max(trace.fail_list_fraction x pixels, trace.fail_list_min_entries)
+// entries (issue 13: not one a pixel). Squeezed to 8 on the rails scene, the frame has more fail
+// cases than that, so none is traced again: each keeps the blend of its samples without the
+// tolerances (finite, lit; the same whatever order the cases were appended in, so replays hash
+// equal), the mask still marks them all, and every other pixel is bit for bit the default run's.
+TEST_F(ScreenTraceTest, AnOverflowingFailListTracesNoneAndKeepsTheBlend) {
+    Scene s = plane_under_sky();
+    add_box(s, "block", {-0.8f, 0.0f, -0.6f}, {0.9f, 1.5f, 0.7f}, 0);
+    add_box(s, "rail-1", {-2.0f, 0.0f, 1.2f}, {2.0f, 0.8f, 1.25f}, 0);
+    add_box(s, "rail-2", {1.4f, 0.0f, -2.0f}, {1.45f, 0.8f, 2.0f}, 0);
+    auto full = render(s, {"cascades.schedule=all", "cascades.count=4"}, 2);
+    const ImageSnapshot full_irradiance = snapshot_image(full->screen_diffuse()->irradiance());
+    const ImageSnapshot full_mask = snapshot_image(full->screen_diffuse()->fail_mask());
+    const uint32_t all_fails = full->fail_counts_per_frame().back();
+    EXPECT_EQ(full->screen_diffuse()->fail_capacity(), 160u * 90u) << "the minimum entries cover a small frame";
+    full.reset();
+    auto r = render(s, {"cascades.schedule=all", "cascades.count=4", "trace.fail_list_fraction=0.0005",
+                        "trace.fail_list_min_entries=8"}, 2);
+    const uint32_t capacity = r->screen_diffuse()->fail_capacity();
+    ASSERT_EQ(capacity, 8u);  // max(ceil(0.0005 x 160 x 90), 8)
+    ASSERT_GT(all_fails, capacity + 10);
+    EXPECT_EQ(r->fail_counts_per_frame().back(), all_fails) << "the count goes on past the capacity";
+    const ImageSnapshot mask = snapshot_image(r->screen_diffuse()->fail_mask());
+    const ImageSnapshot irradiance = snapshot_image(r->screen_diffuse()->irradiance());
+    uint32_t fails = 0, kept_trace = 0, other_differ = 0;
+    for (uint32_t y = 0; y < mask.height; ++y)
+        for (uint32_t x = 0; x < mask.width; ++x) {
+            EXPECT_EQ(mask.at(x, y, 0), full_mask.at(x, y, 0)) << "the mask marks the same fail cases";
+            bool same = true;
+            for (uint32_t c = 0; c < 3; ++c) same = same && irradiance.at(x, y, c) == full_irradiance.at(x, y, c);
+            if (mask.at(x, y, 0) < 0.5f) {
+                other_differ += !same;
+                continue;
+            }
+            ++fails;
+            kept_trace += same;
+            for (uint32_t c = 0; c < 3; ++c) {
+                const float e = irradiance.at(x, y, c);
+                EXPECT_TRUE(std::isfinite(e) && e > 0.0f) << "fail case (" << x << ", " << y << ") is " << e;
+            }
+        }
+    std::printf("fail cases %u, list capacity %u: %u of them equal to their own trace (want 0)\n", fails, capacity,
+                kept_trace);
+    EXPECT_EQ(fails, all_fails);
+    EXPECT_EQ(kept_trace, 0u) << "no fail case may hold its own trace: the list overflowed";
+    EXPECT_EQ(other_differ, 0u) << "pixels that are no fail case must not change";
+}
+
 // Image test: the optimized path (pre-combined, near/far, 1/4 resolution with upscale and
 // fail-case traces) against the same frames rendered with every optimization off, on the same
 // cascade state (schedule `all`, same frames). Metric: relative RMSE of linear radiance.

@@ -365,7 +365,8 @@ const ViewDefinition kViews[] = {
     {{"bounce-2", "the second bounce alone: irradiance the cones gather from Bounce Light (trace.debug_light=bounce); "
                   "auto-exposed"},
      "trace.debug_light", "bounce", irradiance_display},
-    {{"fail-mask", "upscale fail cases, traced again at full resolution (pass fail-trace)"}, nullptr, nullptr,
+    {{"fail-mask", "upscale fail cases, traced again at full resolution (pass fail-trace) unless the frame has more "
+                   "than the fail list holds (trace.fail_list_fraction)"}, nullptr, nullptr,
      fail_mask_display},
     {{"start-level", "the cascade level each pixel's cones start in (P17), level colours"}, nullptr, nullptr,
      start_level_display},
