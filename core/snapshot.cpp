@@ -116,6 +116,20 @@ VolumeSnapshot snapshot_volume(Image& image) {
             for (size_t i = 0; i < n * 4; ++i) s.texels[i] = half_to_float(h[i]);
             break;
         }
+        case VK_FORMAT_R16G16_SFLOAT: {
+            // Two-channel volumes (the cascades' occlusion): 4 channels (r, g, 0, 1), as a
+            // sampler returns them.
+            s.channels = 4;
+            s.texels.resize(n * 4);
+            const auto* h = reinterpret_cast<const uint16_t*>(raw.data());
+            for (size_t i = 0; i < n; ++i) {
+                s.texels[i * 4 + 0] = half_to_float(h[i * 2 + 0]);
+                s.texels[i * 4 + 1] = half_to_float(h[i * 2 + 1]);
+                s.texels[i * 4 + 2] = 0.0f;
+                s.texels[i * 4 + 3] = 1.0f;
+            }
+            break;
+        }
         case VK_FORMAT_R32_SINT:
         case VK_FORMAT_R32_UINT: {
             s.channels = 1;

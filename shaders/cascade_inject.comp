@@ -9,7 +9,7 @@
 
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 layout(set = 0, binding = 0) uniform Cascade { CascadeConstants cascade; };
-layout(set = 0, binding = 1, rgba16f) uniform readonly image3D in_occlusion;
+layout(set = 0, binding = 1, rg16f) uniform readonly image3D in_occlusion;
 layout(set = 0, binding = 2, rgba16f) uniform readonly image3D in_emission;
 layout(set = 0, binding = 3, rgba16f) uniform writeonly image3D out_input;
 layout(push_constant) uniform Push { CascadePush push; };

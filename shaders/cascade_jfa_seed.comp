@@ -9,7 +9,7 @@
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
 layout(set = 0, binding = 1) uniform Cascade { CascadeConstants cascade; };
-layout(set = 0, binding = 2, rgba16f) uniform readonly image3D in_occlusion;
+layout(set = 0, binding = 2, rg16f) uniform readonly image3D in_occlusion;
 layout(set = 0, binding = 3, rgba16f) uniform readonly image3D in_input;
 layout(set = 0, binding = 4, r32ui) uniform writeonly uimage3D out_seeds;
 layout(set = 0, binding = 5) readonly buffer Lights { GpuPointLight lights[]; };

@@ -12,7 +12,7 @@
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 layout(set = 0, binding = 0) uniform Cascade { CascadeConstants cascade; };
 layout(set = 0, binding = 1, rgba16f) uniform readonly image3D in_normal;
-layout(set = 0, binding = 2, rgba16f) uniform readonly image3D in_occlusion;
+layout(set = 0, binding = 2, rg16f) uniform readonly image3D in_occlusion;
 layout(set = 0, binding = 3, rgba16f) uniform image3D light_direct;
 layout(set = 0, binding = 4, rgba16f) uniform image3D light_bounce;
 layout(set = 0, binding = 5, rgba16f) uniform image3D light_bounce_bounce;

@@ -18,7 +18,7 @@ layout(set = 0, binding = 1, r32i) uniform readonly iimage3D accum;
 layout(set = 0, binding = 2, r32i) uniform readonly iimage3D winding;
 layout(set = 0, binding = 3, rgba16f) uniform writeonly image3D out_albedo;
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image3D out_normal;
-layout(set = 0, binding = 5, rgba16f) uniform writeonly image3D out_occlusion;
+layout(set = 0, binding = 5, rg16f) uniform writeonly image3D out_occlusion;
 layout(set = 0, binding = 6, rgba16f) uniform writeonly image3D out_emission;
 layout(push_constant) uniform Push { CascadePush push; };
 

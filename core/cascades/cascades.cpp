@@ -60,7 +60,8 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     auto& t = textures_;
     t.albedo = make_volume(ctx, "cascade-albedo", 6 * r, c * r, r, rgba16);
     t.normal = make_volume(ctx, "cascade-normal", 6 * r, c * r, r, rgba16);
-    t.occlusion = make_volume(ctx, "cascade-occlusion", 6 * r, c * r, r, rgba16);
+    // Two channels (r occlusion, g shown coverage): RG16F, 4.5 MiB less at R 32 x 6 levels than RGBA16F.
+    t.occlusion = make_volume(ctx, "cascade-occlusion", 6 * r, c * r, r, VK_FORMAT_R16G16_SFLOAT);
     t.emission = make_volume(ctx, "cascade-emission", 6 * r, c * r, r, rgba16);
     t.input = make_volume(ctx, "cascade-input-light", 6 * r, c * r, r, rgba16);
     t.direct = make_volume(ctx, "cascade-direct-light", 6 * r, c * r, r, rgba16);

@@ -27,7 +27,7 @@ namespace cs {
 
 struct CascadeComputePass;
 
-// Every 3D texture of the cascades. Attribute and light textures: (6R) x (CR) x R RGBA16F,
+// Every 3D texture of the cascades. Attribute and light textures: (6R) x (CR) x R RGBA16F (occlusion RG16F),
 // packed as in cascade_types.h; pre-combined and far: (16R) x (CR) x R.
 struct CascadeTextures {
     Image albedo, normal, occlusion, emission;        // P4 attributes (occlusion in .r)
