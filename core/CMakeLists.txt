@@ -10,7 +10,6 @@ add_library(cs_core STATIC
   cascades/cascade_voxelize.cpp
   cascades/cascade_solid_fill.cpp
   cascades/cascade_resolve.cpp
-  cascades/cascade_inject.cpp
   cascades/cascade_light.cpp
   cascades/cascade_light_fill.cpp
   cascades/cascade_propagate.cpp

@@ -12,7 +12,6 @@ set(CONESCOPE_SHADER_SOURCES
   cascade_voxelize.frag
   cascade_solid_fill.comp
   cascade_resolve.comp
-  cascade_inject.comp
   cascade_light.comp
   cascade_light_fill.comp
   cascade_propagate.comp

@@ -9,7 +9,8 @@
 //    surfaces): opaque; black, except the first inner layer, which takes the attributes of
 //    the surface voxel next to it (P8);
 //  - occlusion per face: 1 if solid, else the fraction of that axis' 16 samples that crossed
-//    a surface facing the face's way in the voxel: a surface occludes what looks at its front.
+//    a surface facing the face's way in the voxel: a surface occludes what looks at its front;
+//  - Input Light (P9): the emission per face, premultiplied by its shown coverage.
 #include "shared/cascade_types.h"
 
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
@@ -19,7 +20,7 @@ layout(set = 0, binding = 2, r32i) uniform readonly iimage3D winding;
 layout(set = 0, binding = 3, rgba16f) uniform writeonly image3D out_albedo;
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image3D out_normal;
 layout(set = 0, binding = 5, rg16f) uniform writeonly image3D out_occlusion;
-layout(set = 0, binding = 6, rgba16f) uniform writeonly image3D out_emission;
+layout(set = 0, binding = 6, rgba16f) uniform writeonly image3D out_input;  // P9 Input Light
 layout(push_constant) uniform Push { CascadePush push; };
 
 #include "shared/cascade.glsl"
@@ -97,6 +98,10 @@ void main() {
         imageStore(out_albedo, t, albedo);
         imageStore(out_normal, t, normal);
         imageStore(out_occlusion, t, vec4(occlusion, shown, 0.0, 0.0));
-        imageStore(out_emission, t, vec4(emission, 0.0));
+        // P9 Input Light: the radiance the face emits by itself, premultiplied by its shown
+        // coverage and that coverage in alpha, like every light texture (cascade_types.h). Point
+        // lights are not injected: the light pass lights surface voxels by them through shadow
+        // cones (docs/pipeline-decisions.md).
+        imageStore(out_input, t, vec4(shown * emission, shown));
     }
 }

@@ -77,7 +77,7 @@ CascadeVolume particle_volume_as_cascade(const ParticleVolumeSnapshot& p) {
 }
 
 const std::vector<std::string>& cascade_texture_names() {
-    static const std::vector<std::string> names = {"albedo", "normal", "occlusion", "emission", "input",
+    static const std::vector<std::string> names = {"albedo", "normal", "occlusion", "input",
                                                    "direct", "bounce", "bounce-bounce", "precombined", "far", "sh", "distance"};
     return names;
 }

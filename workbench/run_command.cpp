@@ -134,7 +134,7 @@ int run_command(const RunOptions& o) {
 }
 
 int export_cascades_command(const ExportOptions& o) {
-    static const std::vector<std::string> known = {"albedo", "normal", "occlusion", "emission", "input",
+    static const std::vector<std::string> known = {"albedo", "normal", "occlusion", "input",
                                                    "direct", "bounce", "bounce-bounce", "precombined", "far", "sh", "distance"};
     for (const auto& name : o.only) {
         if (std::find(known.begin(), known.end(), name) == known.end()) {

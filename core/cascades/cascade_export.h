@@ -18,7 +18,7 @@ namespace cs {
 
 class Cascades;
 
-// `only`: texture names to export (empty: all of albedo, normal, occlusion, emission, input,
+// `only`: texture names to export (empty: all of albedo, normal, occlusion, input,
 // direct, bounce, bounce-bounce, precombined, far). `time_s` places the dynamic meshes.
 Status export_cascades(Cascades& cascades, const Scene& scene, double time_s, const std::string& dir,
                        const std::vector<std::string>& only, std::vector<std::string>& written);

@@ -25,7 +25,7 @@ struct CascadeComputePass {
 };
 
 struct Cascades::Pipelines {
-    CascadeComputePass scroll, solid_fill, resolve, inject, light, light_fill, propagate, precombine, far, sh, jfa_seed,
+    CascadeComputePass scroll, solid_fill, resolve, light, light_fill, propagate, precombine, far, sh, jfa_seed,
         jfa_step, distance;
     BindingTable voxelize_bindings;
     PipelineLayout voxelize_layout;

@@ -1,6 +1,8 @@
-// Pass cascade-resolve (P7, P8; shaders/cascade_resolve.comp): for the level of this run of the
-// voxelize chain, per-face albedo and emission weighted by each surface's normal, per-axis
-// coverage as occlusion; solid interiors opaque and black but for the first inner layer.
+// Pass cascade-resolve (P7, P8, P9; shaders/cascade_resolve.comp): for the level of this run of
+// the voxelize chain, per-face albedo and emission weighted by each surface's normal, per-axis
+// coverage as occlusion; solid interiors opaque and black but for the first inner layer. The
+// emission goes straight into Input Light (premultiplied by the shown coverage, as every light
+// texture), which changes only when a level is voxelized: no emission texture, no inject pass.
 #include "core/cascades/cascade_passes.h"
 
 namespace cs {
@@ -14,7 +16,7 @@ void Cascades::make_resolve() {
         .storage_image(3, t.albedo, kLevelRegion)
         .storage_image(4, t.normal, kLevelRegion)
         .storage_image(5, t.occlusion, kLevelRegion)
-        .storage_image(6, t.emission, kLevelRegion);
+        .storage_image(6, t.input, kLevelRegion);
     make_cascade_pipeline(ctx_, "cascade_resolve.comp", pass);
 }
 

@@ -33,7 +33,7 @@ void make_cascade_pipeline(Context& ctx, const std::string& shader_file, Cascade
 
 std::vector<std::pair<std::string, Image*>> CascadeTextures::inspectable() {
     return {{"albedo", &albedo},   {"normal", &normal},   {"occlusion", &occlusion},
-            {"emission", &emission}, {"input", &input},   {"direct", &direct},
+            {"input", &input},     {"direct", &direct},
             {"bounce", &bounce},   {"bounce-bounce", &bounce_bounce}, {"precombined", &precombined},
             {"far", &far},         {"sh", &sh},           {"distance", &distance}};
 }
@@ -45,7 +45,7 @@ std::map<std::string, uint64_t> Cascades::read_fetch_counts() {
 const std::vector<std::string>& Cascades::pass_names() {
     static const std::vector<std::string> names = {
         "cascade-scroll", "cascade-scroll-commit", "cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill",
-        "cascade-resolve", "cascade-inject", "cascade-light", "cascade-light-fill", "cascade-light-commit", "cascade-propagate",
+        "cascade-resolve", "cascade-light", "cascade-light-fill", "cascade-light-commit", "cascade-propagate",
         "cascade-precombine", "cascade-far", "cascade-sh", "cascade-jfa-seed", "cascade-jfa-step", "cascade-distance"};
     return names;
 }
@@ -62,7 +62,6 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     t.normal = make_volume(ctx, "cascade-normal", 6 * r, c * r, r, rgba16);
     // Two channels (r occlusion, g shown coverage): RG16F, 4.5 MiB less at R 32 x 6 levels than RGBA16F.
     t.occlusion = make_volume(ctx, "cascade-occlusion", 6 * r, c * r, r, VK_FORMAT_R16G16_SFLOAT);
-    t.emission = make_volume(ctx, "cascade-emission", 6 * r, c * r, r, rgba16);
     t.input = make_volume(ctx, "cascade-input-light", 6 * r, c * r, r, rgba16);
     t.direct = make_volume(ctx, "cascade-direct-light", 6 * r, c * r, r, rgba16);
     t.bounce = make_volume(ctx, "cascade-bounce-light", 6 * r, c * r, r, rgba16);
@@ -81,7 +80,7 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     t.voxel_winding = make_volume(ctx, "cascade-voxel-winding", 4 * r, 4 * r, 3 * r, VK_FORMAT_R32_SINT);
 
     // Everything starts at zero: empty, dark levels.
-    std::vector<Image*> all = {&t.albedo, &t.normal, &t.occlusion, &t.emission, &t.input, &t.direct,
+    std::vector<Image*> all = {&t.albedo, &t.normal, &t.occlusion, &t.input, &t.direct,
                                &t.bounce, &t.bounce_bounce, &t.direct_next, &t.bounce_next,
                                &t.bounce_bounce_next, &t.precombined, &t.far, &t.sh, &t.distance, &t.jfa_seeds,
                                &t.voxel_accum, &t.voxel_winding};
@@ -103,7 +102,6 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     make_voxelize();
     make_solid_fill();
     make_resolve();
-    make_inject();
     make_light();
     make_light_fill();
     make_propagate();
@@ -241,7 +239,6 @@ void Cascades::add_passes(PassGraph& graph) {
     // P7/P8 for each level to voxelize, one level after another: they share the scratch volumes.
     graph.add_repeated({voxelize_clear_pass(), voxelize_pass(), solid_fill_pass(), resolve_pass()},
                        [this] { return uint32_t(voxelized_.size()); });
-    graph.add_pass(inject_pass());
     graph.add_pass(light_pass());
     graph.add_pass(light_fill_pass());
     add_commit_pass(graph, "cascade-light-commit", "P10", updated_, light_on);

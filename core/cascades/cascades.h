@@ -2,7 +2,7 @@
 // bookkeeping, and the passes of the `cascade-update` budget group:
 //   cascade-scroll -> cascade-scroll-commit ->
 //   [cascade-voxelize-clear -> cascade-voxelize -> cascade-solid-fill -> cascade-resolve] per level ->
-//   cascade-inject -> cascade-light -> cascade-light-commit -> [cascade-propagate] per level step ->
+//   cascade-light -> cascade-light-commit -> [cascade-propagate] per level step ->
 //   cascade-precombine -> cascade-far -> cascade-sh ->
 //   cascade-jfa-seed -> [cascade-jfa-step] per jump-flood step -> cascade-distance (group specular)
 // Each frame the schedule (P5) picks the levels to update; every pass then works on those.
@@ -30,8 +30,10 @@ struct CascadeComputePass;
 // Every 3D texture of the cascades. Attribute and light textures: (6R) x (CR) x R RGBA16F (occlusion RG16F),
 // packed as in cascade_types.h; pre-combined and far: (16R) x (CR) x R.
 struct CascadeTextures {
-    Image albedo, normal, occlusion, emission;        // P4 attributes (occlusion in .r)
-    Image input, direct, bounce, bounce_bounce;       // P9 light, as of the last step
+    Image albedo, normal, occlusion;                  // P4 attributes (occlusion in .r)
+    // P9 light, as of the last step. Input (the faces' own emission) is written by
+    // cascade-resolve with the other attributes: it changes only when a level is voxelized.
+    Image input, direct, bounce, bounce_bounce;
     // This step's results (P10: no feedback): (6R) x (N R) x R with N the levels a frame updates
     // (max_levels_per_frame), level l in tile scratch_tile(l).
     Image direct_next, bounce_next, bounce_bounce_next;
@@ -102,7 +104,6 @@ private:
     void make_voxelize();
     void make_solid_fill();
     void make_resolve();
-    void make_inject();
     void make_light();
     void make_light_fill();
     void make_propagate();
@@ -117,7 +118,6 @@ private:
     PassDesc voxelize_pass();
     PassDesc solid_fill_pass();
     PassDesc resolve_pass();
-    PassDesc inject_pass();
     PassDesc light_pass();
     PassDesc light_fill_pass();
     PassDesc propagate_pass();

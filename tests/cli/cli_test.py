@@ -12,7 +12,7 @@ EXE = os.environ["CONESCOPE"]
 DATA = os.environ["CONESCOPE_TEST_DATA"]
 SMALL = ["--size", "160x90", "--frames", "3"]
 VOXELIZE_CHAIN = ["cascade-voxelize-clear", "cascade-voxelize", "cascade-solid-fill", "cascade-resolve"]
-CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", *VOXELIZE_CHAIN, "cascade-inject", "cascade-light",
+CASCADE_PASSES = ["cascade-scroll", "cascade-scroll-commit", *VOXELIZE_CHAIN, "cascade-light",
                   "cascade-light-fill", "cascade-light-commit", "cascade-propagate", "cascade-precombine", "cascade-far",
                   "cascade-sh", "cascade-jfa-seed", "cascade-jfa-step", "cascade-distance"]
 # P19-P21: off by default, so they take no samples here.
