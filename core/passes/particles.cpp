@@ -19,7 +19,8 @@ const BoolParam kEnabled{"particles.enabled", true,
                          "particles existed)",
                          Liveness::Live};
 const IntParam kMax{"particles.max", 16384, 1, 262144,
-                    "most particles drawn a frame: beyond it the nearest to the camera are kept"};
+                    "most particles drawn a frame: beyond it the nearest to the camera are kept (the buffers hold the "
+                    "lesser of it and what the scene's emitters can have alive at once)"};
 const FloatParam kPhase{"particles.phase_g", 0.3, -0.9, 0.9,
                         "Henyey-Greenstein asymmetry of the particles' scattering (0 isotropic, > 0 forward)",
                         Liveness::Live};
@@ -73,7 +74,9 @@ ParticleSettings ParticleSettings::read(const ParamRegistry& p) {
 }
 
 Particles::Particles(Context& ctx, const ParamRegistry& params, const Scene& scene)
-    : ctx_(ctx), scene_(scene), capacity_(uint32_t(kMax.read(params))),
+    : ctx_(ctx), scene_(scene),
+      // particles.max caps what the scene's emitters can have alive at once (most scenes need far fewer).
+      capacity_(uint32_t(std::min<uint64_t>(uint64_t(kMax.read(params)), max_live_particles(scene)))),
       resolution_(uint32_t(kVolumeResolution.read(params))), max_extent_(kVolumeExtent.read(params)),
       settings_(ParticleSettings::read(params)), bin_capacity_(uint32_t(kBinCapacity.read(params))) {
     for (uint32_t i = 0; i < kFramesInFlight; ++i) {

@@ -72,6 +72,13 @@ double opacity_envelope(double a) {
 
 }  // namespace
 
+uint64_t max_live_particles(const Scene& scene) {
+    uint64_t total = 0;
+    for (const ParticleEmitter& e : scene.particles)
+        total += uint64_t(std::ceil(double(e.rate_per_s) * double(e.lifetime_s))) + 1u;
+    return total;
+}
+
 std::vector<gpu::GpuParticle> simulate_particles(const Scene& scene, double t) {
     std::vector<gpu::GpuParticle> out;
     for (size_t ei = 0; ei < scene.particles.size(); ++ei) {

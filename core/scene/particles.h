@@ -22,6 +22,12 @@ inline constexpr double kMaxLiveParticlesPerEmitter = 1.0e6;
 
 std::vector<gpu::GpuParticle> simulate_particles(const Scene& scene, double t_seconds);
 
+// The most particles simulate_particles can return at any time: per emitter ceil(rate x
+// lifetime) + 1 (particles k with (since - life) rate < k <= since rate, plus one for rounding).
+// The particle buffers are sized by it (issue 13: the demo's 4 emitters need a few hundred, not
+// particles.max).
+uint64_t max_live_particles(const Scene& scene);
+
 // FNV-1a 64 over the particles' bytes, as 16 hex digits: "same particles" means the same hash.
 std::string particle_hash(const std::vector<gpu::GpuParticle>& particles);
 

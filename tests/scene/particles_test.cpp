@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -59,6 +61,21 @@ TEST(Particles, BornOnTheFixedTimeline) {
               0.5f * age + 0.5f * age * age + 1e-5f);
     // Opacity fades: the oldest is nearly out (age 1.95 of 2: envelope (1 - 0.975) / 0.3).
     EXPECT_NEAR(p.front().albedo_opacity.w, 0.5f * (1.0f - 0.975f) / 0.3f, 1e-4f);
+}
+
+TEST(Particles, NoTimeHasMoreThanTheBoundTheBuffersAreSizedBy) {
+    // max_live_particles sizes the GPU buffers (issue 13): no time may exceed it, and it stays
+    // within one particle an emitter of the true peak (ceil(rate x life) + 1).
+    const Scene s = one_emitter(10.0f, 2.0f);
+    EXPECT_EQ(max_live_particles(s), 21u);
+    const Scene demo = make_demo_scene();
+    const uint64_t bound = max_live_particles(demo);
+    size_t peak = 0;
+    for (int i = 0; i < 400; ++i) peak = std::max(peak, simulate_particles(demo, 0.0371 * i).size());
+    std::printf("demo: peak %zu live particles over 14.8 s, bound %llu\n", peak, (unsigned long long)bound);
+    EXPECT_LE(peak, bound);
+    EXPECT_GE(peak + demo.particles.size() * 2, bound);
+    EXPECT_EQ(max_live_particles(Scene{}), 0u);
 }
 
 TEST(Particles, MeshSurfaceSourceSpawnsOnTheMesh) {
