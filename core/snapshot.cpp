@@ -116,6 +116,13 @@ VolumeSnapshot snapshot_volume(Image& image) {
             for (size_t i = 0; i < n * 4; ++i) s.texels[i] = half_to_float(h[i]);
             break;
         }
+        case VK_FORMAT_R8G8B8A8_UNORM: {  // the cascades' albedo: linear reflectance
+            s.channels = 4;
+            s.texels.resize(n * 4);
+            const auto* b = reinterpret_cast<const uint8_t*>(raw.data());
+            for (size_t i = 0; i < n * 4; ++i) s.texels[i] = float(b[i]) / 255.0f;
+            break;
+        }
         case VK_FORMAT_R16G16_SFLOAT: {
             // Two-channel volumes (the cascades' occlusion): 4 channels (r, g, 0, 1), as a
             // sampler returns them.

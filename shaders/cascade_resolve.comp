@@ -17,7 +17,7 @@ layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 layout(set = 0, binding = 0) uniform Cascade { CascadeConstants cascade; };
 layout(set = 0, binding = 1, r32i) uniform readonly iimage3D accum;
 layout(set = 0, binding = 2, r32i) uniform readonly iimage3D winding;
-layout(set = 0, binding = 3, rgba16f) uniform writeonly image3D out_albedo;
+layout(set = 0, binding = 3, rgba8) uniform writeonly image3D out_albedo;  // [0, 1], 1/255 steps
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image3D out_normal;
 layout(set = 0, binding = 5, rg16f) uniform writeonly image3D out_occlusion;
 layout(set = 0, binding = 6, rgba16f) uniform writeonly image3D out_input;  // P9 Input Light

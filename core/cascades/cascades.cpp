@@ -58,7 +58,9 @@ Cascades::Cascades(Context& ctx, const CascadeConfig& config, SceneGpu& scene, c
     const uint32_t r = uint32_t(config.resolution), c = uint32_t(config.count);
     const VkFormat rgba16 = VK_FORMAT_R16G16B16A16_SFLOAT;
     auto& t = textures_;
-    t.albedo = make_volume(ctx, "cascade-albedo", 6 * r, c * r, r, rgba16);
+    // Albedo is a reflectance in [0, 1]: 8-bit unorm (1/255, the precision of the usual authoring
+    // textures), 4.5 MiB less at R 32 x 6 levels than RGBA16F.
+    t.albedo = make_volume(ctx, "cascade-albedo", 6 * r, c * r, r, VK_FORMAT_R8G8B8A8_UNORM);
     t.normal = make_volume(ctx, "cascade-normal", 6 * r, c * r, r, rgba16);
     // Two channels (r occlusion, g shown coverage): RG16F, 4.5 MiB less at R 32 x 6 levels than RGBA16F.
     t.occlusion = make_volume(ctx, "cascade-occlusion", 6 * r, c * r, r, VK_FORMAT_R16G16_SFLOAT);

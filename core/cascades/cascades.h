@@ -27,7 +27,8 @@ namespace cs {
 
 struct CascadeComputePass;
 
-// Every 3D texture of the cascades. Attribute and light textures: (6R) x (CR) x R RGBA16F (occlusion RG16F),
+// Every 3D texture of the cascades. Attribute and light textures: (6R) x (CR) x R RGBA16F (occlusion
+// RG16F, albedo RGBA8),
 // packed as in cascade_types.h; pre-combined and far: (16R) x (CR) x R.
 struct CascadeTextures {
     Image albedo, normal, occlusion;                  // P4 attributes (occlusion in .r)

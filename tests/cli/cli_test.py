@@ -108,7 +108,7 @@ class RunWritesEverything(unittest.TestCase):
             self.assertGreater(f["fail_pixels"], 0)  # the demo has depth edges
         resources = {r["name"]: r["bytes"] for r in t["memory"]["resources"]}
         self.assertGreaterEqual(resources["gbuffer-albedo"], 160 * 90 * 8)
-        self.assertGreaterEqual(resources["cascade-albedo"], 192 * 192 * 32 * 8)
+        self.assertGreaterEqual(resources["cascade-albedo"], 192 * 192 * 32 * 4)  # RGBA8
         self.assertGreaterEqual(resources["cascade-precombined"], 512 * 192 * 32 * 8)
         # The light pass's `*_next` scratch holds the one level a ctz frame updates (issue 13).
         self.assertEqual(resources["cascade-direct-light-next"], 192 * 32 * 32 * 8)
