@@ -30,6 +30,7 @@
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
+#include "shared/added_radiance.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
@@ -297,7 +298,7 @@ void main() {
         reflected += fresnel_schlick(f0, max(dot(v, h), 0.0)) * brdf * irradiance * n_dot_l;
     }
 
-    imageStore(out_specular, q, vec4(reflected, 1.0));
+    imageStore(out_specular, q, added_radiance_texel(reflected));
     if (push.bias.y != 0.0) imageStore(out_march, q, vec4(float(steps), first_hit, float(cones), 1.0));
     if (probed) probe.header.w = uint(cones);
 }

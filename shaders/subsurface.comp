@@ -31,6 +31,7 @@
 #include "shared/gpu_types.h"
 #include "shared/cascade_types.h"
 #include "shared/common.glsl"
+#include "shared/added_radiance.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
@@ -40,7 +41,7 @@ layout(set = 0, binding = 3) uniform sampler2D gbuffer_normal;
 layout(set = 0, binding = 4) uniform sampler2D gbuffer_material;  // a: translucency
 layout(set = 0, binding = 5) uniform sampler2D ssdo_thickness;    // r: metres, at the SSDO's resolution
 layout(set = 0, binding = 6) uniform sampler3D tex_sh;
-layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D out_subsurface;
+layout(set = 0, binding = 7, r11f_g11f_b10f) uniform writeonly image2D out_subsurface;  // kAddedRadianceFormat: rgb only
 layout(set = 0, binding = 8) writeonly buffer Probe { GpuSubsurfaceProbe probe; };
 layout(push_constant) uniform Push { SubsurfacePush push; };
 
@@ -103,7 +104,7 @@ void main() {
     }
     vec3 back = covered > 0.0 ? gathered / covered : vec3(0.0);
     vec3 through = translucency * push.params.y * transmittance * back;
-    imageStore(out_subsurface, pixel, vec4(through, transmittance));
+    imageStore(out_subsurface, pixel, added_radiance_texel(through));  // the transmittance: in the probe
     if (record) {
         probe.header = uvec4(uint(recorded), uint(push.probe.z), 1u, 0u);
         probe.origin = vec4(p, thickness);

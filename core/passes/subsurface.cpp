@@ -63,7 +63,7 @@ SubsurfacePass::SubsurfacePass(Context& ctx, const ParamRegistry& params, const 
     : occlusion_(occlusion), translucent_scene_(scene_is_translucent(scene)), settings_(SubsurfaceSettings::read(params)) {
     // A scene with no translucent material never runs the pass: 1 x 1 (the combine still binds
     // it), not 8 bytes a pixel.
-    radiance_ = create_image_2d(ctx, "subsurface-radiance", VK_FORMAT_R16G16B16A16_SFLOAT,
+    radiance_ = create_image_2d(ctx, "subsurface-radiance", kAddedRadianceFormat,
                                 translucent_scene_ ? gbuffer.depth.desc().width : 1u,
                                 translucent_scene_ ? gbuffer.depth.desc().height : 1u, VK_IMAGE_USAGE_STORAGE_BIT);
     probe_ = Buffer(ctx, "subsurface-probe", sizeof(gpu::GpuSubsurfaceProbe),

@@ -14,11 +14,11 @@ struct FrameConstantsRing {
     }
 };
 
-// The format of specular-radiance, the reflected light combine adds to the diffuse: rgb only
-// and never negative, so 11/11/10-bit unsigned floats, 4 bytes a texel instead of RGBA16F's 8
-// (issue 13: 7.9 MiB less at 1920x1080). Rounding stays within 2^-7 = 0.8 % of the value in r
-// and g, 2^-6 = 1.6 % in b. Context requires its storage support. (subsurface-radiance stays
-// RGBA16F: its alpha holds the transmittance, which the tests check at every pixel.)
+// The format of the images whose radiance combine adds to the diffuse (specular-radiance,
+// subsurface-radiance): rgb only and never negative, so 11/11/10-bit unsigned floats, 4 bytes
+// a texel instead of RGBA16F's 8 (issue 13: 7.9 MiB less each at 1920x1080). Rounding stays
+// within 2^-7 = 0.8 % of the value in r and g, 2^-6 = 1.6 % in b. Context requires its storage
+// support.
 inline constexpr VkFormat kAddedRadianceFormat = VK_FORMAT_B10G11R11_UFLOAT_PACK32;
 
 // G-buffer of one frame (pass `gbuffer`), full resolution.

@@ -150,7 +150,7 @@ DeviceInfo describe(uint32_t index, VkPhysicalDevice device) {
     else if (!features.features.fragmentStoresAndAtomics || !features.features.depthClamp)
         info.unusable_reason = "lacks fragmentStoresAndAtomics or depthClamp (voxelization)";
     else if (!supports_storage_image(device, VK_FORMAT_B10G11R11_UFLOAT_PACK32))
-        info.unusable_reason = "lacks storage images of B10G11R11_UFLOAT (the specular radiance)";
+        info.unusable_reason = "lacks storage images of B10G11R11_UFLOAT (the specular and subsurface radiance)";
     else if (!has_extension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME))
         info.unusable_reason = "lacks VK_KHR_push_descriptor";
     else if (find_queue_family(device) < 0)

@@ -101,8 +101,9 @@ std::vector<PolePixel> pole_pixels(Renderer& r) {
 // both). Asserted: the ratio of the mean added luminance within 15 % of the ratio of the mean
 // transmittances actually applied (which holds if both backs gather the same light), and above
 // 1.8. Thickness: the mean signed error within 5 % of the width plus 1.5 pixels (1.55 cm), as
-// screen_occlusion_test's. Transmittance (the image's alpha, RGBA16F): exp(-t / mfp) of the
-// thickness image within 0.2 % (half-float rounding).
+// screen_occlusion_test's. The transmittance exp(-t / mfp) of the thickness image is checked
+// through the probe at three pole pixels (TheProbeRecordsThePassesOwnMarch): the image is rgb
+// only (B10G11R11).
 TEST_F(SubsurfaceTest, ThinSlabLitFromBehindIsBrighterThanThickAndThicknessIsTheWidth) {
     auto r = render(back_lit_poles(1.0f), kSets, 4, kW, kH);
     ASSERT_NE(r->subsurface(), nullptr);
@@ -113,11 +114,10 @@ TEST_F(SubsurfaceTest, ThinSlabLitFromBehindIsBrighterThanThickAndThicknessIsThe
     ASSERT_EQ(thickness.width, kW);  // ssdo.half_resolution=false
 
     double added[2] = {}, transmittance[2] = {}, error[2] = {};
-    int count[2] = {}, alpha_off = 0;
+    int count[2] = {};
     for (const PolePixel& px : pixels) {
         const float t = thickness.at(px.x, px.y, 0);
         const float expected_t = std::exp(-t / kMfp);
-        if (std::abs(through.at(px.x, px.y, 3) - expected_t) > 2e-3f * expected_t + 1e-4f) ++alpha_off;
         added[px.pole] += luminance(through, px.x, px.y);
         transmittance[px.pole] += expected_t;
         error[px.pole] += t - px.exact_thickness;
@@ -133,7 +133,6 @@ TEST_F(SubsurfaceTest, ThinSlabLitFromBehindIsBrighterThanThickAndThicknessIsThe
         EXPECT_NEAR(mean_error, 0.0, 0.05 * kWidths[k] + 1.5 * pixel_m) << "pole " << kWidths[k] << " m";
         EXPECT_GT(added[k], 0.0) << "pole " << kWidths[k] << " m: no light came through";
     }
-    EXPECT_EQ(alpha_off, 0) << "pixels whose transmittance is not exp(-thickness / mfp)";
     const double ratio = (added[0] / count[0]) / (added[1] / count[1]);
     const double frost_ratio = (transmittance[0] / count[0]) / (transmittance[1] / count[1]);
     std::printf("thin / thick: added light %.3f, transmittance %.3f (closed form over the exact widths: 2.62)\n", ratio,
@@ -206,8 +205,10 @@ TEST_F(SubsurfaceTest, ZeroTranslucencyGivesTheImageWithoutThePassBitForBit) {
 // pixel, subsurface.steps samples on the view ray (within 1e-4 m) at t = thickness (k + 1) / steps
 // (the thickness the image holds there), each sample's "seen" what sh_cascade_seen gives of the
 // SH it recorded (to 1e-5: the same function, compiled as C++), their coverage-weighted mean the
-// recorded back light and what the pixel adds the pass's image (half-float rounding, 2e-3). A
-// floor pixel (translucency 0) records that nothing was marched; a cleared probe reads nothing.
+// recorded back light and what the pixel adds the pass's image (its B10G11R11 rounding: 2^-7 of
+// the value in r and g, 2^-6 in b). At three pole pixels the recorded transmittance is
+// exp(-thickness / mfp) of the thickness image (1e-5 relative). A floor pixel (translucency 0)
+// records that nothing was marched; a cleared probe reads nothing.
 TEST_F(SubsurfaceTest, TheProbeRecordsThePassesOwnMarch) {
     auto r = render(back_lit_poles(1.0f), kSets, 2, kW, kH);
     SubsurfacePass& pass = *r->subsurface();
@@ -250,7 +251,15 @@ TEST_F(SubsurfaceTest, TheProbeRecordsThePassesOwnMarch) {
     ASSERT_GT(covered, 0.0f);
     EXPECT_LT(glm::length(gathered / covered - m->back), 1e-5f);
     EXPECT_NEAR(m->covered, covered, 1e-5f);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(m->result[c], through.at(px.x, px.y, uint32_t(c)), 2e-3f * m->result[c] + 1e-6f);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(m->result[c], through.at(px.x, px.y, uint32_t(c)), (c == 2 ? 1.0f / 64.0f : 1.0f / 128.0f) * m->result[c] + 1e-6f);
+    // The frost: exp(-thickness / mfp) of the thickness the image holds, at three pole pixels.
+    for (const PolePixel& q : {pixels.front(), px, pixels.back()}) {
+        const std::optional<SubsurfaceTrace> mq = probe_at({q.x, q.y});
+        ASSERT_TRUE(mq.has_value() && mq->marched);
+        const float expected_t = std::exp(-thickness.at(q.x, q.y, 0) / kMfp);
+        EXPECT_NEAR(mq->transmittance, expected_t, 1e-5f * expected_t + 1e-7f) << "pixel " << q.x << ", " << q.y;
+    }
     EXPECT_GT(glm::length(m->result), 0.0f);
 
     const std::optional<SubsurfaceTrace> floor = probe_at({kW / 2, kH - 3});  // the floor, in front of the poles
