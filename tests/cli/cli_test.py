@@ -157,6 +157,40 @@ class RunWritesEverything(unittest.TestCase):
         self.assertEqual(thread_names, {"GPU passes", "CPU recording"})
 
 
+class GiMemoryAt1080p(unittest.TestCase):
+    """Issue 13: the GI's device memory at 1920x1080 on demo, from timings.json's ledger, at most
+    200 MB (a third of the talk's 600 MB). GI: every resource but the G-buffer, the final images,
+    the meshes and the scene's buffers. Measured 186.7 MiB = 195.8 MB; each saving behind it
+    asserted by its resource's size, so undoing one names itself."""
+
+    def test_the_gi_at_1920x1080_fits_in_200_mb(self):
+        with tempfile.TemporaryDirectory() as out:
+            r = conescope("run", "--scene", "demo", "--size", "1920x1080", "--frames", "1", "--out", out)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(out, "timings.json")) as f:
+                resources = {e["name"]: e["bytes"] for e in json.load(f)["memory"]["resources"]}
+        gi = {n: b for n, b in resources.items()
+              if not n.startswith(("gbuffer-", "final-", "mesh-", "scene-"))}
+        total = sum(gi.values())
+        largest = sorted(gi.items(), key=lambda e: -e[1])[:8]
+        print("GI %.1f MiB = %.1f MB; largest: %s" % (total / 2**20, total / 1e6,
+              ", ".join("%s %.1f" % (n, b / 2**20) for n, b in largest)))
+        self.assertLessEqual(total, 200e6)
+        pixels = 1920 * 1080
+        r32 = 32 * 32 * 32  # voxels of one level at the default resolution
+        self.assertEqual(resources["cascade-direct-light-next"], 6 * r32 * 8)  # one level a ctz frame
+        self.assertEqual(resources["cascade-jfa-seeds"], 4 * r32 * 4)
+        self.assertEqual(resources["cascade-occlusion"], 6 * 6 * r32 * 4)  # RG16F
+        self.assertEqual(resources["cascade-albedo"], 6 * 6 * r32 * 4)  # RGBA8
+        self.assertNotIn("cascade-emission", resources)  # Input is written by cascade-resolve
+        self.assertNotIn("specular-diffuse-factor", resources)  # combine computes it
+        self.assertEqual(resources["specular-radiance"], pixels * 4)  # B10G11R11
+        self.assertEqual(resources["subsurface-radiance"], pixels * 4)  # B10G11R11 (the lamp heads are translucent)
+        self.assertEqual(resources["fail-mask"], pixels)  # R8
+        self.assertEqual(resources["fail-pixels"], 16 + 4 * pixels // 8)  # trace.fail_list_fraction 1/8
+        self.assertLess(resources["particle-vertex-light"], 1 << 20)  # the demo's emitters' 127 live at most
+
+
 class RunsOtherScenes(unittest.TestCase):
     def test_cornell_and_overrides(self):
         with tempfile.TemporaryDirectory() as tmp:
