@@ -22,11 +22,14 @@ namespace {
 
 // Irradiance is W/m^2, far above display range under a sun: scale so the 95th percentile of the
 // luminance of pixels with geometry (alpha 1) shows at 0.8.
-std::vector<uint8_t> auto_exposed_rgba(ImageSnapshot image) {
+// `lit_only`: expose on the pixels with light (rgb not 0) rather than those with alpha, for the
+// rgb-only images (B10G11R11: the specular and subsurface light, alpha 1 everywhere).
+std::vector<uint8_t> auto_exposed_rgba(ImageSnapshot image, bool lit_only = false) {
     std::vector<float> luminance;
-    for (size_t i = 0; i + 3 < image.pixels.size(); i += 4)
-        if (image.pixels[i + 3] > 0.0f)
-            luminance.push_back(0.2126f * image.pixels[i] + 0.7152f * image.pixels[i + 1] + 0.0722f * image.pixels[i + 2]);
+    for (size_t i = 0; i + 3 < image.pixels.size(); i += 4) {
+        const float y = 0.2126f * image.pixels[i] + 0.7152f * image.pixels[i + 1] + 0.0722f * image.pixels[i + 2];
+        if (lit_only ? y > 0.0f : image.pixels[i + 3] > 0.0f) luminance.push_back(y);
+    }
     if (!luminance.empty()) {
         auto p95 = luminance.begin() + long(luminance.size() * 95 / 100);
         std::nth_element(luminance.begin(), p95, luminance.end());
@@ -108,7 +111,7 @@ DisplayImage subsurface_display(const ViewSource& v) {
     SubsurfacePass* pass = v.renderer.subsurface();
     std::vector<uint8_t> rgba;
     if (pass && SubsurfacePass::scene_is_translucent(v.renderer.scene())) {
-        rgba = auto_exposed_rgba(snapshot_image(pass->radiance()));
+        rgba = auto_exposed_rgba(snapshot_image(pass->radiance()), true);
     } else {  // no pass, or one that never runs (its image is 1 x 1)
         const ImageDesc& d = v.renderer.radiance().desc();
         rgba.assign(size_t(d.width) * d.height * 4, 0);
@@ -122,7 +125,7 @@ DisplayImage specular_display(const ViewSource& v) {
     SpecularImages* images = v.renderer.specular_images();
     if (!images) return {};
     ImageSnapshot radiance = snapshot_image(images->radiance);
-    return {auto_exposed_rgba(radiance), radiance.width, radiance.height};
+    return {auto_exposed_rgba(radiance, true), radiance.width, radiance.height};
 }
 
 // A heat map of one channel of the specular march image: black 0 .. blue .. red .. yellow at
