@@ -181,7 +181,10 @@ void Cascades::record_per_level(PassContext& pc, const ComputePipeline& pipeline
     }
 }
 
-void Cascades::record_commit(PassContext& pc, const std::vector<int>& levels, Image* const* from, Image* const* to) {
+void Cascades::record_commit(PassContext& pc, const std::vector<int>& levels) {
+    auto& t = textures_;
+    const Image* from[3] = {&t.direct_next, &t.bounce_next, &t.bounce_bounce_next};
+    const Image* to[3] = {&t.direct, &t.bounce, &t.bounce_bounce};
     const uint32_t r = uint32_t(config_.resolution);
     for (int l : levels) {
         VkImageCopy region{};
@@ -211,11 +214,7 @@ void Cascades::add_commit_pass(PassGraph& graph, const char* name, const char* s
     desc.images = {{&t.direct_next, IA::TransferSrc}, {&t.bounce_next, IA::TransferSrc},
                    {&t.bounce_bounce_next, IA::TransferSrc}, {&t.direct, IA::TransferDst},
                    {&t.bounce, IA::TransferDst}, {&t.bounce_bounce, IA::TransferDst}};
-    desc.record = [this, &t, &levels](PassContext& pc) {
-        Image* from[3] = {&t.direct_next, &t.bounce_next, &t.bounce_bounce_next};
-        Image* to[3] = {&t.direct, &t.bounce, &t.bounce_bounce};
-        record_commit(pc, levels, from, to);
-    };
+    desc.record = [this, &levels](PassContext& pc) { record_commit(pc, levels); };
     desc.enabled = std::move(enabled);
     graph.add_pass(std::move(desc));
 }

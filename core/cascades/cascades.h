@@ -131,7 +131,9 @@ private:
     void record_voxelize(PassContext& pc);
 
     // What several passes share (cascades.cpp).
-    void record_commit(PassContext& pc, const std::vector<int>& levels, Image* const* from, Image* const* to);
+    // Copies each level of `levels` from its tile of the `*_next` scratch to its place in the
+    // current light textures.
+    void record_commit(PassContext& pc, const std::vector<int>& levels);
     // Copies the `*_next` light tiles of `levels` back to the current textures.
     void add_commit_pass(PassGraph& graph, const char* name, const char* stages, const std::vector<int>& levels,
                          std::function<bool()> enabled);
