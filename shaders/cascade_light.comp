@@ -198,6 +198,12 @@ void light_voxel() {
         // the filtering of a surface voxel with the empty air beside it keeps the surface's
         // radiance (cone_march), and a solid's inner sides add no black (seen_through_faces).
         float coverage = COUNTED(textureLod(tex_occlusion, uvw, 0.0)).g;
+        // A surface another surface faces across the face into the next voxel is buried (boxes
+        // that touch: a wall's foot on the floor slab) or sits in a gap the level cannot
+        // resolve; the cones start a voxel out, past that surface, so they would light it from
+        // beyond: it sends out only what the facing surface leaves uncovered.
+        float facing = shows[f] ? COUNTED(textureLod(tex_occlusion, cascade_uvw(f ^ 1, 6, l, c + face_dir(f)), 0.0)).g : 0.0;
+        float open_fraction = 1.0 - clamp(facing, 0.0, 1.0);
         // Its own emission, unless emitters are lights (then the pixel adds it directly).
         vec3 own_input = emitters_are_lights() ? vec3(0.0) : COUNTED(textureLod(tex_input, uvw, 0.0)).rgb;
         vec3 e_input = vec3(0.0), e_direct = vec3(0.0), e_bounce = vec3(0.0), e_all = vec3(0.0);
@@ -221,9 +227,9 @@ void light_voxel() {
             vec3 boost = min(cascade.bounce.x * max(second - bounce, vec3(0.0)), cascade.bounce.y * second);
             every_bounce = direct + bounce + second + boost;
         }
-        imageStore(out_direct, t, vec4(coverage * direct, coverage));
-        imageStore(out_bounce, t, vec4(coverage * bounce, coverage));
-        imageStore(out_bounce_bounce, t, vec4(own_input + coverage * every_bounce, coverage));
+        imageStore(out_direct, t, vec4(open_fraction * coverage * direct, coverage));
+        imageStore(out_bounce, t, vec4(open_fraction * coverage * bounce, coverage));
+        imageStore(out_bounce_bounce, t, vec4(own_input + open_fraction * coverage * every_bounce, coverage));
     }
 }
 

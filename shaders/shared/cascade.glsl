@@ -69,9 +69,7 @@ void faces_seen(vec3 d, CS_OUT(ivec3) faces, CS_OUT(vec3) weights) {
 // P8) adds nothing to it: blended as black over its occlusion, it diluted the surface beside
 // it, so a cone meeting a sunlit floor slab at 45 degrees saw half the floor's radiance and one
 // at a grazing angle almost none (issue 12: a floor slab beside a wall, and the courtyard).
-// The shown coverage counts for no less than SHOWN_COVERAGE_FLOOR of the blended occlusion:
-// a trilinear sample inside a wall, where the only surface within reach is the far side's,
-// would otherwise take that side's full radiance (see the define).
+// Where the shown coverage is 0 (only inner faces in reach) the sample adds no light.
 // Occlusion: a face's occlusion is the fraction of rays along its axis that cross
 // a surface in the voxel, and a ray travelling a voxel along d moves |d_a| of a voxel along axis
 // a, so it crosses surfaces at the rate sum_a |d_a| occlusion_a per voxel of length (what
@@ -79,36 +77,36 @@ void faces_seen(vec3 d, CS_OUT(ivec3) faces, CS_OUT(vec3) weights) {
 // |d_y| per voxel, for the 1 / |d_y| voxels it takes to cross it), where a blend of occlusions
 // by |d_a| / sum |d| let up to 1 - 1 / sqrt 3 through: the leak into covered spaces. Returns
 // (radiance * rate, rate), the premultiplied form the march divides back.
-// How far the blend may discount a solid's inner faces: the shown coverage is taken as at least
-// this fraction of the blended occlusion, so a voxel at most doubles in brightness over the old
-// blend (1: the inner faces count as black, as before issue 12's fifth pass; 0: they do not
-// count at all). Measured (courtyard 96x54 sunlit / shadowed floor / covered walls, leak through
-// 2-voxel walls, Cornell bounce-1 / bounce-2 at 64x36): 1: 0.896 / 0.631 / 0.421, 0.39 %,
-// 0.93 / 0.84; 0.5: 0.926 / 0.717 / 0.629, 0.77 %, 1.05 / 1.03; 0.3: 0.935 / 0.760 / 0.790,
-// 1.36 %; 0: 0.950 / 0.816 / 1.095, 2.5 %, 1.12 / 1.10. Light that leaked into a sealed room's
-// voxels shows at full strength without the floor and is then multiplied by the room's
-// bounces; 0.5 keeps the leak under issue 12's 1 % and the Cornell box's bounces within 5 %.
-#define SHOWN_COVERAGE_FLOOR 0.5f
-
+// The inner faces count for nothing, not for black: no floor under the shown coverage. Issue 12
+// kept one (the shown coverage taken as at least half the blended occlusion) while light that
+// reached a sealed room's voxels showed at full strength without it; since buried surfaces carry
+// no light (cascade_light.comp) the floor is gone. Measured (courtyard 96x54 sunlit / shadowed
+// floor / covered walls, leak through 2-voxel walls, 64x36): floor 0.5: 0.926 / 0.719 / 0.625,
+// 0.77 %; none: 0.951 / 0.815 / 1.078, 2.5 %; none with buried surfaces dark: 0.938 / 0.778 /
+// 0.819, 0.84 % (docs/pipeline-decisions.md).
 vec4 seen_through_faces(vec3 d, vec3 weights, vec4 s0, vec4 s1, vec4 s2, vec3 occlusion) {
     float shown = weights.x * s0.w + weights.y * s1.w + weights.z * s2.w;
-    float covered = weights.x * occlusion.x + weights.y * occlusion.y + weights.z * occlusion.z;
     vec3 premultiplied = weights.x * vec3(s0) + weights.y * vec3(s1) + weights.z * vec3(s2);
     float rate = abs(d.x) * occlusion.x + abs(d.y) * occlusion.y + abs(d.z) * occlusion.z;
-    shown = max(shown, SHOWN_COVERAGE_FLOOR * covered);
     vec3 radiance = shown > 1e-4f ? premultiplied / shown : vec3(0.0f);
     return vec4(radiance * rate, rate);
 }
 
-// A cone samples the level whose voxels are a quarter to a half of its footprint's diameter, not
-// a half to the whole of it: a trilinear sample reaches a voxel to each side, so one of voxels
+// A cone samples the level whose voxels are an eighth to a quarter of its footprint's diameter,
+// not a half to the whole of it: a trilinear sample reaches a voxel to each side, so one of voxels
 // as wide as the footprint sees twice the cone's width, and with the 16 cones' aperture (the
 // footprint is 1.1 x the distance) back to the cone's own start. Measured on probe:courtyard
 // (issue 12): the court's floor in shadow got 0.19 of the path tracer's light with voxels of
 // the footprint's size and 0.42 with half of it; the 2-voxel sealed box leaked 1.3 % and 0.15 %;
-// an open floor under the sky 0.987 and 0.997. A wide cone steps one of these voxels (as many
-// steps as before), see cone_march.
-#define CONE_FOOTPRINT_IN_VOXELS 2.0f
+// an open floor under the sky 0.987 and 0.997. A quarter (issue 12's sixth pass) keeps a room's
+// cones in the levels that resolve its walls: a level-3 voxel of a 4 m room holds a wall's
+// outer face, so a cone inside saw the outside; with the shown-coverage floor gone (above) the
+// sealed box (2-voxel walls) leaked 0.84 % of pixel irradiance with a half and 0.06 % with a
+// quarter, its one-voxel walls 2.0 % and 0.36 % of voxel radiance (CascadesTest), and the
+// courtyard's regions were 0.938 / 0.778 / 0.819 and 0.959 / 0.831 / 0.902. The cost: a wide
+// cone steps one of these voxels, so twice the steps of a half: the GI frame on demo at 320x180
+// went from 630 to 739 ms (median of 32 frames, llvmpipe), nearly all of it cascade-light.
+#define CONE_FOOTPRINT_IN_VOXELS 4.0f
 
 // Level for a cone footprint of diameter `diameter` at p: the finest level >= min_level whose
 // voxels are at most diameter / CONE_FOOTPRINT_IN_VOXELS and that contains p (one voxel of

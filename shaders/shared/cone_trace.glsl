@@ -95,8 +95,8 @@ ConeFetch cone_fetch_occlusion(float occlusion) {
 }
 
 // The march. A step is half the footprint, within half a voxel and a voxel of the level
-// sampled (whose voxels are half the footprint or less, level_for_footprint): a wide cone
-// steps a voxel, as many steps as before the level rule changed; a narrow one (a light's
+// sampled (whose voxels are a quarter of the footprint or less, level_for_footprint): a wide
+// cone steps a voxel, a quarter of its footprint; a narrow one (a light's
 // shadow cone, a cone near its start) keeps the half-voxel step it had, since along an oblique
 // path the sum of trilinear weights is only phase-free for steps a whole fraction of a voxel
 // across each axis. Measured against a voxel step for all: courtyard 0.843 / 0.427 / 0.141

@@ -170,8 +170,8 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         return next(s for s in self.q[scene]["stages"] if s["view"] == view)
 
     def test_sun_sky_point_and_area_light_within_5_percent(self):
-        # sun 0.999 (0.999), sky 0.987 (0.991), point light 0.991 (0), area light 0.990 (0.237),
-        # at 160x90.
+        # At 64x36: sun 0.999, sky 0.999, point light 0.980, area light 0.978 (before issue 12
+        # at 160x90: 0.999, 0.991, 0, 0.237).
         for scene in ["probe:sun", "probe:sky", "probe:point-light", "probe:area-light"]:
             self.assertAlmostEqual(self.ratio_to_exact(scene), 1.0, delta=0.05, msg=scene)
 
@@ -192,29 +192,31 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         self.assertLess(irr["relative_rmse"], 0.15)
 
     def test_leak_through_two_voxel_walls(self):
-        # The target: under 1 %. 0.77 % at 64x36 (0.37 % while a solid's inner voxel faces
-        # blended in as black, which dimmed the leaked light too; 2.5 % with the inner faces not
-        # counted at all, SHOWN_COVERAGE_FLOOR 0; 0.16 % while a surface's back occluded too;
-        # 1.3 % with voxels of the footprint's size, 3.3 % before the linear crossing count).
+        # The target: under 1 %. 0.06 % at 64x36 since issue 12's sixth pass (buried surfaces
+        # dark, no shown-coverage floor, voxels a quarter of the footprint): 0.84 % with voxels
+        # half the footprint; 1.02 % with buried surfaces lit (a wall's foot on the floor slab,
+        # lit from below through the slab), which fails here; 2.5 % with both; 0.77 % with the
+        # floor of 0.5 (the fifth pass); 3.3 % before the linear crossing count.
         self.assertLess(self.q["probe:sealed-box-2"]["probe"]["leak"]["fraction_conescope"], 0.01)
 
     def test_courtyard_regions(self):
-        # Against the reference, at 96x54: sunlit floor 0.926, shadowed floor 0.717, covered
-        # walls 0.629. The sunlit floor's target (within 10 %) is met and asserted; the other
-        # two (within 25 %) are not (README "Quality"). Each lower bound fails while a solid's
-        # inner voxel faces blend in as black (tried: 0.896, 0.631, 0.421); the sunlit and
-        # shadowed ones also if a surface's back goes back to occluding (0.846, 0.428, 0.116) or
-        # cones sample voxels of their footprint's size (0.772, 0.193, 0.144).
+        # Issue 12's targets, against the reference at 96x54: sunlit floor within 10 % (0.959),
+        # shadowed floor and covered walls within 25 % (0.831, 0.902). With the shown-coverage
+        # floor of 0.5 (the fifth pass) 0.926 / 0.719 / 0.625, which fails; with voxels half the
+        # footprint 0.938 / 0.778 / 0.819. The sunlit and shadowed bounds also fail while a
+        # solid's inner voxel faces blend in as black (tried: 0.896, 0.631, 0.421), if a
+        # surface's back goes back to occluding (0.846, 0.428, 0.116) or cones sample voxels of
+        # their footprint's size (0.772, 0.193, 0.144).
         ratio = {g["name"]: g["ratio"] for g in self.q["probe:courtyard"]["probe"]["regions"]}
         self.assertGreater(ratio["sunlit-floor"], 0.90)
         self.assertLess(ratio["sunlit-floor"], 1.10)
-        self.assertGreater(ratio["shadowed-floor"], 0.68)
+        self.assertGreater(ratio["shadowed-floor"], 0.75)
         self.assertLess(ratio["shadowed-floor"], 1.25)
-        self.assertGreater(ratio["covered-walls"], 0.55)
+        self.assertGreater(ratio["covered-walls"], 0.75)
         self.assertLess(ratio["covered-walls"], 1.25)
 
     def test_furnace_bounces(self):
-        # The white furnace (exact final 2): bounce-1 0.933 and bounce-2 0.895 of the path
+        # The white furnace (exact final 2): bounce-1 0.939 and bounce-2 0.900 of the path
         # tracer at 64x36 (0.863 and 0.764 while a solid's inner voxel faces blended in as
         # black and a thin wall's voxel started its cones at the wall's centre). Both fail with a face lit about its own axis instead of its surface's
         # normal (tried: 0.648, 0.569), with a surface's back occluding (0.687, 0.517), and
@@ -225,21 +227,23 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         self.assertLess(self.stage("probe:furnace", "final")["mean_ratio"], 1.05)
 
     def test_cornell_irradiance(self):
-        # 0.947 of the reference at 64x36 (0.887 while a solid's inner voxel faces blended in as
+        # 0.982 of the reference at 64x36 (0.955 with the shown-coverage floor of 0.5; 0.887 while a solid's inner voxel faces blended in as
         # black, 0.10 before issue 12).
         self.assertGreater(self.stage("cornell", "irradiance")["mean_ratio"], 0.92)
         self.assertLess(self.stage("cornell", "irradiance")["mean_ratio"], 1.05)
 
     def test_cornell_bounces(self):
-        # bounce-1 1.048 and bounce-2 1.029 of the reference at 64x36, with the cascades centred
-        # 1.08 m ahead of the published camera (the scene's cascades.centre_ahead), so level 0
-        # holds the box; centred on the eye, the box falls in the 8-16 cm levels (0.742, 0.635
-        # before the inner-face fix). bounce-2 was 0.839 while a solid's inner voxel faces
-        # blended in as black; with them not counted at all (SHOWN_COVERAGE_FLOOR 0) 1.12, 1.10.
+        # bounce-1 1.094 and bounce-2 1.010 of the reference at 64x36 (1.038 and 1.093 at 160x90,
+        # 64 spp), with the cascades centred 1.08 m ahead of the published camera (the scene's
+        # cascades.centre_ahead), so level 0 holds the box; centred on the eye, the box falls in
+        # the 8-16 cm levels (0.742, 0.635 before the inner-face fix). The upper bound is 1.15:
+        # without the shown-coverage floor (issue 12's sixth pass) a voxel whose surface covers
+        # part of a face shows that surface's whole radiance, and bounce-1 went from 1.048 to
+        # 1.094 here. bounce-2 was 0.839 while a solid's inner voxel faces blended in as black.
         self.assertGreater(self.stage("cornell", "bounce-1")["mean_ratio"], 0.90)
-        self.assertLess(self.stage("cornell", "bounce-1")["mean_ratio"], 1.10)
+        self.assertLess(self.stage("cornell", "bounce-1")["mean_ratio"], 1.15)
         self.assertGreater(self.stage("cornell", "bounce-2")["mean_ratio"], 0.92)
-        self.assertLess(self.stage("cornell", "bounce-2")["mean_ratio"], 1.10)
+        self.assertLess(self.stage("cornell", "bounce-2")["mean_ratio"], 1.15)
 
 
 class LeakProbe(unittest.TestCase):

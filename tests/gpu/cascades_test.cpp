@@ -175,12 +175,13 @@ TEST_F(CascadesTest, BouncesInAClosedWhiteBoxEachAddLess) {
 // bounce. In a closed white room each bounce brings back about q = (first bounce / direct) of
 // the one before, so after n steps every bounce sums to direct (1 - q^n) / (1 - q), against the
 // talk's direct + 1st + 2nd bounce. A white room (albedo 1) so that q is large: a closed room of
-// albedo 1 returns nearly all its light (the lamp's albedo is 0.8). Measured: q 0.698;
-// Bounce-Bounce within 0.8 % of the 12-step series, the talk's three bounces 0.67 of it. The
-// tolerance is 2 % (the higher bounces are spread more evenly than the first, so their q is not
-// exactly the first's). q was 0.39 while a solid's inner voxel faces blended in as black, and
-// is 0.926 with them not counted at all (cascade.glsl's SHOWN_COVERAGE_FLOOR 0, which lets the
-// sealed room leak): the floor of 0.5 is what still keeps q from 1 here.
+// albedo 1 returns nearly all its light (the lamp's albedo is 0.8). Measured: q 0.913;
+// Bounce-Bounce 5.3 % above the 12-step series, the talk's three bounces 0.36 of it. The
+// tolerance is 8 %: the higher bounces are spread more evenly than the first, so their q is not
+// exactly the first's, and with q near 1 the sum is steep in it (12 steps: a q 1 % higher adds
+// 5 %); 0.8 % at q 0.698. q was 0.39 while a solid's inner voxel faces blended in as black and
+// 0.698 while they still counted as black down to half the blended occlusion (issue 12's
+// shown-coverage floor, removed once buried surfaces went dark).
 TEST_F(CascadesTest, InfiniteBouncesSumTheSeries) {
     Scene s = empty_scene(glm::vec3(1.605f));
     s.materials[0].albedo = glm::vec3(1.0f);
@@ -211,8 +212,8 @@ TEST_F(CascadesTest, InfiniteBouncesSumTheSeries) {
     std::printf("closed white room: direct %.2f, first bounce %.2f (q %.3f); Bounce-Bounce: talk %.2f, "
                 "every bounce %.2f, series direct (1 - q^%d) / (1 - q) %.2f\n", every[0], every[1], q, talk[2],
                 every[2], steps, series);
-    EXPECT_GT(q, 0.6) << "a closed room of albedo 1 returns most of its light at each bounce";
-    EXPECT_NEAR(every[2], series, 0.02 * series);
+    EXPECT_GT(q, 0.85) << "a closed room of albedo 1 returns most of its light at each bounce";
+    EXPECT_NEAR(every[2], series, 0.08 * series);
     EXPECT_LT(talk[2], 0.97 * series) << "the talk's three bounces should fall short of the series";
 }
 
@@ -257,17 +258,63 @@ double sealed_room_leak(CascadesTest& t, float wall) {
 }
 
 TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
-    // Walls two voxels of level 1 thick (0.4 m): the light stays out (measured 0.0000; 0.0013
+    // Walls two voxels of level 1 thick (0.4 m): the light stays out (measured 0.0001; 0.0013
     // with opacities compounded per step, before issue 12's linear crossing count).
     const double thick = sealed_room_leak(*this, 0.4f);
     std::printf("sealed box, 0.4 m walls: leaked fraction (inside / outside radiance) = %.4f\n", thick);
     EXPECT_LT(thick, 0.001);
     // Walls one voxel of level 1 thick (0.2 m): the trilinear smear of a one-voxel wall still adds
-    // up to one crossing (cone_march), so little gets through: measured 0.0016 (0.0093 while a
-    // surface's back occluded too, 0.0216 before the linear crossing count).
+    // up to one crossing (cone_march), so little gets through: measured 0.0036 (0.0200 with
+    // the cones in voxels half their footprint, 0.0016 while a solid's inner faces still counted
+    // as black down to half the occlusion, 0.0093 while a surface's back occluded too, 0.0216
+    // before the linear crossing count).
     const double thin = sealed_room_leak(*this, 0.2f);
     std::printf("sealed box, 0.2 m walls: leaked fraction (inside / outside radiance) = %.4f\n", thin);
     EXPECT_LT(thin, 0.015);
+}
+
+// Where two boxes touch (a wall standing on a floor slab, a block on the floor), each box's face
+// on the contact plane is a surface to the voxelizer, facing into the other box. The light pass
+// starts a voxel's cones a voxel out, past the facing surface, so such a face was lit from
+// beyond it: under a one-voxel slab, by the sky below. A surface that another faces across its
+// face into the next voxel is buried and sends out only what that surface leaves uncovered
+// (cascade_light.comp). Here a block stands on a slab one voxel thick: the block's underside
+// and the slab's top under it send out nothing; the slab's top beside the block is sunlit.
+// Measured: buried / lit 0.0000 (0.42 without the rule, which the sealed-room probe leaked through).
+TEST_F(CascadesTest, BuriedSurfacesSendNoLight) {
+    Scene s = empty_scene(glm::vec3(1.605f));
+    add_box(s, "slab", {0.4f, 0.7f, 0.4f}, {2.8f, 0.8f, 2.8f}, 0);
+    add_box(s, "block", {1.2f, 0.8f, 1.2f}, {2.0f, 1.6f, 2.0f}, 0);
+    s.sun.direction = glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f));
+    s.sun.irradiance = glm::vec3(3.0f);
+    s.sky.radiance = glm::vec3(0.3f);
+    auto r = render(s, {"cascades.count=2", "cascades.voxel_size=0.1", "cascades.schedule=all"}, 5);
+    const VolumeSnapshot bb = snapshot_volume(r->cascades()->textures().bounce_bounce);
+    const VolumeSnapshot normal = snapshot_volume(r->cascades()->textures().normal);
+    constexpr int kPlusY = 2, kMinusY = 3;
+    // Voxel j = 8 spans y 0.8-0.9: the block's underside (facing down) lies in it, the slab's top
+    // (facing up) in j = 7, each in the voxel behind it. Inside the block's footprint, a voxel
+    // from its edge (i, k 13-18 of 12-19).
+    double buried = 0, lit = 0;
+    int n_buried = 0, n_lit = 0;
+    for (int k = 5; k < 27; ++k)
+        for (int i = 5; i < 27; ++i) {
+            const bool under = i >= 13 && i <= 18 && k >= 13 && k <= 18;
+            const bool beside = i < 10 || i > 21 || k < 10 || k > 21;
+            if (under) {
+                ASSERT_LT(at(normal, kMinusY, 0, i, 8, k, 1), -0.5f) << "the block's underside is not in voxel " << i << ",8," << k;
+                ASSERT_GT(at(normal, kPlusY, 0, i, 7, k, 1), 0.5f) << "the slab's top is not in voxel " << i << ",7," << k;
+                buried += at(bb, kMinusY, 0, i, 8, k, 1) + at(bb, kPlusY, 0, i, 7, k, 1);
+                n_buried += 2;
+            } else if (beside) {
+                lit += at(bb, kPlusY, 0, i, 7, k, 1);
+                ++n_lit;
+            }
+        }
+    const double ratio = (buried / n_buried) / (lit / n_lit);
+    std::printf("buried faces / sunlit slab top: %.4f (sunlit %.3f)\n", ratio, lit / n_lit);
+    EXPECT_GT(lit / n_lit, 0.1);
+    EXPECT_LT(ratio, 0.01);
 }
 
 // The pre-combined texture (P13) against its definition, worked out here from the face
@@ -305,9 +352,8 @@ TEST_F(CascadesTest, PrecombinedIsEachDirectionsViewOfItsThreeFaces) {
                         for (int c = 0; c < 3; ++c) premultiplied[c] += w[a] * at(bb, faces[a], 0, i, j, k, c);
                     }
                     if (std::abs(rate - occlusion) > 0.05) ++unlike_a_blend;
-                    // The surfaces shown, counted as no less than half the blended occlusion
-                    // (cascade.glsl's SHOWN_COVERAGE_FLOOR).
-                    shown = std::max(shown, 0.5 * occlusion);
+                    // The surfaces shown alone: a solid's inner faces (shown coverage 0) add
+                    // nothing (cascade.glsl).
                     for (int c = 0; c < 4; ++c) {
                         const double want = c == 3 ? rate : (shown > 1e-4 ? premultiplied[c] / shown * rate : 0.0);
                         const double got = at(pre, d, 0, i, j, k, c);

@@ -323,14 +323,14 @@ TEST(ConeView, SamplesFollowTheConeStepRules) {
             EXPECT_NEAR(glm::distance(s.position, cones.origin + c.axis * s.distance), 0.0f, 1e-4f);
             EXPECT_FLOAT_EQ(s.diameter, std::max(2.0f * s.distance * pl.tan_half, pl.voxel[0]));
             EXPECT_GE(s.level, previous_level);  // footprints only grow
-            // The level's voxels are at most half the footprint (level_for_footprint), unless
-            // the start level's are larger; the next level's would be too coarse, unless this is
-            // the top level (P16: a wider footprint samples the top level).
+            // The level's voxels are at most a quarter of the footprint (level_for_footprint),
+            // unless the start level's are larger; the next level's would be too coarse, unless
+            // this is the top level (P16: a wider footprint samples the top level).
             if (s.level > 0) {
-                EXPECT_LE(pl.voxel[size_t(s.level)], 0.5f * s.diameter * 1.0001f) << s.distance;
+                EXPECT_LE(pl.voxel[size_t(s.level)], 0.25f * s.diameter * 1.0001f) << s.distance;
             }
             if (s.level + 1 < pl.count) {
-                EXPECT_GT(pl.voxel[size_t(s.level)] * 2.0f, 0.5f * s.diameter) << s.distance;
+                EXPECT_GT(pl.voxel[size_t(s.level)] * 2.0f, 0.25f * s.diameter) << s.distance;
             }
             EXPECT_EQ(s.far, s.distance >= c.split_distance);
             if (previous > 0.0f) {
