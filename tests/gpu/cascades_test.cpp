@@ -280,7 +280,7 @@ TEST_F(CascadesTest, SealedBoxWithTheLightOutsideStaysDark) {
 // face into the next voxel is buried and sends out only what that surface leaves uncovered
 // (cascade_light.comp). Here a block stands on a slab one voxel thick: the block's underside
 // and the slab's top under it send out nothing; the slab's top beside the block is sunlit.
-// Measured: buried / lit 0.0000 (0.42 without the rule, which the sealed-room probe leaked through).
+// Measured: buried / lit 0.0000 (0.078 without the rule: the threshold 0.01 fails it).
 TEST_F(CascadesTest, BuriedSurfacesSendNoLight) {
     Scene s = empty_scene(glm::vec3(1.605f));
     add_box(s, "slab", {0.4f, 0.7f, 0.4f}, {2.8f, 0.8f, 2.8f}, 0);
