@@ -201,8 +201,12 @@ void light_voxel() {
         // A surface another surface faces across the face into the next voxel is buried (boxes
         // that touch: a wall's foot on the floor slab) or sits in a gap the level cannot
         // resolve; the cones start a voxel out, past that surface, so they would light it from
-        // beyond: it sends out only what the facing surface leaves uncovered.
-        float facing = shows[f] ? COUNTED(textureLod(tex_occlusion, cascade_uvw(f ^ 1, 6, l, c + face_dir(f)), 0.0)).g : 0.0;
+        // beyond: it sends out only what the facing surface leaves uncovered. At the level's
+        // edge there is no next voxel to ask (the clamped read would be this voxel's own).
+        ivec3 next = v + ivec3(face_dir(f));
+        bool has_next = all(greaterThanEqual(next, ivec3(0))) && all(lessThan(next, ivec3(r)));
+        float facing = shows[f] && has_next
+            ? COUNTED(textureLod(tex_occlusion, cascade_uvw(f ^ 1, 6, l, vec3(next) + 0.5), 0.0)).g : 0.0;
         float open_fraction = 1.0 - clamp(facing, 0.0, 1.0);
         // Its own emission, unless emitters are lights (then the pixel adds it directly).
         vec3 own_input = emitters_are_lights() ? vec3(0.0) : COUNTED(textureLod(tex_input, uvw, 0.0)).rgb;

@@ -83,7 +83,8 @@ void faces_seen(vec3 d, CS_OUT(ivec3) faces, CS_OUT(vec3) weights) {
 // no light (cascade_light.comp) the floor is gone. Measured (courtyard 96x54 sunlit / shadowed
 // floor / covered walls, leak through 2-voxel walls, 64x36): floor 0.5: 0.926 / 0.719 / 0.625,
 // 0.77 %; none: 0.951 / 0.815 / 1.078, 2.5 %; none with buried surfaces dark: 0.938 / 0.778 /
-// 0.819, 0.84 % (docs/pipeline-decisions.md).
+// 0.819, 0.84 % with voxels half the footprint, 0.959 / 0.831 / 0.902, 0.06 % with a quarter
+// (below; docs/pipeline-decisions.md).
 vec4 seen_through_faces(vec3 d, vec3 weights, vec4 s0, vec4 s1, vec4 s2, vec3 occlusion) {
     float shown = weights.x * s0.w + weights.y * s1.w + weights.z * s2.w;
     vec3 premultiplied = weights.x * vec3(s0) + weights.y * vec3(s1) + weights.z * vec3(s2);

@@ -227,8 +227,8 @@ class LightAgainstTheExactAnswers(unittest.TestCase):
         self.assertLess(self.stage("probe:furnace", "final")["mean_ratio"], 1.05)
 
     def test_cornell_irradiance(self):
-        # 0.982 of the reference at 64x36 (0.955 with the shown-coverage floor of 0.5; 0.887 while a solid's inner voxel faces blended in as
-        # black, 0.10 before issue 12).
+        # 0.982 of the reference at 64x36 (0.955 with the shown-coverage floor of 0.5; 0.887 while
+        # a solid's inner voxel faces blended in as black, 0.10 before issue 12).
         self.assertGreater(self.stage("cornell", "irradiance")["mean_ratio"], 0.92)
         self.assertLess(self.stage("cornell", "irradiance")["mean_ratio"], 1.05)
 
