@@ -232,6 +232,10 @@ Result<std::vector<DeviceInfo>> Context::list_devices() {
     vkEnumeratePhysicalDevices(*instance, &count, nullptr);
     std::vector<VkPhysicalDevice> devices(count);
     vkEnumeratePhysicalDevices(*instance, &count, devices.data());
+    // The driver's one-time set-up (a pthread_once inside Mesa's ICD) keeps its allocation in the
+    // library; unloaded with the instance, LeakSanitizer reported it as our leak (`conescope
+    // devices` under make test-sanitize). Pinned, it stays reachable, as in create().
+    pin_loaded_libraries();
     std::vector<DeviceInfo> infos;
     for (uint32_t i = 0; i < count; ++i) infos.push_back(describe(i, devices[i]));
     vkDestroyInstance(*instance, nullptr);
@@ -275,6 +279,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
     vkEnumeratePhysicalDevices(ctx->instance_, &count, nullptr);
     std::vector<VkPhysicalDevice> devices(count);
     vkEnumeratePhysicalDevices(ctx->instance_, &count, devices.data());
+    pin_loaded_libraries();  // before any error return unloads the driver (list_devices says why)
     if (count == 0)
         return make_error("no Vulkan device found: install a GPU driver or Mesa's lavapipe "
                           "(Debian: apt-get install mesa-vulkan-drivers)");
