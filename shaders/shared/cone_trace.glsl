@@ -94,6 +94,23 @@ ConeFetch cone_fetch_occlusion(float occlusion) {
     return f;
 }
 
+// Before what distance the level rule (level_for_footprint) surely gives level l again, l being
+// what it gave at distance t: until the footprint asks for the next level, or the cone leaves
+// l's box (one voxel of margin; a straight line leaves a box once). A thousandth of a voxel
+// short, so that float rounding never keeps a level the rule would have left (past it the rule
+// is asked again); at least t, so the level's first step is taken.
+float cone_level_kept_until(ConeRay ray, int l, float t, vec3 coord_origin, vec3 coord_dir) {
+    float r = float(cascade_resolution());
+    float until = 1e30f;
+    // floor(log2(d / (F v0)) / log2(ratio)) reaches l + 1 at d = F v0 ratio^(l+1) = F voxel(l+1).
+    if (l + 1 < cascade_count()) until = CONE_FOOTPRINT_IN_VOXELS * level_voxel(l + 1) / max(2.0f * ray.tan_half, 1e-8f);
+    for (int a = 0; a < 3; ++a) {
+        float d = coord_dir[a];
+        if (abs(d) > 1e-8f) until = min(until, ((d > 0.0f ? r - 1.0f : 1.0f) - coord_origin[a]) / d);
+    }
+    return max(until - 1e-3f * level_voxel(l), t);
+}
+
 // The march. A step is half the footprint, within half a voxel and a voxel of the level
 // sampled (whose voxels are a quarter of the footprint or less, level_for_footprint): a wide
 // cone steps a voxel, a quarter of its footprint; a narrow one (a light's
@@ -117,6 +134,17 @@ ConeFetch cone_fetch_occlusion(float occlusion) {
 // what it lets through, if it left the top cascade or reached the cones' end (cascade.cone.w),
 // whatever else stopped it at that step; a cone that stops at a nearer `end` (the near part of
 // P18) has not escaped.
+// The shape of the loop (issue 13): the level rule runs once per level the cone passes through (the
+// outer loop), and the steps within a level (the inner loop) are a fetch, its compositing and a
+// multiply-add for the voxel coordinate. The rule per step (a log2, a loop over levels and a box
+// test, each reading the level's constants at a level that differs between invocations) was a large
+// part of a step on llvmpipe, whose SIMD code runs every `if` block for all lanes (Mesa 22.3 does
+// not branch around an empty mask), so a test around it alone saved nothing. Same levels, same
+// samples, but for a cone that starts outside a finer level's box (with its margin) and enters it
+// later: it stays in the coarser level, where the per-step rule went back to the finer one. The
+// images differ from the per-step rule's by float rounding (at most 1e-3 in 1.1 on demo at
+// 320x180). Measured (demo 320x180, 34 frames, median GPU ms, llvmpipe; per-step rule / this, two
+// pairs): cascade-far 288 / 181 and 303 / 209, screen-trace 29.5 / 25.8 and 31.3 / 27.6.
 ConeResult cone_march(ConeRay ray, int what) {
     ConeResult res;
     res.radiance = vec3(0.0f);
@@ -127,33 +155,49 @@ ConeResult cone_march(ConeRay ray, int what) {
     float transmittance = 1.0f;
     float crossed = 0.0f;  // surfaces crossed so far (sum of rate x step in voxels)
     float t = ray.start;
-    for (int i = 0; i < CONE_MAX_STEPS && transmittance > CONE_MIN_TRANSMITTANCE && t < ray.end; ++i) {
-        ConeStep at;
-        at.position = ray.origin + ray.direction * t;
-        at.distance = t;
-        at.diameter = max(2.0f * t * ray.tan_half, level_voxel(ray.start_level));
-        at.level = level_for_footprint(at.position, at.diameter, ray.start_level);
-        if (at.level < 0) {
+    float start_voxel = level_voxel(ray.start_level);
+    int steps = 0;
+    bool marching = t < ray.end;
+    while (marching) {
+        // The level the rule gives here, and how far it holds.
+        int level = level_for_footprint(ray.origin + ray.direction * t, max(2.0f * t * ray.tan_half, start_voxel),
+                                        ray.start_level);
+        if (level < 0) {
             res.escaped = true;
             break;
         }
-        at.coord = level_coord(at.level, at.position);
-        ConeFetch s = cone_fetch(what, ray, at);
-        float before = transmittance;
-        // Half the footprint, between half a voxel and a voxel of the level sampled.
-        float step_voxels = clamp(0.5f * at.diameter / level_voxel(at.level), 0.5f, 1.0f);
-        crossed += step_voxels * s.occlusion;
-        transmittance = max(0.0f, 1.0f - crossed);
-        // What this step stopped shines with the radiance of the voxel's covered part
-        // (radiance premultiplied by the rate, over the rate).
-        if (s.occlusion > 1e-4f) {
-            float k = (before - transmittance) / s.occlusion;
-            res.radiance += k * s.radiance;
-            res.radiance1 += k * s.radiance1;
-            res.radiance2 += k * s.radiance2;
-            res.radiance3 += k * s.radiance3;
-        }
-        t += step_voxels * level_voxel(at.level);
+        float voxel = level_voxel(level);
+        float inv_voxel = 1.0f / voxel;
+        vec3 coord_origin = level_coord(level, ray.origin);
+        vec3 coord_dir = ray.direction * inv_voxel;
+        float until = cone_level_kept_until(ray, level, t, coord_origin, coord_dir);
+        // The steps in this level.
+        do {
+            ConeStep at;
+            at.position = ray.origin + ray.direction * t;
+            at.distance = t;
+            at.diameter = max(2.0f * t * ray.tan_half, start_voxel);
+            at.level = level;
+            at.coord = coord_origin + coord_dir * t;
+            ConeFetch s = cone_fetch(what, ray, at);
+            float before = transmittance;
+            // Half the footprint, between half a voxel and a voxel of the level sampled.
+            float step_voxels = clamp(0.5f * at.diameter * inv_voxel, 0.5f, 1.0f);
+            crossed += step_voxels * s.occlusion;
+            transmittance = max(0.0f, 1.0f - crossed);
+            // What this step stopped shines with the radiance of the voxel's covered part
+            // (radiance premultiplied by the rate, over the rate).
+            if (s.occlusion > 1e-4f) {
+                float k = (before - transmittance) / s.occlusion;
+                res.radiance += k * s.radiance;
+                res.radiance1 += k * s.radiance1;
+                res.radiance2 += k * s.radiance2;
+                res.radiance3 += k * s.radiance3;
+            }
+            t += step_voxels * voxel;
+            ++steps;
+            marching = steps < CONE_MAX_STEPS && transmittance > CONE_MIN_TRANSMITTANCE && t < ray.end;
+        } while (marching && t < until);
     }
     if (t >= cascade.cone.w) res.escaped = true;
     res.transmittance = transmittance;

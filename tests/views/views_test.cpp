@@ -12,6 +12,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -462,6 +463,56 @@ TEST(ConeFootprint, StartLevelIsTheFinestLevelWithRoom) {
     CascadePlacement unfilled = pl;
     unfilled.filled[0] = false;
     EXPECT_EQ(start_level_for(unfilled, glm::vec3(0.0f)), 1);
+}
+
+// The shared march chooses a sample's level once per level it passes through, not per step
+// (cone_trace.glsl: the distance up to which the level holds). Every sample must still be in the
+// level the per-step rule gives (level_for_footprint, written out here): the finest filled level
+// at or above the start level whose voxels are at most a quarter of the footprint and whose box
+// holds the sample with a voxel of margin, the footprint clamped to the top level. Cones start at
+// points spread over level 0 and 1, near their borders too (there a cone leaves its level's box
+// while its footprint still fits it), and with level 2 unfilled.
+TEST(ConeFootprint, EverySampleIsInTheLevelThePerStepRuleGives) {
+    for (bool level2_filled : {true, false}) {
+        CascadePlacement pl = test_placement(glm::vec3(0.3f, -0.2f, 0.1f));
+        pl.filled[2] = level2_filled;
+        const auto rule = [&](const glm::vec3& p, float diameter, int min_level) {
+            const float r = float(pl.resolution);
+            int l = std::max(min_level, int(std::floor(std::log2(std::max(diameter / (4.0f * pl.voxel[0]), 1.0f)) *
+                                                       pl.inv_log2_ratio)));
+            for (l = std::min(l, pl.count - 1); l < pl.count; ++l) {
+                const glm::vec3 c = (p - pl.origin[size_t(l)]) / pl.voxel[size_t(l)];
+                if (pl.filled[size_t(l)] && glm::all(glm::greaterThanEqual(c, glm::vec3(1.0f))) &&
+                    glm::all(glm::lessThanEqual(c, glm::vec3(r - 1.0f))))
+                    return l;
+            }
+            return -1;
+        };
+        const float edge0 = pl.level_max(0).x - 2.5f * pl.voxel[0];
+        const float edge1 = pl.level_min(1).y + 2.5f * pl.voxel[1];
+        const glm::vec3 points[] = {{0.05f, -0.1f, 0.2f}, {edge0, 0.3f, -1.1f}, {-2.0f, edge1, 4.0f},
+                                    {edge0, edge1 + 0.7f, 2.5f}, {-5.9f, 5.7f, -6.0f}};
+        const glm::vec3 normals[] = {{1, 0, 0}, {0, -1, 0}, glm::normalize(glm::vec3(1, 1, -1)),
+                                     glm::normalize(glm::vec3(-0.3f, 0.2f, 0.9f))};
+        size_t checked = 0, level_changes = 0;
+        for (const glm::vec3& p : points)
+            for (const glm::vec3& n : normals) {
+                const PixelCones cones = trace_cones(pl, {}, p, n, nullptr, nullptr, glm::vec3(0));
+                for (const ConeFootprint& c : cones.cones) {
+                    int previous = -1;
+                    for (const ConeSample& s : c.samples) {
+                        EXPECT_EQ(s.level, rule(s.position, s.diameter, cones.start_level))
+                            << "cone " << c.direction << " from (" << p.x << ", " << p.y << ", " << p.z
+                            << ") at " << s.distance << " m, level 2 filled " << level2_filled;
+                        level_changes += previous >= 0 && s.level != previous;
+                        previous = s.level;
+                        ++checked;
+                    }
+                }
+            }
+        EXPECT_GT(checked, 2000u);
+        EXPECT_GT(level_changes, 100u);  // the cones cross levels, by footprint and by leaving boxes
+    }
 }
 
 TEST(ConeFootprint, TrilinearSampleMatchesTexelCentres) {
