@@ -172,6 +172,7 @@ struct TraceVariant {
     std::vector<double> trace_ms;     // per measured frame, the screen-trace group alone
     std::vector<double> combine_ms;   // per measured frame, the upscale-combine group alone
     std::vector<double> screen_trace_pass_ms;  // per measured frame, the pass `screen-trace` alone
+    std::vector<double> diffuse_ms;  // per measured frame, the P17 passes (kDiffusePasses) summed
     // Per measured frame, the occlusion passes (P19-P21) by name, and their sum; a pass that
     // did not run in a frame adds no entry for it.
     std::map<std::string, std::vector<double>> occlusion_ms;
@@ -185,6 +186,14 @@ struct TraceVariant {
 // P22's passes, in frame order: particle-volume (cascade-update), particle-light, particle-bin
 // and particles (upscale-combine).
 const char* const kParticlePasses[] = {"particle-volume", "particle-light", "particle-bin", "particles"};
+
+// The diffuse trace's own passes (P17, P18, P25), in frame order: what trace.scale changes. The
+// 1/4-resolution target is measured on them: the screen-trace and upscale-combine groups also
+// hold P22's and P23's passes, which run alike at either resolution (and the occlusion, off in
+// the variants the target compares), so the groups' ratio dilutes the trace's by whatever
+// those cost.
+const char* const kDiffusePasses[] = {"screen-trace", "fail-reset", "upscale", "fail-args",
+                                      "fail-trace", "fail-count-readback", "combine"};
 
 // The occlusion passes (P19-P21, group upscale-combine), in frame order.
 const char* const kOcclusionPasses[] = {"ssdo", "capsule-occlusion", "dynamic-occlusion"};
@@ -382,6 +391,9 @@ int bench_trace_command(const BenchOptions& o) {
                 v.trace_ms.push_back(group_ms(record, r.graph(), {BudgetGroup::ScreenTrace}));
                 v.combine_ms.push_back(group_ms(record, r.graph(), {BudgetGroup::UpscaleCombine}));
                 v.screen_trace_pass_ms.push_back(pass_ms(record, r.graph(), "screen-trace"));
+                double diffuse = 0.0;
+                for (const char* name : kDiffusePasses) diffuse += pass_ms(record, r.graph(), name);
+                v.diffuse_ms.push_back(diffuse);
                 record_occlusion_passes(record, r.graph(), v);
                 v.specular_ms.push_back(pass_ms(record, r.graph(), "specular"));
                 v.subsurface_ms.push_back(pass_ms(record, r.graph(), "subsurface"));
@@ -513,6 +525,7 @@ int bench_trace_command(const BenchOptions& o) {
                                  {"median_ms", ms},
                                  {"screen_trace_median_ms", trace},
                                  {"upscale_combine_median_ms", median(v.combine_ms)},
+                                 {"diffuse_passes_median_ms", median(v.diffuse_ms)},
                                  {"ratio_to_optimized", ms / optimized_ms},
                                  {"relative_rmse", err},
                                  {"edge_relative_rmse", edge_err}});
@@ -539,9 +552,10 @@ int bench_trace_command(const BenchOptions& o) {
          relative_rmse(variants[0].image, variants[1].image), 0.01},
         {"near/far split vs full-length cones", median(variants[2].trace_ms) / median(variants[0].trace_ms), 1.5,
          relative_rmse(variants[0].image, variants[2].image), 0.02},
-        {"1/4 trace + upscale vs full resolution", median(variants[3].ms) / optimized_ms, 8.0,
+        {"1/4 trace + upscale vs full resolution", median(variants[3].diffuse_ms) / median(variants[0].diffuse_ms), 8.0,
          relative_rmse(variants[0].image, variants[3].image), 0.05},
     };
+    const double resolution_groups_speed = median(variants[3].ms) / optimized_ms;
     std::printf("\ntargets (speed of the optimized path; image error of it against what it replaces):\n");
     for (const auto& tg : targets) {
         const bool met = tg.speed >= tg.speed_target && tg.error <= tg.error_target;
@@ -554,6 +568,13 @@ int bench_trace_command(const BenchOptions& o) {
                                 {"error_target", tg.error_target},
                                 {"met", met}});
     }
+    std::string diffuse_names;
+    for (const char* name : kDiffusePasses) diffuse_names += std::string(diffuse_names.empty() ? "" : " + ") + name;
+    std::printf("  (1/4 trace + upscale is measured on the diffuse passes: %s;\n"
+                "   on the whole two groups, which also hold P22's and P23's passes: %.2fx)\n",
+                diffuse_names.c_str(), resolution_groups_speed);
+    j["targets"].back()["passes"] = diffuse_names;
+    j["targets"].back()["groups_speed"] = resolution_groups_speed;
 
     // P19-P21: the occlusion passes' cost, and the upscale-combine group's share of the GI frame
     // beside the talk's (2.5 of 12 ms). The GI frame is every budget group with passes: the

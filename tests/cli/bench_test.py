@@ -37,6 +37,21 @@ class BenchRoofline(unittest.TestCase):
             self.assertGreater(roof["samples_per_s"], 0)
             self.assertGreater(roof["bytes_per_s"], 0)
             self.assertEqual(roof["bytes_per_run"], 2 * 4 * 1024 * 1024)
+            # The 1/4-resolution target is measured on the diffuse passes alone (P17: the trace,
+            # its upscale and fail cases, combine), which both groups hold; its "groups_speed" is
+            # the whole groups' ratio.
+            variants = {v["name"]: v for v in j["variants"]}
+            for name in ("optimized", "full-resolution"):
+                self.assertGreater(variants[name]["diffuse_passes_median_ms"], 0, name)
+                self.assertLessEqual(variants[name]["diffuse_passes_median_ms"], variants[name]["median_ms"], name)
+            quarter = j["targets"][2]
+            self.assertEqual(quarter["what"], "1/4 trace + upscale vs full resolution")
+            self.assertAlmostEqual(quarter["speed"], variants["full-resolution"]["diffuse_passes_median_ms"] /
+                                   variants["optimized"]["diffuse_passes_median_ms"])
+            self.assertAlmostEqual(quarter["groups_speed"], variants["full-resolution"]["median_ms"] /
+                                   variants["optimized"]["median_ms"])
+            self.assertEqual(quarter["passes"], "screen-trace + fail-reset + upscale + fail-args + fail-trace + "
+                                                "fail-count-readback + combine")
             passes = {a["pass"]: a for a in j["achieved"]}
             self.assertEqual(sorted(passes), ["cascade-far", "cascade-light", "screen-trace"])
             for name, a in passes.items():
