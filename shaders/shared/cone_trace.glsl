@@ -39,7 +39,7 @@ struct ConeRay {
 struct ConeStep {
     vec3 position;   // world, m
     float distance;  // along the axis, m
-    float diameter;  // the footprint its level was chosen for, m
+    float diameter;  // the footprint here, m (level is what level_for_footprint gives for it)
     int level;
     vec3 coord;      // continuous voxel coordinate of `position` in `level`
 };
